@@ -1,0 +1,184 @@
+"""The `nacbot` command line (DESIGN §4)."""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import sys
+import time
+from typing import Any, Sequence
+
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+
+
+def _start(text: str) -> tuple[float, float, float]:
+    try:
+        x, y, yaw = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--start wants X,Y,YAW (metres, metres, radians), got {text!r}")
+    return (x, y, yaw)
+
+
+def _auth(text: str) -> tuple[str, str]:
+    if ":" not in text:
+        raise argparse.ArgumentTypeError("--auth wants user:password")
+    user, pw = text.split(":", 1)
+    return (user, pw)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="nacbot", description="Language-grounded assistant robot in a simulated indoor world.")
+    p.add_argument("-v", "--verbose", action="count", default=0, help="more logging (-vv for debug)")
+    sub = p.add_subparsers(dest="cmd", required=True)
+
+    def system_args(sp: argparse.ArgumentParser) -> None:
+        sp.add_argument("--scene", default="demo", help="scene name (see `nacbot scenes`) or gen:SEED")
+        sp.add_argument("--bus", default="inproc", choices=["inproc", "ros2"])
+        sp.add_argument("--namespace", default="", help="ROS namespace (several robots on one graph)")
+        sp.add_argument("--llm", default="rules", choices=["rules", "openai", "llamacpp"])
+        sp.add_argument("--perception", default="oracle", choices=["oracle", "models"])
+        sp.add_argument("--memory-dir", default=None, help="where object memory and the RAG store persist")
+
+    r = sub.add_parser("run", help="start the world, all nodes and the web page")
+    system_args(r)
+    r.add_argument("--host", default="127.0.0.1")
+    r.add_argument("--port", type=int, default=7860)
+    r.add_argument("--auth", type=_auth, default=None, help="user:password for the page (or NACBOT_AUTH)")
+    r.add_argument("--start", type=_start, default=None, help="X,Y,YAW start pose")
+    r.add_argument("--record", default=None, help="record all topics to this MCAP file")
+
+    c = sub.add_parser("chat", help="headless: send utterances, print one JSON line each")
+    system_args(c)
+    c.add_argument("--start", type=_start, default=None, help="X,Y,YAW start pose")
+    c.add_argument("--timeout", type=float, default=300.0, help="wall seconds to wait per utterance")
+    c.add_argument("utterance", nargs="+")
+
+    pa = sub.add_parser("parse", help="print the directive for each utterance")
+    pa.add_argument("--jsonl", default=None, help='file of {"text": ...} lines')
+    pa.add_argument("--llm", default="rules", choices=["rules", "openai", "llamacpp"])
+    pa.add_argument("utterance", nargs="*")
+
+    sub.add_parser("scenes", help="list scene names")
+    s = sub.add_parser("scene", help="scene commands")
+    ssub = s.add_subparsers(dest="scene_cmd", required=True)
+    sh = ssub.add_parser("show", help="print a scene's objects as JSON")
+    sh.add_argument("name")
+
+    b = sub.add_parser("bench", help="run evaluation episodes or component benchmarks")
+    g = b.add_mutually_exclusive_group()
+    g.add_argument("--suite", default=None)
+    g.add_argument("--episodes", default=None, help="episode file (YAML or JSONL)")
+    b.add_argument("--out", default="bench_out")
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--jobs", type=int, default=1)
+    b.add_argument("--controller", default=None, choices=["teb", "pure_pursuit"])
+    return p
+
+
+def _scene_or_exit(name: str) -> Any:
+    from sim.scene import SceneError, load_scene
+    try:
+        return load_scene(name)
+    except SceneError as e:
+        print(f"nacbot: {e}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def cmd_scenes(args: argparse.Namespace) -> int:
+    from sim.scene import list_scenes
+    for name in list_scenes():
+        print(name)
+    return 0
+
+
+def cmd_scene_show(args: argparse.Namespace) -> int:
+    print(json.dumps(_scene_or_exit(args.name).to_json()))
+    return 0
+
+
+def cmd_parse(args: argparse.Namespace) -> int:
+    from agent.llm import parse
+    texts: list[str] = []
+    if args.jsonl:
+        with open(args.jsonl, encoding="utf-8") as f:
+            for n, line in enumerate(f, 1):
+                if not line.strip():
+                    continue
+                try:
+                    texts.append(str(json.loads(line)["text"]))
+                except (ValueError, KeyError, TypeError) as e:
+                    print(f"nacbot: {args.jsonl}:{n}: expected {{\"text\": ...}} ({e})", file=sys.stderr)
+                    return 2
+    texts.extend(args.utterance)
+    if not texts:
+        print("nacbot parse: give an UTTERANCE or --jsonl FILE", file=sys.stderr)
+        return 2
+    for t in texts:
+        print(json.dumps(parse(t, backend=args.llm)), flush=True)
+    return 0
+
+
+def _system_config(args: argparse.Namespace, realtime: float | None) -> Any:
+    from agent.config import SystemConfig
+    return SystemConfig(scene=args.scene, start=getattr(args, "start", None), bus=args.bus,
+                        namespace=args.namespace, llm=args.llm, perception=args.perception,
+                        realtime_factor=realtime, memory_dir=args.memory_dir)
+
+
+def cmd_chat(args: argparse.Namespace) -> int:
+    from agent.client import RobotClient
+    from agent.launcher import System
+    _scene_or_exit(args.scene)
+    system = System(_system_config(args, realtime=None)).build()
+    client = RobotClient(system.bus, name="chat")
+    system.start()
+    try:
+        for u in args.utterance:
+            print(json.dumps(client.ask(u, timeout=args.timeout).to_json()), flush=True)
+    finally:
+        system.shutdown()
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from agent.config import GuiConfig
+    from agent.launcher import System, install_signal_handlers
+    _scene_or_exit(args.scene)
+    auth = args.auth
+    if auth is None and os.environ.get("NACBOT_AUTH"):
+        auth = _auth(os.environ["NACBOT_AUTH"])
+    system = System(_system_config(args, realtime=1.0)).build()
+    done = install_signal_handlers(system)
+    try:
+        from nacgui.app import launch
+        system.start()
+        launch(system, GuiConfig(host=args.host, port=args.port, auth=auth))
+        print(f"nacbot: page at http://{args.host}:{args.port}  (Ctrl-C stops)", flush=True)
+        while not done.wait(0.5):
+            pass
+    finally:
+        system.shutdown()
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from agent.benchrun import run_bench
+    return run_bench(args)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    level = [logging.WARNING, logging.INFO, logging.DEBUG][min(args.verbose, 2)]
+    logging.basicConfig(level=level, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    handlers = {"run": cmd_run, "chat": cmd_chat, "parse": cmd_parse, "scenes": cmd_scenes,
+                "scene": cmd_scene_show, "bench": cmd_bench}
+    try:
+        return handlers[args.cmd](args)
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,169 @@
+"""A small client facade (in the manner of Nav2's simple commander) over the bus.
+
+Used by `nacbot chat`, the page and the benchmark: send an utterance, wait for
+its final reply and the robot's task to end, and collect what happened.
+"""
+from __future__ import annotations
+
+import json
+import math
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from agent.msgs import Bool, Odometry, String, Twist
+from agent.node import Node
+
+TERMINAL = {"succeeded", "failed", "canceled"}
+
+
+@dataclass
+class TurnResult:
+    """What one utterance led to (the JSON line of `nacbot chat`)."""
+    utterance: str
+    reply: str = ""
+    reply_msg: dict = field(default_factory=dict)
+    replies: list[dict] = field(default_factory=list)
+    directive: dict | None = None
+    status: str = "failed"
+    robot_pose: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    target_id: str | None = None
+    latency_ms: dict = field(default_factory=lambda: {"directive": None, "first_motion": None, "reply": None})
+    ten_status: dict | None = None
+
+    def to_json(self) -> dict:
+        return {"utterance": self.utterance, "reply": self.reply, "directive": self.directive,
+                "status": self.status, "robot_pose": [round(v, 4) for v in self.robot_pose],
+                "target_id": self.target_id, "latency_ms": self.latency_ms}
+
+
+class RobotClient(Node):
+    """Talks to the LLMNode like any user would: /nac/user_text in, /nac/reply out."""
+
+    def __init__(self, bus: Any, name: str = "client"):
+        super().__init__(name, bus)
+        self._lock = threading.Condition()
+        self._turn: TurnResult | None = None
+        self._t0 = 0.0
+        self._final = False
+        self.replies: list[dict] = []          # every reply seen, for pages with several tabs
+        self.last_status: dict | None = None
+        self.pose: list[float] = [0.0, 0.0, 0.0]       # ground truth when the sim offers it
+        self.odom_pose: list[float] = [0.0, 0.0, 0.0]
+        self._have_truth = False
+        self.text_pub = self.create_publisher(String, "/nac/user_text")
+        self.estop_pub = self.create_publisher(Bool, "/estop")
+        self.create_subscription(String, "/nac/reply", self._on_reply)
+        self.create_subscription(String, "/llm/directive", self._on_directive)
+        self.create_subscription(String, "/ten/status", self._on_status)
+        self.create_subscription(Twist, "/cmd_vel", self._on_cmd)
+        self.create_subscription(Odometry, "/odom", self._on_odom)
+        self.create_subscription(String, "/sim/pose", self._on_truth)
+
+    # ------------------------------------------------------------ callbacks
+    def _ms(self) -> float:
+        return round((time.monotonic() - self._t0) * 1000.0, 1)
+
+    def _on_reply(self, msg: String) -> None:
+        try:
+            d = json.loads(msg.data)
+        except (ValueError, TypeError):
+            d = {"text": str(msg.data), "kind": "error"}
+        with self._lock:
+            self.replies.append(d)
+            t = self._turn
+            if t is not None and not self._final:
+                t.replies.append(d)
+                if t.latency_ms["reply"] is None:
+                    t.latency_ms["reply"] = self._ms()
+                final = d.get("final", d.get("kind") not in ("ack", "progress"))
+                if final:
+                    t.reply, t.reply_msg = d.get("text", ""), d
+                    t.status = self._status_of(d)
+                    self._final = True
+            self._lock.notify_all()
+
+    def _status_of(self, reply: dict) -> str:
+        kind = reply.get("kind")
+        if kind == "clarify":
+            return "clarify"
+        if kind == "answer":
+            return "answered"
+        if kind == "result":
+            st = (self.last_status or {}).get("state")
+            state = reply.get("state") or st
+            return state if state in TERMINAL else "failed"
+        return "failed"
+
+    def _on_directive(self, msg: String) -> None:
+        with self._lock:
+            t = self._turn
+            if t is not None and not self._final and t.directive is None:
+                try:
+                    d = json.loads(msg.data)
+                except ValueError:
+                    return
+                t.directive = {k: v for k, v in d.items() if k not in ("id", "target_id")}
+                t.target_id = d.get("target_id")
+                t.latency_ms["directive"] = self._ms()
+
+    def _on_status(self, msg: String) -> None:
+        try:
+            self.last_status = json.loads(msg.data)
+        except ValueError:
+            return
+        with self._lock:
+            if self._turn is not None:
+                self._turn.ten_status = self.last_status
+
+    def _on_cmd(self, msg: Twist) -> None:
+        t = self._turn
+        if t is not None and t.latency_ms["first_motion"] is None and not self._final:
+            if abs(msg.linear.x) > 1e-6 or abs(msg.angular.z) > 1e-6:
+                t.latency_ms["first_motion"] = self._ms()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        p = msg.pose.pose
+        self.odom_pose = [p.position.x, p.position.y, p.orientation.yaw()]
+        if not self._have_truth:
+            self.pose = self.odom_pose
+
+    def _on_truth(self, msg: String) -> None:
+        try:
+            self.pose = list(json.loads(msg.data)["pose"])
+            self._have_truth = True
+        except (ValueError, KeyError, TypeError):
+            pass
+
+    # ------------------------------------------------------------ API
+    def send(self, utterance: str) -> None:
+        """Start a turn (non-blocking); `wait()` collects it."""
+        with self._lock:
+            self._turn = TurnResult(utterance=utterance)
+            self._final = False
+            self._t0 = time.monotonic()
+        self.text_pub.publish(String(utterance))
+
+    def wait(self, timeout: float = 300.0) -> TurnResult:
+        """Block (off the bus thread) until the turn's final reply, or time out."""
+        deadline = time.monotonic() + timeout
+        with self._lock:
+            while not self._final and time.monotonic() < deadline:
+                self._lock.wait(0.05)
+            t = self._turn
+            if not self._final:
+                t.reply = t.reply or "timed out waiting for the robot"
+                t.status = "failed"
+            self._turn = None
+        t.robot_pose = [float(v) for v in self.pose]
+        if any(isinstance(v, float) and math.isnan(v) for v in t.robot_pose):
+            t.robot_pose = [0.0, 0.0, 0.0]
+        return t
+
+    def ask(self, utterance: str, timeout: float = 300.0) -> TurnResult:
+        self.send(utterance)
+        return self.wait(timeout)
+
+    def estop(self, on: bool = True) -> None:
+        self.estop_pub.publish(Bool(on))

@@ -1,0 +1,28 @@
+"""Top-level configuration: one typed dataclass composing every package's config."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class SystemConfig:
+    """What `nacbot run` / `nacbot chat` start; package configs use their defaults."""
+    scene: str = "demo"                    # scene name or gen:SEED
+    start: tuple[float, float, float] | None = None  # x m, y m, yaw rad; None = scene default
+    bus: str = "inproc"                    # inproc | ros2
+    namespace: str = ""                    # ROS namespace for several robots
+    llm: str = "rules"                     # rules | openai | llamacpp
+    perception: str = "oracle"             # oracle | models
+    realtime_factor: float | None = 1.0    # sim s per wall s; None = as fast as possible
+    memory_dir: str | None = None          # persistent object memory + RAG store; None = temporary
+    controller: str | None = None          # TEN local planner override (teb | pure_pursuit)
+
+
+@dataclass
+class GuiConfig:
+    """The Gradio page."""
+    host: str = "127.0.0.1"
+    port: int = 7860
+    auth: tuple[str, str] | None = None    # (user, password)
+    reply_timeout: float = 300.0           # s wall to wait for a final reply
+    extra: dict = field(default_factory=dict)

@@ -1,0 +1,113 @@
+"""Compose the world and every node on one bus; start and stop them cleanly.
+
+This is the only module (with the CLI) that knows every package; nodes still
+talk only through the bus.
+"""
+from __future__ import annotations
+
+import logging
+import signal
+import threading
+from typing import Any
+
+from agent.bus import make_bus
+from agent.config import SystemConfig
+
+log = logging.getLogger("nacbot.launcher")
+
+
+class System:
+    """The running robot: bus + SimNode + VLMNode + TEN + LLMNode (+ RAG knowledge)."""
+
+    def __init__(self, cfg: SystemConfig | None = None):
+        self.cfg = cfg or SystemConfig()
+        self.nodes: list[Any] = []
+        self.bus = None
+        self.sim = None
+        self._stopped = threading.Event()
+
+    def build(self) -> "System":
+        """Create the bus and all nodes; raises before anything starts on bad config."""
+        from sim.scene import load_scene  # validate the scene first: nothing half-built
+        scene = load_scene(self.cfg.scene)
+        kwargs = {"realtime_factor": self.cfg.realtime_factor} if self.cfg.bus == "inproc" else {}
+        self.bus = make_bus(self.cfg.bus, **kwargs)
+        try:
+            from sim.node import SimNode
+            from vlmnode.config import VlmConfig
+            from vlmnode.node import VLMNode
+            from ten.config import TenConfig
+            from ten.node import TaskExecutionNode
+            from agent.llm.config import LlmConfig
+            from agent.llmnode import LLMNode
+
+            self.sim = SimNode(self.bus, scene, start=self.cfg.start)
+            self.nodes.append(self.sim)
+            vcfg = VlmConfig(backend=self.cfg.perception)
+            if self.cfg.memory_dir:
+                vcfg.memory_path = f"{self.cfg.memory_dir}/objects.json"
+            self.nodes.append(VLMNode(self.bus, vcfg))
+            tcfg = TenConfig()
+            if self.cfg.controller:
+                tcfg.controller = self.cfg.controller
+            self.nodes.append(TaskExecutionNode(self.bus, tcfg))
+            self.nodes.append(LLMNode(self.bus, LlmConfig(backend=self.cfg.llm), knowledge=self._knowledge()))
+        except BaseException:
+            self.shutdown()
+            raise
+        return self
+
+    def _knowledge(self) -> Any:
+        """The RAG answerer, or None when the store cannot be built (logged)."""
+        try:
+            from rag.answer import Answerer
+            from rag.config import RagConfig
+            from rag.store import RagStore
+            rcfg = RagConfig()
+            if self.cfg.memory_dir:
+                rcfg.store_dir = f"{self.cfg.memory_dir}/rag"
+            return Answerer(RagStore(rcfg))
+        except Exception:  # the robot still drives without retrieval
+            log.exception("RAG store unavailable; chat answers will be limited")
+            return None
+
+    def start(self) -> "System":
+        self.bus.start()
+        return self
+
+    def shutdown(self) -> None:
+        """Stop the robot, destroy nodes in reverse order, stop the bus. Idempotent."""
+        if self._stopped.is_set():
+            return
+        self._stopped.set()
+        for node in reversed(self.nodes):
+            try:
+                node.destroy()
+            except Exception:
+                log.exception("error destroying %s", getattr(node, "name", node))
+        if self.bus is not None:
+            self.bus.shutdown()
+        if self.sim is not None and hasattr(self.sim, "world"):
+            try:
+                self.sim.world.close()
+            except Exception:
+                log.exception("error closing the world")
+
+    def __enter__(self) -> "System":
+        return self.build().start()
+
+    def __exit__(self, *exc: Any) -> None:
+        self.shutdown()
+
+
+def install_signal_handlers(system: System) -> threading.Event:
+    """Ctrl-C / SIGTERM shut the system down; returns an event set on shutdown."""
+    done = threading.Event()
+
+    def handler(signum: int, frame: Any) -> None:
+        log.info("signal %s: shutting down", signum)
+        done.set()
+
+    signal.signal(signal.SIGINT, handler)
+    signal.signal(signal.SIGTERM, handler)
+    return done

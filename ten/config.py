@@ -1,0 +1,85 @@
+"""Typed configuration of the Task Execution Node (all units SI unless noted)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class TebConfig:
+    """Timed-elastic-band weights and shape."""
+    horizon: float = 3.0            # m of global path the band covers
+    pose_spacing: float = 0.15      # m between band poses (initial / re-sampled)
+    min_poses: int = 4              # poses in the shortest band
+    max_poses: int = 24             # poses in the longest band
+    dt_min: float = 0.02            # s, lower bound of each time interval
+    dt_max: float = 2.0             # s, upper bound of each time interval
+    w_smooth: float = 2.0           # smoothness ||x_{k+1} - 2 x_k + x_{k-1}||^2
+    w_obstacle: float = 60.0        # obstacle potential phi(d)
+    w_velocity: float = 0.3         # v^2/vmax^2 + w^2/wmax^2 (thesis Eq. 3.11)
+    w_limits: float = 400.0         # penalty for exceeding v, w, a limits
+    w_time: float = 1.0             # time optimality sum(dT)
+    w_kinematic: float = 400.0      # non-holonomic diff-drive constraint
+    w_forward: float = 5.0          # prefer driving forward over reversing
+    obstacle_clearance: float = 0.20  # m, centre-to-obstacle distance below which phi > 0
+    iterations: int = 25            # L-BFGS iterations per control cycle
+
+
+@dataclass
+class TenConfig:
+    """Everything the TEN needs; the launcher may override fields."""
+    # robot and limits
+    robot_radius: float = 0.105     # m, TurtleBot3 burger footprint radius
+    max_vel: float = 0.22           # m/s
+    max_ang: float = 2.84           # rad/s
+    max_acc: float = 2.5            # m/s^2 linear acceleration limit
+    max_ang_acc: float = 3.2        # rad/s^2 angular acceleration limit
+    # mapping / costmap
+    resolution: float = 0.05        # m/cell
+    map_size: float = 40.0          # m, square map centred on the first pose
+    lidar_max_range: float = 3.5    # m, beams at/over this are free-space only
+    l_occ: float = 0.85             # log-odds added at a hit
+    l_free: float = -0.4            # log-odds added along a free ray
+    l_min: float = -4.0             # log-odds clamp low
+    l_max: float = 4.0              # log-odds clamp high
+    occ_threshold: float = 0.6      # log-odds above = occupied
+    free_threshold: float = -0.4    # log-odds below = free
+    inflation_radius: float = 0.45  # m from obstacle where the cost band ends
+    lethal_margin: float = 0.01     # m added to robot radius for lethal cells
+    cost_scale: float = 6.0         # weight added at the inscribed radius
+    cost_decay: float = 8.0         # 1/m exponential decay of the band
+    unknown_cost: float = 0.5       # weight added to unknown cells (optimistic planning)
+    map_publish_period: float = 1.0  # s
+    costmap_period: float = 0.5     # s between costmap rebuilds (when the map changed)
+    # planning
+    replan_period: float = 1.0      # s
+    max_expansions: int = 0         # A* cap, 0 = grid size
+    shortcut: bool = True           # line-of-sight shortcut of the global path
+    # control
+    controller: str = "teb"         # teb | pure_pursuit
+    control_rate: float = 10.0      # Hz
+    lookahead: float = 0.35         # m, pure pursuit
+    teb: TebConfig = field(default_factory=TebConfig)
+    approach_dist: float = 0.30     # m, switch to precise final approach inside this
+    xy_tolerance: float = 0.03      # m goal tolerance
+    yaw_tolerance_deg: float = 2.0  # deg goal tolerance
+    # goals
+    standoff_margin: float = 0.15   # m between robot surface and object surface
+    goal_search_radius: float = 1.5  # m, how far to look for a reachable viewing pose
+    # motion primitives (defaults when the directive gives no amount)
+    default_rotate_deg: float = 90.0  # deg
+    default_drive_m: float = 0.5    # m
+    primitive_ang_tol_deg: float = 1.0  # deg
+    primitive_lin_tol: float = 0.01  # m
+    # recovery
+    recovery_tries: int = 3         # attempts before FAILED
+    progress_window: float = 6.0    # s without progress before "blocked"
+    progress_min: float = 0.10      # m of progress expected per window
+    backup_dist: float = 0.15       # m backed up in recovery
+    spin_angle_deg: float = 360.0   # deg rotate-in-place clearing
+    # safety
+    stale_timeout: float = 0.5      # s, cmd/odom/scan older than this -> zero
+    stop_margin: float = 0.05       # m beyond the robot radius for the scan stop
+    stop_corridor: float = 0.02     # m added to the robot radius for the corridor half-width
+    # search (find intent with an object not seen yet)
+    find_search: bool = True        # rotate once in place looking for the target before failing
+    status_period: float = 0.5      # s, status while active

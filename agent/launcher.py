@@ -71,6 +71,17 @@ class System:
             log.exception("RAG store unavailable; chat answers will be limited")
             return None
 
+    def bus_wait(self, predicate: Any, timeout: float = 60.0, wall_timeout: float = 600.0) -> bool:
+        """Wait (off the bus thread) until ``predicate()`` or ``timeout`` s of bus time pass."""
+        import time
+        t_end = self.bus.now() + timeout
+        w_end = time.monotonic() + wall_timeout
+        while not predicate():
+            if self.bus.now() >= t_end or time.monotonic() >= w_end:
+                return bool(predicate())
+            time.sleep(0.005)
+        return True
+
     def start(self) -> "System":
         self.bus.start()
         return self

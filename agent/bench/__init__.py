@@ -1,0 +1,74 @@
+"""Episode benchmarks: `nacbot bench --suite NAME | --episodes FILE` (DESIGN §6)."""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import sys
+import time
+
+from agent.bench.episodes import Episode, EpisodeError, load_episodes
+from agent.bench.suites import EPISODE_SUITES
+
+
+def _worker(args: tuple[dict, str | None]) -> dict:
+    from agent.bench.runner import RunOptions, run_episode
+    ep_json, controller = args
+    d = dict(ep_json)
+    known = {"id", "scene", "start", "turns", "level", "goal", "time_limit"}
+    ep = Episode(id=d["id"], scene=d["scene"], start=d.get("start"), turns=d["turns"], level=d["level"],
+                 goal=d["goal"], time_limit=d.get("time_limit", 300.0),
+                 extra={k: v for k, v in d.items() if k not in known})
+    r = run_episode(ep, RunOptions(controller=controller))
+    r["goal"] = ep.goal
+    return r
+
+
+def run_episode_bench(args: argparse.Namespace) -> int:
+    from agent.bench.report import full_summary, write_episode_report
+    from sim.scene import SceneError, load_scene
+    try:
+        if args.episodes:
+            eps, suite = load_episodes(args.episodes), args.episodes
+        else:
+            eps, suite = EPISODE_SUITES[args.suite](args.seed), args.suite
+        for e in eps:
+            try:
+                load_scene(e.scene)
+            except SceneError as err:
+                raise EpisodeError(f"episode {e.id}: field 'scene': {err}") from None
+    except EpisodeError as e:
+        print(f"nacbot bench: {e}", file=sys.stderr)
+        return 2
+    jobs = max(1, int(args.jobs))
+    work = [(e.to_json(), getattr(args, "controller", None)) for e in eps]
+    results: list[dict] = []
+    t0 = time.monotonic()
+
+    def progress(r: dict) -> None:
+        results.append(r)
+        done, n = len(results), len(work)
+        bar = "#" * int(30 * done / n)
+        sr = sum(1 for x in results if x.get("success")) / done
+        print(f"\r[{bar:<30}] {done}/{n}  SR so far {sr:.2f}  {time.monotonic() - t0:.0f}s  last {r['id']}"
+              f" {'ok' if r.get('success') else 'FAIL'}   ", end="", file=sys.stderr, flush=True)
+
+    if jobs == 1:
+        for w in work:
+            progress(_worker(w))
+    else:
+        ctx = mp.get_context("spawn")
+        with ctx.Pool(jobs, maxtasksperchild=8) as pool:
+            for r in pool.imap_unordered(_worker, work):
+                progress(r)
+    print(file=sys.stderr)
+    order = {e.id: i for i, e in enumerate(eps)}
+    results.sort(key=lambda r: order.get(r["id"], 0))
+    summary = full_summary(results)
+    write_episode_report(args.out, suite, results, summary)
+    print(json.dumps({"suite": suite, "summary": {k: v for k, v in summary.items() if k != "by_scene"}},
+                     indent=1, default=float))
+    return 0
+
+
+__all__ = ["run_episode_bench", "EPISODE_SUITES", "load_episodes", "EpisodeError"]

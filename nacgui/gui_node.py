@@ -1,0 +1,345 @@
+"""GuiNode: the page's only window on the robot; keeps the latest messages and the shared conversation.
+
+The page holds no robot state of its own: every tab reads this node, so all tabs
+see the same robot and the same conversation.
+"""
+from __future__ import annotations
+
+import base64
+import io
+import json
+import math
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from agent.bus import LATCHED_QOS, SENSOR_QOS
+from agent.msgs import (Bool, Header, Image, OccupancyGrid, Odometry, Path, Point, Pose,
+                        PoseStamped, Quaternion, String, image_to_array, stamp)
+from agent.node import Node
+from nacgui.config import PageConfig
+
+FINAL_KINDS = {"answer", "clarify", "result", "error"}
+
+
+def is_final(reply: dict) -> bool:
+    """A reply ends its turn unless it is an ack/progress (explicit "final" wins)."""
+    if "final" in reply:
+        return bool(reply["final"])
+    return reply.get("kind") not in ("ack", "progress")
+
+
+def to_rgb(img: Image) -> np.ndarray:
+    """An (H, W, 3) uint8 view/copy of an rgb8, bgr8 or mono8 Image; ValueError otherwise."""
+    arr = image_to_array(img)
+    if img.encoding == "rgb8":
+        return arr
+    if img.encoding == "bgr8":
+        return arr[..., ::-1]
+    if img.encoding == "mono8":
+        return np.repeat(arr[..., None], 3, axis=2)
+    raise ValueError(f"camera view needs rgb8/bgr8/mono8, got {img.encoding!r}")
+
+
+def decode_png_b64(data: str) -> np.ndarray | None:
+    """Decode a base64 PNG/JPEG into an RGB array; None when it is not a readable image."""
+    from PIL import Image as PILImage
+    try:
+        if data.startswith("data:"):
+            data = data.split(",", 1)[1]
+        with PILImage.open(io.BytesIO(base64.b64decode(data, validate=False))) as im:
+            return np.asarray(im.convert("RGB"))
+    except Exception:
+        return None
+
+
+@dataclass
+class Entry:
+    """One line of the shared conversation."""
+    role: str                         # "user" | "assistant"
+    text: str
+    kind: str = "user"                # user | ack | progress | result | answer | clarify | error | note
+    task_id: Any = None
+    image_b64: str | None = None      # thumbnail as sent by the LLMNode
+    image: np.ndarray | None = None   # decoded / captured thumbnail (RGB)
+    sources: list = field(default_factory=list)
+    choices: list = field(default_factory=list)
+    wall: float = field(default_factory=time.time)
+
+
+@dataclass
+class Turn:
+    """One utterance and the replies assigned to it."""
+    text: str
+    task_id: Any = None
+    replies: list[dict] = field(default_factory=list)
+    final: dict | None = None
+    snapshot: np.ndarray | None = None    # camera frame captured at query time
+    started: float = field(default_factory=time.monotonic)
+
+    @property
+    def done(self) -> bool:
+        return self.final is not None
+
+
+class GuiNode(Node):
+    """Subscribes to what the page shows, publishes what the user does; thread-safe accessors."""
+
+    def __init__(self, bus: Any, page: PageConfig | None = None, name: str = "nacgui", namespace: str = ""):
+        super().__init__(name, bus, namespace)
+        self.page = page or PageConfig()
+        self.cond = threading.Condition()
+        # latest messages (wall time of arrival alongside, for freshness)
+        self.camera: tuple[np.ndarray, float] | None = None
+        self.annotated: tuple[np.ndarray, float] | None = None
+        self.map: OccupancyGrid | None = None
+        self.plan: list[tuple[float, float]] = []
+        self.pose: list[float] | None = None           # [x, y, yaw] map frame (odom, map->odom identity)
+        self.objects: list[dict] = []
+        self.detections: dict | None = None
+        self.status: dict | None = None
+        self.estopped = False
+        self.view_version = 0                            # bumps when anything on the map changes
+        # shared conversation
+        self.entries: list[Entry] = []
+        self.version = 0                                 # bumps when the conversation changes
+        self.choices: list[str] = []                     # open clarification choices
+        self._turns: list[Turn] = []
+        self._closed_tasks: set = set()
+        self.errors = 0                                  # bad messages ignored
+        self.text_pub = self.create_publisher(String, "/nac/user_text")
+        self.estop_pub = self.create_publisher(Bool, "/estop")
+        self.goal_pub = self.create_publisher(PoseStamped, "/goal_pose")
+        self.create_subscription(String, "/nac/reply", self._on_reply)
+        self.create_subscription(Image, "/camera/color/image_raw", self._on_camera, SENSOR_QOS)
+        self.create_subscription(Image, "/vlm/annotated", self._on_annotated, SENSOR_QOS)
+        self.create_subscription(OccupancyGrid, "/map", self._on_map, LATCHED_QOS)
+        self.create_subscription(Path, "/plan", self._on_plan)
+        self.create_subscription(Odometry, "/odom", self._on_odom, SENSOR_QOS)
+        self.create_subscription(String, "/vlm/objects", self._on_objects)
+        self.create_subscription(String, "/vlm/detections", self._on_detections)
+        self.create_subscription(String, "/ten/status", self._on_status)
+        self.create_subscription(Bool, "/estop", self._on_estop)
+
+    # ------------------------------------------------------------ helpers
+    def _bad(self, what: str, err: Exception | str) -> None:
+        self.errors += 1
+        self.log.warning("ignoring bad %s: %s", what, err)
+
+    def _touch_view(self) -> None:
+        self.view_version += 1
+
+    def _add(self, entry: Entry) -> None:
+        """Append to the conversation (caller holds the lock)."""
+        self.entries.append(entry)
+        if len(self.entries) > self.page.max_entries:
+            del self.entries[: len(self.entries) - self.page.max_entries]
+        self.version += 1
+        self.cond.notify_all()
+
+    # ------------------------------------------------------------ callbacks (bus thread)
+    def _on_camera(self, msg: Image) -> None:
+        try:
+            self.camera = (to_rgb(msg), time.time())
+        except ValueError as e:
+            self._bad("camera image", e)
+
+    def _on_annotated(self, msg: Image) -> None:
+        try:
+            self.annotated = (to_rgb(msg), time.time())
+        except ValueError as e:
+            self._bad("annotated image", e)
+
+    def _on_map(self, msg: OccupancyGrid) -> None:
+        n = int(msg.info.width) * int(msg.info.height)
+        if n <= 0 or np.asarray(msg.data).size != n or msg.info.resolution <= 0:
+            self._bad("map", f"{msg.info.width}x{msg.info.height} with {np.asarray(msg.data).size} cells")
+            return
+        self.map = msg
+        self._touch_view()
+
+    def _on_plan(self, msg: Path) -> None:
+        self.plan = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
+        self._touch_view()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        p = msg.pose.pose
+        pose = [float(p.position.x), float(p.position.y), float(p.orientation.yaw())]
+        if all(math.isfinite(v) for v in pose):
+            if self.pose is None or max(abs(a - b) for a, b in zip(pose, self.pose)) > 1e-3:
+                self._touch_view()
+            self.pose = pose
+
+    def _on_objects(self, msg: String) -> None:
+        try:
+            objs = json.loads(msg.data)
+            if not isinstance(objs, list):
+                raise ValueError("expected a JSON list")
+            self.objects = [o for o in objs if isinstance(o, dict)]
+            self._touch_view()
+        except (ValueError, TypeError) as e:
+            self._bad("/vlm/objects", e)
+
+    def _on_detections(self, msg: String) -> None:
+        try:
+            d = json.loads(msg.data)
+            if not isinstance(d, dict):
+                raise ValueError("expected a JSON object")
+            d["_wall"] = time.time()
+            self.detections = d
+        except (ValueError, TypeError) as e:
+            self._bad("/vlm/detections", e)
+
+    def _on_status(self, msg: String) -> None:
+        try:
+            d = json.loads(msg.data)
+            if not isinstance(d, dict):
+                raise ValueError("expected a JSON object")
+            self.status = d
+            self._touch_view()
+        except (ValueError, TypeError) as e:
+            self._bad("/ten/status", e)
+
+    def _on_estop(self, msg: Bool) -> None:
+        self.estopped = bool(msg.data)
+        self._touch_view()
+
+    def _on_reply(self, msg: String) -> None:
+        try:
+            d = json.loads(msg.data)
+            if not isinstance(d, dict):
+                raise ValueError("expected a JSON object")
+        except (ValueError, TypeError):
+            d = {"text": str(msg.data), "kind": "error"}
+        kind = str(d.get("kind", "answer"))
+        tid = d.get("task_id")
+        with self.cond:
+            turn = self._assign(d, tid)
+            final = is_final(d)
+            text = str(d.get("text", ""))
+            last = self.entries[-1] if self.entries else None
+            if kind == "progress" and last is not None and last.kind == "progress" and last.task_id == tid:
+                last.text, last.wall = text, time.time()        # progress updates in place
+                self.version += 1
+                self.cond.notify_all()
+            else:
+                src = d.get("sources") or []
+                choices = [str(c) for c in (d.get("choices") or [])] if isinstance(d.get("choices"), list) else []
+                entry = Entry("assistant", text, kind, tid, sources=src if isinstance(src, list) else [src],
+                              choices=choices)
+                img = d.get("image")
+                if isinstance(img, str) and img:
+                    entry.image_b64 = img
+                elif final and turn is not None and turn.snapshot is not None:
+                    entry.image = turn.snapshot
+                if kind == "clarify" and choices:
+                    self.choices = choices
+                elif final:
+                    self.choices = []
+                self._add(entry)
+            if turn is not None:
+                turn.replies.append(d)
+                if final:
+                    turn.final = d
+                    if tid is not None:
+                        self._closed_tasks.add(tid)
+                    self._turns.remove(turn)
+            self.cond.notify_all()
+
+    def _assign(self, reply: dict, tid: Any) -> Turn | None:
+        """Which open turn a reply belongs to: same task id, else the oldest without one."""
+        now = time.monotonic()
+        self._turns = [t for t in self._turns if now - t.started < 3600.0]
+        if tid is not None:
+            for t in self._turns:
+                if t.task_id == tid:
+                    return t
+            if tid in self._closed_tasks:
+                return None                       # late news of a finished turn
+        for t in self._turns:
+            if t.task_id is None:
+                if tid is not None:
+                    t.task_id = tid
+                return t
+        return None
+
+    # ------------------------------------------------------------ actions (any thread)
+    def send(self, text: str, snapshot: bool = False) -> Turn:
+        """Post a user utterance to the shared conversation and to /nac/user_text."""
+        turn = Turn(text=text)
+        if snapshot:
+            turn.snapshot = self.frame()
+        with self.cond:
+            self.choices = []
+            self._add(Entry("user", text))
+            self._turns.append(turn)
+        self.text_pub.publish(String(text))
+        return turn
+
+    def note(self, user_text: str | None, reply_text: str, kind: str = "note") -> None:
+        """Add a page-made exchange (e.g. a Conversation-mode refusal) without publishing."""
+        with self.cond:
+            if user_text is not None:
+                self._add(Entry("user", user_text))
+            self._add(Entry("assistant", reply_text, kind))
+
+    def wait(self, turn: Turn, timeout: float, seen: int = -1) -> bool:
+        """Block until the turn ends or the conversation moves past version `seen`; True if it ended."""
+        deadline = time.monotonic() + timeout
+        with self.cond:
+            while not turn.done and self.version <= seen and time.monotonic() < deadline:
+                self.cond.wait(min(0.2, max(0.0, deadline - time.monotonic())))
+            return turn.done
+
+    def wait_final(self, turn: Turn, timeout: float) -> dict | None:
+        """Block until the turn's final reply; None on time-out."""
+        deadline = time.monotonic() + timeout
+        with self.cond:
+            while not turn.done and time.monotonic() < deadline:
+                self.cond.wait(min(0.2, max(0.0, deadline - time.monotonic())))
+            return turn.final
+
+    def estop(self, on: bool = True) -> None:
+        """Publish /estop (true = halt now); safe from any thread."""
+        self.estopped = bool(on)
+        self.estop_pub.publish(Bool(bool(on)))
+
+    def send_goal(self, x: float, y: float, yaw: float) -> PoseStamped:
+        """Publish a map-frame /goal_pose like RViz's 2D Goal Pose."""
+        if not all(math.isfinite(v) for v in (x, y, yaw)):
+            raise ValueError(f"goal must be finite, got {(x, y, yaw)}")
+        msg = PoseStamped(header=stamp(self.now(), "map"),
+                          pose=Pose(position=Point(float(x), float(y), 0.0), orientation=Quaternion.from_yaw(yaw)))
+        self.goal_pub.publish(msg)
+        return msg
+
+    # ------------------------------------------------------------ readers (any thread)
+    def frame(self) -> np.ndarray | None:
+        """The camera view: the annotated frame when fresh, else the raw camera frame."""
+        ann, cam = self.annotated, self.camera
+        if ann is not None and (cam is None or time.time() - ann[1] <= self.page.annotated_fresh_s):
+            return ann[0]
+        return cam[0] if cam is not None else None
+
+    def frame_is_annotated(self) -> bool:
+        ann = self.annotated
+        return ann is not None and time.time() - ann[1] <= self.page.annotated_fresh_s
+
+    def fresh_detections(self) -> list[dict]:
+        """Objects verified in the current frame, when /vlm/detections is fresh."""
+        d = self.detections
+        if d is None or time.time() - d.get("_wall", 0.0) > self.page.annotated_fresh_s:
+            return []
+        objs = d.get("objects")
+        return [o for o in objs if isinstance(o, dict)] if isinstance(objs, list) else []
+
+    def conversation(self) -> tuple[int, list[Entry], list[str]]:
+        """(version, entries copy, open choices) for rendering."""
+        with self.cond:
+            return self.version, list(self.entries), list(self.choices)
+
+    def header(self) -> Header:
+        return stamp(self.now(), "map")

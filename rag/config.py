@@ -1,0 +1,36 @@
+"""Typed configuration of the retrieval store and answerer (issue F)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+KB_DIR = str(Path(__file__).resolve().parent / "kb")  # the shipped docs corpus (installed with the package)
+COLLECTIONS = ("docs", "observations", "tasks", "conversation")
+
+
+@dataclass
+class RagConfig:
+    """Where the store lives, which embedder it uses and when it answers "I don't know"."""
+
+    store_dir: str | None = None          # directory for journal + snapshot; None = in-memory only
+    docs_dir: str | None = KB_DIR         # markdown corpus ingested into `docs`; None = no docs
+    top_k: int = 3                        # passages retrieved per question
+    score_threshold: float = 0.40         # cosine similarity; best hit below it -> "I don't know"
+    approx_index_threshold: int = 50_000  # passages per collection; above it use HNSW instead of flat
+    embedder: str = "minilm"              # embedder backend name (see rag.embedder.EMBEDDERS)
+    device: str = "cpu"                   # torch device for the embedder
+    snapshot_every: int = 200             # journal records between index snapshots
+    fsync: bool = True                    # fsync the journal on every add (durability vs. speed)
+    hnsw_m: int = 32                      # HNSW graph degree
+    hnsw_ef_construction: int = 80        # HNSW build beam width
+    hnsw_ef_search: int = 64              # HNSW query beam width
+    max_chunk_chars: int = 900            # characters per docs passage before a paragraph split
+    answer_sentences: int = 2             # sentences stitched into an extractive answer
+    answer_max_chars: int = 420           # characters of an extractive answer
+    obs_min_move: float = 0.5             # m; an object moved further than this is logged again
+    obs_min_interval: float = 60.0        # s (bus time); re-log an unchanged object at most this often
+    conversation_keep_chars: int = 600    # characters of a conversation turn stored
+    capabilities: str = field(default=(
+        "I can go to objects I see (\"go to the chair near the window\"), search for things, "
+        "turn or drive a given distance, follow hallway directions, stop, describe what I see, "
+        "tell you where things are, report what I did, and answer questions about myself and robotics."))

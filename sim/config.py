@@ -1,0 +1,73 @@
+"""Typed configuration of the simulated world: robot limits, sensor rates and mounts."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class SimConfig:
+    """Everything the SimNode and World need; defaults model a TurtleBot3 Burger."""
+
+    # physics / clock
+    physics_dt: float = 0.02  # s, one World.step per physics tick
+    seed: int = 0  # seeds odometry noise (and anything else random in the world)
+
+    # sensor rates
+    camera_hz: float = 5.0  # Hz, RGB-D + segmentation + camera_info
+    lidar_hz: float = 5.0  # Hz, LDS-01 spins at 5 Hz; the speed bench uses 10 Hz
+    odom_hz: float = 20.0  # Hz, /odom, /tf and /sim/pose
+
+    # camera (RGB-D)
+    width: int = 320  # px
+    height: int = 240  # px
+    hfov_deg: float = 65.0  # deg, horizontal field of view
+    near: float = 0.05  # m, near clip plane
+    far: float = 20.0  # m, far clip plane (depth 0 where nothing is hit)
+    cam_x: float = 0.03  # m, camera forward of base_link
+    cam_y: float = 0.0  # m, camera left of base_link
+    cam_z: float = 0.40  # m, camera height above the floor
+    cam_pitch_deg: float = 5.0  # deg, positive = pitched down
+
+    # lidar (LDS-01 like), cast against the 2-D ground-truth geometry
+    lidar_rays: int = 360  # rays per revolution, ray 0 points along +x of base_link
+    lidar_range_min: float = 0.12  # m
+    lidar_range_max: float = 3.5  # m, inf beyond
+    lidar_z: float = 0.17  # m, lidar height above the floor (laser_link)
+    lidar_noise: float = 0.0  # m, std of gaussian range noise (0 = exact)
+
+    # robot
+    radius: float = 0.105  # m, footprint radius (TurtleBot3 Burger)
+    robot_height: float = 0.192  # m, visual body height
+    max_lin: float = 0.22  # m/s
+    max_ang: float = 2.84  # rad/s
+    max_lin_acc: float = 1.0  # m/s^2
+    max_ang_acc: float = 6.0  # rad/s^2
+    cmd_timeout: float = 0.0  # s, stop when no /cmd_vel for this long (0 = never)
+
+    # odometry noise: relative std of each step's travelled distance and turned angle
+    odom_noise: float = 0.0  # fraction (0 = perfect odometry, 0.02 = 2 %)
+    odom_drift: float = 0.0  # rad/m, std of extra heading error per metre driven
+
+    # collisions
+    contact_margin: float = 0.002  # m, distance at which the base is "touching"
+
+    def validate(self) -> "SimConfig":
+        """Raise ValueError naming the first bad field; returns self for chaining."""
+        positive = ["physics_dt", "camera_hz", "lidar_hz", "odom_hz", "hfov_deg", "near", "far",
+                    "lidar_range_max", "radius", "max_lin", "max_ang", "max_lin_acc", "max_ang_acc"]
+        for name in positive:
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and v > 0 and v == v and v != float("inf")):
+                raise ValueError(f"SimConfig.{name} must be a finite number > 0, got {v!r}")
+        for name in ("width", "height", "lidar_rays"):
+            v = getattr(self, name)
+            if not (isinstance(v, int) and v > 0):
+                raise ValueError(f"SimConfig.{name} must be a positive int, got {v!r}")
+        if not 0 < self.hfov_deg < 170:
+            raise ValueError(f"SimConfig.hfov_deg must be in (0, 170), got {self.hfov_deg}")
+        if self.far <= self.near:
+            raise ValueError(f"SimConfig.far ({self.far}) must exceed near ({self.near})")
+        for name in ("odom_noise", "odom_drift", "lidar_noise", "cmd_timeout"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"SimConfig.{name} must be >= 0, got {getattr(self, name)}")
+        return self

@@ -1,0 +1,156 @@
+"""2-D ground-truth geometry as oriented rectangles: distances, ray casts, rasterisation.
+
+The robot, the lidar and the ground-truth occupancy grid all use this one model of
+the world, so what blocks the base is exactly what the scan sees and the grid marks.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Rect:
+    """One oriented rectangle on the floor plan, owned by a wall or object id."""
+    owner: str
+    cx: float  # m
+    cy: float  # m
+    hx: float  # m, half length along the rectangle's own x
+    hy: float  # m, half width
+    yaw: float  # rad
+
+    def corners(self) -> np.ndarray:
+        """(4, 2) corners, counter-clockwise."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        local = np.array([[-self.hx, -self.hy], [self.hx, -self.hy], [self.hx, self.hy], [-self.hx, self.hy]])
+        return local @ np.array([[c, s], [-s, c]]) + np.array([self.cx, self.cy])
+
+
+class Obstacles:
+    """A vectorised set of oriented rectangles (the 2-D ground truth)."""
+
+    def __init__(self, rects: list[Rect]):
+        self.rects = list(rects)
+        self.owners = [r.owner for r in self.rects]
+        a = np.array([[r.cx, r.cy, r.hx, r.hy, r.yaw] for r in self.rects], dtype=np.float64).reshape(-1, 5)
+        self.cx, self.cy, self.hx, self.hy = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
+        self.c, self.s = np.cos(a[:, 4]), np.sin(a[:, 4])
+        self.reach = np.hypot(self.hx, self.hy)  # circumscribed radius per rect
+
+    def __len__(self) -> int:
+        return len(self.rects)
+
+    def subset(self, idx: np.ndarray) -> "Obstacles":
+        return Obstacles([self.rects[i] for i in np.flatnonzero(idx)])
+
+    def near(self, x: float, y: float, radius: float) -> "Obstacles":
+        """Rectangles that may come within ``radius`` of (x, y) (a cheap prefilter)."""
+        d = np.hypot(self.cx - x, self.cy - y) - self.reach
+        return self.subset(d <= radius)
+
+    def _local(self, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        dx = px[..., None] - self.cx
+        dy = py[..., None] - self.cy
+        return dx * self.c + dy * self.s, -dx * self.s + dy * self.c
+
+    def distances(self, px, py) -> np.ndarray:
+        """Distance from each point to each rectangle (0 inside): shape (..., M)."""
+        px, py = np.asarray(px, np.float64), np.asarray(py, np.float64)
+        lx, ly = self._local(px, py)
+        ex = np.maximum(np.abs(lx) - self.hx, 0.0)
+        ey = np.maximum(np.abs(ly) - self.hy, 0.0)
+        return np.hypot(ex, ey)
+
+    def clearance(self, x: float, y: float) -> tuple[float, str | None]:
+        """Distance to the nearest rectangle and its owner (inf, None when empty)."""
+        if not self.rects:
+            return math.inf, None
+        d = self.distances(np.array(x), np.array(y))
+        i = int(np.argmin(d))
+        return float(d[i]), self.owners[i]
+
+    def raycast(self, ox: float, oy: float, angles: np.ndarray, max_range: float) -> tuple[np.ndarray, np.ndarray]:
+        """Range along each world-frame angle to the first rectangle (inf if none within max_range).
+
+        Returns (ranges float64 (N,), hit index into ``rects`` or -1).
+        """
+        angles = np.asarray(angles, np.float64)
+        n = angles.shape[0]
+        if not self.rects:
+            return np.full(n, np.inf), np.full(n, -1)
+        dx, dy = np.cos(angles)[:, None], np.sin(angles)[:, None]
+        ox_l, oy_l = self._local(np.array(ox), np.array(oy))  # (M,)
+        dlx = dx * self.c + dy * self.s  # (N, M) ray direction in each rect's frame
+        dly = -dx * self.s + dy * self.c
+        eps = 1e-12
+        dlx = np.where(np.abs(dlx) < eps, eps, dlx)
+        dly = np.where(np.abs(dly) < eps, eps, dly)
+        t1x, t2x = (-self.hx - ox_l) / dlx, (self.hx - ox_l) / dlx
+        t1y, t2y = (-self.hy - oy_l) / dly, (self.hy - oy_l) / dly
+        tmin = np.maximum(np.minimum(t1x, t2x), np.minimum(t1y, t2y))
+        tmax = np.minimum(np.maximum(t1x, t2x), np.maximum(t1y, t2y))
+        hit = (tmax >= np.maximum(tmin, 0.0))
+        t = np.where(hit, np.maximum(tmin, 0.0), np.inf)
+        idx = np.argmin(t, axis=1)
+        r = t[np.arange(n), idx]
+        idx = np.where(r <= max_range, idx, -1)
+        r = np.where(r <= max_range, r, np.inf)
+        return r, idx
+
+    def rasterize(self, origin: tuple[float, float], shape: tuple[int, int], res: float,
+                  inflate: float = 0.0) -> np.ndarray:
+        """Bool grid (rows = y) marking cells whose centre lies within ``inflate`` of a rectangle."""
+        h, w = shape
+        grid = np.zeros((h, w), dtype=bool)
+        ox, oy = origin
+        for r in self.rects:
+            reach = math.hypot(r.hx, r.hy) + inflate
+            c0 = max(int(math.floor((r.cx - reach - ox) / res)), 0)
+            c1 = min(int(math.ceil((r.cx + reach - ox) / res)), w)
+            r0 = max(int(math.floor((r.cy - reach - oy) / res)), 0)
+            r1 = min(int(math.ceil((r.cy + reach - oy) / res)), h)
+            if c0 >= c1 or r0 >= r1:
+                continue
+            xs = ox + (np.arange(c0, c1) + 0.5) * res
+            ys = oy + (np.arange(r0, r1) + 0.5) * res
+            X, Y = np.meshgrid(xs, ys)
+            c, s = math.cos(r.yaw), math.sin(r.yaw)
+            lx = (X - r.cx) * c + (Y - r.cy) * s
+            ly = -(X - r.cx) * s + (Y - r.cy) * c
+            ex = np.maximum(np.abs(lx) - r.hx, 0.0)
+            ey = np.maximum(np.abs(ly) - r.hy, 0.0)
+            grid[r0:r1, c0:c1] |= np.hypot(ex, ey) <= inflate + 1e-9
+        return grid
+
+
+def rects_overlap(a: Rect, b: Rect, margin: float = 0.0) -> bool:
+    """Separating-axis test for two oriented rectangles grown by ``margin``."""
+    ca, cb = a.corners(), b.corners()
+    for rect in (a, b):
+        for ang in (rect.yaw, rect.yaw + math.pi / 2):
+            ax = np.array([math.cos(ang), math.sin(ang)])
+            pa, pb = ca @ ax, cb @ ax
+            if pa.max() + margin <= pb.min() or pb.max() + margin <= pa.min():
+                return False
+    return True
+
+
+def point_in_polygon(x: float, y: float, poly: np.ndarray) -> bool:
+    """Even-odd rule point-in-polygon test."""
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        x0, y0 = poly[i]
+        x1, y1 = poly[(i + 1) % n]
+        if (y0 > y) != (y1 > y):
+            xi = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
+            if x < xi:
+                inside = not inside
+    return inside
+
+
+def wrap(a: float) -> float:
+    """Angle wrapped to [-pi, pi)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi

@@ -1,0 +1,292 @@
+"""Global planner: A* on a weight grid (numba), same call contract as ``pyastar2d``.
+
+``astar(weights, start, goal)`` takes float32 weights (H, W) >= 1 with ``np.inf``
+for blocked cells and returns an int32 (N, 2) array of (row, col) from start to
+goal inclusive, or ``None`` when the goal is unreachable.
+
+Cost models (``metric``):
+- ``"octile"`` (default, what the robot uses): a move costs its length (1 or
+  sqrt 2 cells) times the weight of the cell it enters; octile heuristic; a
+  diagonal move may not cut the corner of a blocked cell.
+- ``"pyastar2d"``: pyastar2d's definition with ``allow_diagonal=True``: every
+  move (straight or diagonal) costs the weight of the cell it enters, corner
+  cutting allowed, Chebyshev heuristic. Used to compare path costs exactly.
+
+Speed: a closed set (no re-expansion), an indexed binary heap with decrease-key keyed (f, h) so ties go
+deepest first, early exit when the goal is popped, work buffers kept between
+calls and reset only where touched. Compiled with ``cache=True`` and warmed at
+import.
+"""
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+METRICS = {"octile": 0, "pyastar2d": 1}
+
+_FOUND, _UNREACHABLE, _CAPPED, _BAD_WEIGHT = 0, 1, 2, 3
+_DR = np.array([-1, -1, -1, 0, 0, 1, 1, 1], dtype=np.int64)
+_DC = np.array([-1, 0, 1, -1, 1, -1, 0, 1], dtype=np.int64)
+_SQRT2 = math.sqrt(2.0)
+
+
+class PlannerCapExceeded(RuntimeError):
+    """A* stopped at its expansion cap before finding or ruling out a path."""
+
+
+@dataclass
+class AstarResult:
+    """Outcome of one search, with a reason a person can read."""
+    path: np.ndarray | None  # int32 (N, 2) rows/cols, start..goal
+    cost: float              # path cost under the metric (inf if none)
+    expanded: int            # nodes expanded
+    status: str              # found | unreachable | capped | start_is_goal
+    reason: str
+
+
+@njit(cache=True, nogil=True)
+def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, hh, hn):  # pragma: no cover - jitted
+    """A* core with an indexed binary heap (decrease-key); returns (status, expanded, path, cost, bad)."""
+    inf = np.float32(np.inf)
+    nt = 0
+    tr = t // W
+    tc = t % W
+    sqrt2 = np.float32(1.4142135623730951)
+    oct_k = np.float32(1.4142135623730951 - 2.0)
+    g[s] = 0.0
+    parent[s] = -1
+    touched[nt] = s
+    nt += 1
+    dr0 = abs(s // W - tr)
+    dc0 = abs(s % W - tc)
+    if mode == 0:
+        h0 = np.float32(dr0 + dc0) + oct_k * np.float32(min(dr0, dc0))
+    else:
+        h0 = np.float32(max(dr0, dc0))
+    hf[0] = h0
+    hh[0] = h0
+    hn[0] = s
+    pos[s] = 0
+    size = 1
+    expanded = 0
+    status = _UNREACHABLE
+    bad = -1
+    while size > 0:
+        u = hn[0]
+        pos[u] = -1
+        closed[u] = 1
+        size -= 1
+        if size > 0:  # move last to root and sift down
+            lf = hf[size]
+            lh = hh[size]
+            ln = hn[size]
+            i = 0
+            while True:
+                c = 2 * i + 1
+                if c >= size:
+                    break
+                c2 = c + 1
+                if c2 < size and (hf[c2] < hf[c] or (hf[c2] == hf[c] and hh[c2] < hh[c])):
+                    c = c2
+                if hf[c] < lf or (hf[c] == lf and hh[c] < lh):
+                    hf[i] = hf[c]
+                    hh[i] = hh[c]
+                    hn[i] = hn[c]
+                    pos[hn[i]] = i
+                    i = c
+                else:
+                    break
+            hf[i] = lf
+            hh[i] = lh
+            hn[i] = ln
+            pos[ln] = i
+        if u == t:
+            status = _FOUND
+            break
+        expanded += 1
+        if max_exp > 0 and expanded > max_exp:
+            status = _CAPPED
+            break
+        r = u // W
+        c = u % W
+        gu = g[u]
+        for k in range(8):
+            dr = _DR[k]
+            dc = _DC[k]
+            rr = r + dr
+            cc = c + dc
+            if rr < 0 or rr >= H or cc < 0 or cc >= W:
+                continue
+            v = rr * W + cc
+            if closed[v]:
+                continue
+            wv = w[v]
+            if not (wv >= 1.0):
+                bad = v
+                break
+            if wv == inf:
+                continue
+            if dr != 0 and dc != 0 and mode == 0:
+                if w[r * W + cc] == inf or w[rr * W + c] == inf:
+                    continue
+                ng = gu + wv * sqrt2
+            else:
+                ng = gu + wv
+            gv = g[v]
+            if ng < gv:
+                g[v] = ng
+                parent[v] = u
+                adr = abs(rr - tr)
+                adc = abs(cc - tc)
+                if mode == 0:
+                    hv = np.float32(adr + adc) + oct_k * np.float32(min(adr, adc))
+                else:
+                    hv = np.float32(max(adr, adc))
+                fv = ng + hv
+                if gv == inf:  # new node: append
+                    touched[nt] = v
+                    nt += 1
+                    i = size
+                    size += 1
+                else:  # decrease-key in place
+                    i = pos[v]
+                while i > 0:  # sift up
+                    p = (i - 1) >> 1
+                    if fv < hf[p] or (fv == hf[p] and hv < hh[p]):
+                        hf[i] = hf[p]
+                        hh[i] = hh[p]
+                        hn[i] = hn[p]
+                        pos[hn[i]] = i
+                        i = p
+                    else:
+                        break
+                hf[i] = fv
+                hh[i] = hv
+                hn[i] = v
+                pos[v] = i
+        if bad >= 0:
+            status = _BAD_WEIGHT
+            break
+    cost = np.inf
+    if status == _FOUND:
+        cost = float(g[t])
+        n = 1
+        x = t
+        while x != s:
+            x = parent[x]
+            n += 1
+        path = np.empty((n, 2), np.int32)
+        x = t
+        for i in range(n - 1, -1, -1):
+            path[i, 0] = x // W
+            path[i, 1] = x % W
+            if i > 0:
+                x = parent[x]
+    else:
+        path = np.empty((0, 2), np.int32)
+    for i in range(nt):  # reset only what this search touched
+        x = touched[i]
+        g[x] = inf
+        closed[x] = 0
+    return status, expanded, path, cost, bad
+
+
+class _Buffers(threading.local):
+    """Per-thread work arrays, reused between calls of the same grid size."""
+    n = -1
+    bufs: tuple = ()
+
+    def get(self, n: int) -> tuple:
+        if n != self.n:
+            self.bufs = (np.full(n, np.inf, np.float32), np.empty(n, np.int32), np.zeros(n, np.uint8),
+                         np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32),
+                         np.empty(n, np.float32), np.empty(n, np.int32))
+            self.n = n
+        return self.bufs
+
+
+_BUF = _Buffers()
+
+
+def _check_cell(name: str, p, shape) -> tuple[int, int]:
+    try:
+        r, c = int(p[0]), int(p[1])
+    except (TypeError, ValueError, IndexError) as e:
+        raise ValueError(f"{name} must be (row, col), got {p!r}") from e
+    if not (0 <= r < shape[0] and 0 <= c < shape[1]):
+        raise ValueError(f"{name} {(r, c)} lies outside the grid of shape {tuple(shape)}")
+    return r, c
+
+
+def astar_result(weights: np.ndarray, start, goal, *, metric: str = "octile",
+                 max_expansions: int = 0) -> AstarResult:
+    """Search and report path, cost, expansions and why it stopped."""
+    if metric not in METRICS:
+        raise ValueError(f"unknown A* metric {metric!r}; known: {', '.join(METRICS)}")
+    weights = np.asarray(weights)
+    if weights.ndim != 2:
+        raise ValueError(f"weights must be 2-D (H, W), got shape {weights.shape}")
+    if weights.dtype != np.float32:
+        raise ValueError(f"weights must be float32, got {weights.dtype}")
+    H, W = weights.shape
+    sr, sc = _check_cell("start", start, weights.shape)
+    gr, gc = _check_cell("goal", goal, weights.shape)
+    flat = np.ascontiguousarray(weights).reshape(-1)
+    s, t = sr * W + sc, gr * W + gc
+    if s == t:
+        return AstarResult(np.array([[sr, sc]], np.int32), 0.0, 0, "start_is_goal", "start equals goal")
+    if not np.isfinite(flat[t]):
+        if np.isnan(flat[t]):
+            raise ValueError(f"weights must be >= 1 or inf; found nan at goal {(gr, gc)}")
+        return AstarResult(None, math.inf, 0, "unreachable", f"goal cell {(gr, gc)} is blocked")
+    status, expanded, path, cost, bad = _search(flat, H, W, s, t, METRICS[metric], int(max_expansions),
+                                                *_BUF.get(H * W))
+    if status == _BAD_WEIGHT:
+        raise ValueError(f"weights must be >= 1 or inf; found {flat[bad]} at {divmod(int(bad), W)}")
+    if status == _FOUND:
+        return AstarResult(path, float(cost), int(expanded), "found", f"path of {len(path)} cells")
+    if status == _CAPPED:
+        return AstarResult(None, math.inf, int(expanded), "capped",
+                           f"A* stopped after {expanded} expansions (cap {max_expansions}) without reaching the goal")
+    return AstarResult(None, math.inf, int(expanded), "unreachable",
+                       f"goal {(gr, gc)} is not reachable from {(sr, sc)} ({expanded} cells explored)")
+
+
+def astar(weights: np.ndarray, start, goal, *, metric: str = "octile",
+          max_expansions: int = 0) -> np.ndarray | None:
+    """pyastar2d-style call: path (N, 2) int32 or None; raises PlannerCapExceeded at the cap."""
+    res = astar_result(weights, start, goal, metric=metric, max_expansions=max_expansions)
+    if res.status == "capped":
+        raise PlannerCapExceeded(res.reason)
+    return res.path
+
+
+def path_cost(weights: np.ndarray, path: np.ndarray, metric: str = "octile") -> float:
+    """Cost of a cell path under a metric (to compare planners on equal terms)."""
+    if path is None or len(path) < 2:
+        return 0.0 if path is not None else math.inf
+    p = np.asarray(path, np.int64)
+    d = np.abs(np.diff(p, axis=0))
+    if (d.max(axis=1) != 1).any():
+        raise ValueError("path has a step that is not to an 8-neighbour")
+    wv = weights[p[1:, 0], p[1:, 1]].astype(np.float64)
+    if metric == "pyastar2d":
+        return float(wv.sum())
+    if metric == "octile":
+        step = np.where(d.sum(axis=1) == 2, _SQRT2, 1.0)
+        return float((wv * step).sum())
+    raise ValueError(f"unknown A* metric {metric!r}; known: {', '.join(METRICS)}")
+
+
+def warmup() -> None:
+    """Compile (or load from cache) the kernel so the first real plan is fast."""
+    w = np.ones((4, 4), np.float32)
+    for m in METRICS:
+        astar_result(w, (0, 0), (3, 3), metric=m)
+
+
+warmup()

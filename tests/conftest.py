@@ -1,0 +1,66 @@
+"""Shared fixtures: a whole running system (real bus, SAPIEN world and nodes)."""
+from __future__ import annotations
+
+import math
+import os
+import threading
+from typing import Iterator
+
+import pytest
+
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+
+
+class Recorder:
+    """Records every /cmd_vel with its bus time (thread-safe reads)."""
+
+    def __init__(self, system):
+        from agent.msgs import Twist
+        from agent.node import Node
+        self.node = Node("recorder", system.bus)
+        self.bus = system.bus
+        self.cmds: list[tuple[float, float, float]] = []
+        self._lock = threading.Lock()
+        self.node.create_subscription(Twist, "/cmd_vel", self._on_cmd)
+
+    def _on_cmd(self, msg) -> None:
+        with self._lock:
+            self.cmds.append((self.bus.now(), msg.linear.x, msg.angular.z))
+
+    def moving_cmds(self) -> list[tuple[float, float, float]]:
+        with self._lock:
+            return [c for c in self.cmds if abs(c[1]) > 1e-6 or abs(c[2]) > 1e-6]
+
+
+@pytest.fixture
+def make_system() -> Iterator:
+    """Factory: make_system(scene="demo", start=None) -> (system, client, recorder)."""
+    from agent.client import RobotClient
+    from agent.config import SystemConfig
+    from agent.launcher import System
+    made = []
+
+    def factory(scene: str = "demo", start=None, **kw):
+        system = System(SystemConfig(scene=scene, start=start, realtime_factor=None, **kw)).build()
+        client = RobotClient(system.bus, name="test_client")
+        rec = Recorder(system)
+        made.append(system)
+        system.start()
+        return system, client, rec
+
+    yield factory
+    for s in made:
+        s.shutdown()
+
+
+def footprint_distance(obj: dict, x: float, y: float) -> float:
+    """Distance from (x, y) to an object's yawed rectangular footprint (0 inside)."""
+    cx, cy = obj["position"][0], obj["position"][1]
+    yaw = obj.get("yaw", 0.0)
+    dx, dy = x - cx, y - cy
+    c, s = math.cos(-yaw), math.sin(-yaw)
+    lx, ly = c * dx - s * dy, s * dx + c * dy
+    hx, hy = obj["size"][0] / 2, obj["size"][1] / 2
+    ex, ey = max(abs(lx) - hx, 0.0), max(abs(ly) - hy, 0.0)
+    return math.hypot(ex, ey)

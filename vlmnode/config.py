@@ -1,0 +1,82 @@
+"""Typed configuration of the VLMNode: backend choice, thresholds, model paths, memory."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+DEFAULT_VOCABULARY = (
+    "table", "chair", "sofa", "bed", "desk", "shelf", "bookshelf", "cabinet", "box", "lamp",
+    "plant", "door", "window", "tv", "monitor", "laptop", "cup", "bottle", "book", "bin",
+    "fridge", "sink", "toilet", "counter", "stool", "bench", "rug", "picture", "clock", "ball",
+)
+DEFAULT_COLOURS = ("red", "green", "blue", "yellow", "white", "black", "brown", "grey", "orange", "purple")
+DEFAULT_MATERIALS = ("wooden", "metal", "plastic", "glass", "fabric")
+# labels that mean "no object": a region CLIP assigns to one of these is dropped (models backend)
+DEFAULT_DISTRACTORS = ("wall", "floor", "ceiling", "background")
+
+
+@dataclass
+class VlmConfig:
+    """Everything the VLMNode needs; defaults run the embedded oracle backend."""
+
+    backend: str = "oracle"  # "oracle" (simulator ground truth) | "models" (BLIP-2 + CLIP + SAM)
+    threshold: float = 0.65  # CLIP confidence (softmax probability over candidates) below which an object is "uncertain"
+    max_depth: float = 8.0  # m, depth beyond this (or 0/inf) is ignored
+    min_mask_px: int = 30  # px, smaller masks are not detections
+    pixel_offset: float = 0.0  # px added to pixel indices before K⁻¹ (0.5 when K's cx = W/2 names pixel edges)
+    depth_stride: int = 1  # px, subsample mask pixels for back-projection (1 = every pixel)
+    min_frame_period: float = 0.0  # s of bus time between processed frames (0 = every frame)
+    tf_tolerance: float = 0.25  # s, how far a TF sample may be from the image stamp when not bracketed
+    tf_cache: float = 10.0  # s, TF history kept
+    frame_wait: float = 1.0  # s, unpaired images older than this (vs the newest) are dropped
+
+    # object memory
+    memory_path: str | None = None  # JSON file; None = in-memory only
+    save_period: float = 1.0  # s of bus time between memory writes (and on destroy)
+    association_dist: float = 0.6  # m, same-label detections closer than this are one object (models mode)
+    stale_after: int = 3  # frames in which an object should be visible but is not seen -> stale
+    max_cloud_points: int = 1500  # points kept per object for multi-view box fitting (models mode)
+
+    # instability (thesis §3.8.2)
+    instability_eps: float = 0.3  # m, per-frame position jump that triggers an exploration scan
+    scan_cooldown: float = 5.0  # s, at most one scan request per object in this time
+
+    # models backend (local paths only, never downloaded)
+    device: str = "auto"  # "auto" (cuda when present) | "cpu" | "cuda"
+    clip_model: str = ""  # "local-dir:/dir" with open_clip_config.json (+ weights) or a built-in name, e.g. "ViT-B-32"
+    clip_pretrained: str = ""  # weights file for a built-in clip_model name
+    blip2_path: str = ""  # directory written by save_pretrained (config.json, weights, processor files)
+    blip2_prompt: str = "a photo of"  # caption prompt
+    blip2_max_tokens: int = 12  # tokens per caption
+    sam_model_type: str = "vit_b"  # "vit_h" | "vit_l" | "vit_b" | "vit_tiny" (tests)
+    sam_checkpoint: str = ""  # .pth file
+    sam_points_per_side: int = 4  # point-prompt grid for region proposals
+    sam_min_score: float = 0.5  # SAM predicted IoU below this drops a proposal
+    mask_nms_iou: float = 0.6  # proposals overlapping more than this are duplicates
+    max_regions: int = 8  # regions captioned and verified per frame
+    attribute_threshold: float = 0.5  # CLIP probability an attribute needs to be reported
+    vocabulary: tuple[str, ...] = DEFAULT_VOCABULARY  # object labels CLIP chooses among
+    colours: tuple[str, ...] = DEFAULT_COLOURS
+    materials: tuple[str, ...] = DEFAULT_MATERIALS
+    distractors: tuple[str, ...] = DEFAULT_DISTRACTORS
+
+    # relations used in answers
+    near_dist: float = 1.0  # m, footprint gap for "near"
+    next_to_gap: float = 0.5  # m, footprint gap for "next to"
+    extra: dict = field(default_factory=dict)  # free-form backend options
+
+    def validate(self) -> "VlmConfig":
+        """Raise ValueError naming the first bad field; returns self."""
+        from vlmnode.backends import BACKENDS
+        if self.backend not in BACKENDS:
+            raise ValueError(f"unknown perception backend {self.backend!r}; choices: {', '.join(sorted(BACKENDS))}")
+        if not (isinstance(self.threshold, (int, float)) and 0.0 <= self.threshold <= 1.0):
+            raise ValueError(f"VlmConfig.threshold must be in [0, 1], got {self.threshold}")
+        for name in ("max_depth", "association_dist", "instability_eps", "tf_tolerance", "tf_cache"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and v > 0):
+                raise ValueError(f"VlmConfig.{name} must be > 0, got {v!r}")
+        for name in ("min_mask_px", "depth_stride", "stale_after", "max_regions", "sam_points_per_side"):
+            v = getattr(self, name)
+            if not (isinstance(v, int) and v >= 1):
+                raise ValueError(f"VlmConfig.{name} must be an int >= 1, got {v!r}")
+        return self

@@ -1,0 +1,89 @@
+"""`nacbot bench`: episode validation, metric definitions, and the smoke suite end to end."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from agent.bench.episodes import EpisodeError, load_episodes
+from agent.bench.geodesic import GeodesicMap
+from agent.bench.metrics import NavScorer, smoothness, wilson
+
+NACBOT = [sys.executable, "-m", "agent.cli"]
+
+
+def test_malformed_episode_file_names_line_and_field(tmp_path):
+    p = tmp_path / "eps.jsonl"
+    p.write_text('{"id": "a", "scene": "demo", "turns": ["hi"], "level": "easy", "goal": {"object_ids": ["x"]}}\n'
+                 '{"id": "b", "scene": "demo", "turns": "go", "level": "easy", "goal": {"object_ids": ["x"]}}\n')
+    with pytest.raises(EpisodeError, match=r"eps.jsonl:2: field 'turns'"):
+        load_episodes(str(p))
+    r = subprocess.run(NACBOT + ["bench", "--episodes", str(p), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "eps.jsonl:2" in r.stderr
+
+
+def test_unknown_suite_exits_2_listing_suites(tmp_path):
+    r = subprocess.run(NACBOT + ["bench", "--suite", "nope", "--out", str(tmp_path)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "smoke" in r.stderr and "planner" in r.stderr
+
+
+def test_yaml_episode_with_bad_level(tmp_path):
+    p = tmp_path / "eps.yaml"
+    p.write_text("- {id: a, scene: demo, turns: [hi], level: impossible, goal: {object_ids: [x]}}\n")
+    with pytest.raises(EpisodeError, match="level"):
+        load_episodes(str(p))
+
+
+def _corridor_map() -> GeodesicMap:
+    occ = np.zeros((40, 100), bool)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = True
+    occ[:30, 50] = True  # a wall with a gap at the top... bottom rows 30..38 open
+    return GeodesicMap(occ, (0.0, 0.0), 0.05, robot_radius=0.105)
+
+
+def test_geodesic_ne_goes_around_walls_and_spl_definition():
+    g = _corridor_map()
+    scorer = NavScorer(g)
+    obj = {"position": [4.0, 0.5, 0.2], "size": [0.2, 0.2, 0.4], "yaw": 0.0}
+    traj = [(0.0, 1.0, 0.5, 0.0), (1.0, 1.0, 0.5, 0.0)]  # never moved
+    m = scorer.score(traj, [], [obj], stopped_on_own=True, collisions=0, timed_out=False)
+    assert not m["success"] and m["ne"] > 3.3  # around the wall (straight line: 2.85 m)
+    # drove the shortest path exactly: SPL 1, success
+    field = g.distance_field([scorer.goal_cells([obj], (1.0, 0.5))[0]])
+    start = g.nearest_free(1.0, 0.5)
+    path = [start]
+    while field[path[-1]] > 0:
+        r, c = path[-1]
+        nb = [(r + dr, c + dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr or dc)]
+        path.append(min(nb, key=lambda rc: field[rc] if 0 <= rc[0] < 40 and 0 <= rc[1] < 100 else math.inf))
+    traj = [(i * 0.1, *g.point(rc), 0.0) for i, rc in enumerate(path)]
+    m = scorer.score(traj, [traj[-1]], [obj], stopped_on_own=True, collisions=0, timed_out=False)
+    assert m["success"] and m["ne"] <= 0.01 and m["spl"] > 0.97 and m["os"]
+    m2 = scorer.score(traj, [traj[-1]], [obj], stopped_on_own=True, collisions=1, timed_out=False)
+    assert not m2["success"] and m2["spl"] == 0.0
+
+
+def test_smoothness_and_wilson():
+    straight = [(i, i * 0.01, 0.0, 0.0) for i in range(200)]
+    zigzag = [(i, i * 0.025, 0.0433 * (i % 2), 0.0) for i in range(100)]
+    assert smoothness(straight) == pytest.approx(1.0)
+    assert smoothness(zigzag) < 0.5
+    lo, hi = wilson(18, 20)
+    assert 0.68 < lo < 0.9 and 0.95 < hi <= 1.0
+
+
+@pytest.mark.slow
+def test_smoke_suite_runs_and_writes_report(tmp_path):
+    r = subprocess.run(NACBOT + ["bench", "--suite", "smoke", "--out", str(tmp_path)],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    rep = json.loads((tmp_path / "report.json").read_text())
+    assert rep["suite"] == "smoke" and len(rep["episodes"]) >= 4
+    assert {"sr", "latency_ms", "by_level", "by_scene"} <= set(rep["summary"])
+    assert (tmp_path / "report.md").read_text().startswith("# nacbot bench")

@@ -31,7 +31,7 @@ class TenConfig:
     robot_radius: float = 0.105     # m, TurtleBot3 burger footprint radius
     max_vel: float = 0.22           # m/s
     max_ang: float = 2.84           # rad/s
-    max_acc: float = 2.5            # m/s^2 linear acceleration limit
+    max_acc: float = 1.0            # m/s^2 linear acceleration limit (sim base: 1.0)
     max_ang_acc: float = 3.2        # rad/s^2 angular acceleration limit
     # mapping / costmap
     resolution: float = 0.05        # m/cell

@@ -19,7 +19,7 @@ from ten.config import TenConfig
 class Costmap:
     """Weights for A*, metric obstacle distance for TEB/goals, and the grid geometry."""
     weights: np.ndarray      # float32 (H, W), >= 1, inf = lethal
-    dist: np.ndarray         # float32 (H, W), m to the nearest occupied cell
+    dist: np.ndarray         # float32 (H, W), signed m to the nearest occupied cell (< 0 inside)
     resolution: float        # m/cell
     origin: tuple[float, float]  # m, map (x, y) of the corner of cell (0, 0)
 
@@ -55,8 +55,11 @@ def inflate(occupied: np.ndarray, resolution: float, cfg: TenConfig,
             unknown: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Weights and distance field from a boolean occupancy mask."""
     occupied = np.asarray(occupied, bool)
-    if occupied.any():
-        dist = ndimage.distance_transform_edt(~occupied).astype(np.float32) * np.float32(resolution)
+    if occupied.all():
+        dist = np.full(occupied.shape, np.float32(-1e3), np.float32)
+    elif occupied.any():  # signed: positive in free space, negative inside obstacles
+        dist = ((ndimage.distance_transform_edt(~occupied) - ndimage.distance_transform_edt(occupied))
+                .astype(np.float32) * np.float32(resolution))
     else:
         dist = np.full(occupied.shape, np.float32(1e3), np.float32)
     r_in = cfg.robot_radius + cfg.lethal_margin

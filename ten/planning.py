@@ -12,7 +12,7 @@ Cost models (``metric``):
   move (straight or diagonal) costs the weight of the cell it enters, corner
   cutting allowed, Chebyshev heuristic. Used to compare path costs exactly.
 
-Speed: a closed set (no re-expansion), an indexed binary heap with decrease-key keyed (f, h) so ties go
+Speed: a closed set (no re-expansion), an indexed 4-ary heap with decrease-key keyed (f, h) so ties go
 deepest first, early exit when the goal is popped, work buffers kept between
 calls and reset only where touched. Compiled with ``cache=True`` and warmed at
 import.
@@ -48,27 +48,41 @@ class AstarResult:
     reason: str
 
 
-@njit(cache=True, nogil=True)
-def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, hh, hn):  # pragma: no cover - jitted
-    """A* core with an indexed binary heap (decrease-key); returns (status, expanded, path, cost, bad)."""
+@njit(cache=True, nogil=True, error_model="numpy")
+def _search(w, H, W, s, t, mode, max_exp, g, parent, touched, pos, hk, hn):  # pragma: no cover - jitted
+    """A* core on a grid padded with one ring of inf cells (H, W include the ring).
+
+    Indexed 4-ary heap with decrease-key; g = -inf marks closed cells; each key packs (f, h) float32 bits into
+    one uint64 so ties go to the node nearest the goal. Returns
+    (status, expanded, path, cost, bad_index).
+    """
     inf = np.float32(np.inf)
+    ninf = np.float32(-np.inf)
+    gt = np.float32(np.inf)
+    scratch = np.empty(2, np.float32)
+    bits = scratch.view(np.uint32)
+    off = np.empty(8, np.int64)
+    for k in range(8):
+        off[k] = _DR[k] * W + _DC[k]
     nt = 0
     tr = t // W
-    tc = t % W
+    tc = t - tr * W
     sqrt2 = np.float32(1.4142135623730951)
     oct_k = np.float32(1.4142135623730951 - 2.0)
     g[s] = 0.0
     parent[s] = -1
     touched[nt] = s
     nt += 1
-    dr0 = abs(s // W - tr)
-    dc0 = abs(s % W - tc)
+    sr = s // W
+    dr0 = abs(sr - tr)
+    dc0 = abs(s - sr * W - tc)
     if mode == 0:
         h0 = np.float32(dr0 + dc0) + oct_k * np.float32(min(dr0, dc0))
     else:
         h0 = np.float32(max(dr0, dc0))
-    hf[0] = h0
-    hh[0] = h0
+    scratch[0] = h0
+    scratch[1] = h0
+    hk[0] = (np.uint64(bits[0]) << np.uint64(32)) | np.uint64(bits[1])
     hn[0] = s
     pos[s] = 0
     size = 1
@@ -77,52 +91,47 @@ def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, h
     bad = -1
     while size > 0:
         u = hn[0]
-        pos[u] = -1
-        closed[u] = 1
+        gu = g[u]
+        g[u] = ninf  # closed: no later relaxation can beat -inf
         size -= 1
         if size > 0:  # move last to root and sift down
-            lf = hf[size]
-            lh = hh[size]
+            lk = hk[size]
             ln = hn[size]
             i = 0
             while True:
-                c = 2 * i + 1
+                c = 4 * i + 1
                 if c >= size:
                     break
-                c2 = c + 1
-                if c2 < size and (hf[c2] < hf[c] or (hf[c2] == hf[c] and hh[c2] < hh[c])):
-                    c = c2
-                if hf[c] < lf or (hf[c] == lf and hh[c] < lh):
-                    hf[i] = hf[c]
-                    hh[i] = hh[c]
+                kc = hk[c]
+                e = min(c + 4, size)
+                for j in range(c + 1, e):
+                    if hk[j] < kc:
+                        c = j
+                        kc = hk[j]
+                if kc < lk:
+                    hk[i] = kc
                     hn[i] = hn[c]
                     pos[hn[i]] = i
                     i = c
                 else:
                     break
-            hf[i] = lf
-            hh[i] = lh
+            hk[i] = lk
             hn[i] = ln
             pos[ln] = i
         if u == t:
             status = _FOUND
+            gt = gu
             break
         expanded += 1
         if max_exp > 0 and expanded > max_exp:
             status = _CAPPED
             break
         r = u // W
-        c = u % W
-        gu = g[u]
+        c = u - r * W
         for k in range(8):
-            dr = _DR[k]
-            dc = _DC[k]
-            rr = r + dr
-            cc = c + dc
-            if rr < 0 or rr >= H or cc < 0 or cc >= W:
-                continue
-            v = rr * W + cc
-            if closed[v]:
+            v = u + off[k]
+            gv = g[v]
+            if gv == ninf:
                 continue
             wv = w[v]
             if not (wv >= 1.0):
@@ -130,23 +139,24 @@ def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, h
                 break
             if wv == inf:
                 continue
-            if dr != 0 and dc != 0 and mode == 0:
-                if w[r * W + cc] == inf or w[rr * W + c] == inf:
+            if k != 1 and k != 3 and k != 4 and k != 6 and mode == 0:  # diagonal: no corner cutting
+                if w[u + _DC[k]] == inf or w[u + _DR[k] * W] == inf:
                     continue
                 ng = gu + wv * sqrt2
             else:
                 ng = gu + wv
-            gv = g[v]
             if ng < gv:
                 g[v] = ng
                 parent[v] = u
-                adr = abs(rr - tr)
-                adc = abs(cc - tc)
+                adr = abs(r + _DR[k] - tr)
+                adc = abs(c + _DC[k] - tc)
                 if mode == 0:
                     hv = np.float32(adr + adc) + oct_k * np.float32(min(adr, adc))
                 else:
                     hv = np.float32(max(adr, adc))
-                fv = ng + hv
+                scratch[0] = ng + hv
+                scratch[1] = hv
+                key = (np.uint64(bits[0]) << np.uint64(32)) | np.uint64(bits[1])
                 if gv == inf:  # new node: append
                     touched[nt] = v
                     nt += 1
@@ -155,17 +165,16 @@ def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, h
                 else:  # decrease-key in place
                     i = pos[v]
                 while i > 0:  # sift up
-                    p = (i - 1) >> 1
-                    if fv < hf[p] or (fv == hf[p] and hv < hh[p]):
-                        hf[i] = hf[p]
-                        hh[i] = hh[p]
+                    p = (i - 1) >> 2
+                    kp = hk[p]
+                    if key < kp:
+                        hk[i] = kp
                         hn[i] = hn[p]
                         pos[hn[i]] = i
                         i = p
                     else:
                         break
-                hf[i] = fv
-                hh[i] = hv
+                hk[i] = key
                 hn[i] = v
                 pos[v] = i
         if bad >= 0:
@@ -173,7 +182,7 @@ def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, h
             break
     cost = np.inf
     if status == _FOUND:
-        cost = float(g[t])
+        cost = float(gt)
         n = 1
         x = t
         while x != s:
@@ -181,9 +190,10 @@ def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, h
             n += 1
         path = np.empty((n, 2), np.int32)
         x = t
-        for i in range(n - 1, -1, -1):
-            path[i, 0] = x // W
-            path[i, 1] = x % W
+        for i in range(n - 1, -1, -1):  # back to unpadded (row, col)
+            rr = x // W
+            path[i, 0] = rr - 1
+            path[i, 1] = x - rr * W - 1
             if i > 0:
                 x = parent[x]
     else:
@@ -191,22 +201,23 @@ def _search(w, H, W, s, t, mode, max_exp, g, parent, closed, touched, pos, hf, h
     for i in range(nt):  # reset only what this search touched
         x = touched[i]
         g[x] = inf
-        closed[x] = 0
     return status, expanded, path, cost, bad
 
 
 class _Buffers(threading.local):
     """Per-thread work arrays, reused between calls of the same grid size."""
-    n = -1
+    shape: tuple = ()
+    padded: np.ndarray | None = None
     bufs: tuple = ()
 
-    def get(self, n: int) -> tuple:
-        if n != self.n:
-            self.bufs = (np.full(n, np.inf, np.float32), np.empty(n, np.int32), np.zeros(n, np.uint8),
-                         np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32),
-                         np.empty(n, np.float32), np.empty(n, np.int32))
-            self.n = n
-        return self.bufs
+    def get(self, H: int, W: int) -> tuple:
+        if (H, W) != self.shape:
+            n = (H + 2) * (W + 2)
+            self.padded = np.full((H + 2, W + 2), np.inf, np.float32)
+            self.bufs = (np.full(n, np.inf, np.float32), np.empty(n, np.int32), np.empty(n, np.int32),
+                         np.empty(n, np.int32), np.empty(n, np.uint64), np.empty(n, np.int32))
+            self.shape = (H, W)
+        return self.padded, self.bufs
 
 
 _BUF = _Buffers()
@@ -235,18 +246,21 @@ def astar_result(weights: np.ndarray, start, goal, *, metric: str = "octile",
     H, W = weights.shape
     sr, sc = _check_cell("start", start, weights.shape)
     gr, gc = _check_cell("goal", goal, weights.shape)
-    flat = np.ascontiguousarray(weights).reshape(-1)
-    s, t = sr * W + sc, gr * W + gc
+    s, t = (sr + 1) * (W + 2) + sc + 1, (gr + 1) * (W + 2) + gc + 1
     if s == t:
         return AstarResult(np.array([[sr, sc]], np.int32), 0.0, 0, "start_is_goal", "start equals goal")
-    if not np.isfinite(flat[t]):
-        if np.isnan(flat[t]):
+    if not np.isfinite(weights[gr, gc]):
+        if np.isnan(weights[gr, gc]):
             raise ValueError(f"weights must be >= 1 or inf; found nan at goal {(gr, gc)}")
         return AstarResult(None, math.inf, 0, "unreachable", f"goal cell {(gr, gc)} is blocked")
-    status, expanded, path, cost, bad = _search(flat, H, W, s, t, METRICS[metric], int(max_expansions),
-                                                *_BUF.get(H * W))
+    padded, bufs = _BUF.get(H, W)
+    padded[1:-1, 1:-1] = weights  # one ring of inf: no bounds checks in the kernel
+    flat = padded.reshape(-1)
+    status, expanded, path, cost, bad = _search(flat, H + 2, W + 2, s, t, METRICS[metric],
+                                                int(max_expansions), *bufs)
     if status == _BAD_WEIGHT:
-        raise ValueError(f"weights must be >= 1 or inf; found {flat[bad]} at {divmod(int(bad), W)}")
+        br, bc = divmod(int(bad), W + 2)
+        raise ValueError(f"weights must be >= 1 or inf; found {flat[bad]} at {(br - 1, bc - 1)}")
     if status == _FOUND:
         return AstarResult(path, float(cost), int(expanded), "found", f"path of {len(path)} cells")
     if status == _CAPPED:

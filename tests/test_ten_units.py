@@ -1,0 +1,249 @@
+"""TEN units: costmap, log-odds mapping, map files, smoothing, TEB, goal poses, safety rules, recovery, primitives."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ten.config import TenConfig
+from ten.costmap import build_costmap
+from ten.goals import object_goal_candidates, standoff_candidates
+from ten.mapio import load_map, save_map
+from ten.mapping import OccupancyMap
+from ten.planning import astar
+from ten.primitives import Primitive, approach, from_motion
+from ten.recovery import ProgressMonitor, Recovery
+from ten.safety import SafetyFilter
+from ten.smoothing import resample, shortcut, smooth_path
+from ten.teb import TebPlanner
+
+CFG = TenConfig()
+
+
+def _room(h=80, w=120):
+    occ = np.zeros((h, w), bool)
+    occ[:2, :] = occ[-2:, :] = occ[:, :2] = occ[:, -2:] = True
+    return occ
+
+
+def test_costmap_lethal_band_and_unknown():
+    occ = _room()
+    unk = np.zeros_like(occ)
+    unk[40:, 60:] = True
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG, unk)
+    assert np.isinf(cm.weights[2, 50])               # within the robot radius of the wall
+    assert np.isfinite(cm.weights[5, 50]) and cm.weights[5, 50] > 1.5  # in the band
+    assert cm.weights[30, 30] == pytest.approx(1.0)  # open space
+    assert cm.weights[60, 90] == pytest.approx(1.0 + CFG.unknown_cost)
+    assert cm.weights[4, 50] > cm.weights[6, 50] > cm.weights[8, 50]  # decays with distance
+    assert cm.dist[0, 50] < 0 < cm.dist[30, 30]      # signed distance
+
+
+def test_logodds_mapping_marks_hits_and_free_rays():
+    m = OccupancyMap(CFG, center=(0.0, 0.0), size=10.0)
+    assert (m.to_ros_data() == -1).all()  # starts unknown
+    angles = np.linspace(-0.2, 0.2, 41)
+    ranges = np.full(41, 2.0)
+    for _ in range(3):
+        m.integrate_scan((0.0, 0.0, 0.0), float(angles[0]), float(angles[1] - angles[0]), ranges, 0.1, 3.5)
+    occ = m.occupied()
+    r, c = int((0.0 - m.origin[1]) / 0.05), int((2.0 - m.origin[0]) / 0.05)
+    assert occ[r, c] or occ[r, c - 1] or occ[r, c + 1]
+    data = m.to_ros_data().reshape(m.shape)
+    assert data[r, int((1.0 - m.origin[0]) / 0.05)] < 20  # free along the beam
+    assert data[r + 40, c] == -1                          # unseen stays unknown
+    inf_ranges = np.full(41, np.inf)  # no return: free up to max range, no hit
+    m2 = OccupancyMap(CFG, center=(0.0, 0.0), size=10.0)
+    m2.integrate_scan((0.0, 0.0, 0.0), -0.2, 0.01, inf_ranges, 0.1, 3.5)
+    assert not m2.occupied().any() and (m2.logodds < 0).any()
+    with pytest.raises(ValueError):
+        m.integrate_scan((0.0, 0.0, float("nan")), 0.0, 0.01, ranges, 0.1, 3.5)
+
+
+def test_map_save_load_roundtrip(tmp_path):
+    data = np.full((30, 40), -1, np.int8)
+    data[5:10, :] = 0
+    data[20, 3:30] = 100
+    y, pgm = save_map(str(tmp_path / "m.yaml"), data.reshape(-1), 40, 30, 0.05, (-1.0, -2.0, 0.0))
+    with open(pgm, "rb") as f:
+        assert f.read(2) == b"P5"
+    d = load_map(y)
+    assert d["width"] == 40 and d["height"] == 30 and d["resolution"] == 0.05
+    assert d["origin"][:2] == (-1.0, -2.0)
+    back = d["data"].reshape(30, 40)
+    assert (back[5:10] == 0).all() and (back[20, 3:30] == 100).all() and back[0, 0] == -1
+
+
+def test_shortcut_keeps_clearance_and_shortens():
+    occ = _room()
+    occ[20:60, 50:54] = True
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG)
+    p = astar(cm.weights, (40, 10), (40, 110))
+    sp = shortcut(cm.weights, p)
+    assert len(sp) < len(p) and tuple(sp[0]) == tuple(p[0]) and tuple(sp[-1]) == tuple(p[-1])
+    world = smooth_path(cm, p)
+    assert all(cm.is_free(x, y) for x, y in world)
+    r = resample(np.array([[0, 0], [1, 0]]), 0.1)
+    assert len(r) == 11 and np.allclose(np.diff(r[:, 0]), 0.1)
+
+
+def _drive(ctrl, cm, path, start, goal_yaw, steps=500, dt=0.1):
+    x, y, th = start
+    v = w = 0.0
+    log = []
+    for _ in range(steps):
+        r = ctrl.plan((x, y, th), (v, w), path, cm, goal_yaw=goal_yaw)
+        log.append((r.v, r.w, cm.distance_at(x, y)))
+        v, w = r.v, r.w
+        x += v * math.cos(th) * dt
+        y += v * math.sin(th) * dt
+        th += w * dt
+        if math.hypot(x - path[-1, 0], y - path[-1, 1]) < 0.05:
+            break
+    return (x, y, th), np.array(log)
+
+
+@pytest.mark.parametrize("name", ["teb", "pure_pursuit"])
+def test_local_planner_keeps_limits_and_clears_obstacles(name):
+    from ten.controllers import make_controller
+    occ = _room()
+    occ[33:50, 50:56] = True
+    occ[10:30, 80:84] = True
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG)
+    cells = astar(cm.weights, cm.world_to_cell(0.3, 2.0), cm.world_to_cell(5.5, 2.0))
+    path = smooth_path(cm, cells)
+    end, log = _drive(make_controller(name, CFG), cm, path, (0.3, 2.0, 0.0), 0.0)
+    assert math.hypot(end[0] - 5.5, end[1] - 2.0) < 0.06          # got there
+    assert np.abs(log[:, 0]).max() <= CFG.max_vel + 1e-9           # velocity limit
+    assert np.abs(log[:, 1]).max() <= CFG.max_ang + 1e-9
+    assert log[:, 2].min() > CFG.robot_radius                      # never touched an obstacle
+
+
+def test_teb_band_respects_time_and_kinematics():
+    cm = build_costmap(_room(), 0.05, (0.0, 0.0), CFG)
+    path = np.stack([np.linspace(0.5, 5.0, 90), np.full(90, 2.0)], 1)
+    teb = TebPlanner(CFG)
+    r = teb.plan((0.5, 2.0, 0.0), (0.0, 0.0), path, cm)
+    assert r.band.shape[0] >= CFG.teb.min_poses and np.all(r.dt >= CFG.teb.dt_min - 1e-9)
+    horizon = np.linalg.norm(r.band[-1, :2] - r.band[0, :2])
+    assert horizon == pytest.approx(CFG.teb.horizon, abs=0.1)
+    seg = np.linalg.norm(np.diff(r.band[:, :2], axis=0), axis=1)
+    assert np.all(seg / r.dt <= CFG.max_vel * 1.1)                  # band speeds near the limit
+    r2 = teb.plan((0.5, 2.0, 0.0), (r.v, r.w), path, cm)            # warm start keeps the band
+    assert r2.band.shape == r.band.shape and abs(r2.v - r.v) < 0.05
+    with pytest.raises(ValueError):
+        teb.plan((0.5, 2.0, 0.0), (0, 0), np.array([[np.nan, 1.0]]), cm)
+
+
+def test_goal_pose_standoff_facing_and_fallback():
+    occ = _room(100, 100)
+    obj = {"id": "table_1", "position": [2.5, 2.5, 0.4], "size": [1.0, 0.6, 0.75]}
+    r0, r1 = int((2.5 - 0.3) / 0.05), int((2.5 + 0.3) / 0.05)
+    c0, c1 = int((2.5 - 0.5) / 0.05), int((2.5 + 0.5) / 0.05)
+    occ[r0:r1, c0:c1] = True
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG)
+    g = object_goal_candidates(obj, cm, (0.5, 2.5), CFG)[0]
+    standoff = CFG.robot_radius + CFG.standoff_margin
+    assert g.kind == "standoff"
+    assert g.x == pytest.approx(2.0 - standoff, abs=0.01) and g.y == pytest.approx(2.5, abs=0.3)
+    assert abs(math.remainder(g.yaw - 0.0, 2 * math.pi)) < 0.05    # facing +x, toward the table
+    assert all(cm.is_free(c.x, c.y) for c in object_goal_candidates(obj, cm, (0.5, 2.5), CFG))
+    # block the whole standoff ring: the fallback picks a free viewpoint that sees the object
+    ring = np.zeros_like(occ)
+    rr, cc = np.mgrid[:100, :100]
+    xs, ys = (cc + 0.5) * 0.05, (rr + 0.5) * 0.05
+    dq = np.maximum(np.abs(np.stack([xs - 2.5, ys - 2.5], -1)) - [0.5, 0.3], 0)
+    d = np.hypot(dq[..., 0], dq[..., 1])
+    ring[(d > 0.2) & (d < 0.3)] = True
+    ring[(d > 0.2) & (d < 0.3) & (np.abs(ys - 2.5) < 0.07) & (xs < 2.5)] = False  # a gap to look through, too narrow to pass
+    cm2 = build_costmap(occ | ring, 0.05, (0.0, 0.0), CFG)
+    assert not any(cm2.is_free(c.x, c.y) for c in standoff_candidates(obj, standoff))
+    fb = object_goal_candidates(obj, cm2, (0.5, 2.5), CFG)
+    assert fb and fb[0].kind == "viewpoint" and cm2.is_free(fb[0].x, fb[0].y)
+    with pytest.raises(ValueError):
+        object_goal_candidates({"id": "x"}, cm, (0, 0), CFG)
+
+
+def _fresh_safety(t=0.0):
+    s = SafetyFilter(CFG)
+    s.on_command(t)
+    s.on_odom(t)
+    s.on_scan(t, np.linspace(0, 2 * math.pi, 360, endpoint=False), np.full(360, np.inf))
+    return s
+
+
+def test_safety_rules():
+    s = _fresh_safety()
+    assert s.filter(0.1, 0.0, 0.0).v == pytest.approx(0.1)
+    s = _fresh_safety()
+    assert s.filter(float("nan"), 0.0, 0.0).reason.startswith("rejected")
+    assert s.filter(0.0, float("inf"), 0.0).v == 0.0 and s.rejected == 2
+    s = _fresh_safety()
+    s.prev = (0.22, 0.0)
+    out = s.filter(5.0, 9.0, 0.0)
+    assert abs(out.v) <= CFG.max_vel and abs(out.w) <= CFG.max_ang  # velocity limit
+    s = _fresh_safety()
+    out = s.filter(0.22, 0.0, 0.1)
+    assert out.v <= CFG.max_acc * 0.1 + 1e-9 and out.reason == "acceleration limit"
+    s = _fresh_safety()
+    s.on_command(1.0)
+    s.on_scan(1.0, np.zeros(1), np.full(1, np.inf))
+    out = s.filter(0.1, 0.0, 1.0)  # odometry last seen at t=0: stale
+    assert (out.v, out.w) == (0.0, 0.0) and out.reason == "stale odometry"
+    s = _fresh_safety()
+    s.estop = True
+    assert s.filter(0.1, 0.5, 0.0).reason == "estop"
+    s = _fresh_safety()
+    s.on_scan(0.0, np.linspace(-0.3, 0.3, 31), np.full(31, 0.2))  # wall 0.2 m ahead
+    s.prev = (0.2, 0.0)
+    out = s.filter(0.2, 0.3, 0.0)
+    assert out.v == 0.0 and out.reason.startswith("obstacle stop") and out.w == pytest.approx(0.3)
+    assert s.filter(-0.05, 0.0, 0.1).v < 0.0  # backing away is allowed
+
+
+def test_progress_monitor_and_recovery_budget():
+    mon = ProgressMonitor(CFG)
+    for i in range(100):
+        assert mon.update(i * 0.1, 5.0 - 0.02 * i, 0.0) == ""  # moving: fine
+    mon.reset(0.0)
+    states = {mon.update(i * 0.1, 3.0, 0.0) for i in range(100)}
+    assert "blocked" in states
+    mon.reset(0.0)
+    states = {mon.update(i * 0.1, 3.0, 0.5 if (i // 5) % 2 else -0.5) for i in range(100)}
+    assert "oscillating" in states
+    rec = Recovery(CFG)
+    kinds = []
+    while rec.start("blocked"):
+        kinds.append([(p.kind, round(p.amount, 3)) for p in rec.queue])
+    assert len(kinds) == CFG.recovery_tries
+    assert kinds[0][0] == ("drive", -CFG.backup_dist) and kinds[0][1][0] == "rotate"
+    assert "recovery attempts" in rec.give_up_reason("the table")
+
+
+def test_primitives_close_the_loop_and_defaults():
+    p = from_motion({"kind": "rotate", "direction": "right", "amount": 45, "unit": "deg"}, CFG)
+    pose = [0.0, 0.0, 0.0]
+    for _ in range(500):
+        v, w, done = p.step(tuple(pose))
+        if done:
+            break
+        pose[2] += w * 0.05
+    assert done and math.degrees(pose[2]) == pytest.approx(-45, abs=CFG.primitive_ang_tol_deg)
+    d = from_motion({"kind": "backward", "amount": None}, CFG)
+    assert d.amount == pytest.approx(-CFG.default_drive_m)
+    assert from_motion({"kind": "rotate"}, CFG).amount == pytest.approx(math.radians(CFG.default_rotate_deg))
+    with pytest.raises(ValueError, match="kind"):
+        from_motion({"kind": "jump"}, CFG)
+    with pytest.raises(ValueError):
+        from_motion({"kind": "forward", "amount": -1}, CFG)
+    x, y, th = 0.0, 0.0, 0.5
+    for _ in range(2000):
+        v, w, done = approach((x, y, th), (0.2, 0.1, 1.0), CFG)
+        if done:
+            break
+        x += v * math.cos(th) * 0.02
+        y += v * math.sin(th) * 0.02
+        th += w * 0.02
+    assert done and math.hypot(x - 0.2, y - 0.1) < CFG.xy_tolerance
+    assert abs(math.degrees(th - 1.0)) < CFG.yaw_tolerance_deg

@@ -1,0 +1,182 @@
+"""TEN driving the robot in the real SAPIEN world (SimNode) on one in-process bus."""
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from agent.bus import InProcBus
+from agent.msgs import Bool, PoseStamped, Quaternion, String, Twist
+from agent.node import Node
+
+sim_node = pytest.importorskip("sim.node")
+from sim.config import SimConfig  # noqa: E402
+from ten.config import TenConfig  # noqa: E402
+from ten.node import TaskExecutionNode  # noqa: E402
+
+
+class World:
+    """SimNode + TEN + a probe node that records /ten/status and /cmd_vel."""
+
+    def __init__(self, start=(0.8, 2.5, 0.0), cfg: TenConfig | None = None):
+        self.bus = InProcBus(realtime_factor=None)
+        self.sim = sim_node.SimNode(self.bus, "demo", SimConfig(camera_hz=0.01), start=start)
+        self.ten = TaskExecutionNode(self.bus, cfg)
+        self.probe = Node("probe", self.bus)
+        self.status: list[dict] = []
+        self.cmds: list[tuple[float, float, float]] = []
+        self.probe.create_subscription(String, "/ten/status", lambda m: self.status.append(json.loads(m.data)))
+        self.probe.create_subscription(Twist, "/cmd_vel", lambda m: self.cmds.append((self.bus.now(), m.linear.x, m.angular.z)))
+        self.pub_goal = self.probe.create_publisher(PoseStamped, "/goal_pose")
+        self.pub_dir = self.probe.create_publisher(String, "/llm/directive")
+        self.pub_estop = self.probe.create_publisher(Bool, "/estop")
+        self.bus.spin_until(lambda: self.ten.map is not None, timeout=2.0)
+
+    def goal(self, x, y, yaw):
+        g = PoseStamped()
+        g.header.frame_id = "map"
+        g.pose.position.x, g.pose.position.y = x, y
+        g.pose.orientation = Quaternion.from_yaw(yaw)
+        self.pub_goal.publish(g)
+
+    def directive(self, d: dict):
+        self.pub_dir.publish(String(json.dumps(d)))
+
+    def terminal(self, task_id: str | None = None) -> dict | None:
+        for s in reversed(self.status):
+            if s["state"] in ("succeeded", "failed", "canceled") and (
+                    task_id is None or (s.get("goal") or {}).get("id") == task_id):
+                return s
+        return None
+
+    def spin(self, pred, timeout):
+        return self.bus.spin_until(pred, timeout=timeout)
+
+    def close(self):
+        self.ten.destroy()
+        self.sim.destroy()
+        self.sim.world.close()
+
+
+@pytest.fixture
+def world():
+    w = World()
+    yield w
+    w.close()
+
+
+def _yaw_err(a, b):
+    return abs(math.remainder(a - b, 2 * math.pi))
+
+
+def test_reaches_goal_pose_within_tolerance(world):
+    gx, gy, gyaw = 4.8, 1.0, math.pi / 2
+    world.goal(gx, gy, gyaw)
+    assert world.spin(lambda: world.terminal() is not None, 90.0)
+    s = world.terminal()
+    assert s["state"] == "succeeded", s
+    x, y, yaw = world.sim.world.pose
+    assert math.hypot(x - gx, y - gy) <= 0.03
+    assert math.degrees(_yaw_err(yaw, gyaw)) <= 2.0
+    assert not world.sim.world.collisions
+    assert world.cmds[-1][1:] == (0.0, 0.0)  # stopped with zero cmd_vel
+    states = [st["state"] for st in world.status]
+    assert "planning" in states and "navigating" in states
+    nav = [st for st in world.status if st["state"] == "navigating" and "distance_remaining" in st]
+    assert nav and all(st["eta"] >= 0 for st in nav)
+
+
+def test_object_goal_from_vlm_objects(world):
+    sim_objs = {}
+    world.probe.create_subscription(String, "/sim/objects", lambda m: sim_objs.update(json.loads(m.data)))
+    world.spin(lambda: bool(sim_objs), 1.0)
+    objs = [{"id": o["id"], "label": o["category"], "confidence": 1.0, "position": o["position"],
+             "bbox": [0, 0, 1, 1], "last_seen": 0.0, "size": o["size"], "yaw": o.get("yaw", 0.0)}
+            for o in sim_objs["objects"]]
+    world.probe.create_publisher(String, "/vlm/objects").publish(String(json.dumps(objs)))
+    world.spin(lambda: "box_2" in world.ten.objects, 1.0)
+    world.directive({"intent": "navigate", "id": "t1", "target_id": "box_2", "target": {"category": "box"}})
+    assert world.spin(lambda: world.terminal("t1") is not None, 90.0)
+    s = world.terminal("t1")
+    assert s["state"] == "succeeded", s
+    box = next(o for o in sim_objs["objects"] if o["id"] == "box_2")
+    x, y, yaw = world.sim.world.pose
+    dx = max(abs(x - box["position"][0]) - box["size"][0] / 2, 0)
+    dy = max(abs(y - box["position"][1]) - box["size"][1] / 2, 0)
+    gap = math.hypot(dx, dy) - TenConfig().robot_radius
+    assert 0.05 < gap < 0.25  # standing off the surface by about the margin
+    bearing = math.atan2(box["position"][1] - y, box["position"][0] - x)
+    assert _yaw_err(yaw, bearing) < math.radians(50)  # facing it
+    world.directive({"intent": "navigate", "id": "t2", "target_id": "no_such_thing"})
+    assert world.spin(lambda: world.terminal("t2") is not None, 2.0)
+    assert world.terminal("t2")["state"] == "failed" and "no_such_thing" in world.terminal("t2")["reason"]
+
+
+def test_estop_zeroes_and_cancels_until_released(world):
+    world.goal(5.0, 1.0, 0.0)
+    world.spin(lambda: world.sim.world.cmd[0] > 0.1, 20.0)
+    world.pub_estop.publish(Bool(True))
+    t0 = world.bus.now()
+    world.spin(lambda: world.bus.now() > t0 + 0.3, 1.0)
+    assert world.terminal()["state"] == "canceled"
+    assert world.sim.world.cmd == (0.0, 0.0)
+    world.goal(5.0, 1.0, 0.0)  # a new goal while e-stopped is canceled
+    world.spin(lambda: world.bus.now() > t0 + 1.0, 2.0)
+    assert world.terminal()["state"] == "canceled" and "emergency" in world.terminal()["message"]
+    assert all(c[1] == 0.0 and c[2] == 0.0 for c in world.cmds if c[0] > t0)
+    world.pub_estop.publish(Bool(False))
+    world.goal(1.5, 2.5, 0.0)
+    assert world.spin(lambda: world.terminal() is not None and world.terminal()["state"] == "succeeded", 40.0)
+
+
+def test_nan_command_rejected_and_stale_odometry_zeroes(world):
+    world.directive({"intent": "move", "id": "m1", "motion": {"kind": "forward", "amount": 2.0, "unit": "m"}})
+    world.spin(lambda: world.sim.world.cmd[0] > 0.1, 10.0)
+    n = len(world.cmds)
+    world.ten._send_cmd(float("nan"), 0.0)  # a NaN reaching the safety stage
+    assert world.ten.last_safety.startswith("rejected")
+    world.spin(lambda: len(world.cmds) > n, 0.05)
+    assert world.cmds[n][1:] == (0.0, 0.0)
+    assert all(math.isfinite(c[1]) and math.isfinite(c[2]) for c in world.cmds)
+    world.spin(lambda: world.sim.world.cmd[0] > 0.1, 2.0)  # controller resumes with valid commands
+    for t in world.sim._timers:  # the simulator stops publishing odometry
+        if getattr(t.callback, "__name__", "") == "_on_odom":
+            t.cancel()
+    t0 = world.bus.now()
+    world.spin(lambda: world.bus.now() > t0 + 0.7, 2.0)
+    assert world.sim.world.cmd == (0.0, 0.0)
+    late = [c for c in world.cmds if c[0] > t0 + 0.5]
+    assert late and all(c[1:] == (0.0, 0.0) for c in late)
+    assert world.ten.last_safety == "stale odometry"
+
+
+def test_obstacle_stop_before_wall(world):
+    # facing the west wall 0.8 m away: "forward 3 m" must stop short, never touch it, then fail
+    world.sim.world.set_pose(0.8, 2.5, math.pi)
+    world.directive({"intent": "move", "id": "m2", "motion": {"kind": "forward", "amount": 3.0, "unit": "m"}})
+    assert world.spin(lambda: world.terminal("m2") is not None, 30.0)
+    s = world.terminal("m2")
+    assert s["state"] == "failed" and "obstacle" in s["reason"]
+    x, _, _ = world.sim.world.pose
+    assert x > TenConfig().robot_radius + 0.02 and not world.sim.world.collisions
+
+
+def test_rotate_primitive_closed_loop(world):
+    yaw0 = world.sim.world.pose[2]
+    world.directive({"intent": "move", "id": "r1", "motion": {"kind": "rotate", "direction": "left", "amount": 90, "unit": "deg"}})
+    assert world.spin(lambda: world.terminal("r1") is not None, 20.0)
+    assert world.terminal("r1")["state"] == "succeeded"
+    assert math.degrees(_yaw_err(world.sim.world.pose[2], yaw0 + math.pi / 2)) < 2.0
+
+
+def test_recovery_then_failed_with_reason_when_unreachable(world):
+    cfg = world.ten.cfg
+    world.goal(11.5, 2.5, 0.0)  # outside the building: optimistic at first, then walled off
+    assert world.spin(lambda: world.terminal() is not None, 240.0)
+    s = world.terminal()
+    assert s["state"] == "failed" and "recovery attempts" in s["reason"]
+    states = [st["state"] for st in world.status]
+    assert states.count("recovering") >= 1
+    assert world.ten.recovery.tries == cfg.recovery_tries
+    assert not world.sim.world.collisions

@@ -74,6 +74,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--jobs", type=int, default=1)
     b.add_argument("--controller", default=None, choices=["teb", "pure_pursuit"])
+    b.add_argument("--ten", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override a TenConfig field for every episode (ablations), e.g. search_guidance=frontier")
+    b.add_argument("--vlm", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override a VlmConfig field for every episode (ablations)")
     return p
 
 

@@ -16,6 +16,8 @@ class SystemConfig:
     realtime_factor: float | None = 1.0    # sim s per wall s; None = as fast as possible
     memory_dir: str | None = None          # persistent object memory + RAG store; None = temporary
     controller: str | None = None          # TEN local planner override (teb | pure_pursuit)
+    ten_overrides: dict = field(default_factory=dict)  # TenConfig field -> value (ablations)
+    vlm_overrides: dict = field(default_factory=dict)  # VlmConfig field -> value (ablations)
 
 
 @dataclass

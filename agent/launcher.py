@@ -16,6 +16,22 @@ from agent.config import SystemConfig
 log = logging.getLogger("nacbot.launcher")
 
 
+def _override(cfg: Any, overrides: dict) -> Any:
+    """Set dataclass fields by name; an unknown name lists the known ones."""
+    import dataclasses
+    names = {f.name: f for f in dataclasses.fields(cfg)}
+    for key, value in overrides.items():
+        if key not in names:
+            raise ValueError(f"{type(cfg).__name__} has no field {key!r}; known: {', '.join(sorted(names))}")
+        cur = getattr(cfg, key)
+        if isinstance(value, str) and isinstance(cur, bool):
+            value = value.lower() in ("1", "true", "yes", "on")
+        elif isinstance(value, str) and isinstance(cur, (int, float)) and not isinstance(cur, bool):
+            value = type(cur)(value)
+        setattr(cfg, key, value)
+    return cfg
+
+
 class System:
     """The running robot: bus + SimNode + VLMNode + TEN + LLMNode (+ RAG knowledge)."""
 
@@ -43,11 +59,11 @@ class System:
 
             self.sim = SimNode(self.bus, scene, start=self.cfg.start)
             self.nodes.append(self.sim)
-            vcfg = VlmConfig(backend=self.cfg.perception)
+            vcfg = _override(VlmConfig(backend=self.cfg.perception), self.cfg.vlm_overrides)
             if self.cfg.memory_dir:
                 vcfg.memory_path = f"{self.cfg.memory_dir}/objects.json"
             self.nodes.append(VLMNode(self.bus, vcfg))
-            tcfg = TenConfig()
+            tcfg = _override(TenConfig(), self.cfg.ten_overrides)
             if self.cfg.controller:
                 tcfg.controller = self.cfg.controller
             self.nodes.append(TaskExecutionNode(self.bus, tcfg))

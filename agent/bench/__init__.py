@@ -10,16 +10,35 @@ import time
 from agent.bench.episodes import Episode, EpisodeError, load_episodes
 from agent.bench.suites import EPISODE_SUITES
 
+import importlib as _importlib
 
-def _worker(args: tuple[dict, str | None]) -> dict:
+for _mod in ("agent.bench.suite_route", "agent.bench.suite_search", "agent.bench.suite_dialogue"):
+    try:  # suites that live beside their capability register themselves on import
+        _importlib.import_module(_mod)
+    except ModuleNotFoundError as _e:
+        if _e.name != _mod:
+            raise
+
+
+def _kv(items: list[str], flag: str) -> dict:
+    out = {}
+    for it in items:
+        if "=" not in it:
+            raise EpisodeError(f"{flag} wants FIELD=VALUE, got {it!r}")
+        k, v = it.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def _worker(args: tuple[dict, dict]) -> dict:
     from agent.bench.runner import RunOptions, run_episode
-    ep_json, controller = args
+    ep_json, opts = args
     d = dict(ep_json)
     known = {"id", "scene", "start", "turns", "level", "goal", "time_limit"}
     ep = Episode(id=d["id"], scene=d["scene"], start=d.get("start"), turns=d["turns"], level=d["level"],
                  goal=d["goal"], time_limit=d.get("time_limit", 300.0),
                  extra={k: v for k, v in d.items() if k not in known})
-    r = run_episode(ep, RunOptions(controller=controller))
+    r = run_episode(ep, RunOptions(**opts))
     r["goal"] = ep.goal
     return r
 
@@ -37,11 +56,14 @@ def run_episode_bench(args: argparse.Namespace) -> int:
                 load_scene(e.scene)
             except SceneError as err:
                 raise EpisodeError(f"episode {e.id}: field 'scene': {err}") from None
+        opts = {"controller": getattr(args, "controller", None),
+                "ten_overrides": _kv(getattr(args, "ten", []) or [], "--ten"),
+                "vlm_overrides": _kv(getattr(args, "vlm", []) or [], "--vlm")}
     except EpisodeError as e:
         print(f"nacbot bench: {e}", file=sys.stderr)
         return 2
     jobs = max(1, int(args.jobs))
-    work = [(e.to_json(), getattr(args, "controller", None)) for e in eps]
+    work = [(e.to_json(), opts) for e in eps]
     results: list[dict] = []
     t0 = time.monotonic()
 

@@ -9,7 +9,7 @@ import json
 import math
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from agent.bench.episodes import Episode
@@ -24,6 +24,8 @@ class RunOptions:
     wall_timeout: float = 900.0        # s wall per episode, a safety net
     perception: str = "oracle"
     llm: str = "rules"
+    ten_overrides: dict = field(default_factory=dict)
+    vlm_overrides: dict = field(default_factory=dict)
 
 
 class Tracker(Node):
@@ -77,7 +79,9 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     t_wall = time.monotonic()
     system = System(SystemConfig(scene=ep.scene, start=tuple(ep.start) if ep.start else None,
                                  realtime_factor=None, controller=opts.controller,
-                                 perception=opts.perception, llm=opts.llm)).build()
+                                 perception=opts.perception, llm=opts.llm,
+                                 ten_overrides=dict(opts.ten_overrides),
+                                 vlm_overrides=dict(opts.vlm_overrides))).build()
     client = RobotClient(system.bus, name="bench_client")
     tracker = Tracker(system.bus)
     system.start()

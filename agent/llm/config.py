@@ -14,7 +14,7 @@ class LlmConfig:
     use_embeddings: bool = True  # False: lexicon only (no model load)
     embed_model: str = ""  # path of a sentence-transformers model; "" = packaged all-MiniLM-L6-v2
     embed_torch_threads: int | None = 1  # torch threads set when the embedder loads (2-core box); None = leave as is
-    category_min_sim: float = 0.55  # cosine; below it a word names no known category
+    category_min_sim: float = 0.58  # cosine; below it a word names no known category
     intent_min_sim: float = 0.62  # cosine; paraphrase fallback needs at least this to pick an intent
     # --- grounding
     near_max_m: float = 2.0  # m; "near"/"next to" anchor distance limit

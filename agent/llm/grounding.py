@@ -1,0 +1,297 @@
+"""Grounding: a directive target -> an object id of the object memory (category, attributes, relation, ordinal)."""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+
+from agent.llm import lexicon as L
+from agent.llm.config import LlmConfig
+
+log = logging.getLogger("nacbot.llm.grounding")
+_ORD_WORDS = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth", 6: "sixth"}
+
+
+@dataclass
+class Grounding:
+    """Result of grounding one target: status found | none | ambiguous | uncertain."""
+    status: str
+    object: dict | None = None
+    candidates: list[dict] = field(default_factory=list)
+    reason: str = ""
+    choices: list[dict] = field(default_factory=list)  # [{"id","text","position"}] when ambiguous
+    point: list[float] | None = None  # [x, y] for a 'between' place
+
+
+def room_key(r: object) -> str:
+    return str(r or "").replace("_", " ").strip().lower()
+
+
+def _xy(o: dict) -> tuple[float, float]:
+    p = o.get("position") or [0.0, 0.0, 0.0]
+    return float(p[0]), float(p[1])
+
+
+def _dist(a: dict, b: dict) -> float:
+    (ax, ay), (bx, by) = _xy(a), _xy(b)
+    return math.hypot(ax - bx, ay - by)
+
+
+def _radius(o: dict) -> float:
+    s = o.get("size") or [0.4, 0.4, 0.4]
+    return 0.5 * max(float(s[0]), float(s[1]))
+
+
+def _attrs(o: dict) -> set[str]:
+    out = set()
+    for a in o.get("attributes") or []:
+        a = str(a).lower()
+        out.add(L.MATERIALS.get(a, L.SIZES.get(a, "grey" if a == "gray" else a)))
+    return out
+
+
+def plural(w: str) -> str:
+    return w if w.endswith("s") else (w[:-1] + "ies" if w.endswith("y") and w[-2:-1] not in "aeiou" else
+                                      w + ("es" if w.endswith(("x", "ch", "sh")) else "s"))
+
+
+def robot_frame(o: dict, pose: tuple[float, float, float]) -> tuple[float, float]:
+    """(ahead, left) coordinates of an object in the robot frame, metres."""
+    x, y = _xy(o)
+    dx, dy = x - pose[0], y - pose[1]
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return c * dx + s * dy, -s * dx + c * dy
+
+
+class Grounder:
+    """Maps words to memory objects; embeddings only for words the lexicon does not know."""
+
+    def __init__(self, cfg: LlmConfig | None = None, embedder=None):
+        self.cfg = cfg or LlmConfig()
+        self.embedder = embedder
+        self._sim_cache: dict[tuple[str, str], float] = {}
+
+    # ------------------------------------------------------------ categories
+    def labels_for(self, word: str, labels: set[str]) -> list[str]:
+        """Memory labels that `word` names ('couch' -> ['sofa'])."""
+        if not word:
+            return []
+        w = word.lower()
+        norm = L.SYNONYMS.get(w, w)
+        hits = [lab for lab in labels if lab == w or lab == norm or L.SYNONYMS.get(lab, lab) == norm]
+        if hits:
+            return hits
+        head = w.split()[-1]
+        if head != w and (head in labels or L.SYNONYMS.get(head, head) in labels):
+            return [lab for lab in labels if lab in (head, L.SYNONYMS.get(head, head))]
+        if self.embedder is None or not labels:
+            return []
+        todo = sorted(lab for lab in labels if (w, lab) not in self._sim_cache)
+        if todo:
+            try:
+                sims = self.embedder.similarity(w, todo)
+            except Exception as e:
+                log.warning("embedding similarity unavailable: %s", e)
+                return []
+            for lab, s in zip(todo, sims):
+                self._sim_cache[(w, lab)] = float(s)
+        best = max(labels, key=lambda lab: self._sim_cache[(w, lab)])
+        return [best] if self._sim_cache[(w, best)] >= self.cfg.category_min_sim else []
+
+    def _match(self, spec: dict, objects: list[dict]) -> list[dict]:
+        labels = {str(o.get("label", "")).lower() for o in objects}
+        want = set(self.labels_for(spec.get("category") or "", labels))
+        out = [o for o in objects if str(o.get("label", "")).lower() in want]
+        for a in spec.get("attributes") or []:
+            if a in ("large", "small", "tall", "short"):
+                continue
+            out = [o for o in out if a in _attrs(o)]
+        return out
+
+    # ------------------------------------------------------------ main
+    def ground(self, target: dict | None, objects: list[dict],
+               pose: tuple[float, float, float] | None = None, among: list[dict] | None = None) -> Grounding:
+        """Resolve a DESIGN target against the object memory (optionally only `among` these candidates)."""
+        pose = pose or (0.0, 0.0, 0.0)
+        if not isinstance(target, dict):
+            return Grounding("none", reason="there was no object in that request")
+        objects = [o for o in objects if isinstance(o, dict) and o.get("id") is not None]
+        rel = target.get("relation")
+        cat = target.get("category")
+        if cat is None:
+            return self._place(target, objects, rel)
+        labels = {str(o.get("label", "")).lower() for o in objects}
+        if not self.labels_for(cat, labels):
+            return Grounding("none", reason=f"I don't know of any {cat} here")
+        cands = self._match({"category": cat, "attributes": []}, objects)
+        if among is not None:
+            keep = {o.get("id") for o in among}
+            cands = [o for o in cands if o.get("id") in keep]
+        for a in target.get("attributes") or []:
+            if a in ("large", "small", "tall", "short"):
+                continue
+            kept = [o for o in cands if a in _attrs(o)]
+            if not kept:
+                n = len(cands)
+                return Grounding("none", reason=f"I see {n} {plural(cat) if n != 1 else cat} but no {a} one")
+            cands = kept
+        if rel:
+            cands, why = self._relation(cands, rel, objects, pose)
+            if not cands:
+                return Grounding("none", reason=why)
+        for a in target.get("attributes") or []:
+            if a in ("large", "small", "tall", "short") and len(cands) > 1:
+                cands = self._size(cands, a)
+        if target.get("ordinal") is not None:
+            n = int(target["ordinal"])
+            cands = self._order(cands, target.get("ordinal_from") or "left", pose)
+            if abs(n) > len(cands) or n == 0:
+                return Grounding("none", reason=f"I only know {len(cands)} {plural(cat) if len(cands) != 1 else cat}")
+            cands = [cands[n - 1 if n > 0 else n]]
+        return self._finish(cat, cands, objects, pose)
+
+    def _finish(self, cat: str, cands: list[dict], objects: list[dict], pose) -> Grounding:
+        if not cands:
+            return Grounding("none", reason=f"I don't see a {cat} like that")
+        if len(cands) == 1:
+            o = cands[0]
+            return Grounding("uncertain" if o.get("uncertain") else "found", o, cands)
+        cands = self._order(cands, "left", pose)
+        return Grounding("ambiguous", None, cands, reason=f"I know {len(cands)} {plural(cat)}",
+                         choices=self.choices(cat, cands, objects))
+
+    # ------------------------------------------------------------ pieces
+    def _place(self, target, objects, rel) -> Grounding:
+        if not rel or rel.get("type") != "between":
+            return Grounding("none", reason="I need an object to go to")
+        pts = []
+        for a in rel.get("anchors") or []:
+            m = self._match(a, objects)
+            if not m:
+                return Grounding("none", reason=f"I don't know where the {a.get('category')} is")
+            pts.append(m[0])
+        if len(pts) == 2 and pts[0] is pts[1]:
+            return Grounding("none", reason="I need two different things to go between")
+        (x0, y0), (x1, y1) = _xy(pts[0]), _xy(pts[1])
+        return Grounding("found", None, [], point=[(x0 + x1) / 2, (y0 + y1) / 2])
+
+    def _relation(self, cands, rel, objects, pose) -> tuple[list[dict], str]:
+        rtype = rel.get("type")
+        if rtype == "between":
+            anchors = [self._match(a, objects) for a in rel.get("anchors") or []]
+            if len(anchors) != 2 or not all(anchors):
+                return [], "I don't know where both of those things are"
+            a, b = anchors[0][0], anchors[1][0]
+            mid = {"position": [(_xy(a)[0] + _xy(b)[0]) / 2, (_xy(a)[1] + _xy(b)[1]) / 2, 0]}
+            kept = [c for c in cands if _dist(c, mid) <= max(1.0, 0.6 * _dist(a, b))]
+            return sorted(kept, key=lambda c: _dist(c, mid))[:1], "nothing like that is between them"
+        anchor = rel.get("anchor") or {}
+        acat = anchor.get("category") or ""
+        room = room_key(acat)
+        rooms = {room_key(o.get("room")) for o in objects}
+        if rtype in ("in", "near", "on") and (acat in L.ROOMS or room in rooms):
+            kept = [c for c in cands if room_key(c.get("room")) == room]
+            return kept, f"I don't know of one in the {acat}"
+        anchors = [o for o in self._match(anchor, objects) if not any(o is c for c in cands)]
+        if not anchors:
+            return [], f"I don't know where the {acat} is"
+        near_max = self.cfg.near_max_m
+        scored: list[tuple[float, dict]] = []
+        for c in cands:
+            best = None
+            for a in anchors:
+                d = max(0.0, _dist(c, a) - _radius(a))
+                ok = True
+                if rtype in ("near", "next_to", "in"):
+                    ok = d <= near_max
+                elif rtype in ("on", "under"):
+                    cz = float((c.get("position") or [0, 0, 0])[2])
+                    az = float((a.get("position") or [0, 0, 0])[2])
+                    ah = float((a.get("size") or [0, 0, 0.5])[2])
+                    inside = d <= 0.15
+                    ok = inside and (cz >= az + 0.3 * ah if rtype == "on" else cz < az)
+                elif rtype in ("left_of", "right_of"):
+                    _, cl = robot_frame(c, pose)
+                    _, al = robot_frame(a, pose)
+                    ok = (cl > al) if rtype == "left_of" else (cl < al)
+                    ok = ok and d <= 2 * near_max
+                elif rtype in ("in_front_of", "behind"):
+                    rc = math.hypot(_xy(c)[0] - pose[0], _xy(c)[1] - pose[1])
+                    ra = math.hypot(_xy(a)[0] - pose[0], _xy(a)[1] - pose[1])
+                    ok = ((rc < ra) if rtype == "in_front_of" else (rc > ra)) and d <= near_max
+                if ok and (best is None or d < best):
+                    best = d
+            if best is not None:
+                scored.append((best, c))
+        if not scored:
+            return [], f"I don't see one {rtype.replace('_', ' ')} the {acat}"
+        scored.sort(key=lambda t: t[0])
+        if len(scored) == 1 or scored[0][0] + 0.05 < self.cfg.relation_margin * scored[1][0]:
+            return [scored[0][1]], ""
+        return [c for d, c in scored if d <= scored[0][0] / self.cfg.relation_margin + 0.05], ""
+
+    def _size(self, cands, word) -> list[dict]:
+        def vol(o):
+            s = o.get("size") or [0.3, 0.3, 0.3]
+            return float(s[2]) if word in ("tall", "short") else float(s[0]) * float(s[1]) * float(s[2])
+        big = word in ("large", "tall")
+        ranked = sorted(cands, key=vol, reverse=big)
+        a, b = vol(ranked[0]), vol(ranked[1])
+        ratio = (a / b if big else b / a) if min(a, b) > 0 else 2.0
+        return [ranked[0]] if ratio >= self.cfg.size_margin else ranked[:2]
+
+    def _order(self, cands, frm: str, pose) -> list[dict]:
+        if frm in ("near", "far"):
+            key = lambda o: math.hypot(_xy(o)[0] - pose[0], _xy(o)[1] - pose[1])
+            return sorted(cands, key=key, reverse=(frm == "far"))
+        def bearing(o):
+            ahead, left = robot_frame(o, pose)
+            return math.atan2(left, ahead)
+        return sorted(cands, key=bearing, reverse=(frm == "left"))
+
+    # ------------------------------------------------------------ asking back
+    def choices(self, cat: str, cands: list[dict], objects: list[dict]) -> list[dict]:
+        """What tells each candidate apart: [{"id","text","position","before","after"}]."""
+        out = []
+        for i, c in enumerate(cands):
+            others = [o for o in cands if o is not c]
+            before, after = "", ""
+            uniq = [a for a in sorted(_attrs(c)) if a in L.COLOURS and all(a not in _attrs(o) for o in others)]
+            uniq = uniq or [a for a in sorted(_attrs(c)) if all(a not in _attrs(o) for o in others)]
+            lm = self._landmark(c, objects, cat)
+            lm_others = [self._landmark(o, objects, cat) for o in others]
+            if uniq:
+                before = uniq[0]
+            elif lm and all(x is None or x[0].get("label") != lm[0].get("label") for x in lm_others):
+                after = ("next to the " if lm[1] < 1.0 else "by the ") + str(lm[0].get("label"))
+            elif room_key(c.get("room")) and all(room_key(o.get("room")) != room_key(c.get("room")) for o in others):
+                after = "in the " + room_key(c.get("room"))
+            else:
+                after = f"{_ORD_WORDS.get(i + 1, str(i + 1))} from the left"
+            text = " ".join(w for w in ("the", before, cat, after) if w)
+            out.append({"id": c.get("id"), "text": text, "position": c.get("position"),
+                        "before": before, "after": after})
+        return out
+
+    def _landmark(self, c: dict, objects: list[dict], cat: str):
+        lab = str(c.get("label", "")).lower()
+        best = None
+        for o in objects:
+            if str(o.get("label", "")).lower() == lab or o is c:
+                continue
+            d = max(0.0, _dist(c, o) - _radius(o))
+            if d <= 2.5 and (best is None or d < best[1]):
+                best = (o, d)
+        return best
+
+
+def question(cat: str, choices: list[dict]) -> str:
+    """'Which chair do you mean: the chair by the door or the one next to the table?'"""
+    parts = []
+    for i, ch in enumerate(choices):
+        if i == 0:
+            parts.append(ch["text"])
+        else:
+            parts.append(" ".join(w for w in ("the", ch["before"], "one", ch["after"]) if w))
+    listed = ", ".join(parts[:-1]) + " or " + parts[-1] if len(parts) > 1 else parts[0]
+    return f"Which {cat} do you mean: {listed}?"

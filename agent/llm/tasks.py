@@ -1,0 +1,71 @@
+"""Task bookkeeping: one utterance's motion task, run step by step on the TEN's results."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+TERMINAL = ("succeeded", "failed", "canceled")
+
+
+@dataclass
+class Task:
+    """A motion task: one directive, or a sequence whose next step starts on the previous step's result."""
+    task_id: str
+    utterance: str
+    steps: list[dict]
+    names: list[str]  # words for each step ("the red box", "turn left")
+    index: int = 0
+    active_id: str | None = None  # directive id the TEN is working on
+    state: str = "pending"
+    progress: float | None = None
+    message: str = ""
+    done: bool = False
+    history: list[str] = field(default_factory=list)
+
+    @property
+    def is_sequence(self) -> bool:
+        return len(self.steps) > 1
+
+    def step_id(self) -> str:
+        return self.task_id if not self.is_sequence else f"{self.task_id}.{self.index + 1}"
+
+    def describe(self) -> str:
+        """'going to the red box (step 2 of 3)'."""
+        if self.done:
+            return f"finished: {self.utterance}"
+        name = self.names[self.index] if self.index < len(self.names) else "my task"
+        s = f"{name}"
+        if self.is_sequence:
+            s += f" (step {self.index + 1} of {len(self.steps)})"
+        if self.progress is not None:
+            try:
+                s += f", {float(self.progress) * 100:.0f} % done" if float(self.progress) <= 1 else f", progress {self.progress}"
+            except (TypeError, ValueError):
+                pass
+        if self.state not in ("pending", ""):
+            s += f" [{self.state}]"
+        return s
+
+
+def step_name(d: dict) -> str:
+    """Words for a directive: 'go to the red box', 'turn left 90 degrees'."""
+    it = d.get("intent")
+    if it in ("navigate", "find"):
+        t = d.get("target") or {}
+        cat = t.get("category")
+        if cat is None:
+            anchors = [a.get("category") for a in (t.get("relation") or {}).get("anchors", [])]
+            return "go between the " + " and the ".join(anchors)
+        words = " ".join(["the", *(t.get("attributes") or []), cat])
+        return ("go to " if it == "navigate" else "find ") + words
+    if it == "move":
+        m = d.get("motion") or {}
+        verb = {"rotate": "turn", "forward": "move forward", "backward": "back up"}[m.get("kind", "rotate")]
+        s = verb + (f" {m['direction']}" if m.get("direction") else (" around" if m.get("kind") == "rotate" else ""))
+        if m.get("amount") is not None:
+            s += f" {m['amount']:g} {'degrees' if m.get('unit') == 'deg' else 'm'}"
+        return s
+    if it == "route":
+        return "follow your directions"
+    if it == "describe":
+        return "tell you what I see"
+    return it or "step"

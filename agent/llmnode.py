@@ -1,0 +1,425 @@
+"""LLMNode: user text -> directive, grounding in the object memory, replies, multi-step tasks."""
+from __future__ import annotations
+
+import itertools
+import json
+import re
+from typing import Any
+
+from agent.llm import routes
+from agent.llm.answers import CAPABILITIES, locate_text, many_text, pose_text
+from agent.llm.backends import make_backend
+from agent.llm.config import LlmConfig
+from agent.llm.dialogue import Pending, choice_target, yes_no
+from agent.llm.grounding import Grounder, question
+from agent.llm.normalize import clean
+from agent.llm.tasks import TERMINAL, Task, step_name
+from agent.msgs import Odometry, String, json_msg
+from agent.node import Node
+
+MOTION = ("navigate", "find", "move", "route", "sequence")
+
+
+class LLMNode(Node):
+    """Understands /nac/user_text (the only source of motion), grounds, asks back, runs tasks."""
+
+    def __init__(self, bus, cfg: LlmConfig | None = None, knowledge=None):
+        self.cfg = cfg or LlmConfig()
+        super().__init__(self.cfg.node_name, bus)
+        self.knowledge = knowledge
+        self.backend = make_backend(self.cfg.backend, self.cfg)
+        emb = getattr(self.backend, "embedder", None) or getattr(getattr(self.backend, "rules", None), "embedder", None)
+        self.grounder = Grounder(self.cfg, emb)
+        self.pub_directive = self.create_publisher(String, "/llm/directive")
+        self.pub_reply = self.create_publisher(String, "/nac/reply")
+        self.create_subscription(String, "/nac/user_text", self._on_text)
+        self.create_subscription(String, "/vlm/objects", self._on_objects)
+        self.create_subscription(String, "/vlm/detections", self._on_detections)
+        self.create_subscription(String, "/ten/status", self._on_status)
+        self.create_subscription(Odometry, "/odom", self._on_odom)
+        self.objects: list[dict] = []
+        self.visible: list[dict] = []
+        self.perception = "unknown"
+        self.pose: tuple[float, float, float] | None = None
+        self.task: Task | None = None
+        self.pending: Pending | None = None
+        self.ten_state: dict = {}
+        self._ids = itertools.count(1)
+
+    # ------------------------------------------------------------ inputs
+    def _on_objects(self, msg: String) -> None:
+        try:
+            objs = json.loads(msg.data)
+            self.objects = [o for o in objs if isinstance(o, dict) and "id" in o and "label" in o]
+        except (ValueError, TypeError):
+            self.log.warning("ignoring malformed /vlm/objects")
+
+    def _on_detections(self, msg: String) -> None:
+        try:
+            d = json.loads(msg.data)
+            self.perception = str(d.get("perception", self.perception))
+            self.visible = [o for o in d.get("objects", []) if isinstance(o, dict)]
+        except (ValueError, TypeError, AttributeError):
+            self.log.warning("ignoring malformed /vlm/detections")
+
+    def _on_odom(self, msg: Odometry) -> None:
+        p = msg.pose.pose
+        self.pose = (p.position.x, p.position.y, p.orientation.yaw())
+
+    def _on_text(self, msg: String) -> None:
+        tid = f"t{next(self._ids)}"
+        try:
+            self.handle(msg.data, tid)
+        except Exception as e:  # a bug must cost one reply, never the node
+            self.log.exception("failed on user text")
+            self.reply(f"Sorry, something went wrong understanding that ({type(e).__name__}).", "error", tid)
+
+    # ------------------------------------------------------------ outputs
+    def reply(self, text: str, kind: str, task_id: str, **extra: Any) -> None:
+        final = kind in ("clarify", "answer", "error", "result")
+        extra = {k: v for k, v in extra.items() if v is not None}
+        self.pub_reply.publish(json_msg({"text": text, "kind": kind, "task_id": task_id, "final": final, **extra}))
+
+    def _send(self, d: dict) -> None:
+        self.pub_directive.publish(json_msg(d))
+
+    # ------------------------------------------------------------ dispatch
+    def handle(self, text: str, tid: str) -> None:
+        d, source = self.backend.parse_with_source(text)
+        if "error" in d:
+            self.reply(f"Sorry, I can't use that: {d['error']}.", "error", tid)
+            return
+        if d["intent"] == "stop":
+            return self._stop(tid)
+        if self.pending is not None and self._answer_pending(d, tid):
+            return
+        self._dispatch(d, tid)
+
+    def _dispatch(self, d: dict, tid: str) -> None:
+        it = d["intent"]
+        if it in ("navigate", "find"):
+            self._target_task(d, tid)
+        elif it == "move":
+            self._move(d, tid)
+        elif it == "route":
+            self._route(d["plan"], d, tid, turns=0)
+        elif it == "sequence":
+            self._sequence(d, tid)
+        elif it == "describe":
+            self._describe(tid)
+        elif it == "locate":
+            self._locate(d, tid)
+        elif it == "state":
+            self._state(d, tid)
+        elif it == "chat":
+            self._chat(d.get("text") or d.get("utterance", ""), tid)
+        else:
+            why = d.get("refused") or d.get("reason") or "I did not understand that."
+            self.reply(f"{why} {CAPABILITIES}" if "refused" not in d else why, "error", tid)
+
+    # ------------------------------------------------------------ clarification answers
+    def _answer_pending(self, d: dict, tid: str) -> bool:
+        """Use the utterance as the answer to the open question; False if it is a new command."""
+        p = self.pending
+        text = d.get("utterance", "")
+        yn = yes_no(text)
+        if p.kind == "route":
+            if d["intent"] in ("navigate", "find", "describe", "locate", "state", "sequence") or (d["intent"] == "move" and d["motion"].get("amount")):
+                self.pending = None
+                return False
+            frag = routes.plan_fragment(clean(text).text) if text.strip() else []
+            plan = routes.merge(p.plan, frag)
+            turns = p.turns + 1 if plan == p.plan else 0
+            self.pending = None
+            self._route(plan, p.directive, tid, turns)
+            return True
+        if p.kind in ("confirm", "search"):
+            if yn is None:
+                self.pending = None
+                return False
+            self.pending = None
+            if not yn:
+                self.reply("Okay, I won't go there." if p.kind == "confirm" else "Okay, I won't search.", "answer", tid)
+            elif p.kind == "confirm":
+                self._start(Task(tid, p.directive.get("utterance", ""), [p.directive], [step_name(p.directive)]), tid)
+            else:
+                fd = dict(p.directive, intent="find")
+                fd.pop("target_id", None)
+                self._start(Task(tid, fd.get("utterance", ""), [fd], [step_name(fd)]), tid)
+            return True
+        # choose among candidates
+        if yn is False:
+            self.pending = None
+            self.reply("Okay, none of them. I'll stay here.", "answer", tid)
+            return True
+        cat = (p.directive.get("target") or {}).get("category") or "one"
+        looks_like_answer = bool(re.search(r"\b(one|ones|first|second|third|last|left|right|by|near|next|closest|nearest)\b", text.lower())) \
+            or d["intent"] in ("unknown", "chat") or (d["intent"] in ("navigate", "find") and (d.get("target") or {}).get("category") in (cat, None))
+        if not looks_like_answer:
+            self.pending = None
+            return False
+        t = choice_target(text, cat)
+        g = self.grounder.ground(t, self.objects, self.pose, among=p.candidates) if t else None
+        if t and t.get("ordinal") is not None and not t.get("ordinal_from"):
+            n = t["ordinal"]
+            g = None
+            if 0 < abs(n) <= len(p.candidates):
+                obj = p.candidates[n - 1 if n > 0 else n]
+                return self._chosen(p, obj, tid)
+        if g is not None and g.status in ("found", "uncertain"):
+            return self._chosen(p, g.object, tid)
+        p.turns += 1
+        if p.turns >= self.cfg.max_no_progress_turns:
+            self.pending = None
+            self.reply(f"Sorry, I still can't tell which {cat} you mean, so I'm not moving.", "error", tid)
+            return True
+        self.reply("Sorry, which one? " + question(cat, p.choices), "clarify", tid, choices=p.choices)
+        return True
+
+    def _chosen(self, p: Pending, obj: dict, tid: str) -> bool:
+        self.pending = None
+        d = dict(p.directive, target_id=obj["id"])
+        self._start(Task(tid, d.get("utterance", ""), [d], [step_name(d)]), tid)
+        return True
+
+    # ------------------------------------------------------------ motion tasks
+    def _ground(self, d: dict) -> tuple[str, dict | str]:
+        """('ok', directive with target_id) | ('clarify'|'none'|'uncertain', reason)."""
+        if d["intent"] not in ("navigate", "find"):
+            return "ok", d
+        g = self.grounder.ground(d.get("target"), self.objects, self.pose)
+        if g.status == "found":
+            out = dict(d)
+            if g.object is not None:
+                out["target_id"] = g.object["id"]
+            if g.point is not None:
+                out["target_point"] = g.point
+            return "ok", out
+        if g.status == "none" and d["intent"] == "find":
+            return "ok", dict(d)  # the TEN searches for it
+        return g.status, g
+
+    def _target_task(self, d: dict, tid: str) -> None:
+        status, g = self._ground(d)
+        cat = (d.get("target") or {}).get("category") or "place"
+        if status == "ok":
+            return self._start(Task(tid, d.get("utterance", ""), [g], [step_name(g)]), tid)
+        if status == "ambiguous":
+            self.pending = Pending("choose", d, tid, g.candidates, g.choices)
+            return self.reply(question(cat, g.choices), "clarify", tid, choices=g.choices)
+        if status == "uncertain":
+            o = g.object
+            self.pending = Pending("confirm", dict(d, target_id=o["id"]), tid, [o])
+            ch = [{"id": o["id"], "text": f"the {o.get('label')}", "position": o.get("position")}]
+            return self.reply(f"I think I see a {o.get('label')} there, but I'm not sure. Should I go to it?",
+                              "clarify", tid, choices=ch)
+        self.pending = Pending("search", d, tid)
+        self.reply(f"I don't see a {cat} ({g.reason}). Should I search for it?", "answer", tid)
+
+    def _move(self, d: dict, tid: str) -> None:
+        err = self._limit_error(d)
+        if err:
+            return self.reply(err, "error", tid)
+        self._start(Task(tid, d.get("utterance", ""), [d], [step_name(d)]), tid)
+
+    def _limit_error(self, d: dict) -> str | None:
+        m = d.get("motion") or {}
+        a = m.get("amount")
+        if a is None:
+            return None
+        if m.get("unit") == "m" and a > self.cfg.max_move_m:
+            return f"That is further than I move in one go (at most {self.cfg.max_move_m:g} m); I did not move."
+        if m.get("unit") == "deg" and a > self.cfg.max_rotate_deg:
+            return f"That is more turning than I do at once (at most {self.cfg.max_rotate_deg:g} degrees)."
+        return None
+
+    def _route(self, plan: list[str], d: dict, tid: str, turns: int) -> None:
+        if "?" not in plan:
+            rd = {"intent": "route", "plan": plan, "utterance": d.get("utterance", "")}
+            return self._start(Task(tid, rd["utterance"], [rd], ["follow your directions"]), tid, ack=routes.THANKS)
+        if turns >= self.cfg.max_no_progress_turns:
+            usable = routes.usable_prefix(plan)
+            if usable:
+                rd = {"intent": "route", "plan": usable, "utterance": d.get("utterance", ""), "partial": True}
+                return self._start(Task(tid, rd["utterance"], [rd], ["follow your directions"]), tid,
+                                   ack=f"I'll follow the directions I have: {routes.describe(usable)}.")
+            return self.reply("I could not get usable directions, so I'm staying here.", "error", tid)
+        self.pending = Pending("route", d, tid, plan=plan, turns=turns)
+        self.reply(routes.follow_up(plan), "clarify", tid, plan=plan)
+
+    def _sequence(self, d: dict, tid: str) -> None:
+        steps = d["steps"]
+        for i, s in enumerate(steps):
+            err = self._limit_error(s) if s["intent"] == "move" else None
+            if err:
+                return self.reply(f"Step {i + 1} ({step_name(s)}): {err}", "error", tid)
+        self._start(Task(tid, d.get("utterance", ""), steps, [step_name(s) for s in steps]), tid)
+
+    def _start(self, task: Task, tid: str, ack: str | None = None) -> None:
+        if self.task is not None and not self.task.done:
+            self._finish(self.task, f"I stopped {self.task.describe()} because of your new request.", preempted=True)
+        self.task = task
+        self._run_step(ack=ack)
+
+    def _run_step(self, ack: str | None = None) -> None:
+        t = self.task
+        s = t.steps[t.index]
+        if s["intent"] in ("describe", "locate", "state"):
+            self._describe(t.task_id, final=False, then=self._step_done) if s["intent"] == "describe" else self._step_done(True, "")
+            return
+        status, g = self._ground(s) if "target_id" not in s else ("ok", s)
+        if status != "ok":
+            why = g.reason if hasattr(g, "reason") else str(g)
+            if status == "ambiguous":
+                why = f"{why}; I'm not sure which one"
+            return self._finish(t, self._fail_text(t, why))
+        s = dict(g, id=t.step_id())
+        if t.is_sequence:
+            s["task_id"] = t.task_id
+            s["step"] = [t.index + 1, len(t.steps)]
+        t.steps[t.index] = s
+        t.active_id = s["id"]
+        t.state = "sent"
+        self._send(s)
+        self.reply(ack or self._ack_text(t, s), "ack" if t.index == 0 else "progress", t.task_id)
+
+    def _ack_text(self, t: Task, s: dict) -> str:
+        name = t.names[t.index]
+        head = {"navigate": "Going to", "find": "Looking for"}.get(s["intent"])
+        if head:
+            name = name.split(" ", 2)[-1] if name.startswith(("go to", "find ")) else name
+            name = name.replace("to ", "", 1) if name.startswith("to ") else name
+            txt = f"{head} {name}."
+        else:
+            txt = f"Okay, I'll {name}."
+        if t.is_sequence:
+            txt = f"Step {t.index + 1} of {len(t.steps)}: {txt}"
+        return txt
+
+    def _fail_text(self, t: Task, why: str) -> str:
+        if t.is_sequence:
+            return f"Step {t.index + 1} of {len(t.steps)} ({t.names[t.index]}) failed: {why}. I stopped the sequence."
+        return f"I could not {t.names[t.index]}: {why}."
+
+    def _step_done(self, ok: bool, why: str) -> None:
+        t = self.task
+        if t is None or t.done:
+            return
+        if not ok:
+            return self._finish(t, self._fail_text(t, why))
+        t.history.append(t.names[t.index])
+        if t.index + 1 < len(t.steps):
+            t.index += 1
+            return self._run_step()
+        self._finish(t, self._done_text(t))
+
+    def _done_text(self, t: Task) -> str:
+        if not t.is_sequence:
+            s = t.steps[0]
+            if s["intent"] in ("navigate", "find"):
+                return f"I reached {step_name(s).split(' ', 2)[-1] if s['intent'] == 'navigate' else step_name(s)[5:]}."
+            return f"Done: I {'followed your directions' if s['intent'] == 'route' else t.names[0].replace('back up', 'backed up').replace('turn', 'turned').replace('move', 'moved')}."
+        return f"All {len(t.steps)} steps done: " + "; ".join(t.history) + "."
+
+    def _finish(self, t: Task, text: str, preempted: bool = False) -> None:
+        t.done = True
+        self.reply(text, "result", t.task_id, status="canceled" if preempted else None)
+
+    def _on_status(self, msg: String) -> None:
+        try:
+            st = json.loads(msg.data)
+            goal = st.get("goal") or {}
+            gid, state = goal.get("id"), st.get("state")
+        except (ValueError, TypeError, AttributeError):
+            self.log.warning("ignoring malformed /ten/status")
+            return
+        self.ten_state = st
+        t = self.task
+        if t is None or t.done or gid is None or gid != t.active_id:
+            return
+        t.state, t.progress, t.message = str(state), st.get("progress"), str(st.get("message") or "")
+        if state == "succeeded":
+            t.active_id = None
+            if t.is_sequence and t.index + 1 < len(t.steps):
+                self.reply(f"Step {t.index + 1} of {len(t.steps)} done ({t.names[t.index]}).", "progress", t.task_id)
+            self._step_done(True, "")
+        elif state in ("failed", "canceled"):
+            t.active_id = None
+            self._step_done(False, t.message or state)
+
+    def _stop(self, tid: str) -> None:
+        self._send({"intent": "stop", "id": tid, "utterance": "stop"})
+        self.pending = None
+        if self.task is not None and not self.task.done:
+            self._finish(self.task, f"Stopped: {self.task.describe()}.", preempted=True)
+        self.reply("Stopped.", "result", tid)
+
+    # ------------------------------------------------------------ answers
+    def _suffix(self, perception: str | None = None) -> str:
+        return f" (perception: {perception or self.perception})"
+
+    def _describe(self, tid: str, final: bool = True, then=None) -> None:
+        fut = self.call_async("/vlm/describe", {})
+
+        def done(f) -> None:
+            def publish() -> None:
+                try:
+                    r = f.result()
+                    text = str(r.get("text") or "I don't see anything I recognise.")
+                    extra = {"image": r["image_png_b64"]} if r.get("image_png_b64") else {}
+                    self.reply(text + self._suffix(r.get("perception")), "answer" if final else "progress", tid, **extra)
+                    if then:
+                        then(True, "")
+                except Exception as e:
+                    self.reply(f"I can't see right now: the perception service did not answer ({e}).",
+                               "error" if final else "progress", tid)
+                    if then:
+                        then(False, "perception is not available")
+            self.bus.call_soon(publish)
+        fut.add_done_callback(done)
+
+    def _locate(self, d: dict, tid: str) -> None:
+        t = d.get("target") or {}
+        cat = t.get("category") or "thing"
+        g = self.grounder.ground(t, self.objects, self.pose)
+        if g.status in ("found", "uncertain") and g.object is not None:
+            return self.reply(locate_text(g.object, self.objects, self.pose) + self._suffix(), "answer", tid)
+        if g.status == "ambiguous":
+            return self.reply(many_text(cat, g.candidates, self.objects, self.pose) + self._suffix(), "answer", tid,
+                              choices=g.choices)
+        if self.knowledge is not None:
+            try:
+                a = self.knowledge.answer(d.get("utterance") or f"where is the {cat}")
+                if a.get("known"):
+                    return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
+            except Exception as e:
+                self.log.warning("knowledge.answer failed: %s", e)
+        self.pending = Pending("search", {"intent": "find", "target": t, "utterance": d.get("utterance", "")}, tid)
+        self.reply(f"I haven't seen a {cat} ({g.reason}). Should I search for it?" + self._suffix(), "answer", tid)
+
+    def _state(self, d: dict, tid: str) -> None:
+        u = (d.get("utterance") or "").lower()
+        if re.search(r"\b(can you do|able to|capabilit|help|skills|commands)\b", u):
+            return self.reply(CAPABILITIES, "answer", tid)
+        where = pose_text(self.pose, self.objects)
+        t = self.task
+        doing = f"I am {t.describe()}." if t is not None and not t.done else "I'm not doing anything right now."
+        if t is not None and t.done:
+            doing += f" My last task was: {t.utterance}"
+        self.reply(f"{where} {doing}", "answer", tid)
+
+    def _chat(self, text: str, tid: str) -> None:
+        if self.knowledge is not None:
+            try:
+                a = self.knowledge.answer(text)
+                return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
+            except Exception as e:
+                self.log.warning("knowledge.answer failed: %s", e)
+        low = text.lower()
+        if re.search(r"\b(thank|thanks|cheers|great|nice|good job|well done)\b", low):
+            msg = "You're welcome!"
+        elif re.search(r"\b(hello|hi|hey|good (morning|evening|afternoon))\b", low):
+            msg = "Hello! " + CAPABILITIES
+        else:
+            msg = "I have no knowledge base connected, so I can't answer that. " + CAPABILITIES
+        self.reply(msg, "answer", tid)

@@ -1,0 +1,57 @@
+"""Grounding words to object ids: synonyms, attributes, relations, ordinals, rooms, asking back."""
+from __future__ import annotations
+
+from agent.llm import parse
+from agent.llm.bench import load_worlds
+from agent.llm.grounding import Grounder, question
+from agent.llm.backends import make_backend
+from agent.llm.config import LlmConfig
+
+W = load_worlds()
+_rules = make_backend("rules", LlmConfig())
+G = Grounder(LlmConfig(), _rules.embedder)
+
+
+def ground(text, world):
+    w = W[world]
+    return G.ground(parse(text)["target"], w["objects"], tuple(w["start"]))
+
+
+def test_embedding_maps_unknown_word_to_category():
+    labels = {"sofa", "table", "chair", "box", "door"}
+    assert G.labels_for("couch", labels) == ["sofa"]
+    assert G.labels_for("armchair", labels) == ["chair"]  # not in the lexicon: MiniLM similarity
+    assert G.labels_for("unicorn", labels) == [] and G.labels_for("piano", labels) == []
+
+
+def test_ordinals_left_to_right_and_from_right():
+    assert ground("go to the second chair from the left", "office").object["id"] == "chair_3"
+    assert ground("go to the first chair from the right", "office").object["id"] == "chair_2"
+    assert ground("go to the closest chair", "office").object["id"] == "chair_1"
+
+
+def test_relations_and_rooms():
+    assert ground("go to the chair by the door", "office").object["id"] == "chair_2"
+    assert ground("go to the box on the table", "office").object["id"] == "box_1"
+    assert ground("go to the table in the living room", "apartment").object["id"] == "table_2"
+
+
+def test_ambiguous_question_names_what_differs():
+    g = ground("go to the table", "office")
+    assert g.status == "ambiguous" and len(g.choices) == 2
+    q = question("table", g.choices)
+    assert q.startswith("Which table do you mean: the ") and " or the " in q
+    assert "white" in q or "wooden" in q
+
+
+def test_not_found_says_why():
+    g = ground("go to the purple box", "demo")
+    assert g.status == "none" and "purple" in g.reason
+    g = ground("go to the fifth chair", "office")
+    assert g.status == "none" and "3" in g.reason
+
+
+def test_uncertain_object_is_flagged():
+    objs = [dict(o, uncertain=True) if o["id"] == "box_red" else o for o in W["demo"]["objects"]]
+    g = G.ground(parse("go to the red box")["target"], objs)
+    assert g.status == "uncertain"

@@ -51,7 +51,7 @@ CATEGORY_DEFAULT: dict[str, RGB] = {
 
 STRUCTURE: dict[str, RGB] = {
     "wall": (0.86, 0.85, 0.80),
-    "floor": (0.70, 0.68, 0.64),
+    "floor": (0.58, 0.53, 0.47),
     "robot": (0.15, 0.15, 0.17),
 }
 

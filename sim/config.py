@@ -27,6 +27,7 @@ class SimConfig:
     cam_y: float = 0.0  # m, camera left of base_link
     cam_z: float = 0.40  # m, camera height above the floor
     cam_pitch_deg: float = 5.0  # deg, positive = pitched down
+    cull_range: float = 12.0  # m, objects farther than this (or outside the view wedge) are not drawn; 0 = off
 
     # lidar (LDS-01 like), cast against the 2-D ground-truth geometry
     lidar_rays: int = 360  # rays per revolution, ray 0 points along +x of base_link

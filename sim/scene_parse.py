@@ -72,7 +72,7 @@ class _Ctx:
         return e
 
     def check_keys(self, e: dict, allowed: set[str], oid: str | None, section: str) -> None:
-        extra = sorted(set(e) - allowed)
+        extra = sorted(str(k) for k in set(e) - allowed)
         if extra:
             raise self.fail(oid, extra[0], f"unknown field in {section}; allowed: {', '.join(sorted(allowed))}")
 
@@ -223,7 +223,9 @@ def _objects(spec: dict, ctx: _Ctx, rooms: list[Room], taken: set[str]) -> list[
             raise ctx.fail(None, f"objects[{i}].id", f"expected a lower-case id like 'table_1', got {oid!r}")
         if oid in entries or oid in taken:
             raise ctx.fail(oid, "id", "duplicate id")
-        ctx.check_keys(e, {"id", "category", "attributes", "pos", "size", "yaw", "room", "on"}, oid, "objects")
+        if True in e:  # YAML 1.1 reads a bare `on:` key as the boolean true
+            raise ctx.fail(oid, "on", "YAML reads 'on' as true; write 'on_top_of: <support id>'")
+        ctx.check_keys(e, {"id", "category", "attributes", "pos", "size", "yaw", "room", "on_top_of"}, oid, "objects")
         entries[oid] = e
     room_names = {r.name for r in rooms}
     built: dict[str, SceneObject] = {}
@@ -241,15 +243,15 @@ def _objects(spec: dict, ctx: _Ctx, rooms: list[Room], taken: set[str]) -> list[
         size = ctx.vec(e["size"], oid, "size", (3,), positive=True)
         if "pos" not in e:
             raise ctx.fail(oid, "pos", "missing")
-        support = e.get("on")
+        support = e.get("on_top_of")
         pos = ctx.vec(e["pos"], oid, "pos", (2,) if support is not None else (2, 3))
         yaw = math.radians(ctx.num(e.get("yaw", 0.0), oid, "yaw"))
         kind = "furniture"
         if support is not None:
             if not isinstance(support, str) or support not in entries:
-                raise ctx.fail(oid, "on", f"unknown object {support!r} to stand on")
+                raise ctx.fail(oid, "on_top_of", f"unknown object {support!r} to stand on")
             if support in chain or support == oid:
-                raise ctx.fail(oid, "on", "objects stand on each other in a cycle")
+                raise ctx.fail(oid, "on_top_of", "objects stand on each other in a cycle")
             sup = build(support, chain + (oid,))
             if not _inside(sup, pos[0], pos[1]):
                 raise ctx.fail(oid, "pos", f"({pos[0]}, {pos[1]}) is not on top of {support!r}")

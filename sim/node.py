@@ -1,0 +1,161 @@
+"""SimNode: the simulated robot on the bus (cmd_vel in; odom, tf, scan, camera, ground truth out)."""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from agent.bus.base import LATCHED_QOS, SENSOR_QOS, Bus
+from agent.msgs import (CameraInfo, Image, Odometry, Quaternion, String, TFMessage, Transform, TransformStamped,
+                        Twist, Vector3, LaserScan, image_from_array, json_msg, stamp)
+from agent.node import Node
+from sim.config import SimConfig
+from sim.scene import Scene
+from sim.world import World
+
+
+def _tf(t: float, parent: str, child: str, T: np.ndarray) -> TransformStamped:
+    """A TransformStamped from a 4x4 matrix (rotation must be proper)."""
+    R = T[:3, :3]
+    w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
+    x = math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
+    y = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
+    z = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
+    return TransformStamped(header=stamp(t, parent), child_frame_id=child,
+                            transform=Transform(Vector3(*map(float, T[:3, 3])), Quaternion(x, y, z, w)))
+
+
+def _planar(x: float, y: float, yaw: float) -> np.ndarray:
+    T = np.eye(4)
+    c, s = math.cos(yaw), math.sin(yaw)
+    T[:2, :2] = [[c, -s], [s, c]]
+    T[0, 3], T[1, 3] = x, y
+    return T
+
+
+class SimNode(Node):
+    """Owns the World; steps physics on a bus timer and publishes the sensors at their rates."""
+
+    def __init__(self, bus: Bus, scene: Scene | str, cfg: SimConfig | None = None, start=None,
+                 world: World | None = None):
+        super().__init__("sim", bus)
+        self.cfg = (cfg or SimConfig()).validate()
+        self.world = world if world is not None else World(scene, self.cfg, start=start)
+        if world is not None and start is not None:
+            self.world.set_pose(*start)
+        self.timing = {"render_s": 0.0, "renders": 0, "step_s": 0.0, "steps": 0, "scan_s": 0.0, "scans": 0}
+        self._last_cmd_t = self.now()
+        self._n_collisions = len(self.world.collisions)
+        self._bad_cmds = 0
+        c = self.cfg
+        self.pub_odom = self.create_publisher(Odometry, "/odom")
+        self.pub_tf = self.create_publisher(TFMessage, "/tf")
+        self.pub_scan = self.create_publisher(LaserScan, "/scan", SENSOR_QOS)
+        self.pub_rgb = self.create_publisher(Image, "/camera/color/image_raw", SENSOR_QOS)
+        self.pub_depth = self.create_publisher(Image, "/camera/depth/image_raw", SENSOR_QOS)
+        self.pub_seg = self.create_publisher(Image, "/camera/segmentation/image_raw", SENSOR_QOS)
+        self.pub_info = self.create_publisher(CameraInfo, "/camera/color/camera_info", SENSOR_QOS)
+        self.pub_objects = self.create_publisher(String, "/sim/objects", LATCHED_QOS)
+        self.pub_collisions = self.create_publisher(String, "/sim/collisions")
+        self.pub_pose = self.create_publisher(String, "/sim/pose")
+        self.create_subscription(Twist, "/cmd_vel", self._on_cmd_vel)
+        self.create_timer(c.physics_dt, self._on_physics)
+        self.create_timer(1.0 / c.odom_hz, self._on_odom)
+        self.create_timer(1.0 / c.lidar_hz, self._on_scan)
+        self.create_timer(1.0 / c.camera_hz, self._on_camera)
+        self.pub_objects.publish(json_msg(self.world.scene.objects_json()))
+        self._info = self._camera_info()
+        self._T_base_laser = np.eye(4)
+        self._T_base_laser[2, 3] = c.lidar_z
+
+    # ---------------------------------------------------------------- inputs
+    def _on_cmd_vel(self, msg) -> None:
+        """Accept finite Twist commands; anything else stops the robot with a warning."""
+        try:
+            v, w = float(msg.linear.x), float(msg.angular.z)
+            ok = math.isfinite(v) and math.isfinite(w)
+        except (AttributeError, TypeError, ValueError):
+            ok = False
+        if not ok:
+            self._bad_cmds += 1
+            self.log.warning("ignoring invalid /cmd_vel %r; stopping", msg)
+            self.world.set_cmd_vel(0.0, 0.0)
+            return
+        self.world.set_cmd_vel(v, w)
+        self._last_cmd_t = self.now()
+
+    # ---------------------------------------------------------------- timers
+    def _on_physics(self) -> None:
+        c = self.cfg
+        if c.cmd_timeout > 0 and self.now() - self._last_cmd_t > c.cmd_timeout and self.world.cmd != (0.0, 0.0):
+            self.world.set_cmd_vel(0.0, 0.0)
+        t0 = time.perf_counter()
+        self.world.step(c.physics_dt)
+        self.timing["step_s"] += time.perf_counter() - t0
+        self.timing["steps"] += 1
+        new = self.world.collisions[self._n_collisions:]
+        self._n_collisions = len(self.world.collisions)
+        for ev in new:
+            d = ev.to_json()
+            d["t"] = round(self.now(), 4)
+            self.pub_collisions.publish(json_msg(d))
+
+    def _on_odom(self) -> None:
+        t = self.now()
+        x, y, yaw = self.world.odom_pose
+        v, w = self.world.odom_twist()
+        od = Odometry(header=stamp(t, "odom"), child_frame_id="base_link")
+        od.pose.pose.position.x, od.pose.pose.position.y = float(x), float(y)
+        od.pose.pose.orientation = Quaternion.from_yaw(yaw)
+        var = max(self.cfg.odom_noise, 1e-3) ** 2
+        od.pose.covariance = [var if i in (0, 7, 35) else 0.0 for i in range(36)]
+        od.twist.twist.linear.x, od.twist.twist.angular.z = float(v), float(w)
+        self.pub_odom.publish(od)
+        tfs = [_tf(t, "map", "odom", self.world.map_to_odom()),
+               _tf(t, "odom", "base_link", _planar(x, y, yaw)),
+               _tf(t, "base_link", "camera_link", self.world.T_base_camera),
+               _tf(t, "base_link", "laser_link", self._T_base_laser)]
+        self.pub_tf.publish(TFMessage(transforms=tfs))
+        gx, gy, gyaw = self.world.pose
+        self.pub_pose.publish(json_msg({"t": round(t, 4), "pose": [round(gx, 5), round(gy, 5), round(gyaw, 5)]}))
+
+    def _on_scan(self) -> None:
+        c = self.cfg
+        t0 = time.perf_counter()
+        ranges = self.world.scan()
+        self.timing["scan_s"] += time.perf_counter() - t0
+        self.timing["scans"] += 1
+        inc = 2.0 * math.pi / c.lidar_rays
+        self.pub_scan.publish(LaserScan(header=stamp(self.now(), "laser_link"), angle_min=0.0,
+                                        angle_max=inc * (c.lidar_rays - 1), angle_increment=inc,
+                                        time_increment=0.0, scan_time=1.0 / c.lidar_hz,
+                                        range_min=c.lidar_range_min, range_max=c.lidar_range_max,
+                                        ranges=ranges, intensities=np.zeros(0, np.float32)))
+
+    def _camera_info(self) -> CameraInfo:
+        K = self.world.K
+        c = self.cfg
+        return CameraInfo(height=c.height, width=c.width, k=[float(v) for v in K.ravel()],
+                          p=[K[0, 0], 0.0, K[0, 2], 0.0, 0.0, K[1, 1], K[1, 2], 0.0, 0.0, 0.0, 1.0, 0.0])
+
+    def _on_camera(self) -> None:
+        t0 = time.perf_counter()
+        rgb, depth, seg = self.world.render()
+        self.timing["render_s"] += time.perf_counter() - t0
+        self.timing["renders"] += 1
+        t = self.now()
+        self.pub_rgb.publish(image_from_array(rgb, "rgb8", stamp(t, "camera_link")))
+        self.pub_depth.publish(image_from_array(depth, "32FC1", stamp(t, "camera_link")))
+        self.pub_seg.publish(image_from_array(seg, "32SC1", stamp(t, "camera_link")))
+        info = CameraInfo(**{**self._info.__dict__, "header": stamp(t, "camera_link")})
+        self.pub_info.publish(info)
+
+    def destroy(self) -> None:
+        """Stop timers and subscriptions; the World stays open for ground-truth queries until closed."""
+        super().destroy()
+
+    def close(self) -> None:
+        """Destroy the node and release the World."""
+        self.destroy()
+        self.world.close()

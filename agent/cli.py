@@ -139,6 +139,8 @@ def cmd_chat(args: argparse.Namespace) -> int:
     client = RobotClient(system.bus, name="chat")
     system.start()
     try:
+        if not client.wait_ready(timeout=args.timeout):
+            print("nacbot: warning: no camera frame was processed yet", file=sys.stderr)
         for u in args.utterance:
             print(json.dumps(client.ask(u, timeout=args.timeout).to_json()), flush=True)
     finally:

@@ -60,6 +60,8 @@ class RobotClient(Node):
         self.create_subscription(Twist, "/cmd_vel", self._on_cmd)
         self.create_subscription(Odometry, "/odom", self._on_odom)
         self.create_subscription(String, "/sim/pose", self._on_truth)
+        self._seen_frame = threading.Event()
+        self.create_subscription(String, "/vlm/detections", lambda m: self._seen_frame.set())
 
     # ------------------------------------------------------------ callbacks
     def _ms(self) -> float:
@@ -80,6 +82,11 @@ class RobotClient(Node):
                 final = d.get("final", d.get("kind") not in ("ack", "progress"))
                 if final:
                     t.reply, t.reply_msg = d.get("text", ""), d
+                    if isinstance(d.get("directive"), dict):  # the utterance's own directive
+                        t.directive = d["directive"]
+                    st = self.last_status or {}
+                    if t.target_id is None and (st.get("goal") or {}).get("target_id"):
+                        t.target_id = st["goal"]["target_id"]
                     t.status = self._status_of(d)
                     self._final = True
             self._lock.notify_all()
@@ -137,6 +144,10 @@ class RobotClient(Node):
             pass
 
     # ------------------------------------------------------------ API
+    def wait_ready(self, timeout: float = 120.0) -> bool:
+        """Block until perception has processed a first camera frame (the robot can see)."""
+        return self._seen_frame.wait(timeout)
+
     def send(self, utterance: str) -> None:
         """Start a turn (non-blocking); `wait()` collects it."""
         with self._lock:

@@ -9,6 +9,7 @@ from typing import Any
 from agent.llm import routes
 from agent.llm.answers import CAPABILITIES, locate_text, many_text, pose_text
 from agent.llm.backends import make_backend
+from agent.llm import lexicon as L
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending, choice_target, yes_no
 from agent.llm.grounding import Grounder, question
@@ -45,6 +46,7 @@ class LLMNode(Node):
         self.pending: Pending | None = None
         self.ten_state: dict = {}
         self._ids = itertools.count(1)
+        self._parsed: dict[str, dict] = {}  # task id -> the utterance's directive (bounded)
 
     # ------------------------------------------------------------ inputs
     def _on_objects(self, msg: String) -> None:
@@ -78,6 +80,8 @@ class LLMNode(Node):
     def reply(self, text: str, kind: str, task_id: str, **extra: Any) -> None:
         final = kind in ("clarify", "answer", "error", "result")
         extra = {k: v for k, v in extra.items() if v is not None}
+        if final and task_id in self._parsed:  # the utterance's directive, for clients and `nacbot chat`
+            extra.setdefault("directive", self._parsed[task_id])
         self.pub_reply.publish(json_msg({"text": text, "kind": kind, "task_id": task_id, "final": final, **extra}))
 
     def _send(self, d: dict) -> None:
@@ -86,6 +90,9 @@ class LLMNode(Node):
     # ------------------------------------------------------------ dispatch
     def handle(self, text: str, tid: str) -> None:
         d, source = self.backend.parse_with_source(text)
+        self._parsed[tid] = d
+        while len(self._parsed) > 64:
+            self._parsed.pop(next(iter(self._parsed)))
         if "error" in d:
             self.reply(f"Sorry, I can't use that: {d['error']}.", "error", tid)
             return
@@ -213,8 +220,25 @@ class LLMNode(Node):
             ch = [{"id": o["id"], "text": f"the {o.get('label')}", "position": o.get("position")}]
             return self.reply(f"I think I see a {o.get('label')} there, but I'm not sure. Should I go to it?",
                               "clarify", tid, choices=ch)
+        if d["intent"] == "navigate" and self.cfg.search_unseen and self._searchable(d):
+            # not in memory yet, but a thing a building has: search for it, then go (issue H)
+            f = dict(d, intent="find")
+            return self._start(Task(tid, d.get("utterance", ""), [f], [step_name(f)]), tid,
+                               ack=f"I haven't seen {self._phrase(d)} yet ({g.reason}); searching for it.")
         self.pending = Pending("search", d, tid)
         self.reply(f"I don't see a {cat} ({g.reason}). Should I search for it?", "answer", tid)
+
+    def _searchable(self, d: dict) -> bool:
+        """A known object category with no relation to unseen anchors: worth exploring for."""
+        t = d.get("target") or {}
+        cat = t.get("category")
+        known = cat in L.CATEGORIES or cat in L.SYNONYMS
+        return bool(cat) and known and cat not in L.UNSEARCHABLE and not t.get("relation")
+
+    @staticmethod
+    def _phrase(d: dict) -> str:
+        t = d.get("target") or {}
+        return "a " + " ".join([*t.get("attributes", []), t.get("category") or "thing"])
 
     def _move(self, d: dict, tid: str) -> None:
         err = self._limit_error(d)
@@ -355,8 +379,9 @@ class LLMNode(Node):
         self.reply("Stopped.", "result", tid)
 
     # ------------------------------------------------------------ answers
-    def _suffix(self, perception: str | None = None) -> str:
-        return f" (perception: {perception or self.perception})"
+    def _suffix(self, perception: str | None = None, text: str = "") -> str:
+        tag = f"(perception: {perception or self.perception})"
+        return "" if tag in text else f" {tag}"
 
     def _describe(self, tid: str, final: bool = True, then=None) -> None:
         fut = self.call_async("/vlm/describe", {})
@@ -367,7 +392,7 @@ class LLMNode(Node):
                     r = f.result()
                     text = str(r.get("text") or "I don't see anything I recognise.")
                     extra = {"image": r["image_png_b64"]} if r.get("image_png_b64") else {}
-                    self.reply(text + self._suffix(r.get("perception")), "answer" if final else "progress", tid, **extra)
+                    self.reply(text + self._suffix(r.get("perception"), text), "answer" if final else "progress", tid, **extra)
                     if then:
                         then(True, "")
                 except Exception as e:

@@ -47,6 +47,7 @@ def make_system() -> Iterator:
         rec = Recorder(system)
         made.append(system)
         system.start()
+        assert client.wait_ready(timeout=120), "perception never processed a camera frame"
         return system, client, rec
 
     yield factory

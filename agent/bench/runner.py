@@ -88,6 +88,7 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     out: dict = {"id": ep.id, "level": ep.level, "scene": ep.scene}
     turns, timed_out = [], False
     try:
+        client.wait_ready(timeout=120.0)
         t_end = system.bus.now() + ep.time_limit
         for u in ep.turns:
             client.send(u)

@@ -200,3 +200,8 @@ THANKS = {"thanks", "thank", "cheers", "appreciate", "appreciated", "great", "aw
           "nice", "cool", "wonderful"}
 QUESTION_WORDS = {"what", "who", "why", "how", "when", "which", "whose", "whom", "is", "are", "do",
                   "does", "did", "can", "could", "would", "will", "should", "tell", "explain"}
+
+# Words the robot understands but does not go looking for on its own: living things
+# move (a map search is no use), toys of fantasy creatures are not building contents,
+# and structure is everywhere. "go to the unicorn" then asks instead of exploring.
+UNSEARCHABLE = {"unicorn", "person", "man", "woman", "child", "kid", "cat", "dog", "robot", "wall"}

@@ -107,12 +107,12 @@ def _rot_z(yaw: float) -> np.ndarray:
 
 
 def box_centre_known_size(cloud: MaskCloud, size, yaw: float, cam_pos: np.ndarray,
-                          tol: float = 0.02) -> tuple[np.ndarray, float]:
+                          tol: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
     """Centre of a box of known size and yaw from its visible surface points.
 
     Along each box axis the face toward the camera is seen at its true coordinate, so the
     centre is that extreme plus/minus half the size; extremes cut by the border or an
-    occluder are not trusted. Returns (centre, quality in [0, 1]).
+    occluder are not trusted. Returns (centre, per-axis quality of the box axes in [0, 1]).
     """
     size = np.asarray(size, float)
     r = _rot_z(yaw)
@@ -120,7 +120,7 @@ def box_centre_known_size(cloud: MaskCloud, size, yaw: float, cam_pos: np.ndarra
     c = cam_pos @ r
     lo, hi = p.min(axis=0), p.max(axis=0)
     centre = np.zeros(3)
-    good = 0
+    good = np.zeros(3)
     for a in range(3):
         near_lo = p[:, a] <= lo[a] + tol
         near_hi = p[:, a] >= hi[a] - tol
@@ -135,10 +135,10 @@ def box_centre_known_size(cloud: MaskCloud, size, yaw: float, cam_pos: np.ndarra
             choice = [v for v, ok in ((c_lo, lo_ok), (c_hi, hi_ok)) if ok]
         if choice:
             centre[a] = float(np.mean(choice))
-            good += 1
+            good[a] = 1.0 if len(choice) == 1 or abs(choice[0] - choice[1]) < 2 * tol else 0.3
         else:  # both ends cut: the visible middle is the best guess
             centre[a] = 0.5 * (lo[a] + hi[a])
-    return r @ centre, good / 3.0
+    return r @ centre, good
 
 
 def aabb(pts: np.ndarray, lo_pct: float = 1.0, hi_pct: float = 99.0) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,201 @@
+"""VLMNode: the robot's eyes — pairs RGB-D frames by stamp, perceives, localises, remembers, describes."""
+from __future__ import annotations
+
+import json
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from agent.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS
+from agent.msgs import CameraInfo, Image, String, TFMessage, image_from_array, image_to_array, json_msg, stamp
+from agent.node import Node
+from vlmnode.backends import make_backend
+from vlmnode.config import VlmConfig
+from vlmnode.describe import describe
+from vlmnode.draw import annotate, png_b64
+from vlmnode.frame import Frame
+from vlmnode.memory import ObjectMemory
+from vlmnode.pipeline import FrameResult, Pipeline
+from vlmnode.tf_buffer import TFBuffer
+
+CAMERA_FRAME = "camera_link"
+
+
+class VLMNode(Node):
+    """Subscribes to camera, depth, camera_info and TF (and the oracle's segmentation and metadata);
+    publishes /vlm/objects, /vlm/detections, /vlm/annotated, /vlm/request_scan; serves /vlm/describe."""
+
+    def __init__(self, bus, cfg: VlmConfig | None = None):
+        super().__init__("vlm", bus)
+        self.cfg = (cfg or VlmConfig()).validate()
+        self.backend = make_backend(self.cfg.backend, self.cfg)
+        self.memory = ObjectMemory(self.cfg, self.cfg.memory_path)
+        self.pipeline = Pipeline(self.cfg, self.backend, self.memory)
+        self.tf = TFBuffer(self.cfg.tf_cache, self.cfg.tf_tolerance)
+        self.k: np.ndarray | None = None
+        self._pending: dict[float, dict[str, Any]] = {}
+        self._last_processed = -math.inf
+        self._last_save = -math.inf
+        self._last_scan: dict[str, float] = {}
+        self._warned: dict[str, float] = {}
+        self.frames_processed = 0
+        self.last: FrameResult | None = None
+        self.last_frame: Frame | None = None
+        self.last_robot: tuple[float, float, float] | None = None
+        self.last_annotated: np.ndarray | None = None
+
+        self.pub_objects = self.create_publisher(String, "/vlm/objects", LATCHED_QOS)
+        self.pub_dets = self.create_publisher(String, "/vlm/detections", DEFAULT_QOS)
+        self.pub_annot = self.create_publisher(Image, "/vlm/annotated", SENSOR_QOS)
+        self.pub_scan = self.create_publisher(String, "/vlm/request_scan", DEFAULT_QOS)
+        self.create_subscription(Image, "/camera/color/image_raw", lambda m: self._on_image("rgb", m), SENSOR_QOS)
+        self.create_subscription(Image, "/camera/depth/image_raw", lambda m: self._on_image("depth", m), SENSOR_QOS)
+        self.create_subscription(CameraInfo, "/camera/color/camera_info", self._on_info, SENSOR_QOS)
+        self.create_subscription(TFMessage, "/tf", self._on_tf, DEFAULT_QOS)
+        self.needed = ("rgb", "depth") + (("seg",) if self.backend.needs_segmentation else ())
+        if self.backend.needs_segmentation:
+            self.create_subscription(Image, "/camera/segmentation/image_raw", lambda m: self._on_image("seg", m),
+                                     SENSOR_QOS)
+            self.create_subscription(String, "/sim/objects", self._on_sim_objects, LATCHED_QOS)
+        self.create_service("/vlm/describe", self._describe)
+        if self.memory.objects:
+            self.pub_objects.publish(json_msg(self.memory.to_json()))
+
+    # ------------------------------------------------------------ inputs
+    def _warn(self, key: str, msg: str, *args) -> None:
+        """Log a bad-input warning at most once per 5 s of wall time per kind."""
+        now = time.monotonic()
+        if now - self._warned.get(key, -1e9) > 5.0:
+            self._warned[key] = now
+            self.log.warning(msg, *args)
+
+    def _on_info(self, msg: CameraInfo) -> None:
+        k = np.asarray(msg.k, float)
+        if k.size != 9 or not np.all(np.isfinite(k)) or k[0] <= 0 or k[4] <= 0:
+            self._warn("info", "ignoring camera_info with unusable K %s", list(msg.k))
+            return
+        self.k = k.reshape(3, 3)
+        self._try_process()
+
+    def _on_tf(self, msg: TFMessage) -> None:
+        try:
+            self.tf.add_message(msg)
+        except (AttributeError, TypeError, ValueError) as e:
+            self._warn("tf", "ignoring malformed /tf message: %s", e)
+            return
+        self._try_process()
+
+    def _on_sim_objects(self, msg: String) -> None:
+        try:
+            doc = json.loads(msg.data)
+            objs = doc["objects"] if isinstance(doc, dict) else doc
+            self.backend.set_scene_objects(list(objs))
+        except (ValueError, KeyError, TypeError) as e:
+            self._warn("simobj", "ignoring unusable /sim/objects: %s", e)
+
+    def _on_image(self, kind: str, msg: Image) -> None:
+        want = {"rgb": ("rgb8",), "depth": ("32FC1",), "seg": ("32SC1",)}[kind]
+        if msg.encoding not in want:
+            self._warn(kind + "enc", "ignoring %s image with encoding %r (want %s)", kind, msg.encoding, want[0])
+            return
+        try:
+            arr = image_to_array(msg)
+        except ValueError as e:
+            self._warn(kind + "arr", "ignoring malformed %s image: %s", kind, e)
+            return
+        t = round(msg.header.stamp.to_sec(), 6)
+        self._pending.setdefault(t, {})[kind] = arr
+        newest = max(self._pending)
+        for old in [s for s in self._pending if s < newest - self.cfg.frame_wait]:
+            del self._pending[old]
+        self._try_process()
+
+    # ------------------------------------------------------------ processing
+    def _try_process(self) -> None:
+        if self.k is None:
+            return
+        ready = sorted((t for t, p in self._pending.items() if all(k in p for k in self.needed)), reverse=True)
+        for t in ready:
+            try:
+                t_map_cam = self.tf.lookup("map", CAMERA_FRAME, t)
+            except LookupError:
+                continue  # TF for this stamp not here yet; retried on the next /tf
+            imgs = self._pending.pop(t)
+            for older in [s for s in self._pending if s <= t]:
+                del self._pending[older]
+            if t - self._last_processed < self.cfg.min_frame_period - 1e-9:
+                return
+            self._last_processed = t
+            frame = Frame(stamp=t, rgb=imgs["rgb"], depth=np.asarray(imgs["depth"], np.float32), k=self.k,
+                          t_map_cam=t_map_cam, seg=imgs.get("seg"))
+            self._process(frame)
+            return
+
+    def _process(self, frame: Frame) -> None:
+        try:
+            res = self.pipeline.run(frame)
+        except ValueError as e:
+            self._warn("frame", "frame at t=%.3f not processed: %s", frame.stamp, e)
+            return
+        self.frames_processed += 1
+        self.last, self.last_frame = res, frame
+        try:
+            t_map_base = self.tf.lookup("map", "base_link", frame.stamp)
+            self.last_robot = (float(t_map_base[0, 3]), float(t_map_base[1, 3]),
+                               math.atan2(t_map_base[1, 0], t_map_base[0, 0]))
+        except LookupError:
+            c = frame.t_map_cam
+            self.last_robot = (float(c[0, 3]), float(c[1, 3]), math.atan2(c[1, 2], c[0, 2]))
+        hdr = stamp(frame.stamp, CAMERA_FRAME)
+        self.pub_objects.publish(json_msg(self.memory.to_json()))
+        self.pub_dets.publish(json_msg({"stamp": frame.stamp, "perception": self.backend.perception,
+                                        "objects": res.current_objects()}))
+        self.last_annotated = annotate(frame.rgb, res.detections)
+        self.pub_annot.publish(image_from_array(self.last_annotated, "rgb8", hdr))
+        for oid, jump in res.update.jumps:
+            if frame.stamp - self._last_scan.get(oid, -math.inf) >= self.cfg.scan_cooldown:
+                self._last_scan[oid] = frame.stamp
+                self.pub_scan.publish(json_msg({"object_id": oid, "reason": (
+                    f"projected position jumped {jump:.2f} m between frames (> {self.cfg.instability_eps} m)"),
+                    "jump": round(jump, 3), "stamp": frame.stamp}))
+        if self.cfg.memory_path and self.memory.dirty and frame.stamp - self._last_save >= self.cfg.save_period:
+            self._save()
+            self._last_save = frame.stamp
+
+    def _save(self) -> None:
+        try:
+            self.memory.save()
+        except OSError as e:
+            self._warn("save", "object memory not saved to %s: %s", self.cfg.memory_path, e)
+
+    # ------------------------------------------------------------ describe
+    def current_view(self) -> list[dict]:
+        """Verified objects of the latest frame (with memory geometry) for answers."""
+        if self.last is None:
+            return []
+        out = []
+        for d in self.last.current_objects():
+            m = self.memory.objects.get(d["id"])
+            if m is not None:
+                d = dict(d, position=[float(v) for v in m.position], size=[float(v) for v in m.size], yaw=m.yaw)
+            out.append(d)
+        return out
+
+    def _describe(self, req: Any = None) -> dict:
+        """/vlm/describe: a sentence about the current view, its objects and the annotated image."""
+        if self.last is None or self.last_frame is None:
+            return {"text": "I have not received a camera image yet.", "objects": [],
+                    "perception": self.backend.perception, "image_png_b64": ""}
+        objs = self.current_view()
+        verified = [o for o in objs if not o["uncertain"]]
+        text = describe(verified, self.last_robot, n_uncertain=len(objs) - len(verified))
+        text += f" (perception: {self.backend.perception})"
+        return {"text": text, "objects": objs, "perception": self.backend.perception,
+                "image_png_b64": png_b64(self.last_annotated), "stamp": self.last_frame.stamp}
+
+    def destroy(self) -> None:
+        if self.cfg.memory_path and self.memory.dirty:
+            self._save()
+        super().destroy()

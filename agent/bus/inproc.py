@@ -172,7 +172,11 @@ class InProcBus(Bus):
 
     def spin_until(self, predicate: Callable[[], bool], timeout: float = 60.0,
                    wall_timeout: float = 600.0) -> bool:
-        """Spin on the calling thread until ``predicate()`` or ``timeout`` s of bus time."""
+        """Spin on the calling thread until ``predicate()`` or ``timeout`` s of bus time.
+
+        Bus time advances only through timers: with no timer running (no SimNode),
+        only ``wall_timeout`` ends the wait.
+        """
         t_end = self._now + timeout
         w_end = time.monotonic() + wall_timeout
         self._bus_thread_id = threading.get_ident()

@@ -18,6 +18,8 @@ class PageConfig:
     max_entries: int = 300              # conversation entries kept (oldest dropped)
     max_choices: int = 6                # clarification choice buttons
     max_message_chars: int = 2000       # longer user messages are refused
+    cache_clean_s: float = 60.0         # s between sweeps of gradio's file cache (live images land there)
+    cache_max_age_s: float = 600.0      # s: cached images older than this are deleted
     title: str = "nacbot"
 
     @staticmethod

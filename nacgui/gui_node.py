@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from agent.bus import LATCHED_QOS, SENSOR_QOS
-from agent.msgs import (Bool, Header, Image, OccupancyGrid, Odometry, Path, Point, Pose,
+from agent.msgs import (Bool, Image, OccupancyGrid, Odometry, Path, Point, Pose,
                         PoseStamped, Quaternion, String, image_to_array, stamp)
 from agent.node import Node
 from nacgui.config import PageConfig
@@ -54,6 +54,19 @@ def decode_png_b64(data: str) -> np.ndarray | None:
             return np.asarray(im.convert("RGB"))
     except Exception:
         return None
+
+
+def choice_labels(choices: Any) -> list[str]:
+    """Button labels for a clarify reply's choices (strings, or dicts with label/text/id)."""
+    if not isinstance(choices, list):
+        return []
+    out = []
+    for c in choices:
+        if isinstance(c, dict):
+            c = c.get("label") or c.get("text") or c.get("id")
+        if c is not None and str(c).strip():
+            out.append(str(c).strip())
+    return out
 
 
 @dataclass
@@ -227,7 +240,7 @@ class GuiNode(Node):
                 self.cond.notify_all()
             else:
                 src = d.get("sources") or []
-                choices = [str(c) for c in (d.get("choices") or [])] if isinstance(d.get("choices"), list) else []
+                choices = choice_labels(d.get("choices"))
                 entry = Entry("assistant", text, kind, tid, sources=src if isinstance(src, list) else [src],
                               choices=choices)
                 img = d.get("image")
@@ -340,6 +353,3 @@ class GuiNode(Node):
         """(version, entries copy, open choices) for rendering."""
         with self.cond:
             return self.version, list(self.entries), list(self.choices)
-
-    def header(self) -> Header:
-        return stamp(self.now(), "map")

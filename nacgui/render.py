@@ -67,19 +67,59 @@ class MapView:
         return m / self.resolution * self.scale
 
 
-def map_view(grid: OccupancyGrid, max_px: int) -> MapView:
-    """Choose the view so the longest side of the grid fills `max_px` pixels."""
+def map_view(grid: OccupancyGrid, max_px: int, crop: tuple[int, int, int, int] | None = None) -> MapView:
+    """Choose the view so the longest side of the (cropped) grid fills `max_px` pixels.
+
+    `crop` = (col0, row0, cols, rows) in cells; None shows the whole grid.
+    """
     info = grid.info
-    w, h = int(info.width), int(info.height)
+    col0, row0, w, h = crop or (0, 0, int(info.width), int(info.height))
+    res = float(info.resolution)
     scale = max_px / max(w, h, 1)
-    return MapView(float(info.origin.position.x), float(info.origin.position.y), float(info.resolution), w, h, scale)
+    return MapView(float(info.origin.position.x) + col0 * res, float(info.origin.position.y) + row0 * res,
+                   res, w, h, scale)
 
 
-def grid_rgb(grid: OccupancyGrid) -> np.ndarray:
-    """(rows, cols, 3) image of the grid, row 0 at the top = northmost row."""
+def grid_rgb(grid: OccupancyGrid, crop: tuple[int, int, int, int] | None = None) -> np.ndarray:
+    """(rows, cols, 3) image of the (cropped) grid, row 0 at the top = northmost row."""
     w, h = int(grid.info.width), int(grid.info.height)
-    vals = np.clip(np.asarray(grid.data, dtype=np.int16).reshape(h, w), -1, 100) + 1
-    return _LUT[vals][::-1]
+    vals = np.asarray(grid.data, dtype=np.int16).reshape(h, w)
+    if crop is not None:
+        c0, r0, cw, ch = crop
+        vals = vals[r0:r0 + ch, c0:c0 + cw]
+    return _LUT[np.clip(vals, -1, 100) + 1][::-1]
+
+
+def known_crop(grid: OccupancyGrid, points: Sequence[tuple[float, float]], margin_m: float = 1.0,
+               step_m: float = 1.0) -> tuple[int, int, int, int]:
+    """The part of the grid worth showing: known cells and the given points, plus a margin.
+
+    Bounds snap to `step_m` so the view does not jitter as the robot moves.
+    """
+    info = grid.info
+    w, h, res = int(info.width), int(info.height), float(info.resolution)
+    ox, oy = float(info.origin.position.x), float(info.origin.position.y)
+    vals = np.asarray(grid.data).reshape(h, w)
+    rows, cols = np.nonzero(vals >= 0)
+    if cols.size:
+        c_lo, c_hi, r_lo, r_hi = float(cols.min()), float(cols.max()), float(rows.min()), float(rows.max())
+    else:
+        c_lo = r_lo = math.inf
+        c_hi = r_hi = -math.inf
+    for x, y in points:
+        if math.isfinite(x) and math.isfinite(y):
+            c, r = (x - ox) / res, (y - oy) / res
+            c_lo, c_hi, r_lo, r_hi = min(c_lo, c), max(c_hi, c), min(r_lo, r), max(r_hi, r)
+    if not math.isfinite(c_lo):
+        return (0, 0, w, h)
+    step, m = max(1.0, step_m / res), margin_m / res
+    c0 = max(0, int(math.floor((c_lo - m) / step) * step))
+    r0 = max(0, int(math.floor((r_lo - m) / step) * step))
+    c1 = min(w, int(math.ceil((c_hi + m + 1) / step) * step))
+    r1 = min(h, int(math.ceil((r_hi + m + 1) / step) * step))
+    if c1 <= c0 or r1 <= r0:
+        return (0, 0, w, h)
+    return (c0, r0, c1 - c0, r1 - r0)
 
 
 def _label(draw: ImageDraw.ImageDraw, xy: tuple[float, float], text: str, fill: tuple[int, int, int],
@@ -92,7 +132,7 @@ def _label(draw: ImageDraw.ImageDraw, xy: tuple[float, float], text: str, fill: 
 
 def render_map(grid: OccupancyGrid | None, pose: Sequence[float] | None, plan: Sequence[tuple[float, float]],
                objects: Sequence[dict], goal: Sequence[float] | None, max_px: int = 520,
-               estopped: bool = False) -> tuple[np.ndarray, MapView | None]:
+               estopped: bool = False, crop_known: bool = True) -> tuple[np.ndarray, MapView | None]:
     """The live map as an RGB array, with the view that maps clicks back to metres."""
     if grid is None:
         img = PILImage.new("RGB", (max_px, max_px * 2 // 3), UNKNOWN_RGB)
@@ -102,8 +142,18 @@ def render_map(grid: OccupancyGrid | None, pose: Sequence[float] | None, plan: S
             msg += f"\nrobot at x={pose[0]:.2f} m, y={pose[1]:.2f} m"
         d.multiline_text((20, 20), msg, fill=(40, 40, 40), font=_font(18))
         return np.asarray(img), None
-    view = map_view(grid, max_px)
-    img = PILImage.fromarray(np.ascontiguousarray(grid_rgb(grid))).resize(view.size, PILImage.NEAREST)
+    pts = list(plan)
+    if pose is not None:
+        pts.append((float(pose[0]), float(pose[1])))
+    for o in objects:
+        pos = o.get("position")
+        if isinstance(pos, (list, tuple)) and len(pos) >= 2 and all(isinstance(v, (int, float)) for v in pos[:2]):
+            pts.append((float(pos[0]), float(pos[1])))
+    if goal is not None and len(goal) >= 2:
+        pts.append((float(goal[0]), float(goal[1])))
+    crop = known_crop(grid, pts) if crop_known else None
+    view = map_view(grid, max_px, crop)
+    img = PILImage.fromarray(np.ascontiguousarray(grid_rgb(grid, crop))).resize(view.size, PILImage.NEAREST)
     d = ImageDraw.Draw(img)
     font = _font(13)
     if len(plan) >= 2:

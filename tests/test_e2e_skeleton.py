@@ -37,8 +37,12 @@ def test_go_to_red_box_succeeds_without_collision(make_system):
 def test_what_do_you_see_names_exactly_the_visible_objects(make_system):
     system, client, rec = make_system()
     world = system.sim.world
-    _, _, seg = world.render()
-    seg_to_obj = {o["seg_id"]: o for o in world.sim_objects()}
+    from sim.groundtruth import seg_to_object
+    from vlmnode.config import VlmConfig
+    _, depth, seg = world.render()
+    seg = np.where((depth > 0) & (depth <= VlmConfig().max_depth), seg, 0)  # the sensing range
+    by_id = {o["id"]: o for o in _scene_objects(system)}
+    seg_to_obj = {s: by_id[i] for s, i in seg_to_object(world.scene).items() if i in by_id}
     ids, counts = np.unique(seg[seg > 0], return_counts=True)
     min_px = 0.002 * seg.size
     visible = {seg_to_obj[i]["category"] for i, c in zip(ids, counts) if c >= min_px and i in seg_to_obj}

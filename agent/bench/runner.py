@@ -184,16 +184,18 @@ def _failure_reason(m: dict, last: Any, timed_out: bool, tracker: Tracker) -> st
 
 def _chair(world: Any, text: str) -> dict:
     """CHAIR-i and recall of a describe answer against the current ground-truth view."""
+    import numpy as np
+    from sim.groundtruth import seg_to_object
     _, _, seg = world.render()
     scene = world.scene
-    seg_map = world.seg_to_object() if hasattr(world, "seg_to_object") else {}
+    seg_map = seg_to_object(scene)
+    by_id = {o.id: o for o in scene.objects}
     visible = set()
-    import numpy as np
     ids, counts = np.unique(seg[seg > 0], return_counts=True)
     for i, c in zip(ids, counts):
         oid = seg_map.get(int(i))
-        if oid and c >= 0.002 * seg.size:
-            visible.add(next(o.category for o in scene.objects if o.id == oid))
+        if oid in by_id and c >= 0.002 * seg.size:
+            visible.add(by_id[oid].category)
     words = _words(text)
     cats = {o.category for o in scene.objects}
     named = {c for c in cats if c in words or c + "s" in words or c + "es" in words}

@@ -52,6 +52,8 @@ class RobotClient(Node):
         self.pose: list[float] = [0.0, 0.0, 0.0]       # ground truth when the sim offers it
         self.odom_pose: list[float] = [0.0, 0.0, 0.0]
         self._have_truth = False
+        self._seen_tids: set[str] = set()
+        self._old_tids: set[str] = set()
         self.text_pub = self.create_publisher(String, "/nac/user_text")
         self.estop_pub = self.create_publisher(Bool, "/estop")
         self.create_subscription(String, "/nac/reply", self._on_reply)
@@ -74,8 +76,12 @@ class RobotClient(Node):
             d = {"text": str(msg.data), "kind": "error"}
         with self._lock:
             self.replies.append(d)
+            tid = d.get("task_id")
+            old = tid is not None and tid in self._old_tids
+            if tid is not None:
+                self._seen_tids.add(tid)
             t = self._turn
-            if t is not None and not self._final:
+            if t is not None and not self._final and not old:
                 t.replies.append(d)
                 if t.latency_ms["reply"] is None:
                     t.latency_ms["reply"] = self._ms()
@@ -151,6 +157,7 @@ class RobotClient(Node):
     def send(self, utterance: str) -> None:
         """Start a turn (non-blocking); `wait()` collects it."""
         with self._lock:
+            self._old_tids = set(self._seen_tids)  # replies of earlier turns (e.g. a preempted task's result)
             self._turn = TurnResult(utterance=utterance)
             self._final = False
             self._t0 = time.monotonic()

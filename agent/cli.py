@@ -60,6 +60,9 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("--llm", default="rules", choices=["rules", "openai", "llamacpp"])
     pa.add_argument("utterance", nargs="*")
 
+    rec = sub.add_parser("record", help="record all topics of a running ROS 2 robot to MCAP")
+    rec.add_argument("rest", nargs=argparse.REMAINDER, help="FILE.mcap [--duration S] (see python -m agent.record -h)")
+
     sub.add_parser("scenes", help="list scene names")
     s = sub.add_parser("scene", help="scene commands")
     ssub = s.add_subparsers(dest="scene_cmd", required=True)
@@ -157,7 +160,12 @@ def cmd_run(args: argparse.Namespace) -> int:
         auth = _auth(os.environ["NACBOT_AUTH"])
     system = System(_system_config(args, realtime=1.0)).build()
     done = install_signal_handlers(system)
+    recorder = None
     try:
+        if args.record:
+            from agent.record.config import RecordConfig
+            from agent.record.recorder import McapRecorder
+            recorder = McapRecorder(system.bus, RecordConfig(path=args.record), namespace=args.namespace)
         from nacgui.app import launch
         system.start()
         launch(system, GuiConfig(host=args.host, port=args.port, auth=auth))
@@ -165,8 +173,17 @@ def cmd_run(args: argparse.Namespace) -> int:
         while not done.wait(0.5):
             pass
     finally:
+        if recorder is not None:
+            counts = recorder.close()
+            print(f"nacbot: recorded {sum(counts.values())} messages on {len(counts)} topics to {args.record}",
+                  file=sys.stderr)
         system.shutdown()
     return 0
+
+
+def cmd_record(args: argparse.Namespace) -> int:
+    from agent.record.__main__ import main as record_main
+    return int(record_main(args.rest) or 0)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -179,7 +196,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     level = [logging.WARNING, logging.INFO, logging.DEBUG][min(args.verbose, 2)]
     logging.basicConfig(level=level, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     handlers = {"run": cmd_run, "chat": cmd_chat, "parse": cmd_parse, "scenes": cmd_scenes,
-                "scene": cmd_scene_show, "bench": cmd_bench}
+                "scene": cmd_scene_show, "bench": cmd_bench, "record": cmd_record}
     try:
         return handlers[args.cmd](args)
     except KeyboardInterrupt:

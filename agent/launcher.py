@@ -35,8 +35,10 @@ def _override(cfg: Any, overrides: dict) -> Any:
 class System:
     """The running robot: bus + SimNode + VLMNode + TEN + LLMNode (+ RAG knowledge)."""
 
-    def __init__(self, cfg: SystemConfig | None = None):
+    def __init__(self, cfg: SystemConfig | None = None, world: Any = None):
+        """``world``: an existing sim World to reuse (benchmarks: skips scene build and shader compile)."""
         self.cfg = cfg or SystemConfig()
+        self._borrowed_world = world
         self.nodes: list[Any] = []
         self.bus = None
         self.sim = None
@@ -45,8 +47,9 @@ class System:
     def build(self) -> "System":
         """Create the bus and all nodes; raises before anything starts on bad config."""
         from sim.scene import load_scene  # validate the scene first: nothing half-built
-        scene = load_scene(self.cfg.scene)
-        kwargs = {"realtime_factor": self.cfg.realtime_factor} if self.cfg.bus == "inproc" else {}
+        scene = self._borrowed_world.scene if self._borrowed_world is not None else load_scene(self.cfg.scene)
+        kwargs = ({"realtime_factor": self.cfg.realtime_factor} if self.cfg.bus == "inproc"
+                  else {"namespace": self.cfg.namespace})
         self.bus = make_bus(self.cfg.bus, **kwargs)
         try:
             from sim.node import SimNode
@@ -57,7 +60,7 @@ class System:
             from agent.llm.config import LlmConfig
             from agent.llmnode import LLMNode
 
-            self.sim = SimNode(self.bus, scene, start=self.cfg.start)
+            self.sim = SimNode(self.bus, scene, start=self.cfg.start, world=self._borrowed_world)
             self.nodes.append(self.sim)
             vcfg = _override(VlmConfig(backend=self.cfg.perception), self.cfg.vlm_overrides)
             if self.cfg.memory_dir:
@@ -114,7 +117,7 @@ class System:
                 log.exception("error destroying %s", getattr(node, "name", node))
         if self.bus is not None:
             self.bus.shutdown()
-        if self.sim is not None and hasattr(self.sim, "world"):
+        if self.sim is not None and hasattr(self.sim, "world") and self._borrowed_world is None:
             try:
                 self.sim.world.close()
             except Exception:

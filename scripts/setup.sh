@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Idempotent set-up for nacbot: Debian packages for CPU rendering (and the browser
 # for tests), a virtualenv in .venv with the pinned Python packages. Safe to re-run.
-# Usage: scripts/setup.sh [--test]   (--test also installs Chromium + ChromeDriver)
+# Usage: scripts/setup.sh [--test]   (--test also installs Chromium + ChromeDriver and the ros extra)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 want_test=0
-[ "${1:-}" = "--test" ] && want_test=1
+extras="test"
+[ "${1:-}" = "--test" ] && want_test=1 && extras="test,ros"   # tests also cover the optional ROS 2 extra
+[ -n "${NACBOT_EXTRAS:-}" ] && extras="$extras,$NACBOT_EXTRAS"  # e.g. NACBOT_EXTRAS=ros for --bus ros2
 
 SUDO=""
 if [ "$(id -u)" != 0 ]; then
@@ -48,11 +50,11 @@ fi
 
 # Python packages: re-installed only when pyproject.toml changes.
 stamp=.venv/.nacbot-installed
-hash=$(sha256sum pyproject.toml | cut -d' ' -f1)
+hash="$(sha256sum pyproject.toml | cut -d' ' -f1)-$extras"
 if [ ! -x .venv/bin/python ] || [ "$(cat "$stamp" 2>/dev/null)" != "$hash" ]; then
   echo "nacbot setup: installing pinned Python packages into .venv (torch, SAPIEN, gradio, FAISS, ...; first run takes several minutes)"
   [ -x .venv/bin/python ] || python3.11 -m venv .venv 2>/dev/null || python3 -m venv .venv
   .venv/bin/python -m pip install -q --upgrade "pip>=24" >/dev/null
-  .venv/bin/python -m pip install -q -e ".[test]"
+  .venv/bin/python -m pip install -q -e ".[$extras]"
   echo "$hash" > "$stamp"
 fi

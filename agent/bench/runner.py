@@ -24,6 +24,7 @@ class RunOptions:
     wall_timeout: float = 900.0        # s wall per episode, a safety net
     perception: str = "oracle"
     llm: str = "rules"
+    reuse_world: bool = True           # one SAPIEN world per scene per process, teleported per episode
     ten_overrides: dict = field(default_factory=dict)
     vlm_overrides: dict = field(default_factory=dict)
 
@@ -70,6 +71,20 @@ def _words(text: str) -> set[str]:
     return set(re.findall(r"[a-z]+", text.lower()))
 
 
+_WORLDS: dict[str, Any] = {}  # scene name -> World, reused across episodes in this process
+
+
+def _world_for(scene_name: str, start: list[float] | None) -> Any:
+    """A cached SAPIEN world for the scene, teleported to the start pose (or the scene's)."""
+    from sim.world import World
+    from sim.scene import load_scene
+    w = _WORLDS.get(scene_name)
+    if w is None:
+        w = _WORLDS[scene_name] = World(load_scene(scene_name))
+    w.set_pose(*(start if start else w.scene.start))
+    return w
+
+
 def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     """Run ``ep`` in a fresh system; returns the per-episode metrics dict."""
     from agent.client import RobotClient
@@ -81,7 +96,8 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
                                  realtime_factor=None, controller=opts.controller,
                                  perception=opts.perception, llm=opts.llm,
                                  ten_overrides=dict(opts.ten_overrides),
-                                 vlm_overrides=dict(opts.vlm_overrides))).build()
+                                 vlm_overrides=dict(opts.vlm_overrides)),
+                    world=_world_for(ep.scene, ep.start) if opts.reuse_world else None).build()
     client = RobotClient(system.bus, name="bench_client")
     tracker = Tracker(system.bus)
     system.start()

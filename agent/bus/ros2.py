@@ -1,0 +1,452 @@
+"""ROS 2 bus backend: every nacbot Node becomes an rclpy node on a real DDS graph.
+
+Topics use the standard message types of DESIGN §2 (converted by field name in
+:mod:`agent.bus.ros_convert`), QoS as ROS drivers set it. One
+``SingleThreadedExecutor`` thread runs every callback, one at a time, as on the
+in-process bus. Services between nacbot nodes are JSON over two std_msgs/String
+topics (``NAME/_request``, ``NAME/_response``) so no custom .srv package is
+needed; a call to a service of the same process skips DDS. Timers run on the
+ROS clock (wall time: ``nacbot run --bus ros2`` is realtime); ``now()`` is that
+clock in seconds. Types whose Python package is missing (tf2_msgs on the PyPI
+repackaging) are delivered in-process and bridged to DDS by
+:mod:`agent.bus.ros_dds` when cyclonedds is there.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import re
+import sys
+import threading
+import time
+import uuid
+from collections import defaultdict, deque
+from concurrent.futures import Future
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import rclpy  # ImportError here makes make_bus say what to install
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from agent.bus import register_backend
+from agent.bus.base import DEFAULT_QOS, Bus, QoS, Subscription, Timer
+from agent.bus.ros_convert import BadMessage, InputLimits, from_ros, has_ros_class, ros_class, to_ros
+from agent.msgs import String
+
+log = logging.getLogger("nacbot.bus.ros2")
+
+# Publishers of these topics are best-effort / latched in nacbot (DESIGN §2); a subscriber
+# asking for more would not match them on DDS, so subscriptions are adapted to them.
+SENSOR_TOPICS = {"/scan", "/camera/color/image_raw", "/camera/depth/image_raw", "/camera/color/camera_info",
+                 "/camera/segmentation/image_raw", "/vlm/annotated"}
+LATCHED_TOPICS = {"/map", "/vlm/objects", "/sim/objects"}
+
+
+@dataclass
+class Ros2Config:
+    """Settings of the ROS 2 backend (defaults fit `nacbot run --bus ros2`)."""
+    namespace: str = ""                 # prefix for every topic, e.g. "robot1" -> /robot1/cmd_vel
+    node_name: str = "nacbot"           # rclpy node for interfaces no nacbot Node owns
+    domain_id: int | None = None        # None = ROS_DOMAIN_ID or 0
+    service_timeout: float = 10.0       # s wall, to find a remote service and get its answer
+    limits: InputLimits = field(default_factory=InputLimits)
+    max_string_len: dict[str, int] = field(default_factory=lambda: {"/nac/user_text": 4000})  # chars
+    max_inbound_hz: dict[str, float] = field(default_factory=lambda: {  # Hz, token bucket per topic
+        "/nac/user_text": 5.0, "/goal_pose": 5.0, "/llm/directive": 20.0})
+    burst: int = 5                      # messages a rate-limited topic may send at once
+
+
+def _qos_profile(qos: QoS) -> QoSProfile:
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=max(1, qos.depth),
+                      reliability=ReliabilityPolicy.RELIABLE if qos.reliable else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if qos.transient_local else DurabilityPolicy.VOLATILE)
+
+
+def _node_name(name: str) -> str:
+    n = re.sub(r"[^A-Za-z0-9_]", "_", name) or "node"
+    return n if not n[0].isdigit() else f"n_{n}"
+
+
+class _Bucket:
+    """Token bucket: ``rate`` messages per second, ``burst`` at once."""
+
+    def __init__(self, rate: float, burst: int):
+        self.rate, self.burst = rate, float(burst)
+        self.tokens, self.t = float(burst), time.monotonic()
+
+    def take(self) -> bool:
+        now = time.monotonic()
+        self.tokens = min(self.burst, self.tokens + (now - self.t) * self.rate)
+        self.t = now
+        if self.tokens >= 1.0:
+            self.tokens -= 1.0
+            return True
+        return False
+
+
+class _TimerHandle(Timer):
+    def __init__(self, period: float, callback: Callable[[], None]):
+        super().__init__(period, callback)
+        self.ros_timer: Any = None
+
+    def cancel(self) -> None:
+        super().cancel()
+        if self.ros_timer is not None:
+            self.ros_timer.cancel()
+
+
+class Ros2Bus(Bus):
+    """The rclpy backend; construct through ``make_bus("ros2", namespace=...)``."""
+
+    def __init__(self, namespace: str = "", config: Ros2Config | None = None, **overrides: Any):
+        self.cfg = config or Ros2Config()
+        for k, v in overrides.items():
+            if not hasattr(self.cfg, k):
+                raise TypeError(f"unknown Ros2Bus option {k!r}; known: {sorted(vars(self.cfg))}")
+            setattr(self.cfg, k, v)
+        if namespace:
+            self.cfg.namespace = namespace
+        self.namespace = self.cfg.namespace.strip("/")
+        self.uid = uuid.uuid4().hex[:12]
+        self.context = rclpy.context.Context()
+        kw = {"domain_id": self.cfg.domain_id} if self.cfg.domain_id is not None else {}
+        rclpy.init(context=self.context, **kw)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self._nodes: dict[str, Any] = {}
+        self.node = self._ros_node(self.cfg.node_name)
+        self._lock = threading.RLock()
+        self._soon: deque[Callable[[], None]] = deque()
+        self._guard = self.node.create_guard_condition(self._drain_soon)
+        self._pubs: dict[str, tuple[Any, type, QoS]] = {}
+        self._declared: dict[str, QoS] = {}
+        self._local_subs: dict[str, list[Subscription]] = defaultdict(list)  # types without rclpy classes
+        self._latched_local: dict[str, Any] = {}
+        self._services: dict[str, Callable[[Any], Any]] = {}
+        self._pending: dict[str, tuple[Future, str, float, str]] = {}  # id -> (future, name, deadline, payload)
+        self._resp_subs: set[str] = set()
+        self._buckets: dict[str, _Bucket] = {}
+        self._last_warn: dict[str, float] = {}
+        self.rejected: dict[str, int] = defaultdict(int)  # topic -> inbound messages dropped (tests, logs)
+        self.errors: list[tuple[str, BaseException]] = []
+        self._dds = None
+        self._thread: threading.Thread | None = None
+        self._running = False
+        self.node.create_timer(0.05, self._retry_calls)
+
+    # -------------------------------------------------------------- names
+    def full_name(self, topic: str) -> str:
+        """The DDS-graph name of a nacbot topic: the bus namespace applied once."""
+        t = "/" + topic.lstrip("/")
+        if self.namespace and not t.startswith(f"/{self.namespace}/"):
+            t = f"/{self.namespace}{t}"
+        return t
+
+    def _base_name(self, full: str) -> str:
+        p = f"/{self.namespace}/" if self.namespace else None
+        return "/" + full[len(p):] if p and full.startswith(p) else full
+
+    def _ros_node(self, name: str) -> Any:
+        name = _node_name(name)
+        if name not in self._nodes:
+            ns = f"/{self.namespace}" if self.namespace else ""
+            node = rclpy.create_node(name, namespace=ns, context=self.context,
+                                     start_parameter_services=False, enable_rosout=False)
+            self._nodes[name] = node
+            self.executor.add_node(node)
+        return self._nodes[name]
+
+    def _owner(self) -> Any:
+        """The rclpy node of the nacbot Node that is creating an interface (found on the stack)."""
+        f = sys._getframe(2)
+        for _ in range(6):
+            if f is None:
+                break
+            me = f.f_locals.get("self")
+            if me is not None and getattr(me, "bus", None) is self and isinstance(getattr(me, "name", None), str) \
+                    and hasattr(me, "create_subscription"):
+                return self._ros_node(me.name)
+            f = f.f_back
+        return self.node
+
+    # -------------------------------------------------------------- clock
+    def now(self) -> float:
+        return self.node.get_clock().now().nanoseconds * 1e-9
+
+    # -------------------------------------------------------------- topics
+    def declare_type(self, topic: str, msg_type: type, qos: QoS = DEFAULT_QOS) -> None:
+        full = self.full_name(topic)
+        with self._lock:
+            self._declared[full] = qos
+            if full not in self._pubs:
+                self._make_pub(full, msg_type, qos, self._owner())
+
+    def _make_pub(self, full: str, msg_type: type, qos: QoS, owner: Any) -> None:
+        if has_ros_class(msg_type.ros_type):
+            pub = owner.create_publisher(ros_class(msg_type.ros_type), full, _qos_profile(qos))
+        else:
+            pub = None
+            self._bridge().add_writer(full, msg_type, qos)
+        self._pubs[full] = (pub, msg_type, qos)
+
+    def publish(self, topic: str, msg: Any, qos: QoS = DEFAULT_QOS) -> None:
+        full = self.full_name(topic)
+        with self._lock:
+            if full not in self._pubs:
+                self._make_pub(full, type(msg), qos, self.node)
+            pub, _, pqos = self._pubs[full]
+            if pub is None:  # no rclpy class: deliver here, bridge to DDS
+                if pqos.transient_local:
+                    self._latched_local[full] = msg
+                for s in list(self._local_subs.get(full, ())):
+                    self.call_soon(lambda s=s: (not s.closed) and s.callback(msg))
+                self._bridge().write(full, msg)
+                return
+        pub.publish(to_ros(msg))
+
+    def _sub_qos(self, full: str, qos: QoS) -> QoS:
+        base = self._base_name(full)
+        decl = self._declared.get(full)
+        reliable = qos.reliable and not (base in SENSOR_TOPICS or (decl is not None and not decl.reliable))
+        latched = qos.transient_local and (base in LATCHED_TOPICS or (decl is not None and decl.transient_local))
+        return QoS(depth=qos.depth, reliable=reliable, transient_local=latched)
+
+    def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
+                  qos: QoS = DEFAULT_QOS) -> Subscription:
+        full = self.full_name(topic)
+        base = self._base_name(full)
+        limits = self.cfg.limits
+        if base in self.cfg.max_string_len:
+            limits = InputLimits(max_string_len=self.cfg.max_string_len[base], finite_scalars=limits.finite_scalars)
+        if not has_ros_class(msg_type.ros_type):
+            return self._subscribe_local(full, msg_type, callback)
+
+        def on_msg(ros_msg: Any) -> None:
+            if not self._admit(base):
+                return
+            try:
+                msg = from_ros(ros_msg, msg_type, limits)
+            except BadMessage as e:
+                self._reject(base, str(e))
+                return
+            self._run(lambda: callback(msg), f"{full} callback")
+
+        owner = self._owner()
+        with self._lock:
+            rsub = owner.create_subscription(ros_class(msg_type.ros_type), full, on_msg,
+                                             _qos_profile(self._sub_qos(full, qos)))
+
+        def close(_: Subscription) -> None:
+            try:
+                owner.destroy_subscription(rsub)
+            except Exception:  # already gone at shutdown
+                pass
+        return Subscription(full, callback, close)
+
+    def _subscribe_local(self, full: str, msg_type: type, callback: Callable[[Any], None]) -> Subscription:
+        sub = Subscription(full, callback, lambda s: self._local_subs[full].remove(s)
+                           if s in self._local_subs[full] else None)
+        with self._lock:
+            self._local_subs[full].append(sub)
+            if full in self._latched_local:
+                m = self._latched_local[full]
+                self.call_soon(lambda: (not sub.closed) and sub.callback(m))
+        self._bridge().add_reader(full, msg_type, lambda m: [self.call_soon(lambda s=s: (not s.closed) and s.callback(m))
+                                                              for s in list(self._local_subs[full])])
+        return sub
+
+    def _bridge(self) -> Any:
+        if self._dds is None:
+            from agent.bus.ros_dds import DdsBridge
+            self._dds = DdsBridge(self.cfg.domain_id)
+        return self._dds
+
+    def _admit(self, base: str) -> bool:
+        rate = self.cfg.max_inbound_hz.get(base)
+        if rate is None:
+            return True
+        b = self._buckets.setdefault(base, _Bucket(rate, self.cfg.burst))
+        if b.take():
+            return True
+        self._reject(base, f"more than {rate:g} messages/s")
+        return False
+
+    def _reject(self, base: str, reason: str) -> None:
+        self.rejected[base] += 1
+        now = time.monotonic()
+        if now - self._last_warn.get(base, 0.0) > 1.0:
+            self._last_warn[base] = now
+            log.warning("rejected message on %s: %s (%d rejected so far)", base, reason, self.rejected[base])
+
+    def _run(self, fn: Callable[[], None], what: str) -> None:
+        try:
+            fn()
+        except Exception as e:  # a failing callback never stops the bus
+            log.exception("callback failed in %s", what)
+            self.errors.append((what, e))
+
+    # -------------------------------------------------------------- timers, call_soon
+    def create_timer(self, period: float, callback: Callable[[], None]) -> Timer:
+        if not period > 0:
+            raise ValueError(f"timer period must be > 0 s, got {period}")
+        t = _TimerHandle(period, callback)
+        owner = self._owner()
+
+        def fire() -> None:
+            if not t.cancelled:
+                self._run(callback, getattr(callback, "__qualname__", "timer"))
+        with self._lock:
+            t.ros_timer = owner.create_timer(period, fire)
+        return t
+
+    def call_soon(self, fn: Callable[[], None]) -> None:
+        self._soon.append(fn)
+        self._guard.trigger()
+
+    def _drain_soon(self) -> None:
+        while self._soon:
+            fn = self._soon.popleft()
+            self._run(fn, getattr(fn, "__qualname__", "call_soon"))
+
+    # -------------------------------------------------------------- services (JSON over String topics)
+    def create_service(self, name: str, handler: Callable[[Any], Any]) -> None:
+        full = self.full_name(name)
+        with self._lock:
+            if full in self._services:
+                raise ValueError(f"service {name!r} already exists")
+            self._services[full] = handler
+            owner = self._owner()
+            resp_pub = owner.create_publisher(ros_class(String.ros_type), f"{full}/_response",
+                                              _qos_profile(QoS(depth=50, reliable=True, transient_local=True)))
+        std_string = ros_class(String.ros_type)
+
+        def on_request(ros_msg: Any) -> None:
+            try:
+                req = json.loads(ros_msg.data)
+                rid, caller, payload = str(req["id"]), req.get("bus"), req.get("request")
+            except (ValueError, KeyError, TypeError) as e:
+                self._reject(f"{full}/_request", f"malformed request ({e})")
+                return
+            if caller == self.uid:
+                return  # our own call, answered without DDS
+            try:
+                out = {"id": rid, "ok": True, "response": handler(payload)}
+            except Exception as e:
+                out = {"id": rid, "ok": False, "error": f"{type(e).__name__}: {e}"}
+            resp_pub.publish(std_string(data=json.dumps(out, default=_json_default)))
+
+        owner.create_subscription(std_string, f"{full}/_request", on_request,
+                                  _qos_profile(QoS(depth=100, reliable=True)))
+
+    def call_async(self, name: str, request: Any) -> Future:
+        full = self.full_name(name)
+        fut: Future = Future()
+        handler = self._services.get(full)
+        if handler is not None:
+            def run() -> None:
+                try:
+                    fut.set_result(handler(request))
+                except BaseException as e:  # handler errors go to the caller
+                    fut.set_exception(e)
+            self.call_soon(run)
+            return fut
+        rid = f"{self.uid}-{uuid.uuid4().hex[:8]}"
+        payload = json.dumps({"id": rid, "bus": self.uid, "request": request}, default=_json_default)
+        with self._lock:
+            self._ensure_client(full)
+            self._pending[rid] = (fut, full, time.monotonic() + self.cfg.service_timeout, payload)
+        self.call_soon(self._retry_calls)
+        return fut
+
+    def _ensure_client(self, full: str) -> None:
+        if full in self._resp_subs:
+            return
+        self._resp_subs.add(full)
+        std_string = ros_class(String.ros_type)
+        self._pubs[f"{full}/_request"] = (self.node.create_publisher(
+            std_string, f"{full}/_request", _qos_profile(QoS(depth=100, reliable=True))), String, DEFAULT_QOS)
+        self.node.create_subscription(std_string, f"{full}/_response", self._on_response,
+                                      _qos_profile(QoS(depth=50, reliable=True, transient_local=True)))
+
+    def _on_response(self, ros_msg: Any) -> None:
+        try:
+            d = json.loads(ros_msg.data)
+            entry = self._pending.pop(str(d["id"]), None)
+        except (ValueError, KeyError, TypeError):
+            return
+        if entry is None or entry[0].done():
+            return
+        if d.get("ok"):
+            entry[0].set_result(d.get("response"))
+        else:
+            entry[0].set_exception(RuntimeError(f"service {entry[1]} failed: {d.get('error')}"))
+
+    def _retry_calls(self) -> None:
+        """Send calls whose service has appeared; fail those past their deadline."""
+        now = time.monotonic()
+        for rid, (fut, full, deadline, payload) in list(self._pending.items()):
+            pub = self._pubs[f"{full}/_request"][0]
+            if payload and pub.get_subscription_count() > 0:
+                pub.publish(ros_class(String.ros_type)(data=payload))
+                self._pending[rid] = (fut, full, deadline, "")
+            elif now > deadline:
+                self._pending.pop(rid, None)
+                if not fut.done():
+                    what = "no service named" if payload else "no answer from service"
+                    fut.set_exception(LookupError(f"{what} {full!r} within {self.cfg.service_timeout:g} s"))
+
+    # -------------------------------------------------------------- executor
+    def spin(self) -> None:
+        self._running = True
+        try:
+            while self._running and self.context.ok():
+                self.executor.spin_once(timeout_sec=0.1)
+        except (ExternalShutdownException, KeyboardInterrupt):
+            pass
+
+    def spin_until(self, predicate: Callable[[], bool], timeout: float = 60.0) -> bool:
+        """Spin on the calling thread until ``predicate()`` or ``timeout`` wall seconds (tests)."""
+        end = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > end or not self.context.ok():
+                return bool(predicate())
+            self.executor.spin_once(timeout_sec=0.02)
+        return True
+
+    def start(self) -> None:
+        if self._thread is None:
+            self._thread = threading.Thread(target=self.spin, name="nacbot-ros2", daemon=True)
+            self._thread.start()
+
+    def shutdown(self) -> None:
+        self._running = False
+        if self._thread is not None and threading.get_ident() != self._thread.ident:
+            self._thread.join(timeout=5.0)
+        self._thread = None
+        if self._dds is not None:
+            self._dds.close()
+            self._dds = None
+        for node in list(self._nodes.values()):
+            try:
+                self.executor.remove_node(node)
+                node.destroy_node()
+            except Exception:
+                pass
+        self._nodes.clear()
+        try:
+            self.executor.shutdown(timeout_sec=1.0)
+        except Exception:
+            pass
+        if self.context.ok():
+            rclpy.shutdown(context=self.context)
+
+
+def _json_default(o: Any) -> Any:
+    if hasattr(o, "tolist"):
+        return o.tolist()
+    if isinstance(o, (set, tuple)):
+        return list(o)
+    raise TypeError(f"{type(o).__name__} is not JSON serialisable (service payloads must be plain data)")
+
+
+register_backend("ros2", Ros2Bus)

@@ -1,0 +1,14 @@
+"""Settings of the MCAP recorder."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class RecordConfig:
+    """What `nacbot run --record FILE.mcap` / `python -m agent.record` write."""
+    path: str = "nacbot.mcap"                  # output MCAP file
+    compression: str = "zstd"                  # zstd | lz4 | none
+    chunk_size: int = 4 * 1024 * 1024          # bytes per MCAP chunk
+    exclude: list[str] = field(default_factory=list)   # topic names not to record
+    extra_topics: dict[str, str] = field(default_factory=dict)  # topic -> ros_type, beyond the known set

@@ -55,7 +55,7 @@ def test_geodesic_ne_goes_around_walls_and_spl_definition():
     m = scorer.score(traj, [], [obj], stopped_on_own=True, collisions=0, timed_out=False)
     assert not m["success"] and m["ne"] > 3.3  # around the wall (straight line: 2.85 m)
     # drove the shortest path exactly: SPL 1, success
-    field = g.distance_field([scorer.goal_cells([obj], (1.0, 0.5))[0]])
+    field = g.distance_field(scorer.goal_cells([obj], (1.0, 0.5))[0])
     start = g.nearest_free(1.0, 0.5)
     path = [start]
     while field[path[-1]] > 0:

@@ -111,15 +111,20 @@ class GeodesicMap:
         src = np.array(sources, dtype=np.int64).reshape(-1, 2)
         return _dijkstra(self.free, src) * self.res
 
-    def goal_point(self, footprint: np.ndarray, reachable_from: tuple[int, int]) -> tuple[int, int] | None:
-        """The reachable cell nearest (Euclidean) to an object's footprint mask (H, W bool)."""
+    def goal_point(self, footprint: np.ndarray, reachable_from: tuple[int, int]) -> list[tuple[int, int]] | None:
+        """The reachable cells nearest (Euclidean) to an object's footprint mask (H, W bool).
+
+        Every side of a free-standing object is equally near, so this is a set: the
+        cells within one cell of the minimum distance. NE is measured to the set.
+        """
         reach = np.isfinite(self.distance_field([reachable_from]))
         if not reach.any():
             return None
         d_fp = ndimage.distance_transform_edt(~footprint)
         d_fp = np.where(reach, d_fp, np.inf)
-        idx = np.unravel_index(int(np.argmin(d_fp)), d_fp.shape)
-        return (int(idx[0]), int(idx[1]))
+        dmin = float(d_fp.min())
+        cells = np.argwhere(d_fp <= dmin + 1.0)
+        return [(int(r), int(c)) for r, c in cells]
 
     def footprint_mask(self, position: list[float], size: list[float], yaw: float = 0.0) -> np.ndarray:
         """Cells covered by an object's yawed rectangular footprint."""

@@ -49,13 +49,17 @@ def angle_diff(a: float, b: float) -> float:
     return abs((a - b + math.pi) % (2 * math.pi) - math.pi)
 
 
+def _nearest(cells: list[tuple[int, int]], ref: tuple[int, int]) -> tuple[int, int]:
+    return min(cells, key=lambda rc: (rc[0] - ref[0]) ** 2 + (rc[1] - ref[1]) ** 2)
+
+
 class NavScorer:
     """Scores a trajectory against one or more object goals on the ground-truth grid."""
 
     def __init__(self, gmap: GeodesicMap):
         self.g = gmap
 
-    def goal_cells(self, objects: list[dict], start_xy: tuple[float, float]) -> list[tuple[int, int] | None]:
+    def goal_cells(self, objects: list[dict], start_xy: tuple[float, float]) -> list[list[tuple[int, int]] | None]:
         start = self.g.nearest_free(*start_xy)
         return [self.g.goal_point(self.g.footprint_mask(o["position"], o["size"], o.get("yaw", 0.0)), start)
                 for o in objects]
@@ -70,12 +74,12 @@ class NavScorer:
         cells = self.goal_cells(objects, start_xy)
         if any(c is None for c in cells):
             return {"error": "goal unreachable in ground truth", "success": False}
-        fields = [self.g.distance_field([c]) for c in cells]
-        # shortest path: start -> g1 -> g2 ...
+        fields = [self.g.distance_field(c) for c in cells]
+        # shortest path: start -> g1 -> g2 ... (each leg ends at the nearest cell of the goal set)
         ell, prev = 0.0, self.g.nearest_free(*start_xy)
         for f, c in zip(fields, cells):
             ell += float(f[prev])
-            prev = c
+            prev = _nearest(c, prev)  # where this leg ends (Euclidean nearest of the set)
         final = traj[-1]
         fc = self.g.nearest_free(final[1], final[2])
         ne = float(fields[-1][fc])

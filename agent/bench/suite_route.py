@@ -1,0 +1,120 @@
+"""The `route` suite: hallway directions in unknown maps (TEN issue H).
+
+The ten basic instruction classes of 001 (Table 3.1-1) and plan examples of 000
+(elbow, goal-L / goal-R), as utterances the LLMNode turns into plans. Worlds:
+``office`` (T-intersections, an elbow, dead ends), the bench's ``corridors`` scene
+(three branches per side, for "the second / third corner", which the office
+cannot host) and ``gen:`` scenes (one corridor: classes 1 and 4, goals at doors).
+Each episode's goal is the point where the directions end, radius 1.5 m; its
+``route_class`` extra names the class for the per-class table.
+
+``route_table(results)`` groups results by class; ``run_route_table`` runs the
+suite (optionally only a few classes) and prints the table.
+"""
+from __future__ import annotations
+
+import os
+from collections import defaultdict
+
+from agent.bench.episodes import Episode
+from agent.bench.suites import register_suite
+
+CORRIDORS = os.path.join(os.path.dirname(__file__), "scenes", "corridors.yaml")
+CLASSES = {1: "go straight to the end", 2: "turn right", 3: "turn left", 4: "go back (turn around)",
+           5: "turn right at the second corner", 6: "turn left at the second corner",
+           7: "turn right at the third corner", 8: "turn left at the third corner",
+           9: "go straight to the end and turn right", 10: "go straight to the end and turn left",
+           "elbow": "000: around the corner / at the elbow", "goal-L": "000: it is on your left",
+           "goal-R": "000: it is on your right"}
+R = 1.5  # m, goal radius: "reached the place the directions describe"
+LIMIT = 300.0  # s of sim time per episode
+
+# (class, scene, start [x, y, deg], utterance, goal point)
+OFFICE = [
+    (1, "office", [1.0, 5.0, 0], "go straight to the end of the hallway and stop", [20.0, 5.0]),
+    (2, "office", [1.0, 5.0, 0], "turn right, it is straight ahead", [15.0, 0.2]),
+    (3, "office", [1.0, 5.0, 0], "turn left, it is straight ahead", [9.0, 10.9]),
+    (4, "office", [12.0, 5.0, 0], "turn around and go to the end of the hallway, you are there", [1.2, 5.0]),
+    (9, "office", [15.0, 0.5, 90], "go straight to the end and turn right, it is straight ahead", [20.0, 5.0]),
+    (10, "office", [15.0, 0.5, 90], "go straight to the end and turn left, it is straight ahead", [1.2, 5.0]),
+    ("elbow", "office", [1.0, 5.0, 0], "turn left at the first corner, turn right at the elbow, it is straight ahead",
+     [15.0, 11.0]),
+    ("elbow", "office", [9.0, 7.0, 90], "go around the corner, it is straight ahead", [15.0, 11.0]),
+    ("goal-L", "office", [1.0, 5.0, 0], "turn right, it is on your left", [15.0, 1.5]),
+]
+CORR = [
+    (1, [1.0, 5.0, 0], "go straight to the end of the hallway and stop", [25.0, 5.0]),
+    (2, [1.0, 5.0, 0], "turn right, it is straight ahead", [9.0, 1.0]),
+    (3, [1.0, 5.0, 0], "turn left, it is straight ahead", [6.0, 9.0]),
+    (4, [12.0, 5.0, 0], "turn around and go to the end of the hallway, you are there", [1.5, 5.0]),
+    (5, [1.0, 5.0, 0], "turn right at the second corner, it is straight ahead", [15.0, 1.0]),
+    (6, [1.0, 5.0, 0], "turn left at the second corner, it is straight ahead", [12.0, 9.0]),
+    (7, [1.0, 5.0, 0], "turn right at the third corner, it is straight ahead", [21.0, 1.0]),
+    (8, [1.0, 5.0, 0], "turn left at the third corner, it is straight ahead", [18.0, 9.0]),
+    (9, [9.0, 1.5, 90], "go straight to the end and turn right, it is straight ahead", [25.0, 5.0]),
+    (10, [9.0, 1.5, 90], "go straight to the end and turn left, it is straight ahead", [1.5, 5.0]),
+    ("goal-R", [1.0, 5.0, 0], "go straight, it is on your right", [9.0, 5.0]),
+]
+
+
+def _gen_episodes(seed: int) -> list[tuple]:
+    """Classes 1 and 4 and door goals on a generated corridor (the corridor runs along +x, y in [0, cw])."""
+    from sim.gen import generate_spec
+    sp = generate_spec(seed)
+    cw = sp["walls"][1]["from"][1]
+    length = sp["walls"][0]["to"][0]
+    y = round(cw / 2, 3)
+    north = sorted(d["pos"][0] for d in sp["doors"] if abs(d["pos"][1] - cw) < 1e-6 and d["pos"][0] > 0.6)
+    south = sorted(d["pos"][0] for d in sp["doors"] if abs(d["pos"][1]) < 1e-6 and d["pos"][0] > 0.6)
+    name = f"gen:{seed}"
+    out = [(1, name, [0.8, y, 0], "go straight to the end of the hallway and stop", [round(length - 1.0, 2), y]),
+           (4, name, [round(length / 2, 2), y, 0], "turn around and go to the end of the hallway, you are there",
+            [1.0, y])]
+    if north:
+        out.append(("goal-L", name, [0.8, y, 0], "go straight, it is on your left", [north[0], y]))
+    if south:
+        out.append(("goal-R", name, [0.8, y, 0], "go straight, it is on your right", [south[0], y]))
+    return out
+
+
+@register_suite("route")
+def route_suite(seed: int = 0) -> list[Episode]:
+    """Route directions on office, corridors and gen: scenes; every episode has ``route_class``."""
+    import math
+    rows = list(OFFICE) + [(c, CORRIDORS, s, u, g) for c, s, u, g in CORR]
+    for gs in (101, 102, 103):
+        rows += _gen_episodes(gs)
+    eps = []
+    for i, (cls, scene, start, utt, goal) in enumerate(rows):
+        tag = os.path.basename(scene).replace(".yaml", "").replace(":", "")
+        eps.append(Episode(id=f"route-{tag}-{cls}-{i:02d}", scene=scene,
+                           start=[float(start[0]), float(start[1]), round(math.radians(start[2]), 4)],
+                           turns=[utt], level="route", goal={"point": [float(goal[0]), float(goal[1])], "radius": R},
+                           time_limit=LIMIT, extra={"route_class": str(cls)}))
+    return eps
+
+
+def route_table(results: list[dict]) -> dict:
+    """Per-class {episodes, sr} from episode results that carry ``route_class`` (or ids made by this suite)."""
+    groups: dict[str, list[dict]] = defaultdict(list)
+    for r in results:
+        cls = str(r.get("route_class") or r["id"].split("-")[2])
+        groups[cls].append(r)
+    return {c: {"episodes": len(v), "sr": round(sum(1 for r in v if r.get("success")) / len(v), 4),
+                "what": CLASSES.get(int(c) if c.isdigit() else c, c)} for c, v in groups.items()}
+
+
+def run_route_table(classes: list[str] | None = None, scenes: list[str] | None = None) -> dict:
+    """Run (part of) the suite through the real system and return {"by_class", "episodes"}."""
+    from agent.bench.runner import run_episode
+    results = []
+    for ep in route_suite():
+        if classes and ep.extra["route_class"] not in classes:
+            continue
+        if scenes and not any(s in ep.scene for s in scenes):
+            continue
+        r = run_episode(ep)
+        r["route_class"] = ep.extra["route_class"]
+        print(f"{ep.id}: {'ok' if r.get('success') else 'FAIL'} ne={r.get('ne')} {r.get('reply', '')[:80]}", flush=True)
+        results.append(r)
+    return {"by_class": route_table(results), "episodes": results}

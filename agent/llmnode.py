@@ -385,9 +385,25 @@ class LLMNode(Node):
 
     def _describe(self, tid: str, final: bool = True, then=None) -> None:
         fut = self.call_async("/vlm/describe", {})
+        answered = [False]
+
+        def timed_out() -> None:  # one-shot: the perception service never answered
+            timer.cancel()
+            if not answered[0]:
+                answered[0] = True
+                self.reply("I can't see right now: the perception service did not answer in time.",
+                           "error" if final else "progress", tid)
+                if then:
+                    then(False, "perception did not answer")
+
+        timer = self.create_timer(self.cfg.describe_timeout, timed_out)
 
         def done(f) -> None:
             def publish() -> None:
+                if answered[0]:
+                    return
+                answered[0] = True
+                timer.cancel()
                 try:
                     r = f.result()
                     text = str(r.get("text") or "I don't see anything I recognise.")

@@ -272,3 +272,23 @@ def test_malformed_bus_inputs_do_not_crash():
     r.spin()
     out = r.say("go to the red box")
     assert out[0]["kind"] == "ack" and r.bus.errors == []
+
+
+def test_describe_without_perception_service_times_out_with_error():
+    """No VLMNode on the bus: 'what do you see' still gets one final error reply."""
+    from agent.bus import InProcBus
+    from agent.llmnode import LLMNode
+    from agent.msgs import String
+    from agent.node import Node
+    import json as _json
+    bus = InProcBus(realtime_factor=None)
+    LLMNode(bus)
+    n = Node("t", bus)
+    n.create_timer(0.1, lambda: None)  # bus time advances
+    out = []
+    n.create_subscription(String, "/nac/reply", lambda m: out.append(_json.loads(m.data)))
+    bus.publish("/nac/user_text", String("what do you see"))
+    bus.spin_until(lambda: bool(out), timeout=20.0, wall_timeout=60)
+    assert len(out) == 1 and out[0]["final"] and out[0]["kind"] == "error"
+    bus.spin_until(lambda: False, timeout=10.0, wall_timeout=30)
+    assert len(out) == 1  # exactly one final reply

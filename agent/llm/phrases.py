@@ -146,9 +146,10 @@ def parse_np(tokens: list[str], allow_relation: bool = True) -> dict | None:
     t = {"category": category, "attributes": sorted(set(attrs), key=attrs.index), "relation": relation,
          "ordinal": ordinal}
     if ordinal_from:
-        t["ordinal_from"] = ordinal_from
         if t["ordinal"] is None:
             t["ordinal"] = 1
+        if ordinal_from != "left":  # left-to-right is the DESIGN default: not spelt out
+            t["ordinal_from"] = ordinal_from
     return t
 
 

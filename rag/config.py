@@ -16,15 +16,22 @@ class RagConfig:
     docs_dir: str | None = KB_DIR         # markdown corpus ingested into `docs`; None = no docs
     top_k: int = 3                        # passages retrieved per question
     score_threshold: float = 0.40         # cosine similarity; best hit below it -> "I don't know"
-    approx_index_threshold: int = 50_000  # passages per collection; above it use HNSW instead of flat
+    approx_index_threshold: int = 20_000  # passages per collection; above it HNSW (flat 10k: 0.6 ms, 50k: 4-14 ms)
     embedder: str = "minilm"              # embedder backend name (see rag.embedder.EMBEDDERS)
+    embed_threads: int = 0                # torch intra-op threads set when the model loads (process-wide!); 0 = leave
     device: str = "cpu"                   # torch device for the embedder
     snapshot_every: int = 200             # journal records between index snapshots
     fsync: bool = True                    # fsync the journal on every add (durability vs. speed)
+    faiss_threads: int = 1                # OpenMP threads for FAISS; 1 avoids 15 ms barrier stalls on busy CPUs (0 = leave)
     hnsw_m: int = 32                      # HNSW graph degree
     hnsw_ef_construction: int = 80        # HNSW build beam width
     hnsw_ef_search: int = 64              # HNSW query beam width
     max_chunk_chars: int = 900            # characters per docs passage before a paragraph split
+    rerank_depth: int = 20                # vector hits re-ranked with the lexical bonus
+    lexical_weight: float = 0.30          # cosine units added when every query term occurs in the passage
+    self_doc_bonus: float = 0.08          # cosine units for robot docs when a question says "you/your"
+    define_bonus: float = 0.05            # cosine units for a doc's first section on "what is ..." questions
+    second_sentence_gap: float = 0.20     # score gap within which a second sentence joins the answer
     answer_sentences: int = 2             # sentences stitched into an extractive answer
     answer_max_chars: int = 420           # characters of an extractive answer
     obs_min_move: float = 0.5             # m; an object moved further than this is logged again

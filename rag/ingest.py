@@ -63,13 +63,13 @@ def chunk_markdown(text: str, doc: str, max_chars: int = 900) -> list[dict]:
             body.append(line)
     flush()
     out = []
-    for passage, b in sections:
+    for k, (passage, b) in enumerate(sections):
         pieces = _split_long(b, max_chars)
         for i, piece in enumerate(pieces):
             name = passage if len(pieces) == 1 else f"{passage} ({i + 1})"
             heading = title if passage == title else f"{title}: {passage}"
             out.append({"doc": doc, "passage": name, "text": piece, "embed": f"{heading}. {piece}",
-                        "meta": {"title": title}})
+                        "meta": {"title": title, "section": k}})
     return out
 
 

@@ -10,6 +10,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import faiss
 import numpy as np
 
 from rag.config import COLLECTIONS, RagConfig
@@ -64,6 +65,11 @@ class RagStore:
     def __init__(self, cfg: RagConfig | None = None, ingest_docs: bool = True):
         self.cfg = cfg or RagConfig()
         self.embedder = get_embedder(self.cfg.embedder, self.cfg.device)
+        if self.cfg.embed_threads > 0:  # process-wide torch setting: 1 halves query latency on a busy 2-core CPU
+            import torch
+            torch.set_num_threads(self.cfg.embed_threads)
+        if self.cfg.faiss_threads > 0:  # single queries: multi-thread OpenMP only adds barrier waits
+            faiss.omp_set_num_threads(self.cfg.faiss_threads)
         self._lock = threading.RLock()
         self._cols = {c: self._new_index() for c in COLLECTIONS}
         self._seq = 0                 # last journal sequence number used
@@ -144,6 +150,19 @@ class RagStore:
         """All stored records of a collection, oldest first (copies of the dicts)."""
         with self._lock:
             return [dict(r) for r in self._cols[_check_collection(collection)].records]
+
+    def score_ids(self, q: np.ndarray, collection: str, ids: list[str]) -> list[Hit]:
+        """Cosine of a query vector against chosen records (for hybrid re-ranking of lexical candidates)."""
+        with self._lock:
+            col = self._cols[_check_collection(collection)]
+            rows = {r["id"]: i for i, r in enumerate(col.records)}
+            out = []
+            for rid in ids:
+                if rid in rows:
+                    r = col.records[rows[rid]]
+                    out.append(Hit(float(col.vectors[rows[rid]] @ q), collection, r["doc"], r["passage"], r["text"],
+                                   r.get("meta", {}), rid))
+            return out
 
     def is_approx(self, collection: str) -> bool:
         """Whether a collection currently uses the approximate (HNSW) index."""

@@ -1,0 +1,1 @@
+"""General-knowledge pages of the docs corpus."""

@@ -85,7 +85,11 @@ class System:
             rcfg = RagConfig()
             if self.cfg.memory_dir:
                 rcfg.store_dir = f"{self.cfg.memory_dir}/rag"
-            return Answerer(RagStore(rcfg))
+            answerer = Answerer(RagStore(rcfg))
+            # build the sentence cache off the bus thread: the first answers are then fast
+            threading.Thread(target=answerer.warm, name="rag-warm", daemon=True).start()
+            self._answerer = answerer
+            return answerer
         except Exception:  # the robot still drives without retrieval
             log.exception("RAG store unavailable; chat answers will be limited")
             return None
@@ -117,6 +121,12 @@ class System:
                 log.exception("error destroying %s", getattr(node, "name", node))
         if self.bus is not None:
             self.bus.shutdown()
+        store = getattr(getattr(self, "_answerer", None), "store", None)
+        if store is not None:
+            try:
+                store.close()
+            except Exception:
+                log.exception("error closing the RAG store")
         if self.sim is not None and hasattr(self.sim, "world") and self._borrowed_world is None:
             try:
                 self.sim.world.close()

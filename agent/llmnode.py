@@ -13,6 +13,7 @@ from agent.llm import lexicon as L
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending, choice_target, yes_no
 from agent.llm.grounding import Grounder, question
+from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.normalize import clean
 from agent.llm.tasks import TERMINAL, Task, step_name
 from agent.msgs import Odometry, String, json_msg
@@ -28,6 +29,8 @@ class LLMNode(Node):
         self.cfg = cfg or LlmConfig()
         super().__init__(self.cfg.node_name, bus)
         self.knowledge = knowledge
+        self.memory_log = KnowledgeLog(knowledge) if knowledge is not None else None
+        self._utterances: dict[str, str] = {}  # task id -> what the user said (bounded)
         self.backend = make_backend(self.cfg.backend, self.cfg)
         emb = getattr(self.backend, "embedder", None) or getattr(getattr(self.backend, "rules", None), "embedder", None)
         self.grounder = Grounder(self.cfg, emb)
@@ -55,6 +58,9 @@ class LLMNode(Node):
             self.objects = [o for o in objs if isinstance(o, dict) and "id" in o and "label" in o]
         except (ValueError, TypeError):
             self.log.warning("ignoring malformed /vlm/objects")
+            return
+        if self.memory_log is not None:
+            self.memory_log.on_objects(self.objects, self.now())
 
     def _on_detections(self, msg: String) -> None:
         try:
@@ -82,6 +88,8 @@ class LLMNode(Node):
         extra = {k: v for k, v in extra.items() if v is not None}
         if final and task_id in self._parsed:  # the utterance's directive, for clients and `nacbot chat`
             extra.setdefault("directive", self._parsed[task_id])
+        if final and self.memory_log is not None:
+            self.memory_log.on_turn(self._utterances.get(task_id, ""), text, self.now())
         self.pub_reply.publish(json_msg({"text": text, "kind": kind, "task_id": task_id, "final": final, **extra}))
 
     def _send(self, d: dict) -> None:
@@ -91,6 +99,9 @@ class LLMNode(Node):
     def handle(self, text: str, tid: str) -> None:
         d, source = self.backend.parse_with_source(text)
         self._parsed[tid] = d
+        self._utterances[tid] = text
+        while len(self._utterances) > 64:
+            self._utterances.pop(next(iter(self._utterances)))
         while len(self._parsed) > 64:
             self._parsed.pop(next(iter(self._parsed)))
         if "error" in d:
@@ -359,6 +370,9 @@ class LLMNode(Node):
             return
         self.ten_state = st
         t = self.task
+        if self.memory_log is not None and t is not None:
+            step = t.steps[t.index] if t.index < len(t.steps) else {}
+            self.memory_log.on_status(st, self.now(), utterance=t.utterance, intent=str(step.get("intent", "")))
         if t is None or t.done or gid is None or gid != t.active_id:
             return
         t.state, t.progress, t.message = str(state), st.get("progress"), str(st.get("message") or "")
@@ -430,7 +444,7 @@ class LLMNode(Node):
                               choices=g.choices)
         if self.knowledge is not None:
             try:
-                a = self.knowledge.answer(d.get("utterance") or f"where is the {cat}")
+                a = self.knowledge.answer(d.get("utterance") or f"where is the {cat}", now=self.now())
                 if a.get("known"):
                     return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
             except Exception as e:
@@ -452,7 +466,7 @@ class LLMNode(Node):
     def _chat(self, text: str, tid: str) -> None:
         if self.knowledge is not None:
             try:
-                a = self.knowledge.answer(text)
+                a = self.knowledge.answer(text, now=self.now())
                 return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
             except Exception as e:
                 self.log.warning("knowledge.answer failed: %s", e)

@@ -232,7 +232,7 @@ class FakeKnowledge:
     def __init__(self):
         self.asked = []
 
-    def answer(self, q):
+    def answer(self, q, now=None):
         self.asked.append(q)
         return {"text": "TEB is a local planner. Go to the door now.", "sources": ["doc1"], "known": True}
 

@@ -358,6 +358,8 @@ class LLMNode(Node):
 
     def _finish(self, t: Task, text: str, preempted: bool = False) -> None:
         t.done = True
+        if any(st.get("intent") in ("navigate", "find") for st in t.steps) and self.perception != "unknown":
+            text += self._suffix(text=text)  # the goal came from perception: say which
         self.reply(text, "result", t.task_id, status="canceled" if preempted else None)
 
     def _on_status(self, msg: String) -> None:

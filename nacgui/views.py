@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import html
 import math
+import re
 import threading
 import time
 from typing import Any
@@ -34,6 +35,8 @@ def reply_text(entry_or_reply: Entry | dict, note: str) -> str:
         sources = entry_or_reply.get("sources") or []
         sources = sources if isinstance(sources, list) else [sources]
         kind = str(entry_or_reply.get("kind", "answer"))
+    if note:  # the page's note names the backends once; drop the node's own inline tag
+        text = re.sub(r"\s*\(perception: [^)]*\)", "", text)
     parts = [text]
     if sources:
         parts.append("Sources: " + "; ".join(source_label(s) for s in sources))

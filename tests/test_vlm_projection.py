@@ -40,7 +40,9 @@ def test_rendered_depth_backprojects_onto_the_box_surface():
     on_top = np.abs(cloud.points[:, 2] - 1.0) < 0.01
     assert np.all(on_face | on_top)
     centre, quality = box_centre_known_size(cloud, [1.0, 1.0, 1.0], 0.0, t_map_cam[:3, 3])
-    assert np.linalg.norm(centre - [3.0, 0.0, 0.5]) < 0.01 and np.all(quality == 1.0)
+    assert np.linalg.norm(centre - [3.0, 0.0, 0.5]) < 0.01
+    # x: only the camera-facing face (one face); y, z: both silhouettes at the full size
+    assert np.allclose(quality, [2 / 3, 1.0, 1.0])
     # the raw centroid of visible points is biased toward the camera by about half the depth
     assert np.median(cloud.points[:, 0]) < 2.6
 

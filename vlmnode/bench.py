@@ -114,16 +114,21 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
                 chair_den += len(named)
                 rec_num += len(named & visible)
                 rec_den += len(visible)
-        errs = _match_gt(memory.objects.values(), world.scene, by_id=backend.needs_segmentation)
+        mem_objs = list(memory.objects.values())
+        errs = _match_gt(mem_objs, world.scene, by_id=backend.needs_segmentation)
+        loc_ok = [bool(m.localised) for m in mem_objs]
     finally:
         world.close()
+    loc = [e for e, ok in zip(errs, loc_ok) if ok]
     return {"localisation_error_cm": None if not errs else 100 * _mean(errs),
             "localisation_error_cm_median": None if not errs else 100 * float(np.median(errs)),
+            "localisation_error_cm_localised": None if not loc else 100 * _mean(loc),
+            "objects_not_localised": len(errs) - len(loc),
             "mask_iou": _mean(ious), "label_accuracy": _mean(labels_ok),
             "chair_i": chair_num / chair_den if chair_den else 0.0, "recall": rec_num / rec_den if rec_den else None,
             "objects": len(errs), "frames": len(stage.get("total_ms", [])),
             "stage_ms": {k: _mean(v) for k, v in stage.items()},
-            "_counts": (chair_num, chair_den, rec_num, rec_den, ious, labels_ok, errs)}
+            "_counts": (chair_num, chair_den, rec_num, rec_den, ious, labels_ok, errs, loc)}
 
 
 def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str = "oracle",
@@ -141,7 +146,7 @@ def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str = 
         tiny = False
     cfg.validate()
     be = make_backend(backend, cfg)
-    by_scene, pooled = {}, ([], [], [], [], [], [], [])
+    by_scene, pooled = {}, ([], [], [], [], [], [], [], [])
     stage: dict[str, list[float]] = {}
     for s in scenes:
         r = bench_scene(s, cfg, be, poses_per_scene, seed)
@@ -153,10 +158,14 @@ def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str = 
                 stage.setdefault(k, []).append(v)
         by_scene[s] = r
     cn, cd, rn, rd = (sum(x) for x in pooled[:4])
-    ious, labels, errs = pooled[4], pooled[5], pooled[6]
+    ious, labels, errs, loc = pooled[4], pooled[5], pooled[6], pooled[7]
     return {"suite": "perception", "backend": backend, "perception": be.perception, "tiny_random_models": tiny,
             "localisation_error_cm": None if not errs else 100 * _mean(errs),
             "localisation_error_cm_median": None if not errs else 100 * float(np.median(errs)),
+            # the headline mean is over ALL memory objects; these two say how many were never seen well
+            # enough to fix every axis (memory's own `localised` flag) and the mean without them
+            "localisation_error_cm_localised": None if not loc else 100 * _mean(loc),
+            "objects": len(errs), "objects_not_localised": len(errs) - len(loc),
             "mask_iou": _mean(ious), "label_accuracy": _mean(labels), "chair_i": cn / cd if cd else 0.0,
             "recall": rn / rd if rd else None, "stage_ms": {k: _mean(v) for k, v in stage.items()},
             **{k: _mean(v) for k, v in stage.items()}, "by_scene": by_scene}

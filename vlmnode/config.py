@@ -36,6 +36,17 @@ class VlmConfig:
     stale_after: int = 3  # frames in which an object should be visible but is not seen -> stale
     max_cloud_points: int = 1500  # points kept per object for multi-view box fitting (models mode)
 
+    # per-axis fusion of known-size boxes (vlmnode.boxfit)
+    face_tol: float = 0.02  # m, points this close to an extreme belong to that face
+    edge_tol: float = 0.01  # m, a silhouette with a border/occlusion-cut pixel this close to its extreme is not a face
+    full_extent_tol: float = 0.04  # m, visible extent within this of the size = both faces of that axis seen
+    min_face_extent: float = 0.25  # fraction of the size a non-camera-facing silhouette must span to count as a face
+    occlusion_tol: float = 0.05  # m, a neighbour this much nearer than the mask's outline hides part of it
+    fusion_keep: int = 30  # point estimates kept per object (newest)
+    move_tol: float = 0.1  # m, a view contradicting memory by more than this means the object moved (restart)
+    hollow_width_categories: tuple[str, ...] = ("door",)  # frames: a visible edge across the width may be an inner edge
+    localised_spread: float = 0.05  # m, per-axis half-width below which an object counts as localised
+
     # instability (thesis §3.8.2)
     instability_eps: float = 0.3  # m, per-frame position jump that triggers an exploration scan
     scan_cooldown: float = 5.0  # s, at most one scan request per object in this time
@@ -71,11 +82,13 @@ class VlmConfig:
             raise ValueError(f"unknown perception backend {self.backend!r}; choices: {', '.join(sorted(BACKENDS))}")
         if not (isinstance(self.threshold, (int, float)) and 0.0 <= self.threshold <= 1.0):
             raise ValueError(f"VlmConfig.threshold must be in [0, 1], got {self.threshold}")
-        for name in ("max_depth", "association_dist", "instability_eps", "tf_tolerance", "tf_cache"):
+        for name in ("max_depth", "association_dist", "instability_eps", "tf_tolerance", "tf_cache", "face_tol", "edge_tol",
+                     "full_extent_tol", "min_face_extent", "occlusion_tol", "move_tol", "localised_spread"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0):
                 raise ValueError(f"VlmConfig.{name} must be > 0, got {v!r}")
-        for name in ("min_mask_px", "depth_stride", "stale_after", "max_regions", "sam_points_per_side"):
+        for name in ("min_mask_px", "depth_stride", "stale_after", "max_regions", "sam_points_per_side",
+                     "fusion_keep"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
                 raise ValueError(f"VlmConfig.{name} must be an int >= 1, got {v!r}")

@@ -10,10 +10,12 @@ from typing import Callable
 
 import numpy as np
 
+from vlmnode.boxfit import AxisEvidence, AxisFusion
 from vlmnode.projection import aabb
 
 log = logging.getLogger("nacbot.vlm.memory")
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+READABLE_VERSIONS = (1, 2)  # version 1 files (no per-axis state) still load
 
 
 @dataclass
@@ -32,6 +34,9 @@ class Observation:
     object_id: str | None = None  # stable scene id (oracle)
     room: str | None = None
     quality: float | np.ndarray = 1.0  # weight of this estimate in the fusion (scalar or per map axis)
+    evidence: AxisEvidence | None = None  # per-axis constraints of a known-size box (vlmnode.boxfit)
+    border_cut: bool = False  # its mask touched the image border
+    occluded: bool = False  # part of its outline lay next to something nearer
 
 
 @dataclass
@@ -58,6 +63,8 @@ class MemObject:
     cloud: np.ndarray | None = None
     last_obs_pos: np.ndarray | None = None  # previous frame's raw estimate (instability)
     last_obs_t: float = -1.0
+    fusion: AxisFusion | None = None  # per-axis fused state (known-size boxes with evidence)
+    localised: bool = True  # every axis fixed by a face (or squeezed by the views' intervals)
 
     def to_json(self) -> dict:
         """The `/vlm/objects` entry (DESIGN §2 fields plus extras)."""
@@ -66,14 +73,15 @@ class MemObject:
                 "last_seen": round(float(self.last_seen), 3), "attributes": list(self.attributes),
                 "size": [round(float(v), 4) for v in self.size], "yaw": round(float(self.yaw), 4),
                 "count": int(self.count), "stale": bool(self.stale), "room": self.room,
-                "uncertain": bool(self.uncertain)}
+                "uncertain": bool(self.uncertain), "localised": bool(self.localised)}
 
     def state(self) -> dict:
         """Everything needed to restore this object after a restart."""
         d = self.to_json()
         d.update(first_seen=self.first_seen, misses=self.misses, attr_counts=self.attr_counts,
                  size_known=self.size_known, weight=[float(v) for v in np.broadcast_to(self.weight, 3)],
-                 cloud=None if self.cloud is None else np.round(self.cloud, 4).tolist())
+                 cloud=None if self.cloud is None else np.round(self.cloud, 4).tolist(),
+                 fusion=None if self.fusion is None else self.fusion.state())
         return d
 
     @staticmethod
@@ -88,7 +96,9 @@ class MemObject:
             uncertain=bool(d.get("uncertain", False)), bbox=list(d.get("bbox") or []),
             size_known=bool(d.get("size_known", False)),
             weight=np.broadcast_to(np.asarray(d.get("weight", 0.0), float), 3).copy(),
-            cloud=None if d.get("cloud") is None else np.asarray(d["cloud"], float).reshape(-1, 3))
+            cloud=None if d.get("cloud") is None else np.asarray(d["cloud"], float).reshape(-1, 3),
+            fusion=None if d.get("fusion") is None else AxisFusion.from_state(d["fusion"]),
+            localised=bool(d.get("localised", True)))
 
 
 @dataclass
@@ -183,7 +193,16 @@ class ObjectMemory:
         if m.last_obs_pos is not None and not first:
             jump = float(np.linalg.norm(np.asarray(o.position) - m.last_obs_pos))
         q = np.maximum(np.broadcast_to(np.asarray(o.quality, float), 3), 0.02)
-        if m.size_known or o.size is not None:
+        if o.evidence is not None:  # per-axis, reliability-ordered fusion (see vlmnode.boxfit)
+            if m.fusion is None or first:
+                m.fusion = AxisFusion.start(o.evidence)
+            else:
+                m.fusion.add(o.evidence, self.cfg.fusion_keep, self.cfg.move_tol)
+            m.position = m.fusion.centre_map()
+            m.localised = m.fusion.localised(self.cfg.localised_spread)
+            m.size, m.size_known = np.asarray(o.size, float), True
+        elif m.size_known or o.size is not None:
+            m.fusion = None
             if first:
                 m.weight = q.copy()
             else:
@@ -251,7 +270,7 @@ class ObjectMemory:
         try:
             with open(path) as f:
                 doc = json.load(f)
-            if not isinstance(doc, dict) or doc.get("version") != FORMAT_VERSION:
+            if not isinstance(doc, dict) or doc.get("version") not in READABLE_VERSIONS:
                 raise ValueError(f"unsupported memory format version {doc.get('version') if isinstance(doc, dict) else doc!r}")
             objs = {o["id"]: MemObject.from_state(o) for o in doc.get("objects", [])}
         except (ValueError, KeyError, TypeError) as e:

@@ -8,7 +8,8 @@ import numpy as np
 
 from vlmnode.frame import Detection, Frame
 from vlmnode.memory import MemObject, ObjectMemory, Observation, UpdateResult
-from vlmnode.projection import aabb, box_centre_known_size, depth_inliers, mask_cloud, project
+from vlmnode.boxfit import FitParams, box_evidence, rot_z
+from vlmnode.projection import aabb, depth_inliers, mask_cloud, pixel_heights, project
 
 
 @dataclass
@@ -38,21 +39,26 @@ class Pipeline:
     def __init__(self, cfg, backend, memory: ObjectMemory):
         self.cfg, self.backend, self.memory = cfg, backend, memory
 
-    def localise(self, frame: Frame, det: Detection) -> Observation | None:
+    def fit_params(self) -> FitParams:
+        c = self.cfg
+        return FitParams(face_tol=c.face_tol, full_extent_tol=c.full_extent_tol, min_face_extent=c.min_face_extent,
+                         edge_tol=c.edge_tol)
+
+    def localise(self, frame: Frame, det: Detection, heights: np.ndarray | None = None) -> Observation | None:
         """Back-project a detection's mask to a map-frame box centre (None when it has no depth)."""
         cfg = self.cfg
         cloud = mask_cloud(det.mask, frame.depth, frame.k, frame.t_map_cam, cfg.max_depth,
-                           cfg.depth_stride, cfg.pixel_offset)
+                           cfg.depth_stride, cfg.pixel_offset, heights, cfg.occlusion_tol)
         if len(cloud.points) < 5:
             return None
         area = int(det.mask.sum())
+        ev = None
         if det.size is not None:
-            pos, q_axes = box_centre_known_size(cloud, det.size, det.yaw or 0.0, frame.cam_pos)
-            size, pts = np.asarray(det.size, float), None
-            # per map axis: box-axis qualities rotated by yaw (x/y mix), z as is
-            c, s_ = abs(np.cos(det.yaw or 0.0)), abs(np.sin(det.yaw or 0.0))
-            q_map = np.array([c * q_axes[0] + s_ * q_axes[1], s_ * q_axes[0] + c * q_axes[1], q_axes[2]])
-            quality = q_map * (min(1.0, cloud.n_pixels / 400.0) + 0.05)
+            ev = box_evidence(cloud.points, cloud.truncated, cloud.n_pixels, det.size, det.yaw or 0.0,
+                              frame.cam_pos, self.fit_params(), cloud.border_cut, cloud.occluded,
+                              (0,) if det.label in cfg.hollow_width_categories else ())
+            pos, size, pts = ev.centre_map(), np.asarray(det.size, float), None
+            quality = float(np.mean(ev.tier)) / 3.0
         else:
             keep = depth_inliers(cloud.points, frame.cam_pos)
             pts = cloud.points[keep]
@@ -63,24 +69,40 @@ class Pipeline:
         return Observation(label=det.label, confidence=det.confidence, position=pos, uncertain=det.uncertain,
                            attributes=list(det.attributes), size=size, yaw=float(det.yaw or 0.0), points=pts,
                            bbox=list(det.bbox), mask_area=area, object_id=det.object_id, room=det.room,
-                           quality=quality)
+                           quality=quality, evidence=ev, border_cut=cloud.border_cut, occluded=cloud.occluded)
 
     def should_see(self, frame: Frame):
-        """Predicate: would this memory object be in view (and not hidden) in this frame?"""
+        """Predicate: would this memory object be in view (mostly inside the frustum, big enough, not hidden)?
+
+        The object's box is projected; it must lie mostly inside the image, cover at least
+        3·min_mask_px pixels and, on a grid of depth samples over it, not be mostly behind something
+        clearly nearer than its nearest corner.
+        """
         h, w = frame.depth.shape
         t_cam_map = np.linalg.inv(frame.t_map_cam)
-        margin_u, margin_v = 0.05 * w, 0.05 * h
+        cfg = self.cfg
+        corners = np.array([[sx, sy, sz] for sx in (-.5, .5) for sy in (-.5, .5) for sz in (-.5, .5)] + [[0, 0, 0]])
 
         def pred(m: MemObject) -> bool:
-            pc = m.position @ t_cam_map[:3, :3].T + t_cam_map[:3, 3]
-            (u, v), z = project(frame.k, pc[None, :])[0][0], pc[2]
-            if not (0.2 < z < self.cfg.max_depth):
+            size = np.maximum(np.asarray(m.size, float), 0.05)
+            pts = (corners * size) @ rot_z(m.yaw).T + m.position
+            pc = pts @ t_cam_map[:3, :3].T + t_cam_map[:3, 3]
+            z = pc[:, 2]
+            if not (0.2 < z[-1] < cfg.max_depth) or np.any(z[:8] < 0.05):
                 return False
-            if not (margin_u <= u < w - margin_u and margin_v <= v < h - margin_v):
+            uv, _ = project(frame.k, pc[:8])
+            (u0, v0), (u1, v1) = uv.min(axis=0), uv.max(axis=0)
+            cu0, cv0, cu1, cv1 = max(u0, 0.0), max(v0, 0.0), min(u1, w - 1.0), min(v1, h - 1.0)
+            if cu1 <= cu0 or cv1 <= cv0:
                 return False
-            d = float(frame.depth[int(v), int(u)])
-            reach = float(np.max(m.size)) / 2.0 + 0.15 if m.size is not None else 0.3
-            return not (np.isfinite(d) and 0 < d < z - reach)  # something nearer hides it
+            inside = (cu1 - cu0) * (cv1 - cv0)
+            if inside < 3 * cfg.min_mask_px or inside < 0.5 * (u1 - u0) * (v1 - v0):
+                return False  # too small, or mostly out of view: a partial sighting is not promised
+            gu = np.linspace(cu0 + 0.2 * (cu1 - cu0), cu1 - 0.2 * (cu1 - cu0), 5).astype(int)
+            gv = np.linspace(cv0 + 0.2 * (cv1 - cv0), cv1 - 0.2 * (cv1 - cv0), 5).astype(int)
+            d = frame.depth[np.ix_(gv, gu)]
+            blocked = np.isfinite(d) & (d > 0) & (d < float(z[:8].min()) - 0.1)
+            return float(blocked.mean()) < 0.6
         return pred
 
     def run(self, frame: Frame) -> FrameResult:
@@ -90,8 +112,9 @@ class Pipeline:
         dets = self.backend.detect(frame)
         t1 = time.perf_counter()
         kept, obs = [], []
+        heights = pixel_heights(frame.depth, frame.k, frame.t_map_cam, self.cfg.pixel_offset) if dets else None
         for d in dets:
-            o = self.localise(frame, d)
+            o = self.localise(frame, d, heights)
             if o is not None:
                 kept.append(d)
                 obs.append(o)

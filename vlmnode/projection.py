@@ -1,7 +1,6 @@
 """Back-projection of masks through depth, K and TF (thesis eq. 3.5) and box-centre recovery."""
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,49 +40,112 @@ class MaskCloud:
     points: np.ndarray  # N×3 map-frame points
     truncated: np.ndarray  # N bool: pixel on the image border or next to a nearer occluder
     n_pixels: int  # mask pixels with valid depth
+    border_cut: bool = False  # the mask touches the image border
+    occluded: bool = False  # some of its outline lies next to something nearer (not its support)
 
 
-def truncated_edge(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05) -> np.ndarray:
-    """Mask pixels whose outline is cut by the image border or by something nearer (occlusion)."""
-    h, w = mask.shape
-    out = np.zeros_like(mask)
-    out[0, :] |= mask[0, :]
-    out[-1, :] |= mask[-1, :]
-    out[:, 0] |= mask[:, 0]
-    out[:, -1] |= mask[:, -1]
+def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel_offset: float = 0.0) -> np.ndarray:
+    """Map-frame z of every pixel's depth return (NaN where there is none): tells a support from an occluder."""
+    h, w = depth.shape
+    vs, us = np.mgrid[0:h, 0:w].astype(float)
+    d = np.where(np.isfinite(depth) & (depth > 0), depth, np.nan).astype(float)
+    pts = backproject(us + pixel_offset, vs + pixel_offset, d, k)
+    return pts @ t_map_cam[2, :3] + t_map_cam[2, 3]
+
+
+def _shift(a: np.ndarray, dy: int, dx: int, fill) -> np.ndarray:
+    """out[y, x] = a[y + dy, x + dx] (fill outside the image)."""
+    h, w = a.shape
+    out = np.full(a.shape, fill, dtype=a.dtype)
+    out[max(-dy, 0):h + min(-dy, 0), max(-dx, 0):w + min(-dx, 0)] = a[max(dy, 0):h + min(dy, 0), max(dx, 0):w + min(dx, 0)]
+    return out
+
+
+DIRS = ((0, 1), (0, -1), (1, 0), (-1, 0))  # image steps (dy, dx): right, left, down, up
+
+
+def cut_edges(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05, heights: np.ndarray | None = None,
+              contact_tol: float = 0.03, edges: tuple[bool, bool, bool, bool] = (True, True, True, True)
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """(border cuts, occlusion cuts): H×W×4 bool, per image direction (right, left, down, up) in which the
+    mask's outline is cut, i.e. in which the object may go on unseen.
+
+    An outline pixel is occluded when the pixel beside it, outside the mask, is nearer by more than
+    `occl_tol` than both it and the mask's surface continued by one pixel, unless (with `heights`) that
+    neighbour lies below it in the image at the height of the object's lowest visible points: the floor
+    or table it stands on, not something hiding it. `edges` (right, left, bottom, top): which sides of
+    the array are the image border (False for the inner sides of a crop).
+    """
+    border = np.zeros(mask.shape + (4,), bool)
+    border[:, -1, 0] = mask[:, -1] & edges[0]
+    border[:, 0, 1] = mask[:, 0] & edges[1]
+    border[-1, :, 2] = mask[-1, :] & edges[2]
+    border[0, :, 3] = mask[0, :] & edges[3]
     d = np.where(np.isfinite(depth) & (depth > 0), depth, np.inf)
-    for dy, dx in ((0, 1), (0, -1), (1, 0), (-1, 0)):
-        nb_mask = np.zeros_like(mask)
-        nb_d = np.full(d.shape, np.inf)
-        ys = slice(max(dy, 0), h + min(dy, 0))
-        yd = slice(max(-dy, 0), h + min(-dy, 0))
-        xs = slice(max(dx, 0), w + min(dx, 0))
-        xd = slice(max(-dx, 0), w + min(-dx, 0))
-        nb_mask[yd, xd] = mask[ys, xs]
-        nb_d[yd, xd] = d[ys, xs]
-        out |= mask & ~nb_mask & (nb_d < d - occl_tol)
-    # grow by one pixel inside the mask so the extreme points near the cut are caught
-    grown = out.copy()
-    grown[1:, :] |= out[:-1, :]
-    grown[:-1, :] |= out[1:, :]
-    grown[:, 1:] |= out[:, :-1]
-    grown[:, :-1] |= out[:, 1:]
-    return grown & mask
+    occl = np.zeros(mask.shape + (4,), bool)
+    zmin = None
+    if heights is not None:
+        zm = heights[mask & np.isfinite(heights)]
+        zmin = float(zm.min()) if zm.size else None
+    with np.errstate(invalid="ignore"):
+        for i, (dy, dx) in enumerate(DIRS):
+            nb_mask, nb_d = _shift(mask, dy, dx, False), _shift(d, dy, dx, np.inf)
+            # the surface continued one pixel on (linear extrapolation from the pixel inside): a neighbour
+            # on that continuation (a wall the object is flush with, a slanted face) is not an occluder
+            inner_d = np.where(_shift(mask, -dy, -dx, False), _shift(d, -dy, -dx, np.inf), d)
+            cont = np.where(np.isfinite(inner_d), 2 * d - inner_d, d)
+            hit = mask & ~nb_mask & (nb_d < np.minimum(d, cont) - occl_tol)
+            if dy == 1 and zmin is not None:  # the neighbour below: a support surface is not an occluder
+                nb_z = _shift(heights, dy, dx, np.nan)
+                hit &= ~((np.abs(nb_z - heights) <= contact_tol) & (heights <= zmin + contact_tol))
+            occl[..., i] = hit
+    for i in range(4):
+        border[..., i] = _grow(border[..., i]) & mask
+        occl[..., i] = _grow(occl[..., i]) & mask
+    return border, occl
+
+
+def _grow(m: np.ndarray) -> np.ndarray:
+    """Grow by one pixel so the extreme points next to a cut are caught too."""
+    g = m.copy()
+    g[1:, :] |= m[:-1, :]
+    g[:-1, :] |= m[1:, :]
+    g[:, 1:] |= m[:, :-1]
+    g[:, :-1] |= m[:, 1:]
+    return g
+
+
+def truncated_edge(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05,
+                   heights: np.ndarray | None = None) -> np.ndarray:
+    """Mask pixels whose outline is cut by the image border or by something nearer (occlusion)."""
+    border, occl = cut_edges(mask, depth, occl_tol, heights)
+    return (border | occl).any(axis=2)
 
 
 def mask_cloud(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray,
-               max_depth: float, stride: int = 1, pixel_offset: float = 0.0) -> MaskCloud:
+               max_depth: float, stride: int = 1, pixel_offset: float = 0.0,
+               heights: np.ndarray | None = None, occl_tol: float = 0.05) -> MaskCloud:
     """Back-project a boolean mask through depth and K, then through T_camera→map."""
-    ok = mask & valid_depth(depth, max_depth)
-    trunc = truncated_edge(mask, depth)
+    h, w = mask.shape
+    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    if not len(rows):
+        return MaskCloud(np.zeros((0, 3)), np.zeros(0, bool), 0)
+    # work on the mask's bounding box plus a margin (whole-image passes per detection are slow)
+    v0, v1, u0, u1 = max(rows[0] - 2, 0), min(rows[-1] + 3, h), max(cols[0] - 2, 0), min(cols[-1] + 3, w)
+    crop = (slice(v0, v1), slice(u0, u1))
+    m, dep = mask[crop], depth[crop]
+    border, occl = cut_edges(m, dep, occl_tol, None if heights is None else heights[crop],
+                             edges=(u1 == w, u0 == 0, v1 == h, v0 == 0))
+    trunc = (border | occl).any(axis=2)
+    ok = m & valid_depth(dep, max_depth)
     vs, us = np.nonzero(ok)
     n = len(vs)
     if stride > 1 and n:
-        keep = ((vs % stride) == 0) & ((us % stride) == 0) | trunc[vs, us]
+        keep = (((vs + v0) % stride) == 0) & (((us + u0) % stride) == 0) | trunc[vs, us]
         vs, us = vs[keep], us[keep]
-    d = depth[vs, us].astype(float)
-    pts = backproject(us + pixel_offset, vs + pixel_offset, d, k)
-    return MaskCloud(transform_points(t_map_cam, pts), trunc[vs, us], n)
+    d = dep[vs, us].astype(float)
+    pts = backproject(us + u0 + pixel_offset, vs + v0 + pixel_offset, d, k)
+    return MaskCloud(transform_points(t_map_cam, pts), trunc[vs, us], n, bool(border.any()), bool(occl.any()))
 
 
 def robust_centroid(pts: np.ndarray) -> np.ndarray:
@@ -101,44 +163,16 @@ def depth_inliers(pts: np.ndarray, cam_pos: np.ndarray, spread: float = 0.6) -> 
     return np.abs(r - med) <= max(spread, 3.0 * 1.4826 * mad)
 
 
-def _rot_z(yaw: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 def box_centre_known_size(cloud: MaskCloud, size, yaw: float, cam_pos: np.ndarray,
                           tol: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
-    """Centre of a box of known size and yaw from its visible surface points.
+    """Centre of a box of known size and yaw from its visible surface points (one view).
 
-    Along each box axis the face toward the camera is seen at its true coordinate, so the
-    centre is that extreme plus/minus half the size; extremes cut by the border or an
-    occluder are not trusted. Returns (centre, per-axis quality of the box axes in [0, 1]).
+    Returns (map-frame centre, per box axis quality in [0, 1]: the evidence tier / 3, 1 = both faces seen).
+    See `vlmnode.boxfit` for the rules; extremes cut by the border or an occluder are not trusted.
     """
-    size = np.asarray(size, float)
-    r = _rot_z(yaw)
-    p = cloud.points @ r  # into the box frame (rotation only)
-    c = cam_pos @ r
-    lo, hi = p.min(axis=0), p.max(axis=0)
-    centre = np.zeros(3)
-    good = np.zeros(3)
-    for a in range(3):
-        near_lo = p[:, a] <= lo[a] + tol
-        near_hi = p[:, a] >= hi[a] - tol
-        lo_ok = not cloud.truncated[near_lo].mean() > 0.5
-        hi_ok = not cloud.truncated[near_hi].mean() > 0.5
-        c_lo, c_hi = lo[a] + size[a] / 2, hi[a] - size[a] / 2
-        if c[a] < lo[a]:
-            choice = [c_lo] if lo_ok else ([c_hi] if hi_ok else [])
-        elif c[a] > hi[a]:
-            choice = [c_hi] if hi_ok else ([c_lo] if lo_ok else [])
-        else:
-            choice = [v for v, ok in ((c_lo, lo_ok), (c_hi, hi_ok)) if ok]
-        if choice:
-            centre[a] = float(np.mean(choice))
-            good[a] = 1.0 if len(choice) == 1 or abs(choice[0] - choice[1]) < 2 * tol else 0.3
-        else:  # both ends cut: the visible middle is the best guess
-            centre[a] = 0.5 * (lo[a] + hi[a])
-    return r @ centre, good
+    from vlmnode.boxfit import FitParams, box_evidence
+    ev = box_evidence(cloud.points, cloud.truncated, cloud.n_pixels, size, yaw, cam_pos, FitParams(face_tol=tol))
+    return ev.centre_map(), ev.tier / 3.0
 
 
 def aabb(pts: np.ndarray, lo_pct: float = 1.0, hi_pct: float = 99.0) -> tuple[np.ndarray, np.ndarray]:

@@ -81,5 +81,36 @@ class TenConfig:
     stop_margin: float = 0.05       # m beyond the robot radius for the scan stop
     stop_corridor: float = 0.02     # m added to the robot radius for the corridor half-width
     # search (find intent with an object not seen yet)
-    find_search: bool = True        # rotate once in place looking for the target before failing
+    find_search: bool = True        # search (explore) for a find target not seen yet; False = fail at once
     status_period: float = 0.5      # s, status while active
+    navigate_search: bool = True    # a navigate directive whose target is unknown searches for it too
+    # search for unseen objects (Hi-Nav style map-guided exploration)
+    search_guidance: str = "interest"  # interest | frontier (ablation: plain nearest-frontier exploration)
+    search_time_limit: float = 600.0  # s of bus time before a search gives up
+    relevance_backend: str = "prior"  # prior | minilm (label similarity for related objects)
+    frontier_min_size: float = 0.6  # m, shorter frontier clusters are ignored
+    frontier_reach: float = 0.6     # m, a frontier counts when a reachable cell lies this close
+    scan_spacing: float = 2.5       # m, a surround scan is made on arrival farther than this from earlier scans
+    reselect_period: float = 2.0    # s between re-choosing the exploration goal while driving
+    subgoal_tolerance: float = 0.25  # m, an exploration / route sub-goal counts as reached inside this
+    isom_lambda: float = 255.0      # Hi-Nav Eq. 1 λ
+    isom_alpha: float = 1.0         # Hi-Nav Eq. 1 α: edge down-weighting exponent of w(u)
+    isom_range: float = 5.0         # m, cells farther from the camera are not updated
+    isom_frame_share: float = 0.25  # frame-level score = this x the frame's best mask relevance (cells outside masks)
+    hotspot_sigma: float = 2.0      # cells, Gaussian smoothing before the hotspot analysis
+    hotspot_top_p: float = 0.1      # top fraction of non-zero smoothed scores that are hotspot candidates
+    hotspot_gamma: float = 2.0      # weight exponent of the hotspot centroid
+    hotspot_min_score: float = 40.0  # ISOM units (0..255), weaker regions are not hotspots
+    hotspot_visited_radius: float = 1.5  # m, a hotspot this close to a visited one is done
+    interest_gain: float = 8.0      # m of detour a fully interesting frontier (score 1) is worth
+    # route directions (plan concepts of the dialogue-navigation paper)
+    route_probe: float = 5.0        # m, how far the place classifier looks for available directions
+    route_side_min: float = 1.6     # m from the robot a side opening must reach to be a direction
+    route_branch_width: float = 1.2  # m, side openings narrower than this are doors, not branches
+    route_forward_min: float = 1.0  # m of free hallway ahead for "forward" to be available
+    route_step: float = 1.2         # m, forward sub-goal spacing while driving down a hallway
+    route_votes: int = 5            # classifications kept for the majority decision
+    route_majority: int = 3         # votes needed to accept a place
+    route_turn_advance: float = 1.5  # m driven into a new hallway after a turn before classifying again
+    route_goal_max: float = 25.0    # m, the longest leg driven looking for a place
+    route_stuck_time: float = 45.0  # s without 0.3 m of motion before a route gives up

@@ -1,58 +1,52 @@
-"""TaskExecutionNode: directives and goals -> map, A* plan, TEB control, recovery, safety -> /cmd_vel."""
+"""TaskExecutionNode: directives and goals -> map, A* plan, TEB control, recovery, safety -> /cmd_vel.
+
+Search (find / navigate to an unseen object) and route directions run as
+behaviours (:mod:`ten.search`, :mod:`ten.route`) that ask this node for sub-steps:
+rotate in place, drive a distance, go to a pose, or hand over a found object.
+"""
 from __future__ import annotations
 
 import itertools
 import json
 import math
-from dataclasses import dataclass, field
-from typing import Any
+from collections import deque
 
 import numpy as np
 
 from agent.bus import LATCHED_QOS, SENSOR_QOS
-from agent.msgs import (Bool, LaserScan, OccupancyGrid, Odometry, Path, Pose, PoseStamped, Quaternion, String,
-                        TFMessage, Twist, json_msg, stamp)
+from agent.msgs import (Bool, CameraInfo, LaserScan, OccupancyGrid, Odometry, Path, PoseStamped, Quaternion, String,
+                        TFMessage, Twist)
 from agent.node import Node
+from ten.behaviour import Action
 from ten.config import TenConfig
 from ten.controllers import make_controller
-from ten.costmap import Costmap, build_costmap
-from ten.goals import GoalPose, object_goal_candidates
+from ten.costmap import Costmap
+from ten.drive import Driving
+from ten.goal_inputs import GoalInputs, compose
 from ten.mapping import OccupancyMap
-from ten.planning import astar_result
-from ten.primitives import Primitive, approach, from_motion, wrap
+from ten.primitives import Primitive
 from ten.recovery import ProgressMonitor, Recovery
+from ten.route import PlanError, RouteBehaviour
 from ten.safety import SafetyFilter
-from ten.smoothing import path_length, smooth_path
+from ten.search import SearchBehaviour
+from ten.status import StatusOutputs
+from ten.tasks import ACTIVE, TERMINAL, Task
 
-ACTIVE = ("planning", "navigating", "rotating", "moving", "recovering", "searching")
-TERMINAL = ("succeeded", "failed", "canceled")
-
-
-def compose(a, b) -> tuple[float, float, float]:
-    """Planar pose a ∘ b."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], wrap(a[2] + b[2]))
+__all__ = ["TaskExecutionNode", "Task", "ACTIVE", "TERMINAL", "compose"]
 
 
-@dataclass
-class Task:
-    """One directive or goal being executed."""
-    id: str
-    kind: str                      # goto | move | search
-    target_id: str | None = None
-    goal: GoalPose | None = None
-    candidates: list = field(default_factory=list)
-    primitive: Primitive | None = None
-    state: str = "planning"
-    handle: Any = None             # action GoalHandle, if from the action server
-    path: np.ndarray | None = None
-    initial_len: float = 0.0
-    label: str | None = None       # for search: category to look for
-    steps: list = field(default_factory=list)  # remaining sequence steps
-    blocked_since: float | None = None
+def _matrix(tr, q) -> np.ndarray:
+    """4x4 transform from a translation and an (x, y, z, w) quaternion."""
+    x, y, z, w = q.x, q.y, q.z, q.w
+    T = np.eye(4)
+    T[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                 [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                 [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    T[:3, 3] = (tr.x, tr.y, tr.z)
+    return T
 
 
-class TaskExecutionNode(Node):
+class TaskExecutionNode(GoalInputs, StatusOutputs, Driving, Node):
     """The TEN (DESIGN §1): owns the occupancy map, plans, drives and reports."""
 
     def __init__(self, bus, cfg: TenConfig | None = None):
@@ -76,6 +70,10 @@ class TaskExecutionNode(Node):
         self._last_status_t = -1e9
         self._ids = itertools.count(1)
         self.last_safety = ""
+        self.cam_k: np.ndarray | None = None
+        self.cam_width = 0
+        self.T_base_cam: np.ndarray | None = None
+        self.pose_hist: deque = deque(maxlen=200)  # (t, odom pose) for stamping camera frames
         self.pub_cmd = self.create_publisher(Twist, "/cmd_vel")
         self.pub_map = self.create_publisher(OccupancyGrid, "/map", LATCHED_QOS)
         self.pub_plan = self.create_publisher(Path, "/plan")
@@ -87,10 +85,13 @@ class TaskExecutionNode(Node):
         self.create_subscription(LaserScan, "/scan", self._on_scan, SENSOR_QOS)
         self.create_subscription(TFMessage, "/tf", self._on_tf)
         self.create_subscription(String, "/vlm/objects", self._on_objects)
+        self.create_subscription(String, "/vlm/detections", self._on_detections)
+        self.create_subscription(CameraInfo, "/camera/color/camera_info", self._on_camera_info, SENSOR_QOS)
         self.action = self.create_action_server("navigate_to_pose", self._on_action_goal, self._on_action_cancel)
         self.create_timer(1.0 / self.cfg.control_rate, self._on_control)
         self.create_timer(self.cfg.map_publish_period, self._publish_map)
         self._publish_status("idle", None, "ready")
+
 
     # ================================================================ inputs
     @property
@@ -105,6 +106,7 @@ class TaskExecutionNode(Node):
             self.log.warning("ignoring non-finite odometry")
             return
         self.odom_pose = vals[:3]
+        self.pose_hist.append((self.now(), vals[:3]))
         self.odom_vel = vals[3:]
         self.safety.on_odom(self.now())
 
@@ -119,6 +121,8 @@ class TaskExecutionNode(Node):
                 self.T_map_odom = T
             elif parent == "base_link":
                 self.laser_offset[child] = T
+                if child == "camera_link":
+                    self.T_base_cam = _matrix(tr, q)
 
     def _on_scan(self, msg: LaserScan) -> None:
         ranges = np.asarray(msg.ranges, np.float32)
@@ -158,91 +162,45 @@ class TaskExecutionNode(Node):
             self.safety.estop = False
             self._publish_status("idle", None, "emergency stop released")
 
-    # ================================================================ goals in
-    def _on_directive(self, msg: String) -> None:
+    def _on_camera_info(self, msg: CameraInfo) -> None:
+        k = np.asarray(msg.k, float)
+        if k.size == 9 and np.all(np.isfinite(k)) and k[0] > 0 and msg.width > 0:
+            self.cam_k, self.cam_width = k.reshape(3, 3), int(msg.width)
+
+    def _pose_at(self, t: float) -> tuple[float, float, float] | None:
+        """Map-frame robot pose at bus time t (nearest odometry sample)."""
+        if not self.pose_hist:
+            return self.pose
+        best = min(self.pose_hist, key=lambda s: abs(s[0] - t))
+        return compose(self.T_map_odom, best[1])
+
+    def _on_detections(self, msg: String) -> None:
+        """Feed the search's interest map with the current frame's verified objects."""
+        t = self.task
+        if t is None or not isinstance(t.behaviour, SearchBehaviour) or self.cfg.search_guidance != "interest":
+            return
+        if self.cam_k is None or self.T_base_cam is None or self.map is None:
+            return
         try:
             d = json.loads(msg.data)
-            if not isinstance(d, dict):
-                raise ValueError("directive is not a JSON object")
-        except ValueError as e:
-            self._publish_status("failed", None, f"invalid directive: {e}", reason=str(e))
+            objs = d.get("objects", []) if isinstance(d, dict) else []
+            stamp_t = float(d.get("stamp", self.now())) if isinstance(d, dict) else self.now()
+            if not isinstance(objs, list):
+                raise ValueError("'objects' is not a list")
+        except (ValueError, TypeError) as e:
+            self.log.warning("ignoring malformed /vlm/detections: %s", e)
             return
-        tid = str(d.get("id") or f"directive-{next(self._ids)}")
-        intent = d.get("intent")
-        if intent == "stop":
-            if self.task is not None:
-                self._finish("canceled", "stopped by request")
-            self._send_cmd(0.0, 0.0)
-            self._status_for(Task(tid, "stop"), "succeeded", "stopped")
-            self._publish_status("idle", None, "stopped")
+        pose = self._pose_at(stamp_t)
+        if pose is None:
             return
-        if intent not in ("navigate", "find", "move", "sequence"):
-            return  # describe, chat, ... are not the TEN's
-        self._start(self._task_from_directive(d, tid))
-
-    def _task_from_directive(self, d: dict, tid: str) -> Task:
-        intent = d.get("intent")
-        if intent == "sequence":
-            steps = [s for s in (d.get("steps") or []) if isinstance(s, dict)]
-            if not steps:
-                return Task(tid, "invalid", label="sequence directive has no steps")
-            t = self._task_from_directive(steps[0], tid)
-            t.steps = steps[1:]
-            return t
-        if intent == "move":
-            try:
-                return Task(tid, "move", primitive=from_motion(d.get("motion"), self.cfg))
-            except ValueError as e:
-                return Task(tid, "invalid", label=str(e))
-        target = d.get("target") if isinstance(d.get("target"), dict) else {}
-        oid = d.get("target_id")
-        if intent in ("navigate", "find") and oid is not None and str(oid) in self.objects:
-            return Task(tid, "goto", target_id=str(oid))
-        if intent == "find" and self.cfg.find_search:
-            return Task(tid, "search", target_id=None if oid is None else str(oid), label=target.get("category"),
-                        primitive=Primitive("rotate", 2 * math.pi, self.cfg))
-        why = "no target_id in the directive" if oid is None else f"object {oid!r} is not among the objects I know"
-        return Task(tid, "invalid", target_id=None if oid is None else str(oid), label=why)
-
-    def _on_goal_pose(self, msg: PoseStamped) -> None:
-        p = msg.pose
-        g = (p.position.x, p.position.y, p.orientation.yaw())
-        tid = f"goal_pose-{next(self._ids)}"
-        if not all(math.isfinite(v) for v in g):
-            self._status_for(Task(tid, "goto"), "failed", "goal pose is not finite", reason="goal pose is not finite")
-            return
-        if msg.header.frame_id.lstrip("/") == "odom":
-            g = compose(self.T_map_odom, g)
-        self._start(Task(tid, "goto", goal=GoalPose(*g, kind="pose")))
-
-    def _on_action_goal(self, handle) -> str | None:
-        goal = handle.goal if isinstance(handle.goal, dict) else {}
-        if self.safety.estop:
-            return "emergency stop is active"
-        tid = str(goal.get("id") or f"action-{handle.goal_id}")
-        if "pose" in goal:
-            try:
-                x, y, yaw = (float(v) for v in goal["pose"])
-            except (TypeError, ValueError):
-                return "goal 'pose' must be [x, y, yaw]"
-            if not all(math.isfinite(v) for v in (x, y, yaw)):
-                return "goal pose is not finite"
-            task = Task(tid, "goto", goal=GoalPose(x, y, yaw, kind="pose"), handle=handle)
-        elif "object_id" in goal:
-            oid = str(goal["object_id"])
-            if oid not in self.objects:
-                return f"unknown object {oid!r}"
-            task = Task(tid, "goto", target_id=oid, handle=handle)
-        else:
-            return "goal needs 'pose': [x, y, yaw] or 'object_id'"
-        self.bus.call_soon(lambda: self._start(task))
-        return None
-
-    def _on_action_cancel(self, handle) -> None:
-        if self.task is not None and self.task.handle is handle:
-            self._finish("canceled", "canceled by the client")
-        else:
-            handle.canceled()
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        T_map_base = np.array([[c, -s, 0, pose[0]], [s, c, 0, pose[1]], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+        m = self.map
+        try:
+            t.behaviour.on_detections(objs, T_map_base @ self.T_base_cam, self.cam_k, self.cam_width,
+                                      m.logodds < self.cfg.free_threshold, m.occupied(), m.resolution, m.origin)
+        except (ValueError, TypeError, KeyError) as e:
+            self.log.warning("detections not used for the interest map: %s", e)
 
     # ================================================================ task life
     def _start(self, task: Task) -> None:
@@ -256,12 +214,24 @@ class TaskExecutionNode(Node):
             self.task = task
             self._finish("failed", task.label or "invalid directive")
             return
+        if task.kind in ("search", "route"):
+            try:
+                task.primitive = None
+                task.behaviour = (SearchBehaviour(task.target, self.cfg, self.now(), task.target_id)
+                                  if task.kind == "search" else RouteBehaviour(task.plan, self.cfg))
+            except (PlanError, ValueError) as e:
+                self.task = task
+                self._finish("failed", str(e))
+                return
         self.task = task
         self.controller.reset()
         self.monitor.reset(self.now())
         self.recovery.reset()
-        if task.kind in ("move", "search"):
-            self._set_state(task.primitive.state_name if task.kind == "move" else "searching", "started")
+        if task.behaviour is not None:
+            task.state = task.behaviour.state_name
+            self._status_for(task, task.state, task.behaviour.message)
+        elif task.kind == "move":
+            self._set_state(task.primitive.state_name, "started")
         else:
             self._set_state("planning", "planning a path")
             self._plan()
@@ -298,94 +268,6 @@ class TaskExecutionNode(Node):
         if changed or message:
             self._status_for(t, state, message)
 
-    # ================================================================ planning
-    def _ensure_costmap(self, force: bool = False) -> Costmap | None:
-        m = self.map
-        if m is None:
-            return None
-        now = self.now()
-        if force or self.costmap is None or (m.version != self._cm_version and now - self._cm_t >= self.cfg.costmap_period):
-            self.costmap = build_costmap(m.occupied(), m.resolution, m.origin, self.cfg, m.unknown())
-            self._cm_version, self._cm_t = m.version, now
-        return self.costmap
-
-    def _goal_desc(self, t: Task) -> str:
-        if t.target_id:
-            o = self.objects.get(t.target_id, {})
-            return f"the {o.get('label') or o.get('category') or t.target_id}"
-        return "the goal pose"
-
-    def _plan(self) -> None:
-        """(Re)plan the global path for the current goto task; may fail the task."""
-        t = self.task
-        pose = self.pose
-        cm = self._ensure_costmap(force=True)
-        self._last_plan_t = self.now()
-        if t is None or pose is None or cm is None:
-            return  # wait for odometry and the first scan
-        if t.target_id:
-            obj = self.objects.get(t.target_id)
-            if obj is None:
-                self._finish("failed", f"object {t.target_id!r} is no longer known")
-                return
-            try:
-                t.candidates = object_goal_candidates(obj, cm, pose, self.cfg)
-            except ValueError as e:
-                self._finish("failed", str(e))
-                return
-            if not t.candidates:
-                self._finish("failed", f"there is no free spot from which I can see {self._goal_desc(t)}")
-                return
-        else:
-            t.candidates = [t.goal]
-        start = cm.world_to_cell(pose[0], pose[1])
-        if not cm.inside(*start):
-            self._finish("failed", "I am outside my map")
-            return
-        w = cm.weights
-        if not np.isfinite(w[start]):  # starting inside the inflated zone: let it escape
-            w = w.copy()
-            r0, c0 = start
-            k = int(math.ceil((self.cfg.robot_radius + 0.1) / cm.resolution))
-            sl = (slice(max(r0 - k, 0), r0 + k + 1), slice(max(c0 - k, 0), c0 + k + 1))
-            blk = w[sl]
-            blk[~np.isfinite(blk) & (cm.dist[sl] > 0)] = 50.0
-        reasons = []
-        for g in t.candidates:
-            gc = cm.world_to_cell(g.x, g.y)
-            if not cm.inside(*gc):
-                reasons.append("the goal is outside my map")
-                continue
-            if not np.isfinite(w[gc]):
-                reasons.append("the goal is inside or too close to an obstacle")
-                continue
-            cap = self.cfg.max_expansions or w.size
-            res = astar_result(w, start, gc, max_expansions=cap)
-            if res.path is not None:
-                t.goal = g
-                t.path = smooth_path(cm, res.path, use_shortcut=self.cfg.shortcut)
-                t.path[-1] = (g.x, g.y)
-                if t.initial_len <= 0:
-                    t.initial_len = max(path_length(t.path), 1e-3)
-                self._publish_plan(t.path, g)
-                if t.state in ("planning", "recovering"):
-                    self._set_state("navigating", "following the path")
-                return
-            reasons.append(res.reason)
-        t.path = None
-        self._start_recovery(f"no path ({reasons[0] if reasons else 'no goal'})")
-
-    def _start_recovery(self, cause: str) -> None:
-        t = self.task
-        if t is None:
-            return
-        back_ok = self.safety.obstacle_ahead(-0.1) is None
-        if not self.recovery.start(cause, back_ok):
-            self._finish("failed", self.recovery.give_up_reason(self._goal_desc(t)) + f" [{cause}]")
-            return
-        self.controller.reset()
-        self._set_state("recovering", f"recovery {self.recovery.tries}/{self.cfg.recovery_tries}: {cause}")
-
     # ================================================================ control
     def _on_control(self) -> None:
         now = self.now()
@@ -405,6 +287,10 @@ class TaskExecutionNode(Node):
 
     def _step(self, t: Task, now: float) -> tuple[float, float]:
         if t.state == "recovering":
+            if t.behaviour is not None and (t.goal is None or t.sub != "goto"):
+                t.state = t.behaviour.state_name  # the sub-goal was dropped: back to the behaviour
+                self.recovery.reset()
+                return 0.0, 0.0
             if not self.recovery.queue:
                 self._plan()
                 self.monitor.reset(now)
@@ -414,79 +300,85 @@ class TaskExecutionNode(Node):
             if done or (prim.kind == "drive" and self.safety.obstacle_ahead(v) is not None):
                 self.recovery.queue.pop(0)
             return v, w
-        if t.kind in ("move", "search"):
-            if t.kind == "search":
-                hit = self._find_target(t)
-                if hit is not None:
-                    t.kind, t.target_id, t.primitive = "goto", hit, None
-                    self._set_state("planning", f"found {hit}")
-                    self._plan()
-                    return 0.0, 0.0
-            v, w, done = t.primitive.step(self.odom_pose)
-            if done:
-                if t.kind == "search":
-                    self._finish("failed", f"I looked around but did not see {'the ' + t.label if t.label else t.target_id}")
-                else:
-                    self._finish("succeeded", "motion done")
-                return 0.0, 0.0
-            if v != 0.0 and self.safety.obstacle_ahead(v) is not None:
-                t.blocked_since = t.blocked_since if t.blocked_since is not None else now
-                if now - t.blocked_since > 3.0:
-                    self._finish("failed", "an obstacle blocks the motion")
-                    return 0.0, 0.0
+        if t.behaviour is not None:
+            return self._step_behaviour(t, now)
+        if t.kind == "move":
+            return self._step_primitive(t, now)
+        return self._step_goto(t, now)
+
+    def _step_primitive(self, t: Task, now: float) -> tuple[float, float]:
+        v, w, done = t.primitive.step(self.odom_pose)
+        if done:
+            if t.behaviour is not None:
+                t.sub, t.primitive = None, None
+                view = self._view(t)
+                if view is not None:
+                    t.behaviour.on_sub_done(view, "primitive", True)
             else:
-                t.blocked_since = None
-            return v, w
-        # goto
-        if t.path is None or t.goal is None:
-            if now - self._last_plan_t > 0.5:
-                self._plan()
+                self._finish("succeeded", "motion done")
             return 0.0, 0.0
-        if now - self._last_plan_t >= self.cfg.replan_period:
-            self._plan()
-            if self.task is not t or t.path is None or t.state != "navigating":
-                return 0.0, 0.0
-        pose = self.pose
-        g = t.goal
-        dist = math.hypot(g.x - pose[0], g.y - pose[1])
-        remaining = self._remaining(t, pose)
-        if dist < self.cfg.approach_dist:
-            v, w, done = approach(pose, (g.x, g.y, g.yaw), self.cfg)
-            if done:
-                self._finish("succeeded", "arrived")
+        if v != 0.0 and self.safety.obstacle_ahead(v) is not None:
+            t.blocked_since = t.blocked_since if t.blocked_since is not None else now
+            if now - t.blocked_since > 3.0:
+                if t.behaviour is not None:
+                    t.sub, t.primitive, t.blocked_since = None, None, None
+                    t.behaviour.on_sub_done(self._view(t), "primitive", False, "an obstacle blocks the motion")
+                    return 0.0, 0.0
+                self._finish("failed", "an obstacle blocks the motion")
                 return 0.0, 0.0
         else:
-            cm = self._ensure_costmap()
-            ahead = t.path[min(np.argmin(np.linalg.norm(t.path - pose[:2], axis=1)) + 6, len(t.path) - 1)]
-            err = wrap(math.atan2(ahead[1] - pose[1], ahead[0] - pose[0]) - pose[2])
-            if abs(err) > 1.0:  # face the path first (rotation shim)
-                v, w = 0.0, max(-1.5, min(1.5, 2.0 * err))
-            else:
-                res = self.controller.plan(pose, self.odom_vel, t.path, cm, goal_yaw=g.yaw)
-                v, w = res.v, res.w
-                if not res.feasible:
-                    v = 0.0
-                    self._plan()
-        problem = self.monitor.update(now, remaining, w)
-        if problem:
-            self._start_recovery(problem)
-            return 0.0, 0.0
+            t.blocked_since = None
         return v, w
 
-    def _remaining(self, t: Task, pose) -> float:
-        if t.path is None or len(t.path) < 2:
-            return math.hypot(t.goal.x - pose[0], t.goal.y - pose[1]) if t.goal else 0.0
-        i = int(np.argmin(np.linalg.norm(t.path - pose[:2], axis=1)))
-        return float(np.linalg.norm(t.path[i] - pose[:2]) + path_length(t.path[i:]))
+    def _step_behaviour(self, t: Task, now: float) -> tuple[float, float]:
+        """Ask the behaviour what to do, then run its current sub-step (primitive or goto)."""
+        view = self._view(t)
+        if view is None:
+            return 0.0, 0.0
+        act = t.behaviour.tick(view)
+        if act is not None and self._apply(t, act, now):
+            return 0.0, 0.0
+        if self.task is not t:
+            return 0.0, 0.0
+        if t.sub == "primitive":
+            return self._step_primitive(t, now)
+        if t.sub == "goto":
+            return self._step_goto(t, now)
+        return 0.0, 0.0
 
-    def _find_target(self, t: Task) -> str | None:
-        if t.target_id and t.target_id in self.objects:
-            return t.target_id
-        if t.label:
-            hits = [o for o in self.objects.values() if (o.get("label") or o.get("category")) == t.label]
-            if hits:
-                return str(max(hits, key=lambda o: float(o.get("confidence") or 0.0))["id"])
-        return None
+    def _apply(self, t: Task, act: Action, now: float) -> bool:
+        """Carry out a behaviour's request; True when this cycle should command zero velocity."""
+        msg = act.message or t.behaviour.message
+        if act.kind == "succeed":
+            self._finish("succeeded", msg)
+            return True
+        if act.kind == "fail":
+            self._finish("failed", msg)
+            return True
+        if act.kind == "found":
+            t.kind, t.target_id, t.behaviour, t.sub = "goto", act.target_id, None, None
+            t.goal, t.path, t.primitive, t.initial_len = None, None, None, 0.0
+            o = self.objects.get(act.target_id, {})
+            self._set_state("planning", f"found the {o.get('label') or act.target_id}; going there")
+            self._plan()
+            return True
+        if act.kind == "wait":
+            t.sub, t.path, t.primitive = None, None, None
+            return True
+        if act.kind in ("rotate", "drive"):
+            t.primitive = Primitive(act.kind, float(act.amount), self.cfg)
+            t.sub, t.path = "primitive", None
+        elif act.kind == "goto" and act.goal is not None:
+            t.goal, t.sub, t.initial_len = act.goal, "goto", 0.0
+            self.monitor.reset(now)
+            self.recovery.reset()
+            self._plan()
+        else:
+            raise ValueError(f"unknown behaviour action {act.kind!r}")
+        if msg and msg != getattr(t, "last_message", None):
+            t.last_message = msg
+            self._status_for(t, t.state, msg)
+        return False
 
     # ================================================================ outputs
     def _send_cmd(self, v: float, w: float) -> None:
@@ -495,79 +387,3 @@ class TaskExecutionNode(Node):
         msg = Twist()
         msg.linear.x, msg.angular.z = float(out.v), float(out.w)
         self.pub_cmd.publish(msg)
-
-    def _status_for(self, t: Task, state: str, message: str, reason: str | None = None) -> None:
-        pose = self.pose
-        goal = {"id": t.id, "target_id": t.target_id, "pose": t.goal.as_list() if t.goal else None}
-        d: dict[str, Any] = {}
-        if t.goal is not None and pose is not None and t.kind == "goto":
-            rem = self._remaining(t, pose)
-            d["distance_remaining"] = round(rem, 3)
-            d["eta"] = round(rem / (0.8 * self.cfg.max_vel), 2)
-            progress = 1.0 - rem / t.initial_len if t.initial_len > 0 else 0.0
-        elif t.primitive is not None and self.odom_pose is not None and t.primitive.start is not None:
-            total = abs(t.primitive.amount) or 1.0
-            progress = 1.0 - abs(t.primitive.remaining(self.odom_pose)) / total
-        else:
-            progress = 0.0
-        if state == "succeeded":
-            progress = 1.0
-        self._publish_status(state, goal, message, progress=progress, reason=reason, **d)
-        if t.handle is not None and t.handle.active and state in ACTIVE:
-            t.handle.publish_feedback({"state": state, "progress": progress, **d})
-
-    def _publish_status(self, state: str, goal: dict | None, message: str, progress: float = 0.0,
-                        reason: str | None = None, **extra: Any) -> None:
-        d = {"state": state, "goal": goal, "progress": round(max(0.0, min(1.0, progress)), 3), "message": message}
-        if reason:
-            d["reason"] = reason
-        d.update(extra)
-        self._last_status_t = self.now()
-        self.pub_status.publish(json_msg(d))
-
-    def _publish_plan(self, pts: np.ndarray, g: GoalPose) -> None:
-        msg = Path(header=stamp(self.now(), "map"))
-        for i, (x, y) in enumerate(pts):
-            yaw = g.yaw if i == len(pts) - 1 else math.atan2(pts[min(i + 1, len(pts) - 1)][1] - y,
-                                                             pts[min(i + 1, len(pts) - 1)][0] - x)
-            ps = PoseStamped(header=stamp(self.now(), "map"))
-            ps.pose = Pose()
-            ps.pose.position.x, ps.pose.position.y = float(x), float(y)
-            ps.pose.orientation = Quaternion.from_yaw(yaw)
-            msg.poses.append(ps)
-        self.pub_plan.publish(msg)
-
-    def map_message(self) -> OccupancyGrid | None:
-        """The current map as a nav_msgs/OccupancyGrid (None before the first scan)."""
-        m = self.map
-        if m is None:
-            return None
-        msg = OccupancyGrid(header=stamp(self.now(), "map"))
-        msg.info.resolution = m.resolution
-        msg.info.height, msg.info.width = m.shape
-        msg.info.origin.position.x, msg.info.origin.position.y = m.origin
-        msg.data = m.to_ros_data()
-        return msg
-
-    def _publish_map(self) -> None:
-        msg = self.map_message()
-        if msg is not None:
-            self.pub_map.publish(msg)
-
-    def save_map(self, path_yaml: str) -> tuple[str, str]:
-        """Write the map as Nav2 map_server PGM + YAML."""
-        from ten.mapio import save_map
-        msg = self.map_message()
-        if msg is None:
-            raise RuntimeError("no map yet: no scan has been received")
-        return save_map(path_yaml, msg.data, msg.info.width, msg.info.height, msg.info.resolution,
-                        (*self.map.origin, 0.0))
-
-    def load_map(self, path_yaml: str) -> None:
-        """Start from a saved map (replaces the current grid)."""
-        from ten.mapio import load_map
-        d = load_map(path_yaml)
-        if self.map is None:
-            self.map = OccupancyMap(self.cfg)
-        self.map.load_ros_data(d["data"], d["width"], d["height"], d["resolution"], d["origin"][:2])
-        self._ensure_costmap(force=True)

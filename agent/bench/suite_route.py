@@ -3,6 +3,7 @@
 The ten basic instruction classes of 001 (Table 3.1-1) and plan examples of 000
 (elbow, goal-L / goal-R), as utterances the LLMNode turns into plans. Worlds:
 ``office`` (T-intersections, an elbow, dead ends), the bench's ``corridors`` scene
+(agent/bench/scenes/corridors.yaml, loaded by path)
 (three branches per side, for "the second / third corner", which the office
 cannot host) and ``gen:`` scenes (one corridor: classes 1 and 4, goals at doors).
 Each episode's goal is the point where the directions end, radius 1.5 m; its
@@ -43,17 +44,17 @@ OFFICE = [
     ("goal-L", "office", [1.0, 5.0, 0], "turn right, it is on your left", [15.0, 1.5]),
 ]
 CORR = [
-    (1, [1.0, 5.0, 0], "go straight to the end of the hallway and stop", [25.0, 5.0]),
-    (2, [1.0, 5.0, 0], "turn right, it is straight ahead", [9.0, 1.0]),
-    (3, [1.0, 5.0, 0], "turn left, it is straight ahead", [6.0, 9.0]),
+    (1, [1.0, 5.0, 0], "go straight to the end of the hallway and stop", [18.5, 5.0]),
+    (2, [1.0, 5.0, 0], "turn right, it is straight ahead", [7.0, 1.0]),
+    (3, [1.0, 5.0, 0], "turn left, it is straight ahead", [4.5, 9.0]),
     (4, [12.0, 5.0, 0], "turn around and go to the end of the hallway, you are there", [1.5, 5.0]),
-    (5, [1.0, 5.0, 0], "turn right at the second corner, it is straight ahead", [15.0, 1.0]),
-    (6, [1.0, 5.0, 0], "turn left at the second corner, it is straight ahead", [12.0, 9.0]),
-    (7, [1.0, 5.0, 0], "turn right at the third corner, it is straight ahead", [21.0, 1.0]),
-    (8, [1.0, 5.0, 0], "turn left at the third corner, it is straight ahead", [18.0, 9.0]),
-    (9, [9.0, 1.5, 90], "go straight to the end and turn right, it is straight ahead", [25.0, 5.0]),
-    (10, [9.0, 1.5, 90], "go straight to the end and turn left, it is straight ahead", [1.5, 5.0]),
-    ("goal-R", [1.0, 5.0, 0], "go straight, it is on your right", [9.0, 5.0]),
+    (5, [1.0, 5.0, 0], "turn right at the second corner, it is straight ahead", [12.0, 1.0]),
+    (6, [1.0, 5.0, 0], "turn left at the second corner, it is straight ahead", [9.5, 9.0]),
+    (7, [1.0, 5.0, 0], "turn right at the third corner, it is straight ahead", [17.0, 1.0]),
+    (8, [1.0, 5.0, 0], "turn left at the third corner, it is straight ahead", [14.5, 9.0]),
+    (9, [7.0, 1.5, 90], "go straight to the end and turn right, it is straight ahead", [18.5, 5.0]),
+    (10, [7.0, 1.5, 90], "go straight to the end and turn left, it is straight ahead", [1.5, 5.0]),
+    ("goal-R", [1.0, 5.0, 0], "go straight, it is on your right", [7.0, 5.0]),
 ]
 
 
@@ -104,8 +105,9 @@ def route_table(results: list[dict]) -> dict:
                 "what": CLASSES.get(int(c) if c.isdigit() else c, c)} for c, v in groups.items()}
 
 
-def run_route_table(classes: list[str] | None = None, scenes: list[str] | None = None) -> dict:
-    """Run (part of) the suite through the real system and return {"by_class", "episodes"}."""
+def run_route_table(classes: list[str] | None = None, scenes: list[str] | None = None,
+                    lidar_only: bool = False) -> dict:
+    """Run (part of) the suite (real system, or :func:`run_lidar_only`) and return {"by_class", "episodes"}."""
     from agent.bench.runner import run_episode
     results = []
     for ep in route_suite():
@@ -113,8 +115,58 @@ def run_route_table(classes: list[str] | None = None, scenes: list[str] | None =
             continue
         if scenes and not any(s in ep.scene for s in scenes):
             continue
-        r = run_episode(ep)
+        r = run_lidar_only(ep) if lidar_only else run_episode(ep)
         r["route_class"] = ep.extra["route_class"]
         print(f"{ep.id}: {'ok' if r.get('success') else 'FAIL'} ne={r.get('ne')} {r.get('reply', '')[:80]}", flush=True)
         results.append(r)
     return {"by_class": route_table(results), "episodes": results}
+
+
+def run_lidar_only(ep: Episode) -> dict:
+    """One episode without camera or VLM: the rules LLM parses the turn, SimNode + TEN drive it.
+
+    A fast check of the TEN's route following (about 3x faster than the full system
+    on a loaded CPU); success = TEN succeeded, no collision, and the final ground-truth
+    position within the goal radius (Euclidean here; the full runner uses geodesic NE).
+    """
+    import json
+    import math
+
+    from agent.bus import InProcBus
+    from agent.llm.backends import make_backend
+    from agent.msgs import String
+    from agent.node import Node
+    from sim.config import SimConfig
+    from sim.node import SimNode
+    from ten.config import TenConfig
+    from ten.node import TaskExecutionNode
+    d = make_backend("rules").parse(ep.turns[0])
+    out = {"id": ep.id, "level": ep.level, "scene": ep.scene, "route_class": ep.extra.get("route_class"),
+           "plan": d.get("plan")}
+    if d.get("intent") != "route" or "?" in (d.get("plan") or ["?"]):
+        return dict(out, success=False, reason=f"not a complete route plan: {d}")
+    bus = InProcBus(realtime_factor=None)
+    sim = SimNode(bus, ep.scene, SimConfig(camera_hz=0.01), start=tuple(ep.start))
+    ten = TaskExecutionNode(bus, TenConfig())
+    probe = Node("route_probe", bus)
+    st: list[dict] = []
+    probe.create_subscription(String, "/ten/status", lambda m: st.append(json.loads(m.data)))
+    try:
+        bus.spin_until(lambda: ten.map is not None, timeout=2.0)
+        probe.create_publisher(String, "/llm/directive").publish(
+            String(json.dumps({"intent": "route", "id": ep.id, "plan": d["plan"]})))
+        end = lambda: next((s for s in st if s["state"] in ("succeeded", "failed", "canceled")  # noqa: E731
+                            and (s.get("goal") or {}).get("id") == ep.id), None)
+        bus.spin_until(lambda: end() is not None, timeout=ep.time_limit)
+        s = end()
+        x, y, _ = sim.world.pose
+        gx, gy = ep.goal["point"]
+        ne = math.hypot(x - gx, y - gy)
+        ok = bool(s and s["state"] == "succeeded" and ne <= ep.goal.get("radius", 1.0) and not sim.world.collisions)
+        return dict(out, success=ok, ne=round(ne, 3), status=s["state"] if s else "timeout",
+                    reply=(s or {}).get("message", ""), sim_time=round(bus.now(), 1),
+                    collisions=len(sim.world.collisions), final_pose=[round(x, 2), round(y, 2)])
+    finally:
+        ten.destroy()
+        sim.destroy()
+        sim.world.close()

@@ -1,0 +1,38 @@
+"""What a TEN behaviour (search, route following) sees each control cycle and what it may ask for."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ten.costmap import Costmap
+from ten.goals import GoalPose
+from ten.mapping import OccupancyMap
+
+
+@dataclass
+class View:
+    """The node's state a behaviour decides on (read-only by convention)."""
+    now: float                              # s, bus time
+    pose: tuple[float, float, float]        # map frame x, y (m), yaw (rad)
+    map: OccupancyMap
+    costmap: Costmap
+    objects: dict[str, dict]                # /vlm/objects by id
+    busy: str | None                        # sub-step running: None | goto | primitive
+
+    def free(self) -> np.ndarray:
+        return self.map.logodds < self.map.cfg.free_threshold
+
+    def robot_cell(self) -> tuple[int, int]:
+        return self.costmap.world_to_cell(self.pose[0], self.pose[1])
+
+
+@dataclass
+class Action:
+    """A behaviour's request: wait | rotate (angle rad, + = left) | drive (m) | goto (goal) |
+    found (target_id) | succeed | fail (message is the reason the LLMNode says)."""
+    kind: str
+    goal: GoalPose | None = None
+    amount: float = 0.0
+    target_id: str | None = None
+    message: str = ""

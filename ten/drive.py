@@ -1,0 +1,172 @@
+"""TEN driving: costmap upkeep, global (re)planning to the task's goal, recovery, and the goto control step."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ten.behaviour import View
+from ten.costmap import Costmap, build_costmap
+from ten.goals import object_goal_candidates
+from ten.planning import astar_result
+from ten.primitives import approach, wrap
+from ten.smoothing import path_length, smooth_path
+from ten.status import remaining_length
+from ten.tasks import Task
+
+
+class Driving:
+    """Mixin of the TaskExecutionNode: plan to ``task.goal`` (or an object's viewing poses) and follow the path."""
+
+    def _ensure_costmap(self, force: bool = False) -> Costmap | None:
+        m = self.map
+        if m is None:
+            return None
+        now = self.now()
+        if force or self.costmap is None or (m.version != self._cm_version and now - self._cm_t >= self.cfg.costmap_period):
+            self.costmap = build_costmap(m.occupied(), m.resolution, m.origin, self.cfg, m.unknown())
+            self._cm_version, self._cm_t = m.version, now
+        return self.costmap
+
+    def _goal_desc(self, t: Task) -> str:
+        if t.target_id:
+            o = self.objects.get(t.target_id, {})
+            return f"the {o.get('label') or o.get('category') or t.target_id}"
+        return "the goal pose"
+
+    def _plan(self) -> None:
+        """(Re)plan the global path for the current goto task; may fail the task."""
+        t = self.task
+        pose = self.pose
+        cm = self._ensure_costmap(force=True)
+        self._last_plan_t = self.now()
+        if t is None or pose is None or cm is None:
+            return  # wait for odometry and the first scan
+        if t.target_id and t.behaviour is None:
+            obj = self.objects.get(t.target_id)
+            if obj is None:
+                self._finish("failed", f"object {t.target_id!r} is no longer known")
+                return
+            try:
+                t.candidates = object_goal_candidates(obj, cm, pose, self.cfg)
+            except ValueError as e:
+                self._finish("failed", str(e))
+                return
+            if not t.candidates:
+                self._finish("failed", f"there is no free spot from which I can see {self._goal_desc(t)}")
+                return
+        elif t.goal is None:
+            return  # a behaviour task between sub-goals
+        else:
+            t.candidates = [t.goal]
+        start = cm.world_to_cell(pose[0], pose[1])
+        if not cm.inside(*start):
+            self._finish("failed", "I am outside my map")
+            return
+        w = cm.weights
+        if not np.isfinite(w[start]):  # starting inside the inflated zone: let it escape
+            w = w.copy()
+            r0, c0 = start
+            k = int(math.ceil((self.cfg.robot_radius + 0.1) / cm.resolution))
+            sl = (slice(max(r0 - k, 0), r0 + k + 1), slice(max(c0 - k, 0), c0 + k + 1))
+            blk = w[sl]
+            blk[~np.isfinite(blk) & (cm.dist[sl] > 0)] = 50.0
+        reasons = []
+        for g in t.candidates:
+            gc = cm.world_to_cell(g.x, g.y)
+            if not cm.inside(*gc):
+                reasons.append("the goal is outside my map")
+                continue
+            if not np.isfinite(w[gc]):
+                reasons.append("the goal is inside or too close to an obstacle")
+                continue
+            cap = self.cfg.max_expansions or w.size
+            res = astar_result(w, start, gc, max_expansions=cap)
+            if res.path is not None:
+                t.goal = g
+                t.path = smooth_path(cm, res.path, use_shortcut=self.cfg.shortcut)
+                t.path[-1] = (g.x, g.y)
+                if t.initial_len <= 0:
+                    t.initial_len = max(path_length(t.path), 1e-3)
+                self._publish_plan(t.path, g)
+                if t.state in ("planning", "recovering"):
+                    self._set_state(t.behaviour.state_name if t.behaviour else "navigating", "following the path")
+                return
+            reasons.append(res.reason)
+        t.path = None
+        if t.behaviour is not None:
+            self._sub_failed(t, reasons[0] if reasons else "no goal")
+            return
+        self._start_recovery(f"no path ({reasons[0] if reasons else 'no goal'})")
+
+    def _start_recovery(self, cause: str) -> None:
+        t = self.task
+        if t is None:
+            return
+        back_ok = self.safety.obstacle_ahead(-0.1) is None
+        if not self.recovery.start(cause, back_ok):
+            if t.behaviour is not None:
+                self._sub_failed(t, cause)
+                return
+            self._finish("failed", self.recovery.give_up_reason(self._goal_desc(t)) + f" [{cause}]")
+            return
+        self.controller.reset()
+        self._set_state("recovering", f"recovery {self.recovery.tries}/{self.cfg.recovery_tries}: {cause}")
+
+
+    def _view(self, t: Task) -> View | None:
+        cm = self._ensure_costmap()
+        if cm is None or self.pose is None:
+            return None
+        return View(self.now(), self.pose, self.map, cm, self.objects, t.sub)
+
+    def _sub_failed(self, t: Task, why: str) -> None:
+        """A behaviour's goto sub-goal cannot be reached: tell the behaviour instead of failing the task."""
+        t.sub, t.path, t.goal = None, None, None
+        self.recovery.reset()
+        if t.state == "recovering":
+            t.state = t.behaviour.state_name
+        v = self._view(t)
+        if v is not None:
+            t.behaviour.on_sub_done(v, "goto", False, why)
+
+    def _step_goto(self, t: Task, now: float) -> tuple[float, float]:
+        """One control cycle towards ``t.goal`` along ``t.path`` (re-planning, TEB, final approach)."""
+        if t.path is None or t.goal is None:
+            if now - self._last_plan_t > 0.5:
+                self._plan()
+            return 0.0, 0.0
+        if now - self._last_plan_t >= self.cfg.replan_period:
+            self._plan()
+            if self.task is not t or t.path is None or t.state not in ("navigating", "searching"):
+                return 0.0, 0.0
+        pose = self.pose
+        g = t.goal
+        dist = math.hypot(g.x - pose[0], g.y - pose[1])
+        remaining = remaining_length(t, pose)
+        if t.behaviour is not None and dist < self.cfg.subgoal_tolerance:
+            t.sub, t.path = None, None
+            t.behaviour.on_sub_done(self._view(t), "goto", True)
+            return 0.0, 0.0
+        if dist < self.cfg.approach_dist:
+            v, w, done = approach(pose, (g.x, g.y, g.yaw), self.cfg)
+            if done:
+                self._finish("succeeded", "arrived")
+                return 0.0, 0.0
+        else:
+            cm = self._ensure_costmap()
+            ahead = t.path[min(np.argmin(np.linalg.norm(t.path - pose[:2], axis=1)) + 6, len(t.path) - 1)]
+            err = wrap(math.atan2(ahead[1] - pose[1], ahead[0] - pose[0]) - pose[2])
+            if abs(err) > 1.0:  # face the path first (rotation shim)
+                v, w = 0.0, max(-1.5, min(1.5, 2.0 * err))
+            else:
+                res = self.controller.plan(pose, self.odom_vel, t.path, cm, goal_yaw=g.yaw)
+                v, w = res.v, res.w
+                if not res.feasible:
+                    v = 0.0
+                    self._plan()
+        problem = self.monitor.update(now, remaining, w)
+        if problem:
+            self._start_recovery(problem)
+            return 0.0, 0.0
+        return v, w

@@ -1,0 +1,114 @@
+"""Relevance of a detected object (one mask) to the search target: exact match high, related medium.
+
+Backends (``TenConfig.relevance_backend``): ``prior`` — a small co-occurrence table
+("a box is often on a table, desk, shelf or cart") with no model; ``minilm`` — the
+prior plus cosine similarity of the labels' all-MiniLM-L6-v2 embeddings
+(``rag.embedder.get_embedder``) for labels the table does not know.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+SYNONYMS = {"couch": "sofa", "settee": "sofa", "refrigerator": "fridge", "television": "tv",
+            "bookcase": "bookshelf", "package": "box", "parcel": "box", "crate": "box", "carton": "box",
+            "screen": "monitor", "doorway": "door", "houseplant": "plant", "potted plant": "plant",
+            "flower": "plant", "bin": "trash can", "garbage can": "trash can", "cupboard": "cabinet",
+            "notebook": "laptop", "computer": "laptop", "mug": "cup", "trolley": "cart"}
+# where things tend to be: target -> {related label: relevance in [0, 1]}
+CO_OCCURRENCE: dict[str, dict[str, float]] = {
+    "box": {"shelf": 0.6, "table": 0.5, "desk": 0.5, "cart": 0.55, "cabinet": 0.45, "counter": 0.4},
+    "cup": {"table": 0.6, "desk": 0.55, "counter": 0.6, "sink": 0.5, "shelf": 0.4, "fridge": 0.4},
+    "bottle": {"table": 0.5, "counter": 0.55, "fridge": 0.55, "desk": 0.4, "shelf": 0.4},
+    "book": {"shelf": 0.65, "bookshelf": 0.7, "desk": 0.55, "table": 0.5},
+    "laptop": {"desk": 0.65, "table": 0.55, "monitor": 0.5, "chair": 0.3},
+    "monitor": {"desk": 0.65, "laptop": 0.5, "chair": 0.35},
+    "chair": {"table": 0.55, "desk": 0.55, "sofa": 0.3},
+    "table": {"chair": 0.55, "sofa": 0.35, "laptop": 0.4, "cup": 0.4},
+    "desk": {"chair": 0.55, "monitor": 0.6, "laptop": 0.5, "shelf": 0.3},
+    "sofa": {"table": 0.4, "tv": 0.5, "plant": 0.3},
+    "bed": {"cabinet": 0.35, "lamp": 0.4},
+    "shelf": {"box": 0.5, "book": 0.55, "cabinet": 0.4, "cart": 0.35},
+    "cabinet": {"shelf": 0.4, "desk": 0.35, "counter": 0.4},
+    "cart": {"shelf": 0.45, "box": 0.5},
+    "plant": {"window": 0.3, "sofa": 0.25},
+    "fridge": {"counter": 0.6, "sink": 0.5, "table": 0.3},
+    "whiteboard": {"table": 0.45, "chair": 0.4},
+}
+EXACT = 1.0          # label and all attributes match, verified
+UNCERTAIN = 0.6      # label matches but perception is not sure
+OTHER_ATTR = 0.35    # same category, other colour/material: such things are kept together
+
+
+def canonical(label: str | None) -> str:
+    """Lower-case singular-ish label with synonyms mapped ("couch" -> "sofa")."""
+    s = (label or "").strip().lower()
+    return SYNONYMS.get(s, s)
+
+
+def label_matches(label: str | None, category: str | None) -> bool:
+    """True when a detected label names the target category (or a close synonym)."""
+    if not category:
+        return False
+    a, b = canonical(label), canonical(category)
+    return bool(a) and (a == b or a + "s" == b or b + "s" == a)
+
+
+def is_match(obj: dict, target: dict) -> bool:
+    """The verification rule: label matches, the target's attributes ⊆ the object's, not uncertain."""
+    if obj.get("uncertain") or not label_matches(obj.get("label") or obj.get("category"), target.get("category")):
+        return False
+    want = {str(a).lower() for a in target.get("attributes") or []}
+    have = {str(a).lower() for a in obj.get("attributes") or []}
+    return want <= have
+
+
+class Relevance:
+    """Scores detections against one target; ``similarity`` is an optional label-label similarity."""
+
+    def __init__(self, target: dict, similarity: Callable[[str, str], float] | None = None):
+        self.target = target
+        self.category = canonical(target.get("category"))
+        self.similarity = similarity
+
+    def score(self, det: dict) -> float:
+        """Relevance in [0, 1] of one detected object to the target."""
+        label = canonical(det.get("label") or det.get("category"))
+        if not label or not self.category:
+            return 0.0
+        if label_matches(label, self.category):
+            if is_match(det, self.target):
+                return EXACT
+            return UNCERTAIN if det.get("uncertain") else OTHER_ATTR
+        prior = CO_OCCURRENCE.get(self.category, {}).get(label, 0.0)
+        if prior <= 0.0 and self.similarity is not None:
+            sim = self.similarity(label, self.category)
+            prior = max(0.0, min(0.5, (sim - 0.3) / 0.6 * 0.5))  # MiniLM cosine 0.3..0.9 -> 0..0.5
+        conf = det.get("confidence")
+        conf = 1.0 if conf is None else max(0.0, min(1.0, float(conf)))
+        return prior * (0.5 + 0.5 * conf)
+
+
+def _minilm_similarity() -> Callable[[str, str], float]:
+    from rag.embedder import get_embedder
+    emb = get_embedder("minilm")
+    cache: dict[str, object] = {}
+
+    def sim(a: str, b: str) -> float:
+        for w in (a, b):
+            if w not in cache:
+                cache[w] = emb.encode([f"a {w}"])[0]
+        return float(cache[a] @ cache[b])
+    return sim
+
+
+RELEVANCE_BACKENDS: dict[str, Callable[[], Callable[[str, str], float] | None]] = {
+    "prior": lambda: None,
+    "minilm": _minilm_similarity,
+}
+
+
+def make_relevance(name: str, target: dict) -> Relevance:
+    """A Relevance scorer for ``target`` with the named backend; unknown names list the choices."""
+    if name not in RELEVANCE_BACKENDS:
+        raise ValueError(f"unknown relevance backend {name!r}; choices: {', '.join(sorted(RELEVANCE_BACKENDS))}")
+    return Relevance(target, RELEVANCE_BACKENDS[name]())

@@ -1,0 +1,227 @@
+"""Search for an object not seen yet: surround scans, ISOM hotspots, then frontiers (Hi-Nav style).
+
+Loop: scan in place on entering a new space; pick a sub-goal — an unvisited
+hotspot of the interest map first (``search_guidance="interest"``), else the
+frontier with the lowest geodesic distance minus ``interest_gain`` x its interest
+(plain nearest frontier with ``"frontier"``); drive there; repeat. Ends when an
+object on /vlm/objects verifies as the target (the node then drives to it), when
+no reachable frontier is left, or at ``search_time_limit``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ten.behaviour import Action, View
+from ten.config import TenConfig
+from ten.frontiers import Frontier, find_frontiers, geodesic, traversable
+from ten.goals import GoalPose
+from ten.isom import Hotspot, InterestMap, MaskEvidence
+from ten.relevance import is_match, make_relevance
+
+GUIDANCE = ("interest", "frontier")
+
+
+def describe_target(target: dict, target_id: str | None = None) -> str:
+    """'a blue box' for the words of a reply."""
+    cat = target.get("category")
+    if not cat:
+        return f"object {target_id}" if target_id else "the object"
+    words = [*(target.get("attributes") or []), cat]
+    art = "an" if words[0][:1] in "aeiou" else "a"
+    return f"{art} {' '.join(words)}"
+
+
+class SearchBehaviour:
+    """Explores the live map for ``target`` ({category, attributes}); see the module docstring."""
+
+    state_name = "searching"
+
+    def __init__(self, target: dict, cfg: TenConfig, start_t: float, target_id: str | None = None):
+        if cfg.search_guidance not in GUIDANCE:
+            raise ValueError(f"unknown search_guidance {cfg.search_guidance!r}; choices: {', '.join(GUIDANCE)}")
+        self.cfg = cfg
+        self.target = dict(target or {})
+        self.target_id = target_id
+        self.relevance = make_relevance(cfg.relevance_backend, self.target)
+        self.t0 = start_t
+        self.isom: InterestMap | None = None
+        self.scans: list[tuple[float, float]] = []
+        self.visited_hotspots: list[tuple[float, float]] = []
+        self.blocked: list[tuple[float, float]] = []
+        self.need_scan = True
+        self.current: tuple[str, float, float] | None = None  # (kind, x, y) of the sub-goal being driven to
+        self.current_poi: tuple[float, float] | None = None  # the hotspot centroid behind a hotspot sub-goal
+        self.last_select = -1e9
+        self.progress = 0.0
+        self.n_frontiers = 0
+        self.n_hotspots = 0
+        self.explored_m2 = 0.0
+        self.message = f"searching for {describe_target(self.target, target_id)}"
+        self.goals_chosen = {"hotspot": 0, "frontier": 0}
+        self.frontier_goals: list[tuple[float, float]] = []
+
+    # ------------------------------------------------------------ perception in
+    def on_detections(self, objects: list[dict], t_map_cam: np.ndarray, k: np.ndarray, width: int,
+                      free: np.ndarray, occupied: np.ndarray, resolution: float, origin) -> int:
+        """Fold one /vlm/detections frame into the ISOM; returns cells updated."""
+        if self.isom is None or self.isom.S.shape != free.shape:
+            c = self.cfg
+            self.isom = InterestMap(free.shape, resolution, origin, c.isom_lambda, c.isom_alpha, c.isom_range)
+        masks, best = [], 0.0
+        cam = t_map_cam[:3, 3]
+        for o in objects:
+            if not isinstance(o, dict):
+                continue
+            s = self.relevance.score(o)
+            bbox = o.get("bbox")
+            if s <= 0.0:
+                continue
+            best = max(best, s)
+            if not (isinstance(bbox, (list, tuple)) and len(bbox) == 4):
+                continue
+            pos = o.get("position")
+            depth = None
+            if isinstance(pos, (list, tuple)) and len(pos) >= 2:
+                depth = float(math.hypot(float(pos[0]) - cam[0], float(pos[1]) - cam[1]))
+            masks.append(MaskEvidence(float(bbox[0]), float(bbox[2]), s, depth))
+        return self.isom.update(free, occupied, t_map_cam, k, width, masks, self.cfg.isom_frame_share * best)
+
+    # ------------------------------------------------------------ decisions
+    def found(self, objects: dict[str, dict], pose) -> str | None:
+        """Id of a verified object matching the target (nearest first), or None."""
+        if self.target_id and self.target_id in objects:
+            return self.target_id
+        hits = [o for o in objects.values() if is_match(o, self.target)]
+        if not hits:
+            return None
+
+        def d(o):
+            p = o.get("position") or [0, 0]
+            return math.hypot(float(p[0]) - pose[0], float(p[1]) - pose[1])
+        return str(min(hits, key=d)["id"])
+
+    def tick(self, v: View) -> Action | None:
+        """The next request, or None to keep executing the current sub-step."""
+        hit = self.found(v.objects, v.pose)
+        if hit is not None:
+            return Action("found", target_id=hit, message=f"found {hit}")
+        elapsed = v.now - self.t0
+        self.progress = min(0.99, elapsed / max(self.cfg.search_time_limit, 1e-6))
+        if elapsed > self.cfg.search_time_limit:
+            return Action("fail", message=f"I searched for {elapsed:.0f} s and did not find "
+                                          f"{describe_target(self.target, self.target_id)}")
+        if v.busy == "primitive":
+            return None
+        if v.busy == "goto":
+            if v.now - self.last_select < self.cfg.reselect_period:
+                return None
+            nxt = self._select(v)
+            if nxt is None or self.current is None:
+                return None
+            kind, x, y = nxt[:3]
+            if kind == "hotspot" and self.current[0] == "frontier":
+                return self._goto(nxt)  # interest pulls before plain frontiers
+            if self.current[0] == "frontier" and not any(
+                    math.hypot(fx - self.current[1], fy - self.current[2]) < 0.8 for fx, fy in self.frontier_goals):
+                return self._goto(nxt)  # the frontier being driven to is explored already
+            return None
+        if self.need_scan:
+            self.need_scan = False
+            self.scans.append((v.pose[0], v.pose[1]))
+            self.message = f"looking around for {describe_target(self.target, self.target_id)}"
+            return Action("rotate", amount=2 * math.pi, message=self.message)
+        nxt = self._select(v)
+        if nxt is None:
+            return Action("fail", message=f"I searched the whole floor and did not find "
+                                          f"{describe_target(self.target, self.target_id)}")
+        return self._goto(nxt)
+
+    def on_sub_done(self, v: View, kind: str, ok: bool, why: str = "") -> None:
+        """A sub-step finished: mark visits, schedule a scan in a new space, or blacklist an unreachable goal."""
+        if kind != "goto" or self.current is None:
+            return
+        what, x, y = self.current
+        poi = self.current_poi or (x, y)
+        self.current = None
+        if not ok:
+            self.blocked.append((x, y))
+            if what == "hotspot":
+                self.visited_hotspots.append(poi)
+            return
+        if what == "hotspot":
+            self.visited_hotspots.append(poi)
+            self.need_scan = True
+            return
+        self.blocked.append((x, y))  # reached: what is still unknown there cannot be seen from it
+        if all(math.hypot(v.pose[0] - sx, v.pose[1] - sy) > self.cfg.scan_spacing for sx, sy in self.scans):
+            self.need_scan = True
+
+    def status_extra(self) -> dict:
+        return {"search": {"explored_m2": round(self.explored_m2, 1), "frontiers": self.n_frontiers,
+                           "hotspots": self.n_hotspots, "guidance": self.cfg.search_guidance,
+                           "goal": None if self.current is None else [self.current[0], round(self.current[1], 2),
+                                                                      round(self.current[2], 2)]}}
+
+    # ------------------------------------------------------------ internals
+    def _goto(self, nxt) -> Action:
+        kind, x, y, yaw, poi = nxt
+        self.current = (kind, x, y)
+        self.current_poi = poi
+        self.goals_chosen[kind] += 1
+        desc = describe_target(self.target, self.target_id)
+        self.message = (f"searching for {desc}: heading to a promising spot" if kind == "hotspot"
+                        else f"searching for {desc}: exploring ({self.n_frontiers} frontiers, "
+                             f"{self.explored_m2:.0f} m² seen)")
+        return Action("goto", goal=GoalPose(x, y, yaw, kind="pose"), message=self.message)
+
+    def _select(self, v: View):
+        """(kind, x, y, yaw) of the best sub-goal, or None when nothing reachable is left."""
+        self.last_select = v.now
+        cm, m = v.costmap, v.map
+        free, unknown = v.free(), m.unknown()
+        self.explored_m2 = float(free.sum()) * m.resolution ** 2
+        start = v.robot_cell()
+        if not cm.inside(*start):
+            return None
+        dist = geodesic(traversable(cm.weights, unknown, start), start, m.resolution)
+        c = self.cfg
+        fronts = find_frontiers(free, unknown, dist, m.resolution, m.origin, c.frontier_min_size, c.frontier_reach,
+                                self.blocked)
+        self.n_frontiers = len(fronts)
+        self.frontier_goals = [f.goal_xy(m.resolution, m.origin) for f in fronts]
+        if c.search_guidance == "interest" and self.isom is not None:
+            hs = self._hotspots(dist, cm)
+            self.n_hotspots = len(hs)
+            if hs:
+                h, cell = hs[0]
+                x, y = cm.cell_to_world(*cell)
+                return ("hotspot", float(x), float(y), math.atan2(h.y - float(y), h.x - float(x)), (h.x, h.y))
+            for f in fronts:
+                f.interest = self.isom.mean_around(f.centroid[0], f.centroid[1], 1.5)
+            fronts.sort(key=lambda f: f.distance - c.interest_gain * f.interest)
+        if not fronts:
+            return None
+        f: Frontier = fronts[0]
+        x, y = f.goal_xy(m.resolution, m.origin)
+        yaw = math.atan2(f.centroid[1] - y, f.centroid[0] - x) if math.hypot(f.centroid[1] - y, f.centroid[0] - x) > 0.05 \
+            else math.atan2(y - v.pose[1], x - v.pose[0])
+        return ("frontier", x, y, yaw, (x, y))
+
+    def _hotspots(self, dist: np.ndarray, cm) -> list[tuple[Hotspot, tuple[int, int]]]:
+        c = self.cfg
+        out = []
+        for h in self.isom.hotspots(c.hotspot_sigma, c.hotspot_top_p, c.hotspot_gamma, c.hotspot_min_score):
+            if any(math.hypot(h.x - x, h.y - y) < c.hotspot_visited_radius for x, y in self.visited_hotspots + self.blocked):
+                continue
+            r, col = cm.world_to_cell(h.x, h.y)
+            k = int(1.0 / cm.resolution)
+            sl = (slice(max(r - k, 0), r + k + 1), slice(max(col - k, 0), col + k + 1))
+            sub = np.isfinite(dist[sl])
+            if not sub.any():
+                continue
+            cand = np.argwhere(sub) + np.array([sl[0].start, sl[1].start])
+            j = int(np.argmin((cand[:, 0] - r) ** 2 + (cand[:, 1] - col) ** 2))
+            out.append((h, (int(cand[j, 0]), int(cand[j, 1]))))
+        return out

@@ -1,0 +1,57 @@
+"""Search for an unseen object in the real world: found and reached, and the nothing-found case."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from agent.bus import InProcBus
+from agent.msgs import String
+from agent.node import Node
+
+sim_node = pytest.importorskip("sim.node")
+from sim.config import SimConfig  # noqa: E402
+from ten.config import TenConfig  # noqa: E402
+from ten.node import TaskExecutionNode  # noqa: E402
+from conftest import footprint_distance  # noqa: E402
+
+
+def test_find_an_unseen_red_box_with_the_whole_system(make_system):
+    system, client, rec = make_system("demo", start=(1.0, 1.0, 3.14))
+    objs = system.sim.world.scene.to_json()["objects"]
+    box = next(o for o in objs if o["category"] == "box" and "red" in o["attributes"])
+    r = client.ask("find the red box", timeout=400)
+    assert r.directive and r.directive["intent"] == "find" and not r.directive.get("target_id"), r.to_json()
+    assert r.status == "succeeded", r.to_json()
+    assert r.target_id == box["id"]
+    x, y, _ = system.sim.world.pose
+    assert footprint_distance(box, x, y) <= 1.0
+    assert system.sim.world.collisions == []
+
+
+def test_nothing_found_after_exploring_the_whole_floor():
+    bus = InProcBus(realtime_factor=None)
+    sim = sim_node.SimNode(bus, "demo", SimConfig(camera_hz=0.01), start=(1.0, 1.0, 3.14))
+    ten = TaskExecutionNode(bus, TenConfig())
+    probe = Node("probe", bus)
+    status: list[dict] = []
+    probe.create_subscription(String, "/ten/status", lambda m: status.append(json.loads(m.data)))
+    pub = probe.create_publisher(String, "/llm/directive")
+    try:
+        bus.spin_until(lambda: ten.map is not None, timeout=2.0)
+        pub.publish(String(json.dumps({"intent": "find", "id": "f1",
+                                       "target": {"category": "unicorn", "attributes": ["purple"]}})))
+        end = lambda: next((s for s in status if s["state"] in ("succeeded", "failed")  # noqa: E731
+                            and (s.get("goal") or {}).get("id") == "f1"), None)
+        assert bus.spin_until(lambda: end() is not None, timeout=600.0), status[-1]
+        s = end()
+        assert s["state"] == "failed"
+        assert s["reason"] == "I searched the whole floor and did not find a purple unicorn"
+        searching = [x for x in status if x["state"] == "searching"]
+        assert searching and any("search" in x and x["search"]["explored_m2"] > 35 for x in searching)
+        assert any(x["progress"] > 0 for x in searching)  # progress is reported while searching
+        assert sim.world.collisions == []
+    finally:
+        ten.destroy()
+        sim.destroy()
+        sim.world.close()

@@ -87,7 +87,8 @@ class System:
                 rcfg.store_dir = f"{self.cfg.memory_dir}/rag"
             answerer = Answerer(RagStore(rcfg))
             # build the sentence cache off the bus thread: the first answers are then fast
-            threading.Thread(target=answerer.warm, name="rag-warm", daemon=True).start()
+            self._warm = threading.Thread(target=answerer.warm, name="rag-warm", daemon=True)
+            self._warm.start()
             self._answerer = answerer
             return answerer
         except Exception:  # the robot still drives without retrieval
@@ -121,6 +122,9 @@ class System:
                 log.exception("error destroying %s", getattr(node, "name", node))
         if self.bus is not None:
             self.bus.shutdown()
+        warm = getattr(self, "_warm", None)
+        if warm is not None:  # torch must not be mid-call in a daemon thread at interpreter exit
+            warm.join(timeout=120.0)
         store = getattr(getattr(self, "_answerer", None), "store", None)
         if store is not None:
             try:

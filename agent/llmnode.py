@@ -50,6 +50,7 @@ class LLMNode(Node):
         self.ten_state: dict = {}
         self._ids = itertools.count(1)
         self._parsed: dict[str, dict] = {}  # task id -> the utterance's directive (bounded)
+        self._last_progress: tuple[str, float] = ("", -1e9)  # last search progress message, bus time
 
     # ------------------------------------------------------------ inputs
     def _on_objects(self, msg: String) -> None:
@@ -244,7 +245,9 @@ class LLMNode(Node):
         t = d.get("target") or {}
         cat = t.get("category")
         known = cat in L.CATEGORIES or cat in L.SYNONYMS
-        return bool(cat) and known and cat not in L.UNSEARCHABLE and not t.get("relation")
+        rel = t.get("relation") or {}
+        in_room = rel.get("type") == "in" and (rel.get("anchor") or {}).get("category") in L.ROOMS
+        return bool(cat) and known and cat not in L.UNSEARCHABLE and (not rel or in_room)
 
     @staticmethod
     def _phrase(d: dict) -> str:
@@ -332,6 +335,10 @@ class LLMNode(Node):
         return txt
 
     def _fail_text(self, t: Task, why: str) -> str:
+        step = t.steps[t.index] if t.index < len(t.steps) else {}
+        whole = why.strip().endswith((".", "?", "!")) and len(why.split()) > 4
+        if step.get("intent") in ("find", "route") and whole and not t.is_sequence:
+            return why.strip()  # the TEN's own sentence ("I searched the whole floor ...") says it best
         if t.is_sequence:
             return f"Step {t.index + 1} of {len(t.steps)} ({t.names[t.index]}) failed: {why}. I stopped the sequence."
         return f"I could not {t.names[t.index]}: {why}."
@@ -378,6 +385,10 @@ class LLMNode(Node):
         if t is None or t.done or gid is None or gid != t.active_id:
             return
         t.state, t.progress, t.message = str(state), st.get("progress"), str(st.get("message") or "")
+        if state == "searching" and t.message and (t.message != self._last_progress[0]
+                                                   and self.now() - self._last_progress[1] >= 10.0):
+            self._last_progress = (t.message, self.now())
+            self.reply(t.message, "progress", t.task_id)  # what the search is doing, not final
         if state == "succeeded":
             t.active_id = None
             if t.is_sequence and t.index + 1 < len(t.steps):

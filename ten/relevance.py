@@ -59,6 +59,11 @@ def is_match(obj: dict, target: dict) -> bool:
         return False
     want = {str(a).lower() for a in target.get("attributes") or []}
     have = {str(a).lower() for a in obj.get("attributes") or []}
+    rel = target.get("relation") or {}
+    if rel.get("type") == "in" and obj.get("room"):  # "the chair in the kitchen": rooms must agree
+        room = str((rel.get("anchor") or {}).get("category") or "").replace("_", " ").lower()
+        if room and room != str(obj["room"]).replace("_", " ").lower():
+            return False
     return want <= have
 
 

@@ -40,6 +40,8 @@ def _worker(args: tuple[dict, dict]) -> dict:
                  extra={k: v for k, v in d.items() if k not in known})
     r = run_episode(ep, RunOptions(**opts))
     r["goal"] = ep.goal
+    for k, v in ep.extra.items():  # e.g. route_class: kept for by_class tables
+        r.setdefault(k, v)
     return r
 
 

@@ -49,7 +49,9 @@ def summary_of(eps: list[dict]) -> dict:
 
 def full_summary(eps: list[dict]) -> dict:
     s = summary_of(eps)
-    for key, name in (("level", "by_level"), ("scene", "by_scene")):
+    for key, name in (("level", "by_level"), ("scene", "by_scene"), ("route_class", "by_class")):
+        if not any(key in e for e in eps):
+            continue
         groups: dict[str, list[dict]] = defaultdict(list)
         for e in eps:
             groups[str(e.get(key))].append(e)
@@ -104,7 +106,7 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
          f"{summary.get('episodes')} episodes, success rate {_fmt(summary.get('sr'))} "
          f"(95 % CI {_fmt(summary.get('sr_ci95'))}); perception and language backends as run "
          f"(oracle perception = simulator ground truth).", ""]
-    for group in ("by_level", "by_scene"):
+    for group in ("by_level", "by_scene", "by_class"):
         rows = summary.get(group, {})
         if not rows:
             continue

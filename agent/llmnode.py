@@ -246,7 +246,7 @@ class LLMNode(Node):
         cat = t.get("category")
         known = cat in L.CATEGORIES or cat in L.SYNONYMS
         rel = t.get("relation") or {}
-        in_room = rel.get("type") == "in" and (rel.get("anchor") or {}).get("category") in L.ROOMS
+        in_room = rel.get("type") == "in" and L.is_room((rel.get("anchor") or {}).get("category"))
         return bool(cat) and known and cat not in L.UNSEARCHABLE and (not rel or in_room)
 
     @staticmethod
@@ -306,6 +306,9 @@ class LLMNode(Node):
             self._describe(t.task_id, final=False, then=self._step_done) if s["intent"] == "describe" else self._step_done(True, "")
             return
         status, g = self._ground(s) if "target_id" not in s else ("ok", s)
+        if (status == "none" and s["intent"] == "navigate" and self.cfg.search_unseen
+                and self._searchable(s)):  # a later step's object may not be seen yet: search for it
+            status, g = "ok", dict(s, intent="find")
         if status != "ok":
             why = g.reason if hasattr(g, "reason") else str(g)
             if status == "ambiguous":

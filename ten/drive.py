@@ -28,6 +28,19 @@ class Driving:
             self._cm_version, self._cm_t = m.version, now
         return self.costmap
 
+    def _reachable(self, cm: Costmap, pose) -> np.ndarray | None:
+        """Cells the robot can drive to from its pose on the current costmap (None off the map)."""
+        from ten.frontiers import geodesic
+        start = cm.world_to_cell(pose[0], pose[1])
+        if not cm.inside(*start):
+            return None
+        passable = np.isfinite(cm.weights)
+        r0, c0 = start
+        k = int(math.ceil((self.cfg.robot_radius + 0.1) / cm.resolution))  # as _plan: escape the inflation
+        sl = (slice(max(r0 - k, 0), r0 + k + 1), slice(max(c0 - k, 0), c0 + k + 1))
+        passable[sl] |= cm.dist[sl] > 0
+        return np.isfinite(geodesic(passable, start, cm.resolution))
+
     def _goal_desc(self, t: Task) -> str:
         if t.target_id:
             o = self.objects.get(t.target_id, {})
@@ -48,7 +61,8 @@ class Driving:
                 self._finish("failed", f"object {t.target_id!r} is no longer known")
                 return
             try:
-                t.candidates = object_goal_candidates(obj, cm, pose, self.cfg)
+                t.candidates = object_goal_candidates(obj, cm, pose, self.cfg,
+                                                      reachable=self._reachable(cm, pose))
             except ValueError as e:
                 self._finish("failed", str(e))
                 return

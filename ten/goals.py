@@ -90,11 +90,25 @@ def _line_of_sight(cm: Costmap, a: np.ndarray, b: np.ndarray, ignore: np.ndarray
     return True
 
 
-def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, limit: int = 5) -> list[GoalPose]:
-    """Ranked goal poses for an object (best first); empty when nothing reachable-looking exists."""
+def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, limit: int = 5,
+                           reachable: np.ndarray | None = None) -> list[GoalPose]:
+    """Ranked goal poses for an object (best first); empty when nothing reachable-looking exists.
+
+    ``reachable`` (H, W bool), when given, keeps only poses the robot can drive to from
+    where it is (a desk against a wall has free but enclosed spots behind it).
+    """
     standoff = cfg.robot_radius + cfg.standoff_margin
     robot = np.asarray(robot_xy[:2], np.float64)
-    cands = [g for g in standoff_candidates(obj, standoff) if cm.is_free(g.x, g.y)]
+
+    def ok_cell(x: float, y: float) -> bool:
+        if not cm.is_free(x, y):
+            return False
+        if reachable is None:
+            return True
+        r, c = cm.world_to_cell(x, y)
+        return bool(cm.inside(r, c) and reachable[r, c])
+
+    cands = [g for g in standoff_candidates(obj, standoff) if ok_cell(g.x, g.y)]
     if cands:
         cands.sort(key=lambda g: math.hypot(g.x - robot[0], g.y - robot[1]))
         return cands[:limit]
@@ -110,6 +124,8 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     rr, cc = np.mgrid[r0:r1 + 1, c0:c1 + 1]
     xs, ys = cm.cell_to_world(rr, cc)
     free = np.isfinite(cm.weights[r0:r1 + 1, c0:c1 + 1])
+    if reachable is not None:
+        free &= reachable[r0:r1 + 1, c0:c1 + 1]
     R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     q = np.stack([xs - c[0], ys - c[1]], -1) @ R  # object frame
     dq = np.maximum(np.abs(q) - half, 0.0)

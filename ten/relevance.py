@@ -53,12 +53,18 @@ def label_matches(label: str | None, category: str | None) -> bool:
     return bool(a) and (a == b or a + "s" == b or b + "s" == a)
 
 
+def _colour(a: object) -> str:
+    """One spelling per attribute word ("gray" and "grey" are the same colour)."""
+    a = str(a).lower()
+    return "grey" if a == "gray" else a
+
+
 def is_match(obj: dict, target: dict) -> bool:
     """The verification rule: label matches, the target's attributes ⊆ the object's, not uncertain."""
     if obj.get("uncertain") or not label_matches(obj.get("label") or obj.get("category"), target.get("category")):
         return False
-    want = {str(a).lower() for a in target.get("attributes") or []}
-    have = {str(a).lower() for a in obj.get("attributes") or []}
+    want = {_colour(a) for a in target.get("attributes") or []}
+    have = {_colour(a) for a in obj.get("attributes") or []}
     rel = target.get("relation") or {}
     if rel.get("type") == "in" and obj.get("room"):  # "the chair in the kitchen": rooms must agree
         room = str((rel.get("anchor") or {}).get("category") or "").replace("_", " ").lower()

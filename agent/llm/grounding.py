@@ -189,7 +189,7 @@ class Grounder:
         acat = anchor.get("category") or ""
         room = room_key(acat)
         rooms = {room_key(o.get("room")) for o in objects}
-        if rtype in ("in", "near", "on") and (acat in L.ROOMS or room in rooms):
+        if rtype in ("in", "near", "on") and (L.is_room(acat) or room in rooms):
             kept = [c for c in cands if room_key(c.get("room")) == room]
             return kept, f"I don't know of one in the {acat}"
         anchors = [o for o in self._match(anchor, objects) if not any(o is c for c in cands)]

@@ -205,3 +205,20 @@ QUESTION_WORDS = {"what", "who", "why", "how", "when", "which", "whose", "whom",
 # move (a map search is no use), toys of fantasy creatures are not building contents,
 # and structure is everywhere. "go to the unicorn" then asks instead of exploring.
 UNSEARCHABLE = {"unicorn", "person", "man", "woman", "child", "kid", "cat", "dog", "robot", "wall"}
+
+# Head nouns of room names: "meeting room", "storage room 2", "office a", "lounge 1".
+ROOM_HEADS = {"room", "office", "kitchen", "bedroom", "bathroom", "lounge", "lab", "laboratory", "hallway",
+              "corridor", "storeroom", "nook", "lobby", "study", "garage", "hall", "foyer", "pantry",
+              "closet", "workshop", "toilets", "restroom", "cafeteria", "canteen", "library"}
+
+
+def is_room(name: object) -> bool:
+    """A room name: a known room, or words ending in a room head noun, optionally numbered."""
+    words = str(name or "").replace("_", " ").lower().split()
+    if not words:
+        return False
+    if " ".join(words) in ROOMS:
+        return True
+    if len(words) >= 2 and (words[-1].isdigit() or (len(words[-1]) == 1 and words[-1].isalpha())):
+        words = words[:-1]
+    return bool(words) and words[-1] in ROOM_HEADS and len(words) <= 3

@@ -34,6 +34,12 @@ def room_of(tokens: list[str]) -> str | None:
     for r in L.ROOMS:
         if s == r or s == r + "s":
             return r
+    # named or numbered rooms: "the meeting room", "storage room 2", "office a", "lounge 1"
+    raw = [t for t in tokens if t not in _TRAIL]
+    while raw and raw[0] in L.DETERMINERS:
+        raw = raw[1:]
+    if 1 <= len(raw) <= 4 and all(t.isalnum() for t in raw) and L.is_room(" ".join(raw)):
+        return " ".join(raw)
     return None
 
 
@@ -105,7 +111,7 @@ def parse_np(tokens: list[str], allow_relation: bool = True) -> dict | None:
                 continue
             if rtype == "near" and tokens[i] == "at" and anchor["category"] not in _ROOM_WORDS:
                 pass
-            relation = {"type": "in" if anchor["category"] in L.ROOMS and rtype in ("in", "near", "on") else rtype,
+            relation = {"type": "in" if L.is_room(anchor["category"]) and rtype in ("in", "near", "on") else rtype,
                         "anchor": anchor}
             tokens = tokens[:i]
             break

@@ -52,7 +52,25 @@ class GoalInputs:
             return
         if msg.header.frame_id.lstrip("/") == "odom":
             g = compose(self.T_map_odom, g)
+        why = self._outside_map(g[0], g[1])
+        if why:
+            self.log.warning("rejected /goal_pose: %s", why)
+            self._status_for(Task(tid, "goto"), "failed", why, reason=why)
+            return
         self._start(Task(tid, "goto", goal=GoalPose(*g, kind="pose")))
+
+    def _outside_map(self, x: float, y: float) -> str | None:
+        """A reason when (x, y) lies outside the area the map covers, else None."""
+        m = self.map
+        if m is None:
+            return None
+        h, w = m.shape
+        x0, y0 = m.origin
+        x1, y1 = x0 + w * m.resolution, y0 + h * m.resolution
+        if x0 <= x <= x1 and y0 <= y <= y1:
+            return None
+        return (f"the goal ({x:.1f}, {y:.1f}) is outside my map "
+                f"(x {x0:.1f}..{x1:.1f} m, y {y0:.1f}..{y1:.1f} m)")
 
     def _on_action_goal(self, handle) -> str | None:
         goal = handle.goal if isinstance(handle.goal, dict) else {}
@@ -66,6 +84,9 @@ class GoalInputs:
                 return "goal 'pose' must be [x, y, yaw]"
             if not all(math.isfinite(v) for v in (x, y, yaw)):
                 return "goal pose is not finite"
+            why = self._outside_map(x, y)
+            if why:
+                return why
             task = Task(tid, "goto", goal=GoalPose(x, y, yaw, kind="pose"), handle=handle)
         elif "object_id" in goal:
             oid = str(goal["object_id"])

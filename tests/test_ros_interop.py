@@ -120,8 +120,6 @@ def test_hostile_input_is_rejected_and_robot_stays_safe(robot):
     assert abs(after["x"]) < 50 and abs(after["y"]) < 50
 
 
-@pytest.mark.xfail(strict=True, reason="TEN accepts /goal_pose far outside the map and keeps recovering "
-                   "instead of failing it with a reason (ten/goal_inputs.py needs a bounds check)")
 def test_off_map_goal_is_refused_by_the_ten(robot):
     assert HOSTILE, "the hostile-input test did not run"
     off_map = [s for s in HOSTILE["statuses"] if s[0] and s[0].startswith("goal_pose")]

@@ -180,3 +180,30 @@ def test_recovery_then_failed_with_reason_when_unreachable(world):
     assert states.count("recovering") >= 1
     assert world.ten.recovery.tries == cfg.recovery_tries
     assert not world.sim.world.collisions
+
+
+def test_goal_pose_outside_the_map_fails_with_reason_and_no_motion():
+    """A /goal_pose hundreds of metres away is refused at once, not chased by recovery."""
+    import json as _json
+    from agent.bus import InProcBus
+    from agent.msgs import PoseStamped, String, Twist
+    from agent.node import Node
+    from sim.node import SimNode
+    from ten.node import TaskExecutionNode
+    bus = InProcBus(realtime_factor=None)
+    sim = SimNode(bus, "demo")
+    TaskExecutionNode(bus)
+    n = Node("t", bus)
+    st, moving = [], []
+    n.create_subscription(String, "/ten/status", lambda m: st.append(_json.loads(m.data)))
+    n.create_subscription(Twist, "/cmd_vel", lambda m: moving.append(abs(m.linear.x) + abs(m.angular.z) > 1e-6))
+    bus.spin_until(lambda: bus.now() > 1.0, timeout=5)
+    g = PoseStamped()
+    g.header.frame_id = "map"
+    g.pose.position.x, g.pose.position.y = 500.0, -500.0
+    n.create_publisher(PoseStamped, "/goal_pose").publish(g)
+    bus.spin_until(lambda: any(s.get("state") == "failed" for s in st), timeout=5)
+    failed = [s for s in st if s.get("state") == "failed"]
+    assert failed and "outside my map" in failed[-1]["message"]
+    assert not any(moving)
+    sim.close()

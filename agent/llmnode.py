@@ -7,22 +7,22 @@ import re
 from typing import Any
 
 from agent.llm import routes
-from agent.llm.answers import CAPABILITIES, locate_text, many_text, pose_text
+from agent.llm.answers import CAPABILITIES
+from agent.llm.answering import AnsweringMixin
 from agent.llm.backends import make_backend
-from agent.llm import lexicon as L
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending, choice_target, yes_no
-from agent.llm.grounding import Grounder, question
+from agent.llm.grounding import Grounder, phrase, question, searchable
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.normalize import clean
-from agent.llm.tasks import TERMINAL, Task, step_name
+from agent.llm.tasks import Task, step_name
 from agent.msgs import Odometry, String, json_msg
 from agent.node import Node
 
 MOTION = ("navigate", "find", "move", "route", "sequence")
 
 
-class LLMNode(Node):
+class LLMNode(AnsweringMixin, Node):
     """Understands /nac/user_text (the only source of motion), grounds, asks back, runs tasks."""
 
     def __init__(self, bus, cfg: LlmConfig | None = None, knowledge=None):
@@ -232,27 +232,13 @@ class LLMNode(Node):
             ch = [{"id": o["id"], "text": f"the {o.get('label')}", "position": o.get("position")}]
             return self.reply(f"I think I see a {o.get('label')} there, but I'm not sure. Should I go to it?",
                               "clarify", tid, choices=ch)
-        if d["intent"] == "navigate" and self.cfg.search_unseen and self._searchable(d):
+        if d["intent"] == "navigate" and self.cfg.search_unseen and searchable(d):
             # not in memory yet, but a thing a building has: search for it, then go (issue H)
             f = dict(d, intent="find")
             return self._start(Task(tid, d.get("utterance", ""), [f], [step_name(f)]), tid,
-                               ack=f"I haven't seen {self._phrase(d)} yet ({g.reason}); searching for it.")
+                               ack=f"I haven't seen {phrase(d)} yet ({g.reason}); searching for it.")
         self.pending = Pending("search", d, tid)
         self.reply(f"I don't see a {cat} ({g.reason}). Should I search for it?", "answer", tid)
-
-    def _searchable(self, d: dict) -> bool:
-        """A known object category with no relation to unseen anchors: worth exploring for."""
-        t = d.get("target") or {}
-        cat = t.get("category")
-        known = cat in L.CATEGORIES or cat in L.SYNONYMS
-        rel = t.get("relation") or {}
-        in_room = rel.get("type") == "in" and L.is_room((rel.get("anchor") or {}).get("category"))
-        return bool(cat) and known and cat not in L.UNSEARCHABLE and (not rel or in_room)
-
-    @staticmethod
-    def _phrase(d: dict) -> str:
-        t = d.get("target") or {}
-        return "a " + " ".join([*t.get("attributes", []), t.get("category") or "thing"])
 
     def _move(self, d: dict, tid: str) -> None:
         err = self._limit_error(d)
@@ -307,7 +293,7 @@ class LLMNode(Node):
             return
         status, g = self._ground(s) if "target_id" not in s else ("ok", s)
         if (status == "none" and s["intent"] == "navigate" and self.cfg.search_unseen
-                and self._searchable(s)):  # a later step's object may not be seen yet: search for it
+                and searchable(s)):  # a later step's object may not be seen yet: search for it
             status, g = "ok", dict(s, intent="find")
         if status != "ok":
             why = g.reason if hasattr(g, "reason") else str(g)
@@ -407,90 +393,3 @@ class LLMNode(Node):
         if self.task is not None and not self.task.done:
             self._finish(self.task, f"Stopped: {self.task.describe()}.", preempted=True)
         self.reply("Stopped.", "result", tid)
-
-    # ------------------------------------------------------------ answers
-    def _suffix(self, perception: str | None = None, text: str = "") -> str:
-        tag = f"(perception: {perception or self.perception})"
-        return "" if tag in text else f" {tag}"
-
-    def _describe(self, tid: str, final: bool = True, then=None) -> None:
-        fut = self.call_async("/vlm/describe", {})
-        answered = [False]
-
-        def timed_out() -> None:  # one-shot: the perception service never answered
-            timer.cancel()
-            if not answered[0]:
-                answered[0] = True
-                self.reply("I can't see right now: the perception service did not answer in time.",
-                           "error" if final else "progress", tid)
-                if then:
-                    then(False, "perception did not answer")
-
-        timer = self.create_timer(self.cfg.describe_timeout, timed_out)
-
-        def done(f) -> None:
-            def publish() -> None:
-                if answered[0]:
-                    return
-                answered[0] = True
-                timer.cancel()
-                try:
-                    r = f.result()
-                    text = str(r.get("text") or "I don't see anything I recognise.")
-                    extra = {"image": r["image_png_b64"]} if r.get("image_png_b64") else {}
-                    self.reply(text + self._suffix(r.get("perception"), text), "answer" if final else "progress", tid, **extra)
-                    if then:
-                        then(True, "")
-                except Exception as e:
-                    self.reply(f"I can't see right now: the perception service did not answer ({e}).",
-                               "error" if final else "progress", tid)
-                    if then:
-                        then(False, "perception is not available")
-            self.bus.call_soon(publish)
-        fut.add_done_callback(done)
-
-    def _locate(self, d: dict, tid: str) -> None:
-        t = d.get("target") or {}
-        cat = t.get("category") or "thing"
-        g = self.grounder.ground(t, self.objects, self.pose)
-        if g.status in ("found", "uncertain") and g.object is not None:
-            return self.reply(locate_text(g.object, self.objects, self.pose) + self._suffix(), "answer", tid)
-        if g.status == "ambiguous":
-            return self.reply(many_text(cat, g.candidates, self.objects, self.pose) + self._suffix(), "answer", tid,
-                              choices=g.choices)
-        if self.knowledge is not None:
-            try:
-                a = self.knowledge.answer(d.get("utterance") or f"where is the {cat}", now=self.now())
-                if a.get("known"):
-                    return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
-            except Exception as e:
-                self.log.warning("knowledge.answer failed: %s", e)
-        self.pending = Pending("search", {"intent": "find", "target": t, "utterance": d.get("utterance", "")}, tid)
-        self.reply(f"I haven't seen a {cat} ({g.reason}). Should I search for it?" + self._suffix(), "answer", tid)
-
-    def _state(self, d: dict, tid: str) -> None:
-        u = (d.get("utterance") or "").lower()
-        if re.search(r"\b(can you do|able to|capabilit|help|skills|commands)\b", u):
-            return self.reply(CAPABILITIES, "answer", tid)
-        where = pose_text(self.pose, self.objects)
-        t = self.task
-        doing = f"I am {t.describe()}." if t is not None and not t.done else "I'm not doing anything right now."
-        if t is not None and t.done:
-            doing += f" My last task was: {t.utterance}"
-        self.reply(f"{where} {doing}", "answer", tid)
-
-    def _chat(self, text: str, tid: str) -> None:
-        if self.knowledge is not None:
-            try:
-                a = self.knowledge.answer(text, now=self.now())
-                return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
-            except Exception as e:
-                self.log.warning("knowledge.answer failed: %s", e)
-        low = text.lower()
-        if re.search(r"\b(thank|thanks|cheers|great|nice|good job|well done)\b", low):
-            msg = "You're welcome!"
-        elif re.search(r"\b(hello|hi|hey|good (morning|evening|afternoon))\b", low):
-            msg = "Hello! " + CAPABILITIES
-        else:
-            msg = "I have no knowledge base connected, so I can't answer that. " + CAPABILITIES
-        self.reply(msg, "answer", tid)

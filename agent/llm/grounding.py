@@ -295,3 +295,19 @@ def question(cat: str, choices: list[dict]) -> str:
             parts.append(" ".join(w for w in ("the", ch["before"], "one", ch["after"]) if w))
     listed = ", ".join(parts[:-1]) + " or " + parts[-1] if len(parts) > 1 else parts[0]
     return f"Which {cat} do you mean: {listed}?"
+
+
+def searchable(d: dict) -> bool:
+    """A known object category (optionally in a named room): worth exploring for when unseen."""
+    t = d.get("target") or {}
+    cat = t.get("category")
+    known = cat in L.CATEGORIES or cat in L.SYNONYMS
+    rel = t.get("relation") or {}
+    in_room = rel.get("type") == "in" and L.is_room((rel.get("anchor") or {}).get("category"))
+    return bool(cat) and known and cat not in L.UNSEARCHABLE and (not rel or in_room)
+
+
+def phrase(d: dict) -> str:
+    """'a red box': the target in words, for replies."""
+    t = d.get("target") or {}
+    return "a " + " ".join([*t.get("attributes", []), t.get("category") or "thing"])

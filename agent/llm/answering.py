@@ -1,0 +1,102 @@
+"""The LLMNode's answers: what it sees, where things are, where it is, knowledge questions.
+
+A mixin of agent.llmnode.LLMNode (it uses the node's reply, objects, pose, grounder,
+knowledge and config); kept apart so that the node module holds the dialogue and tasks.
+"""
+from __future__ import annotations
+
+import re
+
+from agent.llm.answers import CAPABILITIES, locate_text, many_text, pose_text
+from agent.llm.dialogue import Pending
+
+
+class AnsweringMixin:
+    """describe / locate / state / chat replies (answers never move the robot)."""
+
+    def _suffix(self, perception: str | None = None, text: str = "") -> str:
+        tag = f"(perception: {perception or self.perception})"
+        return "" if tag in text else f" {tag}"
+
+    def _describe(self, tid: str, final: bool = True, then=None) -> None:
+        fut = self.call_async("/vlm/describe", {})
+        answered = [False]
+
+        def timed_out() -> None:  # one-shot: the perception service never answered
+            timer.cancel()
+            if not answered[0]:
+                answered[0] = True
+                self.reply("I can't see right now: the perception service did not answer in time.",
+                           "error" if final else "progress", tid)
+                if then:
+                    then(False, "perception did not answer")
+
+        timer = self.create_timer(self.cfg.describe_timeout, timed_out)
+
+        def done(f) -> None:
+            def publish() -> None:
+                if answered[0]:
+                    return
+                answered[0] = True
+                timer.cancel()
+                try:
+                    r = f.result()
+                    text = str(r.get("text") or "I don't see anything I recognise.")
+                    extra = {"image": r["image_png_b64"]} if r.get("image_png_b64") else {}
+                    self.reply(text + self._suffix(r.get("perception"), text), "answer" if final else "progress", tid, **extra)
+                    if then:
+                        then(True, "")
+                except Exception as e:
+                    self.reply(f"I can't see right now: the perception service did not answer ({e}).",
+                               "error" if final else "progress", tid)
+                    if then:
+                        then(False, "perception is not available")
+            self.bus.call_soon(publish)
+        fut.add_done_callback(done)
+
+    def _locate(self, d: dict, tid: str) -> None:
+        t = d.get("target") or {}
+        cat = t.get("category") or "thing"
+        g = self.grounder.ground(t, self.objects, self.pose)
+        if g.status in ("found", "uncertain") and g.object is not None:
+            return self.reply(locate_text(g.object, self.objects, self.pose) + self._suffix(), "answer", tid)
+        if g.status == "ambiguous":
+            return self.reply(many_text(cat, g.candidates, self.objects, self.pose) + self._suffix(), "answer", tid,
+                              choices=g.choices)
+        if self.knowledge is not None:
+            try:
+                a = self.knowledge.answer(d.get("utterance") or f"where is the {cat}", now=self.now())
+                if a.get("known"):
+                    return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
+            except Exception as e:
+                self.log.warning("knowledge.answer failed: %s", e)
+        self.pending = Pending("search", {"intent": "find", "target": t, "utterance": d.get("utterance", "")}, tid)
+        self.reply(f"I haven't seen a {cat} ({g.reason}). Should I search for it?" + self._suffix(), "answer", tid)
+
+    def _state(self, d: dict, tid: str) -> None:
+        u = (d.get("utterance") or "").lower()
+        if re.search(r"\b(can you do|able to|capabilit|help|skills|commands)\b", u):
+            return self.reply(CAPABILITIES, "answer", tid)
+        where = pose_text(self.pose, self.objects)
+        t = self.task
+        doing = f"I am {t.describe()}." if t is not None and not t.done else "I'm not doing anything right now."
+        if t is not None and t.done:
+            doing += f" My last task was: {t.utterance}"
+        self.reply(f"{where} {doing}", "answer", tid)
+
+    def _chat(self, text: str, tid: str) -> None:
+        if self.knowledge is not None:
+            try:
+                a = self.knowledge.answer(text, now=self.now())
+                return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
+            except Exception as e:
+                self.log.warning("knowledge.answer failed: %s", e)
+        low = text.lower()
+        if re.search(r"\b(thank|thanks|cheers|great|nice|good job|well done)\b", low):
+            msg = "You're welcome!"
+        elif re.search(r"\b(hello|hi|hey|good (morning|evening|afternoon))\b", low):
+            msg = "Hello! " + CAPABILITIES
+        else:
+            msg = "I have no knowledge base connected, so I can't answer that. " + CAPABILITIES
+        self.reply(msg, "answer", tid)
+

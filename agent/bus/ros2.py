@@ -13,7 +13,6 @@ repackaging) are delivered in-process and bridged to DDS by
 """
 from __future__ import annotations
 
-import json
 import logging
 import re
 import sys
@@ -27,12 +26,11 @@ from typing import Any, Callable
 
 import rclpy  # ImportError here makes make_bus say what to install
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from agent.bus import register_backend
 from agent.bus.base import DEFAULT_QOS, Bus, QoS, Subscription, Timer
+from agent.bus.ros2_services import JsonServices, qos_profile
 from agent.bus.ros_convert import BadMessage, InputLimits, from_ros, has_ros_class, ros_class, to_ros
-from agent.msgs import String
 
 log = logging.getLogger("nacbot.bus.ros2")
 
@@ -55,12 +53,6 @@ class Ros2Config:
     max_inbound_hz: dict[str, float] = field(default_factory=lambda: {  # Hz, token bucket per topic
         "/nac/user_text": 5.0, "/goal_pose": 5.0, "/llm/directive": 20.0})
     burst: int = 5                      # messages a rate-limited topic may send at once
-
-
-def _qos_profile(qos: QoS) -> QoSProfile:
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=max(1, qos.depth),
-                      reliability=ReliabilityPolicy.RELIABLE if qos.reliable else ReliabilityPolicy.BEST_EFFORT,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if qos.transient_local else DurabilityPolicy.VOLATILE)
 
 
 def _node_name(name: str) -> str:
@@ -96,7 +88,7 @@ class _TimerHandle(Timer):
             self.ros_timer.cancel()
 
 
-class Ros2Bus(Bus):
+class Ros2Bus(JsonServices, Bus):
     """The rclpy backend; construct through ``make_bus("ros2", namespace=...)``."""
 
     def __init__(self, namespace: str = "", config: Ros2Config | None = None, **overrides: Any):
@@ -183,7 +175,7 @@ class Ros2Bus(Bus):
 
     def _make_pub(self, full: str, msg_type: type, qos: QoS, owner: Any) -> None:
         if has_ros_class(msg_type.ros_type):
-            pub = owner.create_publisher(ros_class(msg_type.ros_type), full, _qos_profile(qos))
+            pub = owner.create_publisher(ros_class(msg_type.ros_type), full, qos_profile(qos))
         else:
             pub = None
             self._bridge().add_writer(full, msg_type, qos)
@@ -234,7 +226,7 @@ class Ros2Bus(Bus):
         owner = self._owner()
         with self._lock:
             rsub = owner.create_subscription(ros_class(msg_type.ros_type), full, on_msg,
-                                             _qos_profile(self._sub_qos(full, qos)))
+                                             qos_profile(self._sub_qos(full, qos)))
 
         def close(_: Subscription) -> None:
             try:
@@ -308,93 +300,6 @@ class Ros2Bus(Bus):
             fn = self._soon.popleft()
             self._run(fn, getattr(fn, "__qualname__", "call_soon"))
 
-    # -------------------------------------------------------------- services (JSON over String topics)
-    def create_service(self, name: str, handler: Callable[[Any], Any]) -> None:
-        full = self.full_name(name)
-        with self._lock:
-            if full in self._services:
-                raise ValueError(f"service {name!r} already exists")
-            self._services[full] = handler
-            owner = self._owner()
-            resp_pub = owner.create_publisher(ros_class(String.ros_type), f"{full}/_response",
-                                              _qos_profile(QoS(depth=50, reliable=True, transient_local=True)))
-        std_string = ros_class(String.ros_type)
-
-        def on_request(ros_msg: Any) -> None:
-            try:
-                req = json.loads(ros_msg.data)
-                rid, caller, payload = str(req["id"]), req.get("bus"), req.get("request")
-            except (ValueError, KeyError, TypeError) as e:
-                self._reject(f"{full}/_request", f"malformed request ({e})")
-                return
-            if caller == self.uid:
-                return  # our own call, answered without DDS
-            try:
-                out = {"id": rid, "ok": True, "response": handler(payload)}
-            except Exception as e:
-                out = {"id": rid, "ok": False, "error": f"{type(e).__name__}: {e}"}
-            resp_pub.publish(std_string(data=json.dumps(out, default=_json_default)))
-
-        owner.create_subscription(std_string, f"{full}/_request", on_request,
-                                  _qos_profile(QoS(depth=100, reliable=True)))
-
-    def call_async(self, name: str, request: Any) -> Future:
-        full = self.full_name(name)
-        fut: Future = Future()
-        handler = self._services.get(full)
-        if handler is not None:
-            def run() -> None:
-                try:
-                    fut.set_result(handler(request))
-                except BaseException as e:  # handler errors go to the caller
-                    fut.set_exception(e)
-            self.call_soon(run)
-            return fut
-        rid = f"{self.uid}-{uuid.uuid4().hex[:8]}"
-        payload = json.dumps({"id": rid, "bus": self.uid, "request": request}, default=_json_default)
-        with self._lock:
-            self._ensure_client(full)
-            self._pending[rid] = (fut, full, time.monotonic() + self.cfg.service_timeout, payload)
-        self.call_soon(self._retry_calls)
-        return fut
-
-    def _ensure_client(self, full: str) -> None:
-        if full in self._resp_subs:
-            return
-        self._resp_subs.add(full)
-        std_string = ros_class(String.ros_type)
-        self._pubs[f"{full}/_request"] = (self.node.create_publisher(
-            std_string, f"{full}/_request", _qos_profile(QoS(depth=100, reliable=True))), String, DEFAULT_QOS)
-        self.node.create_subscription(std_string, f"{full}/_response", self._on_response,
-                                      _qos_profile(QoS(depth=50, reliable=True, transient_local=True)))
-
-    def _on_response(self, ros_msg: Any) -> None:
-        try:
-            d = json.loads(ros_msg.data)
-            entry = self._pending.pop(str(d["id"]), None)
-        except (ValueError, KeyError, TypeError):
-            return
-        if entry is None or entry[0].done():
-            return
-        if d.get("ok"):
-            entry[0].set_result(d.get("response"))
-        else:
-            entry[0].set_exception(RuntimeError(f"service {entry[1]} failed: {d.get('error')}"))
-
-    def _retry_calls(self) -> None:
-        """Send calls whose service has appeared; fail those past their deadline."""
-        now = time.monotonic()
-        for rid, (fut, full, deadline, payload) in list(self._pending.items()):
-            pub = self._pubs[f"{full}/_request"][0]
-            if payload and pub.get_subscription_count() > 0:
-                pub.publish(ros_class(String.ros_type)(data=payload))
-                self._pending[rid] = (fut, full, deadline, "")
-            elif now > deadline:
-                self._pending.pop(rid, None)
-                if not fut.done():
-                    what = "no service named" if payload else "no answer from service"
-                    fut.set_exception(LookupError(f"{what} {full!r} within {self.cfg.service_timeout:g} s"))
-
     # -------------------------------------------------------------- executor
     def spin(self) -> None:
         self._running = True
@@ -439,14 +344,6 @@ class Ros2Bus(Bus):
             pass
         if self.context.ok():
             rclpy.shutdown(context=self.context)
-
-
-def _json_default(o: Any) -> Any:
-    if hasattr(o, "tolist"):
-        return o.tolist()
-    if isinstance(o, (set, tuple)):
-        return list(o)
-    raise TypeError(f"{type(o).__name__} is not JSON serialisable (service payloads must be plain data)")
 
 
 register_backend("ros2", Ros2Bus)

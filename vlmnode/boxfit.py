@@ -49,7 +49,8 @@ class AxisEvidence:
 
     def centre_box(self) -> np.ndarray:
         """Best centre of this view alone, box frame: the estimate where there is one, else mid-interval."""
-        mid = np.where(np.isfinite(self.lo) & np.isfinite(self.hi), (self.lo + self.hi) / 2, self.est)
+        bounded = np.isfinite(self.lo) & np.isfinite(self.hi)
+        mid = np.where(bounded, (np.where(bounded, self.lo, 0.0) + np.where(bounded, self.hi, 0.0)) / 2, self.est)
         return np.where(self.tier > 0, self.est, mid)
 
     def centre_map(self) -> np.ndarray:

@@ -56,7 +56,10 @@ class SceneSampler:
         self.scene = load_scene(scene_name)
         grid, origin = occupancy_grid(self.scene, res=0.05)
         self.gmap = GeodesicMap(grid, origin, 0.05, robot_radius=0.25)  # start well clear of obstacles
-        self.free_cells = np.argwhere(self.gmap.free)
+        # only the free space the robot can reach from the scene's own start: inside the building
+        home = self.gmap.nearest_free(self.scene.start[0], self.scene.start[1])
+        inside = np.isfinite(self.gmap.distance_field([home]))
+        self.free_cells = np.argwhere(self.gmap.free & inside)
         self.targets = [o for o in self.scene.objects if o.category not in SKIP_TARGETS
                         and describe_object(o, self.scene.objects)]
 

@@ -11,29 +11,34 @@ SQRT2 = math.sqrt(2.0)
 
 
 @numba.njit(cache=True)
+def _push(hd: np.ndarray, hi: np.ndarray, n: int, d: float, idx: int):  # pragma: no cover - jitted
+    """Push (d, idx) on a binary min-heap held in parallel arrays; grows them when full."""
+    if n >= hd.shape[0]:
+        hd2 = np.empty(2 * hd.shape[0]); hi2 = np.empty(2 * hd.shape[0], np.int64)
+        hd2[:n] = hd[:n]; hi2[:n] = hi[:n]; hd = hd2; hi = hi2
+    i = n
+    while i > 0:
+        p = (i - 1) >> 1
+        if hd[p] <= d:
+            break
+        hd[i] = hd[p]; hi[i] = hi[p]; i = p
+    hd[i] = d; hi[i] = idx
+    return hd, hi, n + 1
+
+
+@numba.njit(cache=True)
 def _dijkstra(free: np.ndarray, sources: np.ndarray) -> np.ndarray:  # pragma: no cover - jitted
     h, w = free.shape
     dist = np.full((h, w), np.inf)
     # binary heap of (d, idx) in two parallel arrays
-    cap = 1 << 16
-    hd = np.empty(cap)
-    hi = np.empty(cap, np.int64)
+    hd = np.empty(1 << 16)
+    hi = np.empty(1 << 16, np.int64)
     n = 0
     for k in range(sources.shape[0]):
         r, c = sources[k, 0], sources[k, 1]
         if free[r, c]:
             dist[r, c] = 0.0
-            if n >= cap:
-                cap *= 2
-                hd2 = np.empty(cap); hi2 = np.empty(cap, np.int64)
-                hd2[:n] = hd[:n]; hi2[:n] = hi[:n]; hd = hd2; hi = hi2
-            i = n; n += 1
-            while i > 0:
-                p = (i - 1) >> 1
-                if hd[p] <= 0.0:
-                    break
-                hd[i] = hd[p]; hi[i] = hi[p]; i = p
-            hd[i] = 0.0; hi[i] = r * w + c
+            hd, hi, n = _push(hd, hi, n, 0.0, r * w + c)
     dr = np.array([-1, 1, 0, 0, -1, -1, 1, 1])
     dc = np.array([0, 0, -1, 1, -1, 1, -1, 1])
     cost = np.array([1.0, 1.0, 1.0, 1.0, SQRT2, SQRT2, SQRT2, SQRT2])
@@ -65,17 +70,7 @@ def _dijkstra(free: np.ndarray, sources: np.ndarray) -> np.ndarray:  # pragma: n
             nd = d + cost[k]
             if nd < dist[nr, nc]:
                 dist[nr, nc] = nd
-                if n >= cap:
-                    cap *= 2
-                    hd2 = np.empty(cap); hi2 = np.empty(cap, np.int64)
-                    hd2[:n] = hd[:n]; hi2[:n] = hi[:n]; hd = hd2; hi = hi2
-                i = n; n += 1
-                while i > 0:
-                    p = (i - 1) >> 1
-                    if hd[p] <= nd:
-                        break
-                    hd[i] = hd[p]; hi[i] = hi[p]; i = p
-                hd[i] = nd; hi[i] = nr * w + nc
+                hd, hi, n = _push(hd, hi, n, nd, nr * w + nc)
     return dist
 
 

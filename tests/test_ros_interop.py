@@ -28,8 +28,8 @@ HOSTILE: dict = {}  # what the hostile client saw, for the off-map check
 class Robot:
     """`python -m agent.record.headless` as a child process."""
 
-    def __init__(self, *args: str):
-        self.log = open(ROOT / ".pytest_cache" / f"ros_robot_{os.getpid()}.log", "w+")
+    def __init__(self, *args: str, log_dir: Path):
+        self.log = open(log_dir / "robot.log", "w+")
         self.proc = subprocess.Popen([sys.executable, "-m", "agent.record.headless", "--bus", "ros2", *args],
                                      cwd=ROOT, env=ENV, stdout=subprocess.PIPE, stderr=self.log, text=True)
 
@@ -78,7 +78,7 @@ def client(script: str, *args: str, timeout: float = 120.0) -> dict:
 def robot(tmp_path_factory):
     """The whole robot on ros2, recording to MCAP; shared by the tests of this module."""
     path = tmp_path_factory.mktemp("rec") / "run.mcap"
-    r = Robot("--scene", "demo", "--record", str(path))
+    r = Robot("--scene", "demo", "--record", str(path), log_dir=path.parent)
     try:
         r.wait_ready()
         yield r, path

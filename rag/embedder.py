@@ -13,6 +13,8 @@ DIM = 384  # embedding width shared by all backends (all-MiniLM-L6-v2 output siz
 
 _MODELS: dict[tuple[str, str], "Embedder"] = {}
 _LOCK = threading.Lock()
+_MEMO: dict[str, np.ndarray] = {}  # text -> unit vector, per process (the model is deterministic)
+_MEMO_MAX = 50_000
 
 
 class Embedder:
@@ -53,10 +55,22 @@ class Embedder:
             texts = [texts]
         if not texts:
             return np.zeros((0, self.dim), np.float32)
-        model = self._load()
-        v = model.encode(list(texts), batch_size=batch_size, normalize_embeddings=True,
-                         convert_to_numpy=True, show_progress_bar=False)
-        return np.ascontiguousarray(v, dtype=np.float32)
+        texts = list(texts)
+        todo = list(dict.fromkeys(t for t in texts if t not in _MEMO))
+        if todo:  # the shipped corpus is the same for every System in a process: embed it once
+            model = self._load()
+            v = model.encode(todo, batch_size=batch_size, normalize_embeddings=True,
+                             convert_to_numpy=True, show_progress_bar=False)
+            with _LOCK:
+                if len(_MEMO) + len(todo) > _MEMO_MAX:
+                    _MEMO.clear()
+                _MEMO.update(zip(todo, np.asarray(v, np.float32)))
+        return np.ascontiguousarray(np.stack([_MEMO[t] if t in _MEMO else self._one(t) for t in texts]),
+                                    dtype=np.float32)
+
+    def _one(self, text: str) -> np.ndarray:
+        v = self._load().encode([text], normalize_embeddings=True, convert_to_numpy=True, show_progress_bar=False)
+        return np.asarray(v[0], np.float32)
 
 
 class HashEmbedder:

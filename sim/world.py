@@ -9,10 +9,16 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
-import sapien
+
+# lavapipe renders with one worker thread unless told otherwise: the node thread busy-waits on the
+# frame, so more workers only fight it for the cores (measured in a full system on 2 cores: camera
+# frame 40 ms -> 27 ms, episode 1.9x -> 2.9x real time). Must be set before the Vulkan device exists.
+os.environ.setdefault("LP_NUM_THREADS", "1")
+import sapien  # noqa: E402
 
 from sim.colors import STRUCTURE
 from sim.config import SimConfig

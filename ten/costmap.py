@@ -51,25 +51,108 @@ class Costmap:
         return float(self.dist[r, c]) if self.inside(r, c) else 0.0
 
 
-def inflate(occupied: np.ndarray, resolution: float, cfg: TenConfig,
-            unknown: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Weights and distance field from a boolean occupancy mask."""
+DIST_CAP = 1.0  # m, |signed distance| is capped here: no consumer (A* band, TEB, goals, safety) looks further
+
+
+def signed_distance(occupied: np.ndarray, resolution: float, cap: float = DIST_CAP) -> np.ndarray:
+    """Signed metric distance to the nearest occupied cell (< 0 inside obstacles), clipped to ±cap."""
     occupied = np.asarray(occupied, bool)
+    big = np.float32(cap)
+    if not occupied.any():
+        return np.full(occupied.shape, big, np.float32)
     if occupied.all():
-        dist = np.full(occupied.shape, np.float32(-1e3), np.float32)
-    elif occupied.any():  # signed: positive in free space, negative inside obstacles
-        dist = ((ndimage.distance_transform_edt(~occupied) - ndimage.distance_transform_edt(occupied))
-                .astype(np.float32) * np.float32(resolution))
-    else:
-        dist = np.full(occupied.shape, np.float32(1e3), np.float32)
+        return np.full(occupied.shape, -big, np.float32)
+    d = (ndimage.distance_transform_edt(~occupied) - ndimage.distance_transform_edt(occupied)) * resolution
+    return np.clip(d, -cap, cap).astype(np.float32)
+
+
+def weights_from(dist: np.ndarray, cfg: TenConfig, unknown: np.ndarray | None = None) -> np.ndarray:
+    """A* weights from a signed distance field (and the unknown mask)."""
     r_in = cfg.robot_radius + cfg.lethal_margin
-    w = np.ones(occupied.shape, np.float32)
+    w = np.ones(dist.shape, np.float32)
     band = dist < cfg.inflation_radius
     w[band] += (cfg.cost_scale * np.exp(-cfg.cost_decay * np.maximum(dist[band] - r_in, 0.0))).astype(np.float32)
     if unknown is not None:
         w[np.asarray(unknown, bool)] += np.float32(cfg.unknown_cost)
     w[dist <= r_in] = np.inf
-    return w, dist
+    return w
+
+
+def inflate(occupied: np.ndarray, resolution: float, cfg: TenConfig,
+            unknown: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Weights and (capped, signed) distance field from a boolean occupancy mask."""
+    dist = signed_distance(occupied, resolution)
+    return weights_from(dist, cfg, unknown), dist
+
+
+def _bbox(mask: np.ndarray, pad: int) -> tuple[slice, slice] | None:
+    """Row/col slices of the True cells of ``mask`` grown by ``pad`` cells (clipped), None when none."""
+    rows, cols = np.flatnonzero(mask.any(1)), np.flatnonzero(mask.any(0))
+    if rows.size == 0:
+        return None
+    H, W = mask.shape
+    return (slice(max(rows[0] - pad, 0), min(rows[-1] + pad + 1, H)),
+            slice(max(cols[0] - pad, 0), min(cols[-1] + pad + 1, W)))
+
+
+def _grow(win: tuple[slice, slice], pad: int, shape: tuple[int, int]) -> tuple[slice, slice]:
+    return (slice(max(win[0].start - pad, 0), min(win[0].stop + pad, shape[0])),
+            slice(max(win[1].start - pad, 0), min(win[1].stop + pad, shape[1])))
+
+
+def _union(a: tuple[slice, slice] | None, b: tuple[slice, slice] | None) -> tuple[slice, slice] | None:
+    if a is None or b is None:
+        return a or b
+    return (slice(min(a[0].start, b[0].start), max(a[0].stop, b[0].stop)),
+            slice(min(a[1].start, b[1].start), max(a[1].stop, b[1].stop)))
+
+
+class CostmapBuilder:
+    """Rebuilds only the part of the costmap a map change can reach; exact (same arrays as a full build).
+
+    A lidar scan changes cells within sensor range only, so recomputing the distance transform
+    of the whole 40 m map (two EDTs over 640k cells) on every rebuild is wasted work: a cell's
+    capped distance depends only on obstacles within ``DIST_CAP``, so a window around the
+    changed cells, computed from a window one cap wider, gives identical values.
+    """
+
+    def __init__(self, cfg: TenConfig):
+        self.cfg = cfg
+        self._key: tuple | None = None
+        self._occ: np.ndarray | None = None
+        self._unk: np.ndarray | None = None
+        self._dist: np.ndarray | None = None
+        self._w: np.ndarray | None = None
+        self.stats = {"full": 0, "incremental": 0, "unchanged": 0}
+
+    def build(self, occupied: np.ndarray, resolution: float, origin: tuple[float, float],
+              unknown: np.ndarray | None = None) -> Costmap:
+        occ = np.asarray(occupied, bool)
+        unk = None if unknown is None else np.asarray(unknown, bool)
+        key = (occ.shape, float(resolution), float(origin[0]), float(origin[1]), unk is None)
+        if key != self._key:
+            self._key = key
+            self._occ, self._unk = occ.copy(), None if unk is None else unk.copy()
+            self._w, self._dist = inflate(occ, resolution, self.cfg, unk)
+            self.stats["full"] += 1
+            return Costmap(self._w, self._dist, float(resolution), (float(origin[0]), float(origin[1])))
+        pad = int(np.ceil(DIST_CAP / resolution)) + 1
+        occ_win = _bbox(occ != self._occ, pad)
+        unk_win = None if unk is None else _bbox(unk != self._unk, 0)
+        if occ_win is None and unk_win is None:
+            self.stats["unchanged"] += 1
+            return Costmap(self._w, self._dist, float(resolution), (float(origin[0]), float(origin[1])))
+        dist, w = self._dist.copy(), self._w.copy()  # earlier Costmaps stay valid for whoever holds them
+        if occ_win is not None:
+            src = _grow(occ_win, pad, occ.shape)
+            sub = signed_distance(occ[src], resolution)
+            dist[occ_win] = sub[occ_win[0].start - src[0].start: occ_win[0].stop - src[0].start,
+                                occ_win[1].start - src[1].start: occ_win[1].stop - src[1].start]
+        win = _union(occ_win, unk_win)
+        w[win] = weights_from(dist[win], self.cfg, None if unk is None else unk[win])
+        self._occ, self._unk, self._dist, self._w = occ.copy(), None if unk is None else unk.copy(), dist, w
+        self.stats["incremental"] += 1
+        return Costmap(w, dist, float(resolution), (float(origin[0]), float(origin[1])))
 
 
 def build_costmap(occupied: np.ndarray, resolution: float, origin: tuple[float, float],

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from ten.behaviour import View
-from ten.costmap import Costmap, build_costmap
+from ten.costmap import Costmap
 from ten.goals import object_goal_candidates
 from ten.planning import astar_result
 from ten.primitives import approach, wrap
@@ -23,9 +23,11 @@ class Driving:
         if m is None:
             return None
         now = self.now()
-        if force or self.costmap is None or (m.version != self._cm_version and now - self._cm_t >= self.cfg.costmap_period):
-            self.costmap = build_costmap(m.occupied(), m.resolution, m.origin, self.cfg, m.unknown())
-            self._cm_version, self._cm_t = m.version, now
+        if self.costmap is not None and (id(m), m.version) == self._cm_version:
+            return self.costmap  # nothing new since the last build
+        if force or self.costmap is None or now - self._cm_t >= self.cfg.costmap_period:
+            self.costmap = self._cm_builder.build(m.occupied(), m.resolution, m.origin, m.unknown())
+            self._cm_version, self._cm_t = (id(m), m.version), now
         return self.costmap
 
     def _reachable(self, cm: Costmap, pose) -> np.ndarray | None:

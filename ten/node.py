@@ -20,7 +20,7 @@ from agent.node import Node
 from ten.behaviour import Action
 from ten.config import TenConfig
 from ten.controllers import make_controller
-from ten.costmap import Costmap
+from ten.costmap import Costmap, CostmapBuilder
 from ten.drive import Driving
 from ten.goal_inputs import GoalInputs, compose
 from ten.mapping import OccupancyMap
@@ -58,6 +58,7 @@ class TaskExecutionNode(GoalInputs, StatusOutputs, Driving, Node):
         self.recovery = Recovery(self.cfg)
         self.map: OccupancyMap | None = None
         self.costmap: Costmap | None = None
+        self._cm_builder = CostmapBuilder(self.cfg)  # incremental: only the window a scan changed
         self._cm_version = -1
         self._cm_t = -1e9
         self.odom_pose: tuple[float, float, float] | None = None

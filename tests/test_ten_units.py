@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ten.config import TenConfig
-from ten.costmap import build_costmap
+from ten.costmap import CostmapBuilder, build_costmap
 from ten.goals import object_goal_candidates, standoff_candidates
 from ten.mapio import load_map, save_map
 from ten.mapping import OccupancyMap
@@ -25,6 +25,27 @@ def _room(h=80, w=120):
     occ = np.zeros((h, w), bool)
     occ[:2, :] = occ[-2:, :] = occ[:, :2] = occ[:, -2:] = True
     return occ
+
+
+def test_incremental_costmap_equals_a_full_rebuild():
+    """Scans that change a few cells: the windowed rebuild gives exactly the full build's arrays."""
+    rng = np.random.default_rng(3)
+    occ, unk = _room(200, 260), np.ones((200, 260), bool)
+    b = CostmapBuilder(CFG)
+    b.build(occ, 0.05, (0.0, 0.0), unk)
+    for step in range(6):
+        r, c = rng.integers(10, 190), rng.integers(10, 250)
+        unk[max(r - 30, 0):r + 30, max(c - 30, 0):c + 30] = False       # a scan clears unknown...
+        occ[r:r + 3, c:c + 8] = True                                     # ...adds an obstacle
+        if step % 2:
+            occ[rng.integers(0, 200), :] = False                         # ...and clears a stripe
+        inc = b.build(occ, 0.05, (0.0, 0.0), unk)
+        full = build_costmap(occ, 0.05, (0.0, 0.0), CFG, unk)
+        assert np.array_equal(inc.dist, full.dist)
+        assert np.array_equal(inc.weights, full.weights)
+    assert b.stats["incremental"] == 6 and b.stats["full"] == 1
+    same = b.build(occ, 0.05, (0.0, 0.0), unk)                           # nothing changed: no work
+    assert b.stats["unchanged"] == 1 and np.array_equal(same.weights, full.weights)
 
 
 def test_costmap_lethal_band_and_unknown():

@@ -82,7 +82,7 @@ def run_episode_bench(args: argparse.Namespace) -> int:
             progress(_worker(w))
     else:
         ctx = mp.get_context("spawn")
-        with ctx.Pool(jobs, maxtasksperchild=8) as pool:
+        with ctx.Pool(jobs) as pool:  # a worker keeps its worlds and compiled code: ~25 s saved per episode it reuses them for
             for r in pool.imap_unordered(_worker, work):
                 progress(r)
     print(file=sys.stderr)

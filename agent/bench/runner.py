@@ -105,6 +105,7 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     turns, timed_out = [], False
     try:
         client.wait_ready(timeout=120.0)
+        out["setup_wall_s"] = round(time.monotonic() - t_wall, 2)
         t_end = system.bus.now() + ep.time_limit
         for u in ep.turns:
             client.send(u)
@@ -124,6 +125,8 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     finally:
         out["sim_time"] = round(system.bus.now(), 2)
         out["wall_time"] = round(time.monotonic() - t_wall, 2)
+        if getattr(system.bus, "profile", None):
+            out["bus_profile"] = system.bus.profile_table()
         system.shutdown()
     out["turns"] = [t.to_json() for t in turns]
     lat = [t.latency_ms for t in turns]

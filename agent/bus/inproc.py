@@ -10,6 +10,7 @@ from __future__ import annotations
 import heapq
 import itertools
 import logging
+import os
 import threading
 import time
 from collections import defaultdict, deque
@@ -45,6 +46,8 @@ class InProcBus(Bus):
         self._bus_thread_id: int | None = None
         self._wall_anchor = (time.monotonic(), start_time)
         self.errors: list[tuple[str, BaseException]] = []  # callback failures, for tests and logs
+        # wall time per callback name, when NACBOT_BUS_PROFILE=1 (bench diagnostics); None = off
+        self.profile: dict[str, tuple[int, float]] | None = {} if os.environ.get("NACBOT_BUS_PROFILE") else None
 
     # -------------------------------------------------------------- clock
     def now(self) -> float:
@@ -57,7 +60,10 @@ class InProcBus(Bus):
                 self._latched[topic] = msg
             subs = list(self._subs.get(topic, ()))
             for s in subs:
-                self._queue.append(lambda s=s: (not s.closed) and s.callback(msg))
+                fn = lambda s=s: (not s.closed) and s.callback(msg)  # noqa: E731
+                if self.profile is not None:
+                    fn.__qualname__ = f"{topic} -> {getattr(s.callback, '__qualname__', 'callback')}"
+                self._queue.append(fn)
             self._lock.notify_all()
 
     def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
@@ -116,11 +122,22 @@ class InProcBus(Bus):
 
     # -------------------------------------------------------------- executor
     def _run(self, fn: Callable[[], None], what: str) -> None:
+        t0 = time.perf_counter() if self.profile is not None else 0.0
         try:
             fn()
         except Exception as e:  # a failing callback never stops the robot's bus
             log.exception("callback failed in %s", what)
             self.errors.append((what, e))
+        if self.profile is not None:
+            n, tot = self.profile.get(what, (0, 0.0))
+            self.profile[what] = (n + 1, tot + time.perf_counter() - t0)
+
+    def profile_table(self, top: int = 25) -> str:
+        """Wall seconds per callback (only when NACBOT_BUS_PROFILE=1): where a sim second's compute goes."""
+        if not self.profile:
+            return "(bus profiling off: set NACBOT_BUS_PROFILE=1)"
+        rows = sorted(self.profile.items(), key=lambda kv: -kv[1][1])[:top]
+        return "\n".join(f"{tot:8.2f} s {n:7d} x {1e3 * tot / max(n, 1):7.2f} ms  {what}" for what, (n, tot) in rows)
 
     def _drain(self) -> bool:
         ran = False

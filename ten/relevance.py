@@ -67,9 +67,9 @@ def is_match(obj: dict, target: dict) -> bool:
     have = {_colour(a) for a in obj.get("attributes") or []}
     rel = target.get("relation") or {}
     if rel.get("type") == "in" and obj.get("room"):  # "the chair in the kitchen": rooms must agree
-        room = str((rel.get("anchor") or {}).get("category") or "").replace("_", " ").lower()
-        if room and room != str(obj["room"]).replace("_", " ").lower():
-            return False
+        room = str((rel.get("anchor") or {}).get("category") or "").replace("_", " ").lower().split()
+        if room and not set(room) <= set(str(obj["room"]).replace("_", " ").lower().split()):
+            return False  # "the office" matches office_a and office_b; "office a" only office_a
     return want <= have
 
 

@@ -153,3 +153,24 @@ def bench_language_latency():
     r = score(load(DATA / "language.jsonl"))
     print(r["summary"]["latency_ms"])
     return r["summary"]["latency_ms"]
+
+
+@pytest.mark.parametrize("text,room", [("navigate to the plant in the office a", "office a"),
+                                       ("go to the book in the office 1", "office 1"),
+                                       ("go to the chair in a kitchen", "kitchen"),
+                                       ("go to a chair in the office", "office")])
+def test_named_rooms_keep_their_letter_or_number(text, room):
+    d = parse(text)
+    assert d["target"]["relation"] == {"type": "in", "anchor": {"category": room}}
+
+
+def test_room_words_match_named_rooms_in_grounding_and_search():
+    from ten.relevance import is_match
+    from vlmnode.relations import in_room
+    target = {"category": "plant", "attributes": [],
+              "relation": {"type": "in", "anchor": {"category": "office"}}}
+    assert is_match({"label": "plant", "room": "office_a"}, target)     # "the office": either office
+    target["relation"]["anchor"]["category"] = "office a"
+    assert is_match({"label": "plant", "room": "office_a"}, target)
+    assert not is_match({"label": "plant", "room": "office_b"}, target)  # ...but not the other one
+    assert in_room({"room": "office_a"}, "office a") and not in_room({"room": "office_b"}, "office a")

@@ -135,7 +135,9 @@ def under(a: dict, b: dict, tol: float = ON_TOL) -> bool:
 def in_room(a: dict, room: str) -> bool:
     """a's room (scene metadata) is the named room (case-insensitive)."""
     r = a.get("room")
-    return isinstance(r, str) and r.strip().lower() == str(room).strip().lower()
+    want = str(room).replace("_", " ").lower().split()
+    # "the office" names office_a and office_b alike; "office a" only office_a
+    return isinstance(r, str) and bool(want) and set(want) <= set(r.replace("_", " ").lower().split())
 
 
 def between(a: dict, b: dict, c: dict, width: float = BETWEEN_WIDTH) -> bool:

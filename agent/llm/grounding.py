@@ -190,7 +190,9 @@ class Grounder:
         room = room_key(acat)
         rooms = {room_key(o.get("room")) for o in objects}
         if rtype in ("in", "near", "on") and (L.is_room(acat) or room in rooms):
-            kept = [c for c in cands if room_key(c.get("room")) == room]
+            want = set(room.split())  # "the office" is any office_*; "office a" only office_a
+            kept = [c for c in cands if room_key(c.get("room")) == room
+                    or (want and want <= set(room_key(c.get("room")).split()))]
             return kept, f"I don't know of one in the {acat}"
         anchors = [o for o in self._match(anchor, objects) if not any(o is c for c in cands)]
         if not anchors:

@@ -29,18 +29,19 @@ def fuzzy_word(w: str) -> str:
 
 def room_of(tokens: list[str]) -> str | None:
     """The room named by the tokens ('the living room' -> 'living room'), or None."""
+    raw = [t for t in tokens if t not in _TRAIL]
+    while raw and raw[0] in L.DETERMINERS:
+        raw = raw[1:]
+    named = 1 <= len(raw) <= 4 and all(t.isalnum() for t in raw) and L.is_room(" ".join(raw))
+    if named and len(raw) >= 2 and len(raw[-1]) == 1:  # "office a": the letter names the room, not an article
+        return " ".join(raw)
     words = [t for t in tokens if t not in L.DETERMINERS and t not in _TRAIL]
     s = " ".join(words)
     for r in L.ROOMS:
         if s == r or s == r + "s":
             return r
-    # named or numbered rooms: "the meeting room", "storage room 2", "office a", "lounge 1"
-    raw = [t for t in tokens if t not in _TRAIL]
-    while raw and raw[0] in L.DETERMINERS:
-        raw = raw[1:]
-    if 1 <= len(raw) <= 4 and all(t.isalnum() for t in raw) and L.is_room(" ".join(raw)):
-        return " ".join(raw)
-    return None
+    # named or numbered rooms: "the meeting room", "storage room 2", "lounge 1"
+    return " ".join(raw) if named else None
 
 
 def _match_relation(tokens: list[str], i: int) -> tuple[str, int] | None:

@@ -34,6 +34,11 @@ class LLMNode(AnsweringMixin, Node):
         self.backend = make_backend(self.cfg.backend, self.cfg)
         emb = getattr(self.backend, "embedder", None) or getattr(getattr(self.backend, "rules", None), "embedder", None)
         self.grounder = Grounder(self.cfg, emb)
+        self._objects: list[dict] = []
+        self._objects_msg: String | None = None
+        self._objects_parsed_from: String | None = None
+        self._objects_logged = -1e9
+        self.objects_log_period = 1.0  # s of bus time between knowledge-log passes over the memory
         self.pub_directive = self.create_publisher(String, "/llm/directive")
         self.pub_reply = self.create_publisher(String, "/nac/reply")
         self.create_subscription(String, "/nac/user_text", self._on_text)
@@ -41,7 +46,6 @@ class LLMNode(AnsweringMixin, Node):
         self.create_subscription(String, "/vlm/detections", self._on_detections)
         self.create_subscription(String, "/ten/status", self._on_status)
         self.create_subscription(Odometry, "/odom", self._on_odom)
-        self.objects: list[dict] = []
         self.visible: list[dict] = []
         self.perception = "unknown"
         self.pose: tuple[float, float, float] | None = None
@@ -54,14 +58,29 @@ class LLMNode(AnsweringMixin, Node):
 
     # ------------------------------------------------------------ inputs
     def _on_objects(self, msg: String) -> None:
-        try:
-            objs = json.loads(msg.data)
-            self.objects = [o for o in objs if isinstance(o, dict) and "id" in o and "label" in o]
-        except (ValueError, TypeError):
-            self.log.warning("ignoring malformed /vlm/objects")
-            return
-        if self.memory_log is not None:
+        # memory arrives with every camera frame; parse it only when it is used (a reply, or the
+        # knowledge log at most every `objects_log_period`), not 5 times a second
+        self._objects_msg = msg
+        if self.memory_log is not None and self.now() - self._objects_logged >= self.objects_log_period:
+            self._objects_logged = self.now()
             self.memory_log.on_objects(self.objects, self.now())
+
+    @property
+    def objects(self) -> list[dict]:
+        """The latest /vlm/objects (parsed once per message; a malformed one keeps the previous)."""
+        msg = self._objects_msg
+        if msg is not None and msg is not self._objects_parsed_from:
+            self._objects_parsed_from = msg
+            try:
+                objs = json.loads(msg.data)
+                self._objects = [o for o in objs if isinstance(o, dict) and "id" in o and "label" in o]
+            except (ValueError, TypeError):
+                self.log.warning("ignoring malformed /vlm/objects")
+        return self._objects
+
+    @objects.setter
+    def objects(self, value: list[dict]) -> None:
+        self._objects, self._objects_msg, self._objects_parsed_from = list(value), None, None
 
     def _on_detections(self, msg: String) -> None:
         try:

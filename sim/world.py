@@ -27,6 +27,7 @@ from sim.scene import Scene, load_scene
 from sim.scene_parse import DOOR_HEIGHT
 from sim.shapes import parts_for
 
+SHADERS = ("minimal", "default")  # SAPIEN shader packs the camera can use
 log = logging.getLogger("nacbot.sim")
 _Q_X_TO_Z = [0.7071068, 0.0, -0.7071068, 0.0]  # wxyz, rotates a +x axis onto +z
 
@@ -155,7 +156,11 @@ class World:
         self._robot_body = self._robot.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
         self._robot.set_pose(self._sapien_base_pose(self._pose))
         fovy = 2.0 * math.atan((c.height / 2.0) / self.K[0, 0])
+        if c.shader not in SHADERS:
+            raise ValueError(f"SimConfig.shader {c.shader!r} unknown; choices: {', '.join(SHADERS)}")
+        sapien.render.set_camera_shader_dir(c.shader)  # global in SAPIEN: taken by the camera made next
         self._cam = sp.add_camera("rgbd", c.width, c.height, fovy, c.near, c.far)
+        self._shader = c.shader
         self._seg_lut = np.zeros(max([0, *self._entity_to_seg]) + 1, np.int32)
         for ent, seg in self._entity_to_seg.items():
             self._seg_lut[ent] = seg
@@ -340,10 +345,14 @@ class World:
         self._sp.update_render()
         self._cam.take_picture()
         color = self._cam.get_picture("Color")
-        pos = self._cam.get_picture("Position")
-        seg_raw = self._cam.get_picture("Segmentation")[..., 1]
+        if self._shader == "minimal":  # int32 camera-space position in mm, actor id in the 4th channel
+            ps = self._cam.get_picture("PositionSegmentation")
+            depth = ps[..., 2].astype(np.float32) * np.float32(-1e-3)
+            seg_raw = ps[..., 3]
+        else:
+            depth = (-self._cam.get_picture("Position")[..., 2]).astype(np.float32)
+            seg_raw = self._cam.get_picture("Segmentation")[..., 1]
         rgb = (np.clip(color[..., :3], 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
-        depth = (-pos[..., 2]).astype(np.float32)
         depth[~(depth > 0)] = 0.0
         ids = seg_raw.astype(np.int64)
         seg = np.zeros(ids.shape, np.int32)

@@ -62,4 +62,10 @@ def test_perception_bench_reports_all_keys_on_one_scene():
     for k in ("localisation_error_cm", "mask_iou", "label_accuracy", "chair_i", "recall", "by_scene", "total_ms"):
         assert k in rep, k
     assert rep["mask_iou"] == 1.0 and rep["label_accuracy"] == 1.0 and rep["chair_i"] == 0.0
-    assert rep["by_scene"]["demo"]["frames"] == 3 and rep["localisation_error_cm_median"] < 2.0
+    demo = rep["by_scene"]["demo"]
+    assert demo["passive"]["frames"] == 3 and demo["frames"] == 3 + demo["active_frames"]
+    assert rep["localisation_error_cm_median"] < 2.0
+    for k in ("localisation_error_cm", "localisation_error_cm_localised", "objects_not_localised", "objects"):
+        assert k in rep["passive"] and k in demo["passive"], k
+    # the active step looked again at what the passive views left unlocalised
+    assert rep["objects_not_localised"] <= rep["passive"]["objects_not_localised"]

@@ -6,6 +6,9 @@ A view constrains the centre along a box axis only as far as it really sees that
   tier 3 (FULL) both faces seen at the full known extent, the most reliable; tier 2 (FACE) the face
   toward the camera, or a silhouette spanning enough of the size; tier 1 (WEAK) the only uncut
   silhouette of a small visible part (it may be an inner edge of a hollow shape).
+A plane toward the camera is a FACE only if it looks solid and the view shows the space just in front
+of it empty (given the view's free space): furniture is not solid, and the inner side of two table legs
+or a chair's backrest, with the rest of the object behind the image border or an occluder, is WEAK.
 Fusion intersects the intervals and, per axis, uses only the best tier present, so a partial
 sighting never pulls an estimate that better sightings fixed.
 """
@@ -13,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -33,6 +37,7 @@ class FitParams:
     min_face_extent: float = 0.25  # fraction of the size a non-facing silhouette needs to count as a face
     truncated_frac: float = 0.5  # a camera-facing face with more than this share of cut pixels is not a face
     edge_tol: float = 0.01  # m, a silhouette with a cut pixel this close to its extreme is not a face
+    min_face_cover: float = 0.5  # share of its outline a camera-facing plane must cover to be a solid face
 
 
 @dataclass
@@ -59,13 +64,19 @@ class AxisEvidence:
 
 def box_evidence(points: np.ndarray, truncated: np.ndarray, n_pixels: int, size, yaw: float,
                  cam_pos: np.ndarray, prm: FitParams | None = None, border_cut: bool = False,
-                 occluded: bool = False, hollow_axes: tuple[int, ...] = ()) -> AxisEvidence:
+                 occluded: bool = False, hollow_axes: tuple[int, ...] = (),
+                 free_space: Callable[[np.ndarray], np.ndarray] | None = None) -> AxisEvidence:
     """Per-axis constraints on the centre of a box of known size and yaw from its visible surface points.
 
     `hollow_axes`: box axes along which the shape has openings (a door frame's width), where a visible
     edge may be an inner edge: there one face counts only as WEAK, both outer faces at full extent as FULL.
     A cut point at a silhouette's extreme spoils it whatever the cut's direction: beyond a border or an
     occluder the box may reach any coordinate (perspective slants its edges).
+    `free_space` (vlmnode.projection.free_space_probe of the same view): when given, a plane toward the
+    camera counts as the box's face (tier FACE) only where it looks solid and the view shows the space
+    just in front of it empty (`_check_facing`), else at most WEAK: furniture is not solid, and behind
+    the image border or an occluder a chair's seat or a desk's top may reach past the inner side of a
+    leg or a backrest that faces the camera.
     """
     prm = prm or FitParams()
     size = np.asarray(size, float)
@@ -92,16 +103,22 @@ def box_evidence(points: np.ndarray, truncated: np.ndarray, n_pixels: int, size,
         if lo_ok and hi_ok and abs(ext - s) <= prm.full_extent_tol:
             est[a], tier[a], weight[a] = (c_lo + c_hi) / 2, TIER_FULL, w_px
             continue
+        lo_weak = hi_weak = False  # a facing plane the view cannot tell from an inner surface
+        if free_space is not None:
+            if lo_ok and c[a] < vlo[a]:
+                lo_ok, lo_weak = _check_facing(p, a, -1, vlo, vhi, s, r, free_space, prm)
+            if hi_ok and c[a] > vhi[a]:
+                hi_ok, hi_weak = _check_facing(p, a, 1, vlo, vhi, s, r, free_space, prm)
         big = ext >= prm.min_face_extent * s  # a silhouette seen over enough of the size to be the outline
         cands = []
         if lo_ok and (c[a] < vlo[a] or big):
-            cands.append((c_lo, c[a] < vlo[a]))
+            cands.append((c_lo, c[a] < vlo[a], lo_weak))
         if hi_ok and (c[a] > vhi[a] or big):
-            cands.append((c_hi, c[a] > vhi[a]))
+            cands.append((c_hi, c[a] > vhi[a], hi_weak))
         if len(cands) == 2 and abs(cands[0][0] - cands[1][0]) > 2 * tol:
             cands = [x for x in cands if x[1]]  # they disagree: keep only a face that faces the camera
         if cands:
-            t = TIER_WEAK if a in hollow_axes else TIER_FACE
+            t = TIER_WEAK if a in hollow_axes or all(x[2] for x in cands) else TIER_FACE
             est[a], tier[a], weight[a] = float(np.mean([x[0] for x in cands])), t, w_px
             continue
         deep = ext >= max(3 * tol, 0.1 * s)  # a far extreme needs a visible depth behind the near one
@@ -110,6 +127,63 @@ def box_evidence(points: np.ndarray, truncated: np.ndarray, n_pixels: int, size,
         if len(weak) == 1:  # the one uncut outline toward the camera or at the side
             est[a], tier[a], weight[a] = weak[0], TIER_WEAK, w_px
     return AxisEvidence(float(yaw), lo, hi, est, tier, weight, border_cut, occluded)
+
+
+def _past_extreme(p: np.ndarray, a: int, side: int, vlo: np.ndarray, vhi: np.ndarray, s: float, r: np.ndarray,
+                  free_space: Callable[[np.ndarray], np.ndarray], prm: FitParams,
+                  depth: float = 0.1, n: int = 5) -> str:
+    """Does the view show the space just past the `side` extreme of axis a (toward the camera) empty?
+
+    If the box reached past a camera-facing plane (the plane being an inner surface: a leg's inner side,
+    a backrest, with the rest of the object behind the image border or an occluder), it would fill a slab
+    just in front of it across the visible extent of the other two axes (the box holds every visible
+    point). "confirmed": the view sees through most of that slab; "refuted": the object's own surface
+    shows there; "unseen": the slab lies mostly outside the image or behind nearer things.
+    Seeing empty space only argues for a face a camera looks at: past an outline, a non-convex object
+    (a plant's pot under its foliage) may go on where its box is empty, so outlines are never rescued.
+    """
+    from vlmnode.projection import SPACE_BEHIND, SPACE_EMPTY, SPACE_OBJECT, SPACE_OUT
+    gap = max(2 * prm.face_tol, 0.03)
+    room = s - (vhi[a] - vlo[a])  # how far the box could still reach past the extreme
+    if room <= gap:
+        return "confirmed"  # the visible extent is (nearly) the whole size: it cannot reach past it
+    steps = (vlo[a] if side < 0 else vhi[a]) + side * np.linspace(gap, min(gap + depth, room), 3)
+    others = [b for b in range(3) if b != a]
+    grids = [np.linspace(vlo[b] + 0.1 * (vhi[b] - vlo[b]), vhi[b] - 0.1 * (vhi[b] - vlo[b]), n) for b in others]
+    g0, g1, ga = np.meshgrid(grids[0], grids[1], steps, indexing="ij")
+    q = np.zeros((g0.size, 3))
+    q[:, a], q[:, others[0]], q[:, others[1]] = ga.ravel(), g0.ravel(), g1.ravel()
+    st = free_space(q @ r.T)  # box → map frame
+    seen = int((st != SPACE_OUT).sum())
+    if seen < 0.5 * len(st):
+        return "unseen"
+    if (st == SPACE_OBJECT).sum() > 0.25 * seen:
+        return "refuted"
+    empty = int(((st == SPACE_EMPTY) | (st == SPACE_BEHIND)).sum())  # in front of a face: its face behind
+    return "confirmed" if empty >= 0.5 * seen else "unseen"
+
+
+def _check_facing(p: np.ndarray, a: int, side: int, vlo: np.ndarray, vhi: np.ndarray, s: float, r: np.ndarray,
+                  free_space: Callable[[np.ndarray], np.ndarray], prm: FitParams) -> tuple[bool, bool]:
+    """(still a face, only weak) of a camera-facing plane at the `side` extreme of axis a, given the view.
+
+    It stands as a face only where it looks solid (covers most of its own outline: not the inner sides
+    of two table legs) and the space in front of it is seen empty; it is weak when not solid or the
+    space is unseen, and no face when the object itself shows in front of it. This only ever demotes.
+    """
+    seen = _past_extreme(p, a, side, vlo, vhi, s, r, free_space, prm)
+    band = (p[:, a] - (vlo[a] if side < 0 else vhi[a])) * side >= -prm.face_tol
+    solid = _coverage(p[band][:, [b for b in range(3) if b != a]]) >= prm.min_face_cover
+    return seen != "refuted", seen == "unseen" or not solid
+
+
+def _coverage(q: np.ndarray, n: int = 8, cell: float = 0.03) -> float:
+    """Share of an (up to) n×n grid over the 2-D points' bounding box that holds a point."""
+    lo, hi = q.min(axis=0), q.max(axis=0)
+    k = np.clip(np.ceil((hi - lo) / cell), 1, n).astype(int)
+    idx = np.minimum(((q - lo) / np.maximum(hi - lo, 1e-9) * k).astype(int), k - 1)
+    cells = np.bincount(idx[:, 0] * k[1] + idx[:, 1], minlength=int(k[0] * k[1]))
+    return float(np.count_nonzero(cells)) / float(k[0] * k[1])
 
 
 def _face_ok(x: np.ndarray, extreme: float, side: int, facing: bool, truncated: np.ndarray,

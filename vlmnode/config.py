@@ -46,6 +46,7 @@ class VlmConfig:
     move_tol: float = 0.1  # m, a view contradicting memory by more than this means the object moved (restart)
     hollow_width_categories: tuple[str, ...] = ("door",)  # frames: a visible edge across the width may be an inner edge
     localised_spread: float = 0.05  # m, per-axis half-width below which an object counts as localised
+    view_keep: int = 16  # camera positions remembered per object (next-best-view planning, vlmnode.nextview)
 
     # instability (thesis §3.8.2)
     instability_eps: float = 0.3  # m, per-frame position jump that triggers an exploration scan
@@ -88,7 +89,7 @@ class VlmConfig:
             if not (isinstance(v, (int, float)) and v > 0):
                 raise ValueError(f"VlmConfig.{name} must be > 0, got {v!r}")
         for name in ("min_mask_px", "depth_stride", "stale_after", "max_regions", "sam_points_per_side",
-                     "fusion_keep"):
+                     "fusion_keep", "view_keep"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
                 raise ValueError(f"VlmConfig.{name} must be an int >= 1, got {v!r}")

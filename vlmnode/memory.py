@@ -37,6 +37,7 @@ class Observation:
     evidence: AxisEvidence | None = None  # per-axis constraints of a known-size box (vlmnode.boxfit)
     border_cut: bool = False  # its mask touched the image border
     occluded: bool = False  # part of its outline lay next to something nearer
+    cam_pos: np.ndarray | None = None  # map-frame camera position of the frame that saw it
 
 
 @dataclass
@@ -65,6 +66,7 @@ class MemObject:
     last_obs_t: float = -1.0
     fusion: AxisFusion | None = None  # per-axis fused state (known-size boxes with evidence)
     localised: bool = True  # every axis fixed by a face (or squeezed by the views' intervals)
+    views: list[list[float]] = field(default_factory=list)  # map-frame camera positions that saw it (newest last)
 
     def to_json(self) -> dict:
         """The `/vlm/objects` entry (DESIGN §2 fields plus extras)."""
@@ -81,7 +83,8 @@ class MemObject:
         d.update(first_seen=self.first_seen, misses=self.misses, attr_counts=self.attr_counts,
                  size_known=self.size_known, weight=[float(v) for v in np.broadcast_to(self.weight, 3)],
                  cloud=None if self.cloud is None else np.round(self.cloud, 4).tolist(),
-                 fusion=None if self.fusion is None else self.fusion.state())
+                 fusion=None if self.fusion is None else self.fusion.state(),
+                 views=[[round(float(v), 3) for v in c] for c in self.views])
         return d
 
     @staticmethod
@@ -98,7 +101,8 @@ class MemObject:
             weight=np.broadcast_to(np.asarray(d.get("weight", 0.0), float), 3).copy(),
             cloud=None if d.get("cloud") is None else np.asarray(d["cloud"], float).reshape(-1, 3),
             fusion=None if d.get("fusion") is None else AxisFusion.from_state(d["fusion"]),
-            localised=bool(d.get("localised", True)))
+            localised=bool(d.get("localised", True)),
+            views=[[float(v) for v in c] for c in (d.get("views") or [])])
 
 
 @dataclass
@@ -196,8 +200,8 @@ class ObjectMemory:
         if o.evidence is not None:  # per-axis, reliability-ordered fusion (see vlmnode.boxfit)
             if m.fusion is None or first:
                 m.fusion = AxisFusion.start(o.evidence)
-            else:
-                m.fusion.add(o.evidence, self.cfg.fusion_keep, self.cfg.move_tol)
+            elif m.fusion.add(o.evidence, self.cfg.fusion_keep, self.cfg.move_tol):
+                m.views = []  # it moved: the old viewpoints say nothing about where it is now
             m.position = m.fusion.centre_map()
             m.localised = m.fusion.localised(self.cfg.localised_spread)
             m.size, m.size_known = np.asarray(o.size, float), True
@@ -217,6 +221,8 @@ class ObjectMemory:
             m.position, m.size = aabb(m.cloud)
         else:
             m.position = np.asarray(o.position, float).copy()
+        if o.cam_pos is not None:
+            _add_view(m.views, np.asarray(o.cam_pos, float), m.position, self.cfg.view_keep)
         m.count += 1
         m.confidence = o.confidence if first else m.confidence + (o.confidence - m.confidence) / m.count
         m.uncertain = bool(m.confidence < self.cfg.threshold)
@@ -290,6 +296,21 @@ def _half_extent(o: Observation) -> np.ndarray:
     if o.points is not None and len(o.points):
         return (np.percentile(o.points[:, :2], 99, axis=0) - np.percentile(o.points[:, :2], 1, axis=0)) / 2
     return np.zeros(2)
+
+
+def _add_view(views: list[list[float]], cam: np.ndarray, centre: np.ndarray, keep: int,
+              same_deg: float = 10.0, same_dist: float = 0.25) -> None:
+    """Remember a viewpoint; one nearly identical to a kept one (same bearing and range) replaces it."""
+    b = np.arctan2(cam[1] - centre[1], cam[0] - centre[0])
+    r = np.hypot(cam[0] - centre[0], cam[1] - centre[1])
+    for i, v in enumerate(views):
+        bv = np.arctan2(v[1] - centre[1], v[0] - centre[0])
+        rv = np.hypot(v[0] - centre[0], v[1] - centre[1])
+        if abs(np.degrees(np.remainder(b - bv + np.pi, 2 * np.pi) - np.pi)) < same_deg and abs(r - rv) < same_dist:
+            del views[i]
+            break
+    views.append([float(v) for v in cam[:3]])
+    del views[:-keep]
 
 
 def _thin(cloud: np.ndarray, max_points: int, voxel: float = 0.02) -> np.ndarray:

@@ -17,6 +17,7 @@ from vlmnode.describe import describe
 from vlmnode.draw import annotate, png_b64
 from vlmnode.frame import Frame
 from vlmnode.memory import ObjectMemory
+from vlmnode.nextview import CameraModel, candidate_views
 from vlmnode.pipeline import FrameResult, Pipeline
 from vlmnode.tf_buffer import TFBuffer
 
@@ -159,10 +160,24 @@ class VLMNode(Node):
                 self._last_scan[oid] = frame.stamp
                 self.pub_scan.publish(json_msg({"object_id": oid, "reason": (
                     f"projected position jumped {jump:.2f} m between frames (> {self.cfg.instability_eps} m)"),
-                    "jump": round(jump, 3), "stamp": frame.stamp}))
+                    "jump": round(jump, 3), "stamp": frame.stamp, **self._next_views(oid, frame)}))
         if self.cfg.memory_path and self.memory.dirty and frame.stamp - self._last_save >= self.cfg.save_period:
             self._save()
             self._last_save = frame.stamp
+
+    def _next_views(self, oid: str, frame: Frame, n: int = 3) -> dict:
+        """Where to look at `oid` from next (vlmnode.nextview, memory's own estimate): `localised` and up to n
+        base poses, best first, as `next_views` [{x, y, yaw, distance, ...}]; not checked against the
+        map (the TEN's job: take the first one that is free and reachable)."""
+        m = self.memory.objects.get(oid)
+        if m is None:
+            return {}
+        fwd = 0.0
+        if self.last_robot is not None:
+            fwd = float(np.hypot(frame.t_map_cam[0, 3] - self.last_robot[0], frame.t_map_cam[1, 3] - self.last_robot[1]))
+        cam = CameraModel.from_frame(frame.k, frame.depth.shape, frame.t_map_cam, forward=fwd)
+        views = candidate_views(m, others=list(self.memory.objects.values()), camera=cam, limit=n)
+        return {"localised": bool(m.localised), "next_views": [v.to_json() for v in views]}
 
     def _save(self) -> None:
         try:

@@ -9,7 +9,7 @@ import numpy as np
 from vlmnode.frame import Detection, Frame
 from vlmnode.memory import MemObject, ObjectMemory, Observation, UpdateResult
 from vlmnode.boxfit import FitParams, box_evidence, rot_z
-from vlmnode.projection import aabb, depth_inliers, mask_cloud, pixel_heights, project
+from vlmnode.projection import aabb, depth_inliers, free_space_probe, mask_cloud, pixel_heights, project
 
 
 @dataclass
@@ -54,9 +54,11 @@ class Pipeline:
         area = int(det.mask.sum())
         ev = None
         if det.size is not None:
+            space = free_space_probe(det.mask, frame.depth, frame.k, frame.t_map_cam, cfg.max_depth,
+                                     pixel_offset=cfg.pixel_offset)
             ev = box_evidence(cloud.points, cloud.truncated, cloud.n_pixels, det.size, det.yaw or 0.0,
                               frame.cam_pos, self.fit_params(), cloud.border_cut, cloud.occluded,
-                              (0,) if det.label in cfg.hollow_width_categories else ())
+                              (0,) if det.label in cfg.hollow_width_categories else (), space)
             pos, size, pts = ev.centre_map(), np.asarray(det.size, float), None
             quality = float(np.mean(ev.tier)) / 3.0
         else:
@@ -69,7 +71,8 @@ class Pipeline:
         return Observation(label=det.label, confidence=det.confidence, position=pos, uncertain=det.uncertain,
                            attributes=list(det.attributes), size=size, yaw=float(det.yaw or 0.0), points=pts,
                            bbox=list(det.bbox), mask_area=area, object_id=det.object_id, room=det.room,
-                           quality=quality, evidence=ev, border_cut=cloud.border_cut, occluded=cloud.occluded)
+                           quality=quality, evidence=ev, border_cut=cloud.border_cut, occluded=cloud.occluded,
+                           cam_pos=np.asarray(frame.cam_pos, float).copy())
 
     def should_see(self, frame: Frame):
         """Predicate: would this memory object be in view (mostly inside the frustum, big enough, not hidden)?

@@ -44,6 +44,39 @@ class MaskCloud:
     occluded: bool = False  # some of its outline lies next to something nearer (not its support)
 
 
+SPACE_OUT, SPACE_HIDDEN, SPACE_EMPTY, SPACE_OBJECT, SPACE_BEHIND = -1, 0, 1, 2, 3
+
+
+def free_space_probe(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray,
+                     max_depth: float, tol: float = 0.03, pixel_offset: float = 0.0):
+    """What one view says about map points: a callable points (N×3) → status per point.
+
+    SPACE_OUT: behind the camera or outside the image (the view says nothing); SPACE_HIDDEN: its pixel
+    returns something nearer (it may be occupied); SPACE_EMPTY: its pixel sees past it to something
+    else, or something else right at it; SPACE_OBJECT: the object's own mask returns right at it;
+    SPACE_BEHIND: the point is empty, but its pixel sees the object itself farther away.
+    """
+    h, w = depth.shape
+    t_cam_map = np.linalg.inv(np.asarray(t_map_cam, float))
+
+    def probe(pts: np.ndarray) -> np.ndarray:
+        pc = transform_points(t_cam_map, np.asarray(pts, float).reshape(-1, 3))
+        uv, z = project(k, pc)
+        u = np.round(uv[:, 0] - pixel_offset).astype(int)
+        v = np.round(uv[:, 1] - pixel_offset).astype(int)
+        inside = (z > 0.05) & (u >= 0) & (u < w) & (v >= 0) & (v < h)
+        out = np.full(len(pc), SPACE_OUT, int)
+        ui, vi, zi = u[inside], v[inside], z[inside]
+        d = depth[vi, ui].astype(float)
+        d = np.where(valid_depth(d, max_depth), d, np.inf)  # no return: nothing up to the sensing range
+        own = mask[vi, ui]
+        st = np.where(d < zi - tol, SPACE_HIDDEN,
+                      np.where(own, np.where(d <= zi + tol, SPACE_OBJECT, SPACE_BEHIND), SPACE_EMPTY))
+        out[inside] = st
+        return out
+    return probe
+
+
 def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel_offset: float = 0.0) -> np.ndarray:
     """Map-frame z of every pixel's depth return (NaN where there is none): tells a support from an occluder."""
     h, w = depth.shape

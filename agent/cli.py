@@ -76,6 +76,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--out", default="bench_out")
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--jobs", type=int, default=1)
+    b.add_argument("--resume", action="store_true",
+                   help="keep the episodes already in OUT/episodes.jsonl (an interrupted run) and run the rest")
     b.add_argument("--controller", default=None, choices=["teb", "pure_pursuit"])
     b.add_argument("--ten", action="append", default=[], metavar="FIELD=VALUE",
                    help="override a TenConfig field for every episode (ablations), e.g. search_guidance=frontier")

@@ -87,3 +87,13 @@ def test_smoke_suite_runs_and_writes_report(tmp_path):
     assert rep["suite"] == "smoke" and len(rep["episodes"]) >= 4
     assert {"sr", "latency_ms", "by_level", "by_scene"} <= set(rep["summary"])
     assert (tmp_path / "report.md").read_text().startswith("# nacbot bench")
+    lines = (tmp_path / "episodes.jsonl").read_text().splitlines()   # streamed as they finish
+    assert sorted(json.loads(x)["id"] for x in lines) == sorted(e["id"] for e in rep["episodes"])
+    # an interrupted run resumes: kept episodes are not run again (one line cut mid-write is tolerated)
+    (tmp_path / "episodes.jsonl").write_text("\n".join(lines[:-1]) + "\n" + lines[-1][:20])
+    r = subprocess.run(NACBOT + ["bench", "--suite", "smoke", "--out", str(tmp_path), "--resume"],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    rep2 = json.loads((tmp_path / "report.json").read_text())
+    assert rep2["summary"]["run"]["resumed"] == len(lines) - 1
+    assert sorted(e["id"] for e in rep2["episodes"]) == sorted(e["id"] for e in rep["episodes"])

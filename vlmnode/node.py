@@ -45,7 +45,9 @@ class VLMNode(Node):
         self.last: FrameResult | None = None
         self.last_frame: Frame | None = None
         self.last_robot: tuple[float, float, float] | None = None
-        self.last_annotated: np.ndarray | None = None
+        self._annotated: np.ndarray | None = None
+        self._annotated_for: object = None  # the result the cached drawing belongs to
+        self._last_annot_t = -1e9
 
         self.pub_objects = self.create_publisher(String, "/vlm/objects", LATCHED_QOS)
         self.pub_dets = self.create_publisher(String, "/vlm/detections", DEFAULT_QOS)
@@ -153,8 +155,10 @@ class VLMNode(Node):
         self.pub_objects.publish(json_msg(self.memory.to_json()))
         self.pub_dets.publish(json_msg({"stamp": frame.stamp, "perception": self.backend.perception,
                                         "objects": res.current_objects()}))
-        self.last_annotated = annotate(frame.rgb, res.detections)
-        self.pub_annot.publish(image_from_array(self.last_annotated, "rgb8", hdr))
+        # drawn on demand (describe) or at `annotate_period` for the page, not for every frame
+        if frame.stamp - self._last_annot_t >= self.cfg.annotate_period:
+            self._last_annot_t = frame.stamp
+            self.pub_annot.publish(image_from_array(self.annotated(), "rgb8", hdr))
         for oid, jump in res.update.jumps:
             if frame.stamp - self._last_scan.get(oid, -math.inf) >= self.cfg.scan_cooldown:
                 self._last_scan[oid] = frame.stamp
@@ -164,6 +168,19 @@ class VLMNode(Node):
         if self.cfg.memory_path and self.memory.dirty and frame.stamp - self._last_save >= self.cfg.save_period:
             self._save()
             self._last_save = frame.stamp
+
+    def annotated(self) -> np.ndarray | None:
+        """The latest frame with masks and labels drawn (drawn once per frame, only when wanted)."""
+        if self.last is None or self.last_frame is None:
+            return self._annotated
+        if self._annotated_for is not self.last:
+            self._annotated = annotate(self.last_frame.rgb, self.last.detections)
+            self._annotated_for = self.last
+        return self._annotated
+
+    @property
+    def last_annotated(self) -> np.ndarray | None:
+        return self.annotated()
 
     def _next_views(self, oid: str, frame: Frame, n: int = 3) -> dict:
         """Where to look at `oid` from next (vlmnode.nextview, memory's own estimate): `localised` and up to n
@@ -176,7 +193,11 @@ class VLMNode(Node):
         if self.last_robot is not None:
             fwd = float(np.hypot(frame.t_map_cam[0, 3] - self.last_robot[0], frame.t_map_cam[1, 3] - self.last_robot[1]))
         cam = CameraModel.from_frame(frame.k, frame.depth.shape, frame.t_map_cam, forward=fwd)
-        views = candidate_views(m, others=list(self.memory.objects.values()), camera=cam, limit=n)
+        # on the bus thread: only objects that can stand between a ring pose (<= 5 m) and the target, and
+        # 30° bearings (the request is a hint for the TEN, re-ranked by its map), keep this to a few ms
+        near = [o for o in self.memory.objects.values()
+                if float(np.hypot(o.position[0] - m.position[0], o.position[1] - m.position[1])) < 6.0]
+        views = candidate_views(m, others=near, camera=cam, limit=n, bearing_step_deg=30.0)
         return {"localised": bool(m.localised), "next_views": [v.to_json() for v in views]}
 
     def _save(self) -> None:
@@ -208,7 +229,7 @@ class VLMNode(Node):
         text = describe(verified, self.last_robot, n_uncertain=len(objs) - len(verified))
         text += f" (perception: {self.backend.perception})"
         return {"text": text, "objects": objs, "perception": self.backend.perception,
-                "image_png_b64": png_b64(self.last_annotated), "stamp": self.last_frame.stamp}
+                "image_png_b64": png_b64(self.annotated()), "stamp": self.last_frame.stamp}
 
     def destroy(self) -> None:
         if self.cfg.memory_path and self.memory.dirty:

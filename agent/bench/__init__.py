@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing as mp
+import os
 import sys
 import time
 
@@ -65,13 +66,31 @@ def run_episode_bench(args: argparse.Namespace) -> int:
         print(f"nacbot bench: {e}", file=sys.stderr)
         return 2
     jobs = max(1, int(args.jobs))
-    work = [(e.to_json(), opts) for e in eps]
+    os.makedirs(args.out, exist_ok=True)
+    stream = os.path.join(args.out, "episodes.jsonl")  # one line per finished episode: nothing lost on a stop
     results: list[dict] = []
+    if getattr(args, "resume", False) and os.path.exists(stream):
+        want = {e.id for e in eps}
+        with open(stream, encoding="utf-8") as f:
+            for line in f:
+                try:
+                    r = json.loads(line)
+                except ValueError:
+                    continue  # a line cut by the interruption
+                if r.get("id") in want and r["id"] not in {x["id"] for x in results}:
+                    results.append(r)
+    with open(stream, "w", encoding="utf-8") as f:  # rewritten whole: a line cut by the stop is dropped
+        f.writelines(json.dumps(r, default=float) + "\n" for r in results)
+    done_ids = {r["id"] for r in results}
+    work = [(e.to_json(), opts) for e in eps if e.id not in done_ids]
+    n_total = len(eps)
     t0 = time.monotonic()
 
     def progress(r: dict) -> None:
         results.append(r)
-        done, n = len(results), len(work)
+        with open(stream, "a", encoding="utf-8") as f:
+            f.write(json.dumps(r, default=float) + "\n")
+        done, n = len(results), n_total
         bar = "#" * int(30 * done / n)
         sr = sum(1 for x in results if x.get("success")) / done
         print(f"\r[{bar:<30}] {done}/{n}  SR so far {sr:.2f}  {time.monotonic() - t0:.0f}s  last {r['id']}"
@@ -89,6 +108,7 @@ def run_episode_bench(args: argparse.Namespace) -> int:
     order = {e.id: i for i, e in enumerate(eps)}
     results.sort(key=lambda r: order.get(r["id"], 0))
     summary = full_summary(results)
+    summary["run"] = {"wall_s": round(time.monotonic() - t0, 1), "jobs": jobs, "resumed": n_total - len(work)}
     write_episode_report(args.out, suite, results, summary)
     print(json.dumps({"suite": suite, "summary": {k: v for k, v in summary.items() if k != "by_scene"}},
                      indent=1, default=float))

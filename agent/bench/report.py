@@ -122,6 +122,13 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
     for k in ("chair_i", "recall", "answer_accuracy", "clarify_precision", "clarify_recall"):
         if k in summary:
             L.append(f"- {k}: {_fmt(summary[k])}")
+    run = summary.get("run")
+    if run:
+        walls = [e.get("wall_time") or 0.0 for e in eps]
+        sims = [e.get("sim_time") or 0.0 for e in eps]
+        L += ["", f"- run: {run.get('wall_s')} s wall with {run.get('jobs')} job(s)"
+                  + (f", {run['resumed']} episodes kept from an interrupted run" if run.get("resumed") else "")
+                  + f"; per episode {sum(walls) / max(len(walls), 1):.1f} s wall, {sum(sims) / max(len(sims), 1):.1f} s sim"]
     fa = summary.get("failure_analysis")
     if fa:
         L += ["", "## failure analysis", "", f"- NE of failures: {fa['ne_histogram']}",

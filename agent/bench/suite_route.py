@@ -78,20 +78,40 @@ def _gen_episodes(seed: int) -> list[tuple]:
     return out
 
 
+PREFIXES = ("", "please ", "okay, ")  # variant phrasings of the same directions
+
+
+def _variant(start: list[float], k: int, seed: int) -> list[float]:
+    """Start pose of variant k: the hand-placed pose (k = 0) moved up to 0.3 m along / 0.2 m across the
+    heading and turned up to 12° (deterministic), so one layout is driven from several starts."""
+    import math
+    import random
+    if k == 0:
+        return [float(start[0]), float(start[1]), float(start[2])]
+    rnd = random.Random(f"route:{seed}:{k}:{start}")
+    a = math.radians(start[2])
+    du, dv = rnd.uniform(-0.3, 0.3), rnd.uniform(-0.2, 0.2)
+    return [round(start[0] + du * math.cos(a) - dv * math.sin(a), 3),
+            round(start[1] + du * math.sin(a) + dv * math.cos(a), 3), round(start[2] + rnd.uniform(-12, 12), 2)]
+
+
 @register_suite("route")
-def route_suite(seed: int = 0) -> list[Episode]:
-    """Route directions on office, corridors and gen: scenes; every episode has ``route_class``."""
+def route_suite(seed: int = 0, variants: int = 3) -> list[Episode]:
+    """Route directions on office, corridors and gen: scenes, each layout from ``variants`` starts and
+    phrasings; every episode has ``route_class``."""
     import math
     rows = list(OFFICE) + [(c, CORRIDORS, s, u, g) for c, s, u, g in CORR]
     for gs in (101, 102, 103):
         rows += _gen_episodes(gs)
     eps = []
-    for i, (cls, scene, start, utt, goal) in enumerate(rows):
-        tag = os.path.basename(scene).replace(".yaml", "").replace(":", "")
-        eps.append(Episode(id=f"route-{tag}-{cls}-{i:02d}", scene=scene,
-                           start=[float(start[0]), float(start[1]), round(math.radians(start[2]), 4)],
-                           turns=[utt], level="route", goal={"point": [float(goal[0]), float(goal[1])], "radius": R},
-                           time_limit=LIMIT, extra={"route_class": str(cls)}))
+    for k in range(max(1, variants)):
+        for i, (cls, scene, start, utt, goal) in enumerate(rows):
+            tag = os.path.basename(scene).replace(".yaml", "").replace(":", "")
+            x, y, deg = _variant(start, k, seed)
+            eps.append(Episode(id=f"route-{tag}-{cls}-{i:02d}" + (f"-v{k}" if k else ""), scene=scene,
+                               start=[x, y, round(math.radians(deg), 4)], turns=[PREFIXES[k % len(PREFIXES)] + utt],
+                               level="route", goal={"point": [float(goal[0]), float(goal[1])], "radius": R},
+                               time_limit=LIMIT, extra={"route_class": str(cls)}))
     return eps
 
 
@@ -110,7 +130,7 @@ def run_route_table(classes: list[str] | None = None, scenes: list[str] | None =
     """Run (part of) the suite (real system, or :func:`run_lidar_only`) and return {"by_class", "episodes"}."""
     from agent.bench.runner import run_episode
     results = []
-    for ep in route_suite():
+    for ep in route_suite(variants=1):
         if classes and ep.extra["route_class"] not in classes:
             continue
         if scenes and not any(s in ep.scene for s in scenes):

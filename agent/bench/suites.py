@@ -113,14 +113,15 @@ def _nav_episodes(scene_name: str, level: str, n: int, seed: int, prefix: str) -
 
 @register_suite("nav")
 def nav_suite(seed: int = 0, per_cell: int = 20) -> list[Episode]:
-    """Hi-Nav's protocol: easy / medium / hard × office, apartment, lab, plus unseen gen: scenes."""
+    """Hi-Nav's protocol: easy / medium / hard × office, apartment, lab × ``per_cell`` (Hi-Nav runs 20 trials
+    per level), plus the same levels on three unseen gen: scenes, ``per_cell // 6`` each (207 episodes)."""
     eps: list[Episode] = []
     for scene in ("office", "apartment", "lab"):
         for level in ("easy", "medium", "hard"):
             eps += _nav_episodes(scene, level, per_cell, seed, "nav")
     for scene in ("gen:101", "gen:102", "gen:103"):
         for level in ("easy", "medium", "hard"):
-            eps += _nav_episodes(scene, level, max(1, per_cell // 3), seed, "unseen")
+            eps += _nav_episodes(scene, level, max(1, per_cell // 6), seed, "unseen")
     return eps
 
 

@@ -82,7 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--ten", action="append", default=[], metavar="FIELD=VALUE",
                    help="override a TenConfig field for every episode (ablations), e.g. search_guidance=frontier")
     b.add_argument("--vlm", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a VlmConfig field for every episode (ablations)")
+                   help="override a VlmConfig field for every episode (ablations), e.g. verify=false, use_masks=false")
+    b.add_argument("--lang", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override an LlmConfig field for every episode (ablations), e.g. decompose=false")
     return p
 
 

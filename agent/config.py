@@ -18,6 +18,7 @@ class SystemConfig:
     controller: str | None = None          # TEN local planner override (teb | pure_pursuit)
     ten_overrides: dict = field(default_factory=dict)  # TenConfig field -> value (ablations)
     vlm_overrides: dict = field(default_factory=dict)  # VlmConfig field -> value (ablations)
+    llm_overrides: dict = field(default_factory=dict)  # LlmConfig field -> value (ablations)
 
 
 @dataclass

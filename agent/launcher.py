@@ -70,7 +70,8 @@ class System:
             if self.cfg.controller:
                 tcfg.controller = self.cfg.controller
             self.nodes.append(TaskExecutionNode(self.bus, tcfg))
-            self.nodes.append(LLMNode(self.bus, LlmConfig(backend=self.cfg.llm), knowledge=self._knowledge()))
+            lcfg = _override(LlmConfig(backend=self.cfg.llm), self.cfg.llm_overrides)
+            self.nodes.append(LLMNode(self.bus, lcfg, knowledge=self._knowledge()))
         except BaseException:
             self.shutdown()
             raise

@@ -118,6 +118,9 @@ class LLMNode(AnsweringMixin, Node):
     # ------------------------------------------------------------ dispatch
     def handle(self, text: str, tid: str) -> None:
         d, source = self.backend.parse_with_source(text)
+        if not self.cfg.decompose and d.get("intent") == "sequence" and d.get("steps"):
+            # ablation (Hi-Nav Table 5, no SD): the instruction is one goal, the last one it names
+            d = {**d["steps"][-1], "utterance": d.get("utterance", text)}
         self._parsed[tid] = d
         self._utterances[tid] = text
         while len(self._utterances) > 64:

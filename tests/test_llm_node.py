@@ -25,9 +25,9 @@ DEMO = [
 class Rig:
     """Bus + LLMNode + a test node that plays the VLM and the TEN."""
 
-    def __init__(self, objects=DEMO, knowledge=None, describe=True):
+    def __init__(self, objects=DEMO, knowledge=None, describe=True, cfg=None):
         self.bus = InProcBus(realtime_factor=None)
-        self.node = LLMNode(self.bus, LlmConfig(), knowledge=knowledge)
+        self.node = LLMNode(self.bus, cfg or LlmConfig(), knowledge=knowledge)
         self.t = Node("tester", self.bus)
         self.replies: list[dict] = []
         self.directives: list[dict] = []
@@ -157,6 +157,16 @@ def test_sequence_completes():
     r.status(r.directives[0]["id"], "succeeded")
     res = r.status(r.directives[1]["id"], "succeeded")
     assert finals(res)[0]["kind"] == "result" and "2 steps done" in finals(res)[0]["text"]
+
+
+def test_without_decomposition_a_sequence_is_its_last_goal():
+    """Hi-Nav's no-SD ablation (`--lang decompose=false`): one directive, the last goal only."""
+    r = Rig(cfg=LlmConfig(decompose=False))
+    r.say("go to the red box and then to the blue box")
+    assert len(r.directives) == 1 and r.directives[0]["intent"] == "navigate"
+    assert r.directives[0]["target_id"] == "box_blue"
+    res = r.status(r.directives[0]["id"], "succeeded")
+    assert finals(res)[0]["kind"] == "result" and len(r.directives) == 1
 
 
 def test_stop_always_wins_and_preempts():

@@ -69,3 +69,32 @@ def test_perception_bench_reports_all_keys_on_one_scene():
         assert k in rep["passive"] and k in demo["passive"], k
     # the active step looked again at what the passive views left unlocalised
     assert rep["objects_not_localised"] <= rep["passive"]["objects_not_localised"]
+
+
+def test_ablations_without_masks_or_verification_change_what_memory_holds():
+    """Thesis Table 5.1 switches: boxes instead of masks localise worse; no verification keeps nothing uncertain."""
+    from vlmnode.bench import run_perception_bench
+    full = run_perception_bench(scenes=("demo",), backend="oracle", poses_per_scene=1)
+    boxes = run_perception_bench(scenes=("demo",), backend="oracle", poses_per_scene=1,
+                                 cfg=VlmConfig(use_masks=False))
+    assert boxes["mask_iou"] < full["mask_iou"]                     # a box is not the object's outline
+    assert boxes["localisation_error_cm_median"] > full["localisation_error_cm_median"] + 2.0
+    from sim.world import World
+    from vlmnode.backends import make_backend
+    from vlmnode.frame import Frame
+    from vlmnode.memory import ObjectMemory
+    from vlmnode.pipeline import Pipeline
+    from vlmnode.synthetic import planar
+    w = World("demo")
+    try:
+        rgb, depth, seg = w.render()
+        frame = Frame(0.0, rgb, depth, w.K, planar(*w.pose) @ w.T_base_camera, seg)
+        for verify in (True, False):
+            cfg = VlmConfig(verify=verify, threshold=1.01)              # nothing passes the full pipeline's check
+            be = make_backend("oracle", cfg)
+            be.set_scene_objects(w.scene.objects_json()["objects"])
+            res = Pipeline(cfg, be, ObjectMemory(cfg)).run(frame)
+            assert res.detections
+            assert all(d.uncertain for d in res.detections) == verify
+    finally:
+        w.close()

@@ -24,6 +24,9 @@ class VlmConfig:
     min_mask_px: int = 30  # px, smaller masks are not detections
     pixel_offset: float = 0.0  # px added to pixel indices before K⁻¹ (0.5 when K's cx = W/2 names pixel edges)
     depth_stride: int = 1  # px, subsample mask pixels for back-projection (1 = every pixel)
+    # ablations (thesis Table 5.1): the full pipeline verifies labels and localises through masks
+    verify: bool = True  # False: every candidate label is taken as verified (no CLIP / confidence check)
+    use_masks: bool = True  # False: a detection's box stands for its mask, size unknown (no SAM, no box fit)
     annotate_period: float = 0.5  # s of bus time between /vlm/annotated images (the page's camera view)
     min_frame_period: float = 0.0  # s of bus time between processed frames (0 = every frame)
     tf_tolerance: float = 0.25  # s, how far a TF sample may be from the image stamp when not bracketed

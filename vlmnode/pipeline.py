@@ -1,6 +1,7 @@
 """One frame through the stages: detect (caption/verify/segment) → back-project → fuse into memory."""
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -108,11 +109,27 @@ class Pipeline:
             return float(blocked.mean()) < 0.6
         return pred
 
+    def _ablate(self, dets: list[Detection]) -> list[Detection]:
+        """The thesis's ablations: labels unverified (`verify=False`), boxes for masks (`use_masks=False`)."""
+        if self.cfg.verify and self.cfg.use_masks:
+            return dets
+        out = []
+        for d in dets:
+            if not self.cfg.verify:
+                d = dataclasses.replace(d, uncertain=False, confidence=1.0)
+            if not self.cfg.use_masks:
+                u0, v0, u1, v1 = (int(round(float(b))) for b in d.bbox)
+                box = np.zeros_like(d.mask, dtype=bool)
+                box[max(v0, 0):max(v1, 0) + 1, max(u0, 0):max(u1, 0) + 1] = True
+                d = dataclasses.replace(d, mask=box, size=None)
+            out.append(d)
+        return out
+
     def run(self, frame: Frame) -> FrameResult:
         """Process one frame end to end; raises ValueError on unusable input."""
         _check_frame(frame)
         t0 = time.perf_counter()
-        dets = self.backend.detect(frame)
+        dets = self._ablate(self.backend.detect(frame))
         t1 = time.perf_counter()
         kept, obs = [], []
         heights = pixel_heights(frame.depth, frame.k, frame.t_map_cam, self.cfg.pixel_offset) if dets else None

@@ -31,6 +31,17 @@ def _kv(items: list[str], flag: str) -> dict:
     return out
 
 
+def _check_overrides(opts: dict) -> None:
+    """Apply the --ten/--vlm/--lang overrides to default configs once: a bad field fails before any episode."""
+    from agent.launcher import _override
+    from agent.llm.config import LlmConfig
+    from ten.config import TenConfig
+    from vlmnode.config import VlmConfig
+    _override(TenConfig(), dict(opts["ten_overrides"]))
+    _override(VlmConfig(), dict(opts["vlm_overrides"]))
+    _override(LlmConfig(), dict(opts["llm_overrides"]))
+
+
 def _worker(args: tuple[dict, dict]) -> dict:
     from agent.bench.runner import RunOptions, run_episode
     ep_json, opts = args
@@ -61,8 +72,10 @@ def run_episode_bench(args: argparse.Namespace) -> int:
                 raise EpisodeError(f"episode {e.id}: field 'scene': {err}") from None
         opts = {"controller": getattr(args, "controller", None),
                 "ten_overrides": _kv(getattr(args, "ten", []) or [], "--ten"),
-                "vlm_overrides": _kv(getattr(args, "vlm", []) or [], "--vlm")}
-    except EpisodeError as e:
+                "vlm_overrides": _kv(getattr(args, "vlm", []) or [], "--vlm"),
+                "llm_overrides": _kv(getattr(args, "lang", []) or [], "--lang")}
+        _check_overrides(opts)
+    except (EpisodeError, ValueError) as e:
         print(f"nacbot bench: {e}", file=sys.stderr)
         return 2
     jobs = max(1, int(args.jobs))

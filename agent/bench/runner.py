@@ -27,6 +27,7 @@ class RunOptions:
     reuse_world: bool = True           # one SAPIEN world per scene per process, teleported per episode
     ten_overrides: dict = field(default_factory=dict)
     vlm_overrides: dict = field(default_factory=dict)
+    llm_overrides: dict = field(default_factory=dict)
 
 
 class Tracker(Node):
@@ -96,7 +97,8 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
                                  realtime_factor=None, controller=opts.controller,
                                  perception=opts.perception, llm=opts.llm,
                                  ten_overrides=dict(opts.ten_overrides),
-                                 vlm_overrides=dict(opts.vlm_overrides)),
+                                 vlm_overrides=dict(opts.vlm_overrides),
+                                 llm_overrides=dict(opts.llm_overrides)),
                     world=_world_for(ep.scene, ep.start) if opts.reuse_world else None).build()
     client = RobotClient(system.bus, name="bench_client")
     tracker = Tracker(system.bus)

@@ -22,6 +22,7 @@ class LlmConfig:
     relation_margin: float = 0.75  # ratio; best candidate must beat the runner-up by this factor in distance
     size_margin: float = 1.25  # ratio; "big"/"small" winner must differ in volume by this factor
     describe_timeout: float = 5.0  # s of bus time to wait for /vlm/describe before saying so
+    decompose: bool = True  # False: ablation without sub-task decomposition (a sequence becomes its last goal)
     search_unseen: bool = True  # navigate to a known kind of object not yet seen -> search for it (find)
     # --- motion limits a single `move` may ask for
     max_move_m: float = 5.0  # m

@@ -55,7 +55,7 @@ def full_summary(eps: list[dict]) -> dict:
         groups: dict[str, list[dict]] = defaultdict(list)
         for e in eps:
             groups[str(e.get(key))].append(e)
-        s[name] = {g: summary_of(v) for g, v in sorted(groups.items())}
+        s[name] = {g: summary_of(v) for g, v in sorted(groups.items(), key=lambda kv: _order(kv[0]))}
     fails = [e for e in eps if not e.get("success") and "ne" in e]
     if fails:
         nes = [e["ne"] for e in fails if math.isfinite(e.get("ne", math.inf))]
@@ -91,6 +91,18 @@ def _fmt(v: Any) -> str:
     if isinstance(v, list):
         return "[" + ", ".join(_fmt(x) for x in v) + "]"
     return str(v)
+
+
+_LEVELS = ("easy", "medium", "hard", "route", "dialogue", "locate", "describe", "chat")
+
+
+def _order(g: str) -> tuple:
+    """Levels in difficulty order, route classes by number, the rest by name."""
+    if g in _LEVELS:
+        return (0, _LEVELS.index(g), "")
+    if str(g).isdigit():
+        return (1, int(g), "")
+    return (2, 0, str(g))
 
 
 def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -> None:

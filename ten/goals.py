@@ -90,6 +90,9 @@ def _line_of_sight(cm: Costmap, a: np.ndarray, b: np.ndarray, ignore: np.ndarray
     return True
 
 
+ELEVATED_Z = 0.35  # m, an object whose bottom is higher than this sits on something (lidar at 0.17 m)
+
+
 def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, limit: int = 5,
                            reachable: np.ndarray | None = None) -> list[GoalPose]:
     """Ranked goal poses for an object (best first); empty when nothing reachable-looking exists.
@@ -137,12 +140,16 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     ignore[r0:r1 + 1, c0:c1 + 1] = np.all(np.abs(qa) <= grow, axis=-1)
     idx = np.argwhere(ok)
     order = np.argsort(dsurf[ok] + 0.1 * np.hypot(xs[ok] - robot[0], ys[ok] - robot[1]))
+    # something standing on furniture (a monitor on a desk) is seen over what the lidar maps around it:
+    # the 2-D sight line through the desk's legs does not hide it from the camera
+    pos, size = obj.get("position") or [0, 0, 0], obj.get("size") or [0, 0, 0]
+    elevated = len(pos) > 2 and len(size) > 2 and float(pos[2]) - float(size[2]) / 2 > ELEVATED_Z
     out: list[GoalPose] = []
-    for k in order[:400]:
+    for k in order[:1500]:
         i, j = idx[k]
         p = np.array([xs[i, j], ys[i, j]])
         s = nearest_surface_point(c, half, yaw, p)
-        if _line_of_sight(cm, p, s, ignore):
+        if elevated or _line_of_sight(cm, p, s, ignore):
             out.append(GoalPose(float(p[0]), float(p[1]), math.atan2(s[1] - p[1], s[0] - p[0]), "viewpoint"))
             if len(out) >= limit:
                 break

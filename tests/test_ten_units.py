@@ -157,6 +157,25 @@ def test_teb_band_respects_time_and_kinematics():
         teb.plan((0.5, 2.0, 0.0), (0, 0), np.array([[np.nan, 1.0]]), cm)
 
 
+def test_object_on_furniture_is_seen_over_it_but_a_floor_object_behind_a_wall_is_not():
+    """A monitor on a desk whose edges the lidar maps: viewpoints exist (the camera sees over the desk);
+    the same footprint on the floor behind that enclosure has none."""
+    occ = _room(100, 100)
+    rr, cc = np.mgrid[:100, :100]
+    xs, ys = (cc + 0.5) * 0.05, (rr + 0.5) * 0.05
+    dq = np.maximum(np.abs(np.stack([xs - 2.5, ys - 2.5], -1)) - [0.6, 0.3], 0)
+    d = np.hypot(dq[..., 0], dq[..., 1])
+    occ[(d > 0.0) & (d < 0.1)] = True                                  # the desk's panels, all round
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG)
+    monitor = {"id": "monitor_1", "position": [2.5, 2.5, 0.95], "size": [0.5, 0.2, 0.35]}
+    box = {"id": "box_1", "position": [2.5, 2.5, 0.15], "size": [0.5, 0.2, 0.3]}
+    from ten.frontiers import geodesic
+    reach = np.isfinite(geodesic(np.isfinite(cm.weights), cm.world_to_cell(0.5, 2.5), 0.05))
+    got = object_goal_candidates(monitor, cm, (0.5, 2.5), CFG, reachable=reach)
+    assert got and all(cm.is_free(g.x, g.y) and reach[cm.world_to_cell(g.x, g.y)] for g in got)
+    assert object_goal_candidates(box, cm, (0.5, 2.5), CFG, reachable=reach) == []
+
+
 def test_goal_pose_standoff_facing_and_fallback():
     occ = _room(100, 100)
     obj = {"id": "table_1", "position": [2.5, 2.5, 0.4], "size": [1.0, 0.6, 0.75]}

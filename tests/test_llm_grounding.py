@@ -55,3 +55,16 @@ def test_uncertain_object_is_flagged():
     objs = [dict(o, uncertain=True) if o["id"] == "box_red" else o for o in W["demo"]["objects"]]
     g = G.ground(parse("go to the red box")["target"], objs)
     assert g.status == "uncertain"
+
+
+def test_a_word_that_is_itself_a_known_label_does_not_take_its_synonyms():
+    """'the desk' with a desk and a table known is the desk, not "which one?" (desk ~ table)."""
+    from agent.llm.config import LlmConfig
+    from agent.llm.grounding import Grounder
+    g = Grounder(LlmConfig(), None)
+    objs = [{"id": "desk_1", "label": "desk", "position": [4, 4, 0.3]},
+            {"id": "table_1", "label": "table", "position": [1, 1, 0.3]}]
+    r = g.ground({"category": "desk", "attributes": []}, objs, (0.0, 0.0, 0.0))
+    assert r.status == "found" and r.object["id"] == "desk_1"
+    r = g.ground({"category": "couch", "attributes": []}, [{"id": "s", "label": "sofa", "position": [0, 0, 0]}])
+    assert r.status == "found" and r.object["id"] == "s"   # synonyms still name what has no label of its own

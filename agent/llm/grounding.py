@@ -78,6 +78,8 @@ class Grounder:
             return []
         w = word.lower()
         norm = L.SYNONYMS.get(w, w)
+        if w in labels and w != norm:
+            return [w]  # the word is itself a label here ("desk" with desks known): not its looser synonym
         hits = [lab for lab in labels if lab == w or lab == norm or L.SYNONYMS.get(lab, lab) == norm]
         if hits:
             return hits

@@ -87,6 +87,7 @@ class TaskExecutionNode(GoalInputs, StatusOutputs, Driving, Node):
         self.create_subscription(TFMessage, "/tf", self._on_tf)
         self.create_subscription(String, "/vlm/objects", self._on_objects)
         self.create_subscription(String, "/vlm/detections", self._on_detections)
+        self.create_subscription(String, "/vlm/request_scan", self._on_request_scan)
         self.create_subscription(CameraInfo, "/camera/color/camera_info", self._on_camera_info, SENSOR_QOS)
         self.action = self.create_action_server("navigate_to_pose", self._on_action_goal, self._on_action_cancel)
         self.create_timer(1.0 / self.cfg.control_rate, self._on_control)
@@ -174,6 +175,24 @@ class TaskExecutionNode(GoalInputs, StatusOutputs, Driving, Node):
             return self.pose
         best = min(self.pose_hist, key=lambda s: abs(s[0] - t))
         return compose(self.T_map_odom, best[1])
+
+    def _on_request_scan(self, msg: String) -> None:
+        """The VLMNode saw the goal object's position jump (thesis §3.8.2): look around in place once,
+        then re-plan to its refreshed estimate, instead of committing to the jumpy one."""
+        try:
+            d = json.loads(msg.data)
+            oid = str(d["object_id"])
+        except (ValueError, TypeError, KeyError) as e:
+            self.log.warning("ignoring malformed /vlm/request_scan: %s", e)
+            return
+        t = self.task
+        if (t is None or t.kind != "goto" or t.behaviour is not None or t.target_id != oid
+                or t.state not in ("planning", "navigating") or oid in t.scanned or t.scan is not None):
+            return
+        t.scanned.add(oid)
+        t.scan = Primitive("rotate", 2 * math.pi, self.cfg)
+        label = (self.objects.get(oid) or {}).get("label") or oid
+        self._set_state("rotating", f"the {label}'s position looked unstable; looking around before going on")
 
     def _on_detections(self, msg: String) -> None:
         """Feed the search's interest map with the current frame's verified objects."""
@@ -305,6 +324,15 @@ class TaskExecutionNode(GoalInputs, StatusOutputs, Driving, Node):
             return self._step_behaviour(t, now)
         if t.kind == "move":
             return self._step_primitive(t, now)
+        if t.scan is not None:  # the look-around asked for by /vlm/request_scan
+            v, w, done = t.scan.step(self.odom_pose)
+            if done:
+                t.scan = None
+                self._set_state("planning", "looked around; planning to the refreshed position")
+                self._plan()
+                self.monitor.reset(now)
+                return 0.0, 0.0
+            return v, w
         return self._step_goto(t, now)
 
     def _step_primitive(self, t: Task, now: float) -> tuple[float, float]:

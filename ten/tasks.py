@@ -35,6 +35,8 @@ class Task:
     plan: list = field(default_factory=list)    # route: plan concepts
     behaviour: Any = None          # search / route: the Behaviour driving sub-goals
     sub: str | None = None         # behaviour sub-step being executed: None | goto | primitive
+    scan: Primitive | None = None  # goto: an in-place look-around the VLMNode asked for (unstable target)
+    scanned: set = field(default_factory=set)  # object ids already looked around for in this task
 
 
 def task_from_directive(d: dict, tid: str, objects: dict[str, dict], cfg: TenConfig) -> Task:

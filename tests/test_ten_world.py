@@ -113,6 +113,35 @@ def test_object_goal_from_vlm_objects(world):
     assert world.terminal("t2")["state"] == "failed" and "no_such_thing" in world.terminal("t2")["reason"]
 
 
+def test_unstable_goal_object_gets_one_look_around_then_the_goal(world):
+    """/vlm/request_scan for the object being driven to (thesis §3.8.2): rotate in place once, re-plan, arrive;
+    a request about another object, or a second one, changes nothing."""
+    sim_objs = {}
+    world.probe.create_subscription(String, "/sim/objects", lambda m: sim_objs.update(json.loads(m.data)))
+    world.spin(lambda: bool(sim_objs), 1.0)
+    objs = [{"id": o["id"], "label": o["category"], "confidence": 1.0, "position": o["position"],
+             "bbox": [0, 0, 1, 1], "last_seen": 0.0, "size": o["size"], "yaw": o.get("yaw", 0.0)}
+            for o in sim_objs["objects"]]
+    world.probe.create_publisher(String, "/vlm/objects").publish(String(json.dumps(objs)))
+    world.spin(lambda: "box_2" in world.ten.objects, 1.0)
+    scan = world.probe.create_publisher(String, "/vlm/request_scan")
+    world.directive({"intent": "navigate", "id": "s1", "target_id": "box_2", "target": {"category": "box"}})
+    assert world.spin(lambda: any(s["state"] == "navigating" for s in world.status), 10.0)
+    scan.publish(String(json.dumps({"object_id": "table_1", "reason": "jump"})))   # not the goal: ignored
+    scan.publish(String("not json"))                                               # malformed: ignored
+    world.spin(lambda: False, 0.5)
+    assert not any(s["state"] == "rotating" for s in world.status)
+    t0 = world.bus.now()
+    scan.publish(String(json.dumps({"object_id": "box_2", "reason": "jump 0.4 m"})))
+    assert world.spin(lambda: any(s["state"] == "rotating" for s in world.status), 2.0)
+    scan.publish(String(json.dumps({"object_id": "box_2", "reason": "again"})))     # once per task
+    assert world.spin(lambda: world.terminal("s1") is not None, 90.0)
+    assert world.terminal("s1")["state"] == "succeeded"
+    turned = sum(abs(w) * 0.1 for t, v, w in world.cmds if t > t0 and abs(v) < 1e-6)
+    assert 2 * math.pi * 0.8 < turned < 2 * math.pi * 2.0   # one full look-around (control at 10 Hz), not two
+    assert sum(1 for s in world.status if s["state"] == "rotating" and "unstable" in s.get("message", "")) >= 1
+
+
 def test_estop_zeroes_and_cancels_until_released(world):
     world.goal(5.0, 1.0, 0.0)
     world.spin(lambda: world.sim.world.cmd[0] > 0.1, 20.0)

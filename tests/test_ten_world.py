@@ -50,6 +50,18 @@ class World:
                 return s
         return None
 
+    def ground_truth_objects(self) -> dict:
+        """Play a perfect VLMNode: the scene's objects as /vlm/objects; returns the /sim/objects message."""
+        sim_objs: dict = {}
+        self.probe.create_subscription(String, "/sim/objects", lambda m: sim_objs.update(json.loads(m.data)))
+        self.spin(lambda: bool(sim_objs), 1.0)
+        objs = [{"id": o["id"], "label": o["category"], "confidence": 1.0, "position": o["position"],
+                 "bbox": [0, 0, 1, 1], "last_seen": 0.0, "size": o["size"], "yaw": o.get("yaw", 0.0)}
+                for o in sim_objs["objects"]]
+        self.probe.create_publisher(String, "/vlm/objects").publish(String(json.dumps(objs)))
+        self.spin(lambda: "box_2" in self.ten.objects, 1.0)
+        return sim_objs
+
     def spin(self, pred, timeout):
         return self.bus.spin_until(pred, timeout=timeout)
 
@@ -88,14 +100,7 @@ def test_reaches_goal_pose_within_tolerance(world):
 
 
 def test_object_goal_from_vlm_objects(world):
-    sim_objs = {}
-    world.probe.create_subscription(String, "/sim/objects", lambda m: sim_objs.update(json.loads(m.data)))
-    world.spin(lambda: bool(sim_objs), 1.0)
-    objs = [{"id": o["id"], "label": o["category"], "confidence": 1.0, "position": o["position"],
-             "bbox": [0, 0, 1, 1], "last_seen": 0.0, "size": o["size"], "yaw": o.get("yaw", 0.0)}
-            for o in sim_objs["objects"]]
-    world.probe.create_publisher(String, "/vlm/objects").publish(String(json.dumps(objs)))
-    world.spin(lambda: "box_2" in world.ten.objects, 1.0)
+    sim_objs = world.ground_truth_objects()
     world.directive({"intent": "navigate", "id": "t1", "target_id": "box_2", "target": {"category": "box"}})
     assert world.spin(lambda: world.terminal("t1") is not None, 90.0)
     s = world.terminal("t1")
@@ -116,14 +121,7 @@ def test_object_goal_from_vlm_objects(world):
 def test_unstable_goal_object_gets_one_look_around_then_the_goal(world):
     """/vlm/request_scan for the object being driven to (thesis §3.8.2): rotate in place once, re-plan, arrive;
     a request about another object, or a second one, changes nothing."""
-    sim_objs = {}
-    world.probe.create_subscription(String, "/sim/objects", lambda m: sim_objs.update(json.loads(m.data)))
-    world.spin(lambda: bool(sim_objs), 1.0)
-    objs = [{"id": o["id"], "label": o["category"], "confidence": 1.0, "position": o["position"],
-             "bbox": [0, 0, 1, 1], "last_seen": 0.0, "size": o["size"], "yaw": o.get("yaw", 0.0)}
-            for o in sim_objs["objects"]]
-    world.probe.create_publisher(String, "/vlm/objects").publish(String(json.dumps(objs)))
-    world.spin(lambda: "box_2" in world.ten.objects, 1.0)
+    sim_objs = world.ground_truth_objects()
     scan = world.probe.create_publisher(String, "/vlm/request_scan")
     world.directive({"intent": "navigate", "id": "s1", "target_id": "box_2", "target": {"category": "box"}})
     assert world.spin(lambda: any(s["state"] == "navigating" for s in world.status), 10.0)

@@ -65,6 +65,7 @@ class TenConfig:
     # goals
     standoff_margin: float = 0.15   # m between robot surface and object surface
     goal_search_radius: float = 1.5  # m, how far to look for a reachable viewing pose
+    close_enough: float = 0.5       # m robot surface to object: a final approach blocked this near counts as arrived
     # motion primitives (defaults when the directive gives no amount)
     default_rotate_deg: float = 90.0  # deg
     default_drive_m: float = 0.5    # m

@@ -124,11 +124,30 @@ class Driving:
             if t.behaviour is not None:
                 self._sub_failed(t, cause)
                 return
+            near = self._near_target(t)
+            if near is not None:  # blocked on the last stretch, already beside the object: that is arriving
+                self._finish("succeeded", f"I'm at {self._goal_desc(t)}, {near:.2f} m from it: as close as I could "
+                                          f"get (the last stretch stayed {cause})")
+                return
             self._finish("failed", self.recovery.give_up_reason(self._goal_desc(t)) + f" [{cause}]")
             return
         self.controller.reset()
         self._set_state("recovering", f"recovery {self.recovery.tries}/{self.cfg.recovery_tries}: {cause}")
 
+
+    def _near_target(self, t: Task) -> float | None:
+        """Gap (m) between the robot and its target object's footprint when within ``close_enough``, else None."""
+        from ten.goals import footprint, nearest_surface_point
+        obj = self.objects.get(t.target_id) if t.target_id else None
+        if obj is None or self.pose is None:
+            return None
+        try:
+            c, half, yaw = footprint(obj)
+        except ValueError:
+            return None
+        p = np.array(self.pose[:2], float)
+        gap = float(np.linalg.norm(p - nearest_surface_point(c, half, yaw, p))) - self.cfg.robot_radius
+        return gap if gap <= self.cfg.close_enough else None
 
     def _view(self, t: Task) -> View | None:
         cm = self._ensure_costmap()

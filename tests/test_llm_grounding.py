@@ -68,3 +68,5 @@ def test_a_word_that_is_itself_a_known_label_does_not_take_its_synonyms():
     assert r.status == "found" and r.object["id"] == "desk_1"
     r = g.ground({"category": "couch", "attributes": []}, [{"id": "s", "label": "sofa", "position": [0, 0, 0]}])
     assert r.status == "found" and r.object["id"] == "s"   # synonyms still name what has no label of its own
+    r = g.ground({"category": "desk", "attributes": []}, objs[1:])
+    assert r.status == "none"                               # only a table seen: the desk is still to be found

@@ -234,3 +234,18 @@ def test_goal_pose_outside_the_map_fails_with_reason_and_no_motion():
     assert failed and "outside my map" in failed[-1]["message"]
     assert not any(moving)
     sim.close()
+
+
+def test_blocked_beside_the_target_counts_as_arrived_but_not_from_afar(world):
+    """The rule behind "as close as I could get": within close_enough of the object's footprint only."""
+    from ten.tasks import Task
+    world.spin(lambda: world.ten.pose is not None, 2.0)
+    x, y, _ = world.ten.pose
+    world.ten.objects["near_box"] = {"id": "near_box", "label": "box", "position": [x + 0.5, y, 0.2],
+                                     "size": [0.2, 0.2, 0.4]}
+    world.ten.objects["far_box"] = {"id": "far_box", "label": "box", "position": [x + 2.0, y, 0.2],
+                                    "size": [0.2, 0.2, 0.4]}
+    gap = world.ten._near_target(Task("n", "goto", target_id="near_box"))
+    assert gap is not None and abs(gap - (0.4 - TenConfig().robot_radius)) < 0.05
+    assert world.ten._near_target(Task("f", "goto", target_id="far_box")) is None
+    assert world.ten._near_target(Task("p", "goto")) is None             # a pose goal has no object

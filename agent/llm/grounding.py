@@ -88,6 +88,12 @@ class Grounder:
             return [lab for lab in labels if lab in (head, L.SYNONYMS.get(head, head))]
         if self.embedder is None or not labels:
             return []
+        if w in L.CATEGORIES and w not in L.SYNONYMS:
+            # a kind we know by name and have not seen yet ("desk"): search for it rather than take a
+            # look-alike ("table"); only its own head noun stands in ("armchair" -> chair)
+            labels = {lab for lab in labels if w.endswith(lab)}
+            if not labels:
+                return []
         todo = sorted(lab for lab in labels if (w, lab) not in self._sim_cache)
         if todo:
             try:

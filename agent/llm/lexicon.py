@@ -106,7 +106,7 @@ SYNONYMS = {
     "garbage can": "trash can", "waste bin": "trash can", "bin": "trash can", "package": "box",
     "parcel": "box", "crate": "box", "carton": "box", "screen": "monitor", "doorway": "door",
     "entrance": "door", "exit": "door", "houseplant": "plant", "potted plant": "plant",
-    "flower": "plant", "desk": "table",
+    "flower": "plant",  # not "desk": a desk is its own kind (scenes have both); "the desk" never means a table
 }
 IRREGULAR_PLURALS = {"people": "person", "men": "man", "women": "woman", "children": "child",
                      "feet": "foot", "shelves": "shelf", "knives": "knife", "leaves": "leaf"}

@@ -73,6 +73,7 @@ class TenConfig:
     primitive_lin_tol: float = 0.01  # m
     # recovery
     recovery_tries: int = 3         # attempts before FAILED
+    subgoal_recovery_tries: int = 1  # attempts on a search / route sub-goal before it is dropped for another
     progress_window: float = 6.0    # s without progress before "blocked"
     progress_min: float = 0.10      # m of progress expected per window
     backup_dist: float = 0.15       # m backed up in recovery

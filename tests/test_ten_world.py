@@ -249,3 +249,35 @@ def test_blocked_beside_the_target_counts_as_arrived_but_not_from_afar(world):
     assert gap is not None and abs(gap - (0.4 - TenConfig().robot_radius)) < 0.05
     assert world.ten._near_target(Task("f", "goto", target_id="far_box")) is None
     assert world.ten._near_target(Task("p", "goto")) is None             # a pose goal has no object
+
+
+def test_a_blocked_search_subgoal_gets_one_recovery_then_is_dropped(world):
+    """Exploration sub-goals are many: after subgoal_recovery_tries the behaviour is told, the task goes on."""
+    from ten.goals import GoalPose
+    from ten.tasks import Task
+
+    class Recorder:  # stands in for the search's bookkeeping; only its callback is checked
+        state_name = "searching"
+        message = "searching"
+        progress = 0.0
+
+        def __init__(self):
+            self.done = []
+
+        def status_extra(self):
+            return {}
+
+        def on_sub_done(self, view, kind, ok, why=""):
+            self.done.append((kind, ok, why))
+
+    world.spin(lambda: world.ten.pose is not None and world.ten.costmap is not None, 2.0)
+    beh = Recorder()
+    t = Task("b1", "search", behaviour=beh, goal=GoalPose(2.0, 2.5, 0.0, kind="pose"), sub="goto",
+             state="searching")
+    world.ten.task = t
+    world.ten._start_recovery("blocked")
+    assert t.state == "recovering" and not beh.done          # first: one recovery
+    world.ten._start_recovery("blocked")
+    assert beh.done == [("goto", False, "blocked")]          # then the sub-goal is dropped
+    assert t.state == "searching" and t.sub is None and world.ten.task is t   # the task itself goes on
+    world.ten.task = None

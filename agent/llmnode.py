@@ -13,6 +13,7 @@ from agent.llm.backends import make_backend
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending, choice_target, yes_no
 from agent.llm.grounding import Grounder, phrase, question, searchable
+from agent.llm.inputs import WorldInputs
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.normalize import clean
 from agent.llm.tasks import Task, step_name
@@ -22,7 +23,7 @@ from agent.node import Node
 MOTION = ("navigate", "find", "move", "route", "sequence")
 
 
-class LLMNode(AnsweringMixin, Node):
+class LLMNode(AnsweringMixin, WorldInputs, Node):
     """Understands /nac/user_text (the only source of motion), grounds, asks back, runs tasks."""
 
     def __init__(self, bus, cfg: LlmConfig | None = None, knowledge=None):
@@ -34,11 +35,7 @@ class LLMNode(AnsweringMixin, Node):
         self.backend = make_backend(self.cfg.backend, self.cfg)
         emb = getattr(self.backend, "embedder", None) or getattr(getattr(self.backend, "rules", None), "embedder", None)
         self.grounder = Grounder(self.cfg, emb)
-        self._objects: list[dict] = []
-        self._objects_msg: String | None = None
-        self._objects_parsed_from: String | None = None
-        self._objects_logged = -1e9
-        self.objects_log_period = 1.0  # s of bus time between knowledge-log passes over the memory
+        self._init_inputs()
         self.pub_directive = self.create_publisher(String, "/llm/directive")
         self.pub_reply = self.create_publisher(String, "/nac/reply")
         self.create_subscription(String, "/nac/user_text", self._on_text)
@@ -55,44 +52,6 @@ class LLMNode(AnsweringMixin, Node):
         self._ids = itertools.count(1)
         self._parsed: dict[str, dict] = {}  # task id -> the utterance's directive (bounded)
         self._last_progress: tuple[str, float] = ("", -1e9)  # last search progress message, bus time
-
-    # ------------------------------------------------------------ inputs
-    def _on_objects(self, msg: String) -> None:
-        # memory arrives with every camera frame; parse it only when it is used (a reply, or the
-        # knowledge log at most every `objects_log_period`), not 5 times a second
-        self._objects_msg = msg
-        if self.memory_log is not None and self.now() - self._objects_logged >= self.objects_log_period:
-            self._objects_logged = self.now()
-            self.memory_log.on_objects(self.objects, self.now())
-
-    @property
-    def objects(self) -> list[dict]:
-        """The latest /vlm/objects (parsed once per message; a malformed one keeps the previous)."""
-        msg = self._objects_msg
-        if msg is not None and msg is not self._objects_parsed_from:
-            self._objects_parsed_from = msg
-            try:
-                objs = json.loads(msg.data)
-                self._objects = [o for o in objs if isinstance(o, dict) and "id" in o and "label" in o]
-            except (ValueError, TypeError):
-                self.log.warning("ignoring malformed /vlm/objects")
-        return self._objects
-
-    @objects.setter
-    def objects(self, value: list[dict]) -> None:
-        self._objects, self._objects_msg, self._objects_parsed_from = list(value), None, None
-
-    def _on_detections(self, msg: String) -> None:
-        try:
-            d = json.loads(msg.data)
-            self.perception = str(d.get("perception", self.perception))
-            self.visible = [o for o in d.get("objects", []) if isinstance(o, dict)]
-        except (ValueError, TypeError, AttributeError):
-            self.log.warning("ignoring malformed /vlm/detections")
-
-    def _on_odom(self, msg: Odometry) -> None:
-        p = msg.pose.pose
-        self.pose = (p.position.x, p.position.y, p.orientation.yaw())
 
     def _on_text(self, msg: String) -> None:
         tid = f"t{next(self._ids)}"

@@ -20,6 +20,7 @@ import numpy as np
 os.environ.setdefault("LP_NUM_THREADS", "1")
 import sapien  # noqa: E402
 
+from sim.camera import in_view_wedge, read_frame
 from sim.colors import STRUCTURE
 from sim.config import SimConfig
 from sim.geometry2d import Obstacles, wrap
@@ -344,21 +345,7 @@ class World:
         self._cull(pose)
         self._sp.update_render()
         self._cam.take_picture()
-        color = self._cam.get_picture("Color")
-        if self._shader == "minimal":  # int32 camera-space position in mm, actor id in the 4th channel
-            ps = self._cam.get_picture("PositionSegmentation")
-            depth = ps[..., 2].astype(np.float32) * np.float32(-1e-3)
-            seg_raw = ps[..., 3]
-        else:
-            depth = (-self._cam.get_picture("Position")[..., 2]).astype(np.float32)
-            seg_raw = self._cam.get_picture("Segmentation")[..., 1]
-        rgb = (np.clip(color[..., :3], 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
-        depth[~(depth > 0)] = 0.0
-        ids = seg_raw.astype(np.int64)
-        seg = np.zeros(ids.shape, np.int32)
-        ok = ids < len(self._seg_lut)
-        seg[ok] = self._seg_lut[ids[ok]]
-        return rgb, depth, seg
+        return read_frame(self._cam, self._shader, self._seg_lut)
 
     def _cull(self, pose: tuple[float, float, float]) -> None:
         """Hide objects surely outside the camera's view wedge or beyond ``cull_range`` (lavapipe draws everything)."""
@@ -369,17 +356,7 @@ class World:
             self._cull_state = np.ones(len(self._cull_items), dtype=bool)
             a = np.array([[x, y, r] for _, x, y, r in self._cull_items])
             self._cull_xyr = a
-        x, y, yaw = pose
-        xyr = self._cull_xyr
-        if c.cull_range > 0:
-            dx, dy = xyr[:, 0] - x, xyr[:, 1] - y
-            dist = np.hypot(dx, dy)
-            near = dist - xyr[:, 2]
-            off = np.abs((np.arctan2(dy, dx) - yaw + np.pi) % (2 * np.pi) - np.pi)
-            slack = np.arcsin(np.clip(xyr[:, 2] / np.maximum(dist, 1e-6), 0.0, 1.0))
-            want = (near < c.cull_range) & ((near < 0.6) | (off <= math.radians(c.hfov_deg) / 2 + slack + 0.15))
-        else:
-            want = np.ones(len(xyr), dtype=bool)
+        want = in_view_wedge(self._cull_xyr, pose, c.cull_range, c.hfov_deg)
         for i in np.flatnonzero(want != self._cull_state):
             rb = self._cull_items[i][0]
             if rb is not None:

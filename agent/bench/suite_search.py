@@ -23,13 +23,11 @@ def search_episodes(scene_name: str, n: int, seed: int, prefix: str = "search") 
     rnd = random.Random(f"search:{scene_name}:{seed}")
     s = SceneSampler(scene_name)
     eps: list[Episode] = []
-    tries = 0
-    while len(eps) < n and tries < 4000:
-        tries += 1
-        pose = s.random_pose(rnd)
+    for pose, vis in s.starts(rnd):
+        if len(eps) >= n:
+            break
         if s.scene.rooms and s.scene.room_at(pose[0], pose[1]) is None:
             continue  # inside the building only
-        vis = s.visible(pose)
         cands = [o for o in s.targets if o.id not in vis]
         cands = [o for o in cands if " in the " not in (describe_object(o, s.scene.objects) or " in the ")]
         if not cands:

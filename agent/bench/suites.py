@@ -67,6 +67,12 @@ class SceneSampler:
         from sim.groundtruth import visible_objects
         return set(visible_objects(self.scene, pose))
 
+    def starts(self, rnd: random.Random, tries: int = 4000):
+        """Up to ``tries`` random free start poses with the objects visible from each: (pose, visible ids)."""
+        for _ in range(tries):
+            pose = self.random_pose(rnd)
+            yield pose, self.visible(pose)
+
     def random_pose(self, rnd: random.Random) -> tuple[float, float, float]:
         r, c = self.free_cells[rnd.randrange(len(self.free_cells))]
         x, y = self.gmap.point((int(r), int(c)))
@@ -77,11 +83,9 @@ def _nav_episodes(scene_name: str, level: str, n: int, seed: int, prefix: str) -
     rnd = random.Random(f"{scene_name}:{level}:{seed}")
     s = SceneSampler(scene_name)
     eps: list[Episode] = []
-    tries = 0
-    while len(eps) < n and tries < 4000:
-        tries += 1
-        pose = s.random_pose(rnd)
-        vis = s.visible(pose)
+    for pose, vis in s.starts(rnd):
+        if len(eps) >= n:
+            break
         if level == "easy":
             cands = [o for o in s.targets if o.id in vis]
         else:

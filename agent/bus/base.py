@@ -47,6 +47,14 @@ class Timer:
         self.cancelled = True
 
 
+def serve(fut: Future, handler: Callable[[Any], Any], request: Any) -> None:
+    """Run a service handler into ``fut``: its result, or its exception for the caller."""
+    try:
+        fut.set_result(handler(request))
+    except BaseException as e:  # handler errors go to the caller
+        fut.set_exception(e)
+
+
 class Bus(ABC):
     """Topics (pub/sub), services (request/reply) and a clock.
 

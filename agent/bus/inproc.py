@@ -17,7 +17,7 @@ from collections import defaultdict, deque
 from concurrent.futures import Future
 from typing import Any, Callable
 
-from agent.bus.base import DEFAULT_QOS, Bus, QoS, Subscription, Timer
+from agent.bus.base import DEFAULT_QOS, Bus, QoS, Subscription, Timer, serve
 
 log = logging.getLogger("nacbot.bus")
 
@@ -107,10 +107,7 @@ class InProcBus(Bus):
             if handler is None:
                 fut.set_exception(LookupError(f"no service named {name!r}"))
                 return
-            try:
-                fut.set_result(handler(request))
-            except BaseException as e:  # handler errors go to the caller
-                fut.set_exception(e)
+            serve(fut, handler, request)
 
         self.call_soon(run)
         return fut

@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from agent.bus.base import DEFAULT_QOS, QoS
+from agent.bus.base import DEFAULT_QOS, QoS, serve
 from agent.bus.ros_convert import ros_class
 from agent.msgs import String
 
@@ -64,12 +64,7 @@ class JsonServices:
         fut: Future = Future()
         handler = self._services.get(full)
         if handler is not None:
-            def run() -> None:
-                try:
-                    fut.set_result(handler(request))
-                except BaseException as e:  # handler errors go to the caller
-                    fut.set_exception(e)
-            self.call_soon(run)
+            self.call_soon(lambda: serve(fut, handler, request))
             return fut
         rid = f"{self.uid}-{uuid.uuid4().hex[:8]}"
         payload = json.dumps({"id": rid, "bus": self.uid, "request": request}, default=_json_default)

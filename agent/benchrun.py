@@ -25,16 +25,14 @@ def _planner(args: argparse.Namespace) -> dict:
 def _perception(args: argparse.Namespace) -> dict:
     """`--vlm FIELD=VALUE` applies here too: `--vlm verify=false` / `--vlm use_masks=false` are the
     thesis Table 5.1 ablations (no verification / boxes instead of masks)."""
+    from agent.bench import EpisodeError, _kv
     from agent.launcher import _override
     from vlmnode.bench import run_perception_bench
     from vlmnode.config import VlmConfig
-    over = {}
-    for it in getattr(args, "vlm", []) or []:
-        k, _, v = it.partition("=")
-        over[k.strip()] = v.strip()
     try:
+        over = _kv(getattr(args, "vlm", []) or [], "--vlm")
         cfg = _override(VlmConfig(), over)
-    except ValueError as e:
+    except (EpisodeError, ValueError) as e:
         print(f"nacbot bench: {e}", file=sys.stderr)
         raise SystemExit(2)
     rep = run_perception_bench(cfg=cfg)

@@ -56,21 +56,19 @@ class Embedder:
         if not texts:
             return np.zeros((0, self.dim), np.float32)
         texts = list(texts)
-        todo = list(dict.fromkeys(t for t in texts if t not in _MEMO))
+        with _LOCK:
+            have = {t: _MEMO[t] for t in texts if t in _MEMO}
+        todo = list(dict.fromkeys(t for t in texts if t not in have))
         if todo:  # the shipped corpus is the same for every System in a process: embed it once
-            model = self._load()
-            v = model.encode(todo, batch_size=batch_size, normalize_embeddings=True,
-                             convert_to_numpy=True, show_progress_bar=False)
+            v = self._load().encode(todo, batch_size=batch_size, normalize_embeddings=True,
+                                    convert_to_numpy=True, show_progress_bar=False)
+            fresh = dict(zip(todo, np.asarray(v, np.float32)))
             with _LOCK:
-                if len(_MEMO) + len(todo) > _MEMO_MAX:
+                if len(_MEMO) + len(fresh) > _MEMO_MAX:
                     _MEMO.clear()
-                _MEMO.update(zip(todo, np.asarray(v, np.float32)))
-        return np.ascontiguousarray(np.stack([_MEMO[t] if t in _MEMO else self._one(t) for t in texts]),
-                                    dtype=np.float32)
-
-    def _one(self, text: str) -> np.ndarray:
-        v = self._load().encode([text], normalize_embeddings=True, convert_to_numpy=True, show_progress_bar=False)
-        return np.asarray(v[0], np.float32)
+                _MEMO.update(fresh)
+            have.update(fresh)
+        return np.ascontiguousarray(np.stack([have[t] for t in texts]), dtype=np.float32)
 
 
 class HashEmbedder:

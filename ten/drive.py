@@ -7,7 +7,7 @@ import numpy as np
 
 from ten.behaviour import View
 from ten.costmap import Costmap
-from ten.goals import object_goal_candidates
+from ten.goals import footprint, nearest_surface_point, object_goal_candidates
 from ten.planning import astar_result
 from ten.primitives import approach, wrap
 from ten.smoothing import path_length, smooth_path
@@ -142,7 +142,6 @@ class Driving:
 
     def _near_target(self, t: Task) -> float | None:
         """Gap (m) between the robot and its target object's footprint when within ``close_enough``, else None."""
-        from ten.goals import footprint, nearest_surface_point
         obj = self.objects.get(t.target_id) if t.target_id else None
         if obj is None or self.pose is None:
             return None

@@ -178,10 +178,6 @@ class VLMNode(Node):
             self._annotated_for = self.last
         return self._annotated
 
-    @property
-    def last_annotated(self) -> np.ndarray | None:
-        return self.annotated()
-
     def _next_views(self, oid: str, frame: Frame, n: int = 3) -> dict:
         """Where to look at `oid` from next (vlmnode.nextview, memory's own estimate): `localised` and up to n
         base poses, best first, as `next_views` [{x, y, yaw, distance, ...}]; not checked against the

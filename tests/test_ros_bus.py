@@ -70,7 +70,12 @@ def test_two_nodes_talk_over_dds_with_standard_types(buses):
     assert texts[0].data == "hello"
     assert odoms[0].pose.pose.position.x == 1.25 and odoms[0].child_frame_id == "base_link"
     assert np.array_equal(image_to_array(images[0]), rgb) and images[0].header.frame_id == "camera_link"
-    names = a.node.get_node_names()
+    names: list[str] = []
+
+    def both_named() -> bool:  # graph discovery can trail the first messages on a loaded machine
+        names[:] = a.node.get_node_names()
+        return "talker" in names and "listener" in names
+    wait(both_named, 10)
     assert "talker" in names and "listener" in names  # every nacbot Node is an rclpy node
     assert abs(a.now() - time.time()) < 5.0  # ROS (wall) clock
 

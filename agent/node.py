@@ -19,6 +19,10 @@ class Publisher:
     def publish(self, msg: Any) -> None:
         self.bus.publish(self.topic, msg, self.qos)
 
+    def has_subscribers(self) -> bool:
+        """Someone listens (always True where the bus cannot tell)."""
+        return self.bus.has_subscribers(self.topic)
+
 
 class Node:
     """A named component with publishers, subscriptions, timers, services and actions.

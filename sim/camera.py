@@ -4,15 +4,36 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def _convert_minimal(color, ps, lut):  # pragma: no cover - jitted
+    """One pass over the minimal shader's buffers: rgb uint8, depth m (0 = nothing), seg via ``lut``."""
+    H, W = ps.shape[0], ps.shape[1]
+    rgb = np.empty((H, W, 3), np.uint8)
+    depth = np.empty((H, W), np.float32)
+    seg = np.zeros((H, W), np.int32)
+    n = lut.shape[0]
+    for r in range(H):
+        for c in range(W):
+            for k in range(3):
+                v = color[r, c, k]
+                v = np.float32(0.0) if not v > 0.0 else (np.float32(1.0) if v > 1.0 else v)  # NaN -> 0
+                rgb[r, c, k] = np.uint8(v * np.float32(255.0) + np.float32(0.5))  # float32 math, as numpy
+            d = np.float32(ps[r, c, 2]) * np.float32(-1e-3)
+            depth[r, c] = d if d > 0 else np.float32(0.0)
+            i = ps[r, c, 3]
+            if 0 <= i < n:
+                seg[r, c] = lut[i]
+    return rgb, depth, seg
 
 
 def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rgb uint8 HxWx3, depth float32 HxW m (0 = nothing), seg int32 HxW scene seg ids) of the last picture."""
     color = cam.get_picture("Color")
     if shader == "minimal":  # int32 camera-space position in mm, actor id in the 4th channel
-        ps = cam.get_picture("PositionSegmentation")
-        depth = ps[..., 2].astype(np.float32) * np.float32(-1e-3)
-        seg_raw = ps[..., 3]
+        return _convert_minimal(color, cam.get_picture("PositionSegmentation"), seg_lut)
     else:
         depth = (-cam.get_picture("Position")[..., 2]).astype(np.float32)
         seg_raw = cam.get_picture("Segmentation")[..., 1]

@@ -85,6 +85,7 @@ class World:
         self.K, self.T_base_camera = self._camera_model()
         self._sp = None
         self._cull_state: np.ndarray | None = None
+        self._frame_cache: tuple[tuple[float, float, float], tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
         try:
             self._build_sapien()
         except Exception:
@@ -340,12 +341,17 @@ class World:
         """(rgb uint8 HxWx3, depth float32 HxW m (0 = nothing), seg int32 HxW object seg ids)."""
         if self._closed:
             raise RuntimeError("World is closed")
-        pose = self._pose if pose is None else pose
+        pose = tuple(float(v) for v in (self._pose if pose is None else pose))
+        if self._frame_cache is not None and self._frame_cache[0] == pose:
+            # the scene is static but for the robot: the same camera pose gives the same picture
+            return tuple(a.copy() for a in self._frame_cache[1])  # type: ignore[return-value]
         self._place_camera(pose)
         self._cull(pose)
         self._sp.update_render()
         self._cam.take_picture()
-        return read_frame(self._cam, self._shader, self._seg_lut)
+        frame = read_frame(self._cam, self._shader, self._seg_lut)
+        self._frame_cache = (pose, frame)
+        return tuple(a.copy() for a in frame)  # type: ignore[return-value]
 
     def _cull(self, pose: tuple[float, float, float]) -> None:
         """Hide objects surely outside the camera's view wedge or beyond ``cull_range`` (lavapipe draws everything)."""

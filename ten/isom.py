@@ -132,7 +132,15 @@ class InterestMap:
     def hotspots(self, sigma: float = 2.0, top_p: float = 0.1, gamma: float = 2.0,
                  min_score: float = 40.0) -> list[Hotspot]:
         """Points of interest, strongest first (empty when nothing scores above ``min_score``)."""
-        sm = ndimage.gaussian_filter(self.S, sigma) if sigma > 0 else self.S
+        rows, cols = np.flatnonzero(self.S.any(axis=1)), np.flatnonzero(self.S.any(axis=0))
+        if rows.size == 0:
+            return []
+        # smooth only the scored part: beyond the filter's reach (4 sigma) of it everything stays 0
+        pad = int(np.ceil(4.0 * sigma)) + 2 if sigma > 0 else 0
+        H, W = self.S.shape
+        r0, c0 = max(int(rows[0]) - pad, 0), max(int(cols[0]) - pad, 0)
+        win = (slice(r0, min(int(rows[-1]) + pad + 1, H)), slice(c0, min(int(cols[-1]) + pad + 1, W)))
+        sm = ndimage.gaussian_filter(self.S[win], sigma) if sigma > 0 else self.S[win]
         nz = sm[sm > 1.0]
         if nz.size == 0:
             return []
@@ -150,8 +158,8 @@ class InterestMap:
             tot = float(wgt.sum())
             if tot <= 0:
                 continue
-            r = (rr + sl[0].start) @ wgt / tot
-            c = (cc + sl[1].start) @ wgt / tot
+            r = (rr + sl[0].start + r0) @ wgt / tot
+            c = (cc + sl[1].start + c0) @ wgt / tot
             out.append(Hotspot(self.origin[0] + (c + 0.5) * self.resolution, self.origin[1] + (r + 0.5) * self.resolution,
                                tot, float(v.max())))
         out.sort(key=lambda h: -h.weight)

@@ -33,6 +33,17 @@ def describe_target(target: dict, target_id: str | None = None) -> str:
     return f"{art} {' '.join(words)}"
 
 
+def _known_window(unknown: np.ndarray, cell: tuple[int, int], margin: int) -> tuple[slice, slice]:
+    """The bounding box of the known cells and ``cell``, grown by ``margin`` cells (clipped to the grid)."""
+    H, W = unknown.shape
+    rows = np.flatnonzero(~unknown.all(axis=1))
+    cols = np.flatnonzero(~unknown.all(axis=0))
+    r_lo, r_hi = min([cell[0], *rows[:1]]), max([cell[0], *rows[-1:]])
+    c_lo, c_hi = min([cell[1], *cols[:1]]), max([cell[1], *cols[-1:]])
+    return (slice(max(r_lo - margin, 0), min(r_hi + margin + 1, H)),
+            slice(max(c_lo - margin, 0), min(c_hi + margin + 1, W)))
+
+
 class SearchBehaviour:
     """Explores the live map for ``target`` ({category, attributes}); see the module docstring."""
 
@@ -185,10 +196,20 @@ class SearchBehaviour:
         start = v.robot_cell()
         if not cm.inside(*start):
             return None
-        dist = geodesic(traversable(cm.weights, unknown, start), start, m.resolution)
+        # everything below happens in the known part of the map (+ a margin): a fraction of the fixed grid
+        sl = _known_window(unknown, start, margin=4)
+        r0, c0 = sl[0].start, sl[1].start
+        origin = (m.origin[0] + c0 * m.resolution, m.origin[1] + r0 * m.resolution)
+        start_w = (start[0] - r0, start[1] - c0)
+        dist_w = geodesic(traversable(cm.weights[sl], unknown[sl], start_w), start_w, m.resolution)
         c = self.cfg
-        fronts = find_frontiers(free, unknown, dist, m.resolution, m.origin, c.frontier_min_size, c.frontier_reach,
-                                self.blocked)
+        fronts = find_frontiers(free[sl], unknown[sl], dist_w, m.resolution, origin, c.frontier_min_size,
+                                c.frontier_reach, self.blocked)
+        for f in fronts:  # back to whole-map cells
+            f.cells = f.cells + np.array([r0, c0])
+            f.goal_cell = (f.goal_cell[0] + r0, f.goal_cell[1] + c0)
+        dist = np.full(unknown.shape, np.inf, np.float32)
+        dist[sl] = dist_w
         self.n_frontiers = len(fronts)
         self.frontier_goals = [f.goal_xy(m.resolution, m.origin) for f in fronts]
         if c.search_guidance == "interest" and self.isom is not None:

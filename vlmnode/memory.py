@@ -110,6 +110,7 @@ class UpdateResult:
     ids: list[str]  # memory id of each observation, in order
     jumps: list[tuple[str, float]]  # (id, metres) where the per-frame estimate jumped by more than eps
     stale: list[str]  # ids that became stale in this update
+    missing: list[str] = field(default_factory=list)  # ids that counted a miss and are not stale yet
 
 
 class ObjectMemory:
@@ -142,7 +143,7 @@ class ObjectMemory:
             m.last_obs_pos, m.last_obs_t = np.asarray(o.position, float).copy(), t
             matched.add(m.id)
             ids[i] = m.id
-        became_stale = []
+        became_stale, missing = [], []
         for m in self.objects.values():
             if m.id in matched or should_see is None:
                 continue
@@ -151,10 +152,12 @@ class ObjectMemory:
                 if not m.stale and m.misses >= self.cfg.stale_after:
                     m.stale = True
                     became_stale.append(m.id)
+                elif not m.stale:
+                    missing.append(m.id)
                 self.dirty = True
         if obs:
             self.dirty = True
-        return UpdateResult(ids, jumps, became_stale)
+        return UpdateResult(ids, jumps, became_stale, missing)
 
     def _associate(self, o: Observation, taken: set[str]) -> MemObject | None:
         if o.object_id is not None:

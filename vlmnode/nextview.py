@@ -128,27 +128,37 @@ def _open_axes(m: MemObject, spread: np.ndarray, tol: float) -> np.ndarray:
     return np.array([r[:, a] for a in range(2) if spread[a] > tol]).reshape(-1, 2)
 
 
-def _blocked(cam: np.ndarray, targets: np.ndarray, boxes: Sequence[tuple[np.ndarray, np.ndarray, float]],
-             tol: float = 0.05) -> float:
-    """Share of the segments camera → target point that pass through one of `boxes` (centre, size, yaw)."""
-    if not boxes:
-        return 0.0
-    hit = np.zeros(len(targets), bool)
-    for c, size, yaw in boxes:
-        r = rot_z(yaw)
-        o = (cam - c) @ r  # camera in the box frame
-        d = (targets - c) @ r - o  # segment directions in the box frame
-        h = np.asarray(size, float) / 2
+class _Boxes:
+    """Occluding boxes (centre, size, yaw) in a stacked form: sight-line tests against all of them at once."""
+
+    def __init__(self, boxes: Sequence[tuple[np.ndarray, np.ndarray, float]], targets: np.ndarray):
+        self.n = len(boxes)
+        if not self.n:
+            return
+        self.c = np.array([b[0] for b in boxes], float)                      # (B, 3)
+        self.r = np.array([rot_z(b[2]) for b in boxes], float)               # (B, 3, 3)
+        self.h = np.array([np.asarray(b[1], float) / 2 for b in boxes])      # (B, 3)
+        # the targets in every box's frame, once: (B, T, 3)
+        self.t = np.einsum("bti,bij->btj", targets[None, :, :] - self.c[:, None, :], self.r)
+
+    def blocked(self, cam: np.ndarray, tol: float = 0.05) -> float:
+        """Share of the segments camera → target that pass through one of the boxes."""
+        if not self.n:
+            return 0.0
+        o = np.einsum("bi,bij->bj", cam[None, :] - self.c, self.r)[:, None, :]  # (B, 1, 3) camera, box frames
+        d = self.t - o                                                          # (B, T, 3) segment directions
+        h = self.h[:, None, :]
+        par = np.abs(d) < 1e-12
         with np.errstate(divide="ignore", invalid="ignore"):
             t1, t2 = (-h - o) / d, (h - o) / d
-        t1 = np.where(np.abs(d) < 1e-12, np.where(np.abs(o) <= h, -np.inf, np.inf), t1)
-        t2 = np.where(np.abs(d) < 1e-12, np.inf, t2)  # parallel: inside the slab always, outside never
-        t_in = np.max(np.minimum(t1, t2), axis=1)
-        t_out = np.min(np.maximum(t1, t2), axis=1)
-        length = np.linalg.norm(d, axis=1)
+        t1 = np.where(par, np.where(np.abs(o) <= h, -np.inf, np.inf), t1)
+        t2 = np.where(par, np.inf, t2)  # parallel: inside the slab always, outside never
+        t_in = np.max(np.minimum(t1, t2), axis=2)
+        t_out = np.min(np.maximum(t1, t2), axis=2)
+        length = np.linalg.norm(d, axis=2)
         # entered before reaching the target (short of it by more than tol) and not from inside
-        hit |= (t_in <= t_out) & (t_in > 0) & (t_in * length < length - tol)
-    return float(hit.mean())
+        hit = (t_in <= t_out) & (t_in > 0) & (t_in * length < length - tol)
+        return float(hit.any(axis=0).mean())
 
 
 def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None = None, *,
@@ -183,8 +193,13 @@ def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None
     r3 = rot_z(m.yaw)
     grown = (_CORNERS * (size + 2 * spread)) @ r3.T + m.position  # where the box may still be
     sight_pts = np.vstack([m.position, (_CORNERS * size * 0.8) @ r3.T + m.position])
+    distances, far_distances = tuple(distances), tuple(far_distances)
+    rings_max = max([*distances, *far_distances, 0.0]) + cam.forward + float(np.linalg.norm(size[:2]))
     boxes = [(np.asarray(o.position, float), np.maximum(np.asarray(o.size, float), 0.02), float(o.yaw))
-             for o in others if o.id != m.id and not o.stale and np.all(np.asarray(o.size) > 0)]
+             for o in others if o.id != m.id and not o.stale and np.all(np.asarray(o.size) > 0)
+             # sight lines stay within the rings: boxes wholly beyond them cannot block any
+             and math.hypot(o.position[0] - cx, o.position[1] - cy) <= rings_max + float(np.linalg.norm(o.size[:2]))]
+    occluders = _Boxes(boxes, sight_pts)
     open_axes = _open_axes(m, spread, 0.05)
     lo_gap, hi_gap = (math.radians(g) for g in gap_deg)
     rings = [(float(d), 0.0) for d in distances] + [(float(d), 0.5) for d in far_distances]
@@ -218,7 +233,7 @@ def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None
                 continue
             frac = cam.in_view((bx, by, yaw), grown)
             view_pen = (0.0 if frac >= 0.999 else 1.0 + 3.0 * (1.0 - frac)) + extra
-            blk = _blocked(cam.camera(bx, by, yaw)[0], sight_pts, boxes)
+            blk = occluders.blocked(np.asarray(cam.camera(bx, by, yaw)[0], float))
             score = gap_pen + view_pen + 3.0 * blk + axis_pen + 0.1 * dist
             out.append(ViewCandidate(float(bx), float(by), float(yaw), dist, float(math.remainder(b, 2 * math.pi)),
                                      gap, frac, blk, float(score)))

@@ -42,6 +42,7 @@ class VLMNode(Node):
         self._last_scan: dict[str, float] = {}
         self._warned: dict[str, float] = {}
         self.frames_processed = 0
+        self.frames_repeated = 0  # frames identical to the one before (robot still): detections re-sent, not recomputed
         self.last: FrameResult | None = None
         self.last_frame: Frame | None = None
         self.last_robot: tuple[float, float, float] | None = None
@@ -136,7 +137,24 @@ class VLMNode(Node):
             self._process(frame)
             return
 
+    def _same_as_last(self, frame: Frame) -> bool:
+        """The camera has not moved and sees exactly what it saw last frame (a robot standing still), and the
+        last frame left nothing pending in memory."""
+        last = self.last_frame
+        if last is None or self.last is None or self.last.update.missing:
+            return False  # (an object still counting misses toward "stale" needs every frame)
+        if not np.allclose(frame.t_map_cam, last.t_map_cam, rtol=0.0, atol=1e-6):
+            return False
+        return (np.array_equal(frame.depth, last.depth) and np.array_equal(frame.rgb, last.rgb)
+                and (frame.seg is None) == (last.seg is None) and (frame.seg is None or np.array_equal(frame.seg, last.seg)))
+
     def _process(self, frame: Frame) -> None:
+        if self._same_as_last(frame):
+            # nothing new to perceive: the same detections again under the new stamp, no pipeline run
+            self.frames_repeated += 1
+            self.pub_dets.publish(json_msg({"stamp": frame.stamp, "perception": self.backend.perception,
+                                            "objects": self.last.current_objects()}))
+            return
         try:
             res = self.pipeline.run(frame)
         except ValueError as e:
@@ -156,7 +174,7 @@ class VLMNode(Node):
         self.pub_dets.publish(json_msg({"stamp": frame.stamp, "perception": self.backend.perception,
                                         "objects": res.current_objects()}))
         # drawn on demand (describe) or at `annotate_period` for the page, not for every frame
-        if frame.stamp - self._last_annot_t >= self.cfg.annotate_period:
+        if frame.stamp - self._last_annot_t >= self.cfg.annotate_period and self.pub_annot.has_subscribers():
             self._last_annot_t = frame.stamp
             self.pub_annot.publish(image_from_array(self.annotated(), "rgb8", hdr))
         for oid, jump in res.update.jumps:

@@ -102,3 +102,7 @@ class Bus(ABC):
 
     def declare_type(self, topic: str, msg_type: type, qos: QoS = DEFAULT_QOS) -> None:
         """Tell the backend a topic's type before publishing (ROS needs it)."""
+
+    def has_subscribers(self, topic: str) -> bool:
+        """Does anyone listen to ``topic``? (Lets a node skip costly outputs nobody reads; True when unknown.)"""
+        return True

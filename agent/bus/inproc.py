@@ -77,6 +77,10 @@ class InProcBus(Bus):
                 self._lock.notify_all()
         return sub
 
+    def has_subscribers(self, topic: str) -> bool:
+        with self._lock:
+            return bool(self._subs.get(topic))
+
     def _unsubscribe(self, sub: Subscription) -> None:
         with self._lock:
             if sub in self._subs.get(sub.topic, []):

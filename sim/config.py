@@ -13,7 +13,7 @@ class SimConfig:
     seed: int = 0  # seeds odometry noise (and anything else random in the world)
 
     # sensor rates
-    camera_hz: float = 5.0  # Hz, RGB-D + segmentation + camera_info
+    camera_hz: float = 3.0  # Hz, RGB-D + segmentation + camera_info (the perception rate; 5 Hz costs 1.6x the CPU)
     lidar_hz: float = 5.0  # Hz, LDS-01 spins at 5 Hz; the speed bench uses 10 Hz
     odom_hz: float = 20.0  # Hz, /odom, /tf and /sim/pose
 

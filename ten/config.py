@@ -73,7 +73,8 @@ class TenConfig:
     primitive_lin_tol: float = 0.01  # m
     # recovery
     recovery_tries: int = 3         # attempts before FAILED
-    subgoal_recovery_tries: int = 1  # attempts on a search / route sub-goal before it is dropped for another
+    subgoal_recovery_tries: int = 1  # attempts on a route sub-goal before it is dropped for another
+    search_recovery_tries: int = 0   # same for an exploration sub-goal: 0 = drop it at once for the next frontier
     progress_window: float = 6.0    # s without progress before "blocked"
     progress_min: float = 0.10      # m of progress expected per window
     backup_dist: float = 0.15       # m backed up in recovery
@@ -92,6 +93,10 @@ class TenConfig:
     relevance_backend: str = "prior"  # prior | minilm (label similarity for related objects)
     frontier_min_size: float = 0.6  # m, shorter frontier clusters are ignored
     frontier_reach: float = 0.6     # m, a frontier counts when a reachable cell lies this close
+    frontier_gain_radius: float = 1.5  # m, information gain = unknown area within this square half-width
+    frontier_min_gain: float = 0.75    # m², frontiers revealing less are taken only when no other is left
+    frontier_gain_weight: float = 1.0  # m of detour per m² of unknown area a frontier may reveal
+    frontier_gain_cap: float = 6.0     # m², gain counted at most this much
     scan_spacing: float = 2.5       # m, a surround scan is made on arrival farther than this from earlier scans
     reselect_period: float = 2.0    # s between re-choosing the exploration goal while driving
     subgoal_tolerance: float = 0.25  # m, an exploration / route sub-goal counts as reached inside this
@@ -105,6 +110,8 @@ class TenConfig:
     hotspot_min_score: float = 40.0  # ISOM units (0..255), weaker regions are not hotspots
     hotspot_visited_radius: float = 1.5  # m, a hotspot this close to a visited one is done
     interest_gain: float = 8.0      # m of detour a fully interesting frontier (score 1) is worth
+    room_weight: float = 5.0        # m of detour: toward a frontier among objects of the named room (or away from another room's)
+    room_radius: float = 3.0        # m, the remembered object nearest a frontier within this tells its room
     # route directions (plan concepts of the dialogue-navigation paper)
     route_probe: float = 5.0        # m, how far the place classifier looks for available directions
     route_side_min: float = 1.6     # m from the robot a side opening must reach to be a direction

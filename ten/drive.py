@@ -120,7 +120,9 @@ class Driving:
         if t is None:
             return
         back_ok = self.safety.obstacle_ahead(-0.1) is None
-        if t.behaviour is not None and self.recovery.tries >= self.cfg.subgoal_recovery_tries:
+        tries = (self.cfg.search_recovery_tries if getattr(t.behaviour, "state_name", "") == "searching"
+                 else self.cfg.subgoal_recovery_tries)
+        if t.behaviour is not None and self.recovery.tries >= tries:
             # an exploration / route sub-goal is one of many: drop it (the behaviour blacklists it and picks
             # another) rather than spend three recoveries on it
             self._sub_failed(t, cause)

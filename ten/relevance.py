@@ -1,5 +1,8 @@
 """Relevance of a detected object (one mask) to the search target: exact match high, related medium.
 
+When the target names a room and a detection's room is known, the room decides first:
+anything in another room scores 0, anything in the named room at least ``IN_ROOM``.
+
 Backends (``TenConfig.relevance_backend``): ``prior`` — a small co-occurrence table
 ("a box is often on a table, desk, shelf or cart") with no model; ``minilm`` — the
 prior plus cosine similarity of the labels' all-MiniLM-L6-v2 embeddings
@@ -37,6 +40,7 @@ CO_OCCURRENCE: dict[str, dict[str, float]] = {
 EXACT = 1.0          # label and all attributes match, verified
 UNCERTAIN = 0.6      # label matches but perception is not sure
 OTHER_ATTR = 0.35    # same category, other colour/material: such things are kept together
+IN_ROOM = 0.4        # anything seen in the room the target names ("the window in the storeroom")
 
 
 def canonical(label: str | None) -> str:
@@ -65,12 +69,25 @@ def is_match(obj: dict, target: dict) -> bool:
         return False
     want = {_colour(a) for a in target.get("attributes") or []}
     have = {_colour(a) for a in obj.get("attributes") or []}
-    rel = target.get("relation") or {}
-    if rel.get("type") == "in" and obj.get("room"):  # "the chair in the kitchen": rooms must agree
-        room = str((rel.get("anchor") or {}).get("category") or "").replace("_", " ").lower().split()
-        if room and not set(room) <= set(str(obj["room"]).replace("_", " ").lower().split()):
-            return False  # "the office" matches office_a and office_b; "office a" only office_a
+    if in_target_room(obj, target) is False:  # "the chair in the kitchen": rooms must agree
+        return False
     return want <= have
+
+
+def _room_words(room: object) -> set[str]:
+    return set(str(room or "").replace("_", " ").lower().split())
+
+
+def in_target_room(obj: dict, target: dict) -> bool | None:
+    """Is ``obj`` in the room the target names? None when the target names no room or obj's room is unknown.
+    Rooms match by words: "the office" matches office_a and office_b; "office a" only office_a."""
+    rel = target.get("relation") or {}
+    if rel.get("type") != "in" or not obj.get("room"):
+        return None
+    want = _room_words((rel.get("anchor") or {}).get("category"))
+    if not want:
+        return None
+    return want <= _room_words(obj["room"])
 
 
 class Relevance:
@@ -86,6 +103,9 @@ class Relevance:
         label = canonical(det.get("label") or det.get("category"))
         if not label or not self.category:
             return 0.0
+        room = in_target_room(det, self.target)
+        if room is False:
+            return 0.0  # seen in another room than the one named: nothing there is worth a look
         if label_matches(label, self.category):
             if is_match(det, self.target):
                 return EXACT
@@ -96,6 +116,8 @@ class Relevance:
             prior = max(0.0, min(0.5, (sim - 0.3) / 0.6 * 0.5))  # MiniLM cosine 0.3..0.9 -> 0..0.5
         conf = det.get("confidence")
         conf = 1.0 if conf is None else max(0.0, min(1.0, float(conf)))
+        if room:  # anything seen in the named room says: the target is somewhere around here
+            prior = max(prior, IN_ROOM)
         return prior * (0.5 + 0.5 * conf)
 
 

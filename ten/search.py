@@ -2,8 +2,11 @@
 
 Loop: scan in place on entering a new space; pick a sub-goal — an unvisited
 hotspot of the interest map first (``search_guidance="interest"``), else the
-frontier with the lowest geodesic distance minus ``interest_gain`` x its interest
-(plain nearest frontier with ``"frontier"``); drive there; repeat. Ends when an
+frontier with the lowest cost: geodesic distance, minus ``frontier_gain_weight`` x
+the unknown area it opens onto (both modes; pockets behind furniture come last),
+minus ``interest_gain`` x its interest and ``room_weight`` when it lies among objects
+of the room the target names (plus it among another room's; interest mode only);
+drive there; repeat. Ends when an
 object on /vlm/objects verifies as the target (the node then drives to it), when
 no reachable frontier is left, or at ``search_time_limit``.
 """
@@ -18,7 +21,7 @@ from ten.config import TenConfig
 from ten.frontiers import Frontier, find_frontiers, geodesic, traversable
 from ten.goals import GoalPose
 from ten.isom import Hotspot, InterestMap, MaskEvidence
-from ten.relevance import is_match, make_relevance
+from ten.relevance import in_target_room, is_match, make_relevance
 
 GUIDANCE = ("interest", "frontier")
 
@@ -42,6 +45,17 @@ def _known_window(unknown: np.ndarray, cell: tuple[int, int], margin: int) -> tu
     c_lo, c_hi = min([cell[1], *cols[:1]]), max([cell[1], *cols[-1:]])
     return (slice(max(r_lo - margin, 0), min(r_hi + margin + 1, H)),
             slice(max(c_lo - margin, 0), min(c_hi + margin + 1, W)))
+
+
+def _room_term(xy: tuple[float, float], rooms: np.ndarray, radius: float) -> float:
+    """+1 when the remembered object nearest ``xy`` (within ``radius``) is in the named room, -1 when it is in
+    another, 0 when none is near or no room was named: a frontier inside a room seen to be the wrong one
+    only shows more of that room."""
+    if not len(rooms):
+        return 0.0
+    d = np.hypot(rooms[:, 0] - xy[0], rooms[:, 1] - xy[1])
+    i = int(np.argmin(d))
+    return float(rooms[i, 2]) if d[i] <= radius else 0.0
 
 
 class SearchBehaviour:
@@ -197,14 +211,14 @@ class SearchBehaviour:
         if not cm.inside(*start):
             return None
         # everything below happens in the known part of the map (+ a margin): a fraction of the fixed grid
-        sl = _known_window(unknown, start, margin=4)
+        c = self.cfg
+        sl = _known_window(unknown, start, margin=int(math.ceil(c.frontier_gain_radius / m.resolution)) + 4)
         r0, c0 = sl[0].start, sl[1].start
         origin = (m.origin[0] + c0 * m.resolution, m.origin[1] + r0 * m.resolution)
         start_w = (start[0] - r0, start[1] - c0)
         dist_w = geodesic(traversable(cm.weights[sl], unknown[sl], start_w), start_w, m.resolution)
-        c = self.cfg
         fronts = find_frontiers(free[sl], unknown[sl], dist_w, m.resolution, origin, c.frontier_min_size,
-                                c.frontier_reach, self.blocked)
+                                c.frontier_reach, self.blocked, gain_radius=c.frontier_gain_radius)
         for f in fronts:  # back to whole-map cells
             f.cells = f.cells + np.array([r0, c0])
             f.goal_cell = (f.goal_cell[0] + r0, f.goal_cell[1] + c0)
@@ -219,16 +233,33 @@ class SearchBehaviour:
                 h, cell = hs[0]
                 x, y = cm.cell_to_world(*cell)
                 return ("hotspot", float(x), float(y), math.atan2(h.y - float(y), h.x - float(x)), (h.x, h.y))
+            rooms = self._room_marks(v)
             for f in fronts:
                 f.interest = self.isom.mean_around(f.centroid[0], f.centroid[1], 1.5)
-            fronts.sort(key=lambda f: f.distance - c.interest_gain * f.interest)
+                f.room = _room_term(f.centroid, rooms, c.room_radius)
         if not fronts:
             return None
+        # nearest first, but a frontier opening onto much unknown space (a doorway, a corridor) is worth a
+        # detour over a pocket behind furniture; with interest guidance interesting ones are worth more still
+        big = [f for f in fronts if f.gain >= c.frontier_min_gain] or fronts
+        big.sort(key=lambda f: f.distance - c.frontier_gain_weight * min(f.gain, c.frontier_gain_cap)
+                 - c.interest_gain * f.interest - c.room_weight * f.room)
+        fronts = big
         f: Frontier = fronts[0]
         x, y = f.goal_xy(m.resolution, m.origin)
         yaw = math.atan2(f.centroid[1] - y, f.centroid[0] - x) if math.hypot(f.centroid[1] - y, f.centroid[0] - x) > 0.05 \
             else math.atan2(y - v.pose[1], x - v.pose[0])
         return ("frontier", x, y, yaw, (x, y))
+
+    def _room_marks(self, v: View) -> np.ndarray:
+        """(n, 3) rows x, y, +1 / -1 for remembered objects known to be in / not in the room the target names."""
+        rows = []
+        for o in v.objects.values():
+            inside = in_target_room(o, self.target) if isinstance(o, dict) else None
+            p = o.get("position") if inside is not None else None
+            if isinstance(p, (list, tuple)) and len(p) >= 2:
+                rows.append((float(p[0]), float(p[1]), 1.0 if inside else -1.0))
+        return np.array(rows, float).reshape(-1, 3)
 
     def _hotspots(self, dist: np.ndarray, cm) -> list[tuple[Hotspot, tuple[int, int]]]:
         c = self.cfg

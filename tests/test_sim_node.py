@@ -54,7 +54,7 @@ def test_rates_over_one_second(rig):
     g = rec.got
     assert 19 <= len(g["/odom"]) <= 21 and 19 <= len(g["/tf"]) <= 21
     assert 4 <= len(g["/scan"]) <= 6  # 5 Hz default
-    assert 4 <= len(g["/camera/color/image_raw"]) <= 6
+    assert 2 <= len(g["/camera/color/image_raw"]) <= 4  # 3 Hz default
     assert len(g["/camera/color/image_raw"]) == len(g["/camera/depth/image_raw"]) == \
         len(g["/camera/segmentation/image_raw"]) == len(g["/camera/color/camera_info"])
     assert len(g["/sim/objects"]) == 1 and not bus.errors

@@ -251,14 +251,15 @@ def test_blocked_beside_the_target_counts_as_arrived_but_not_from_afar(world):
     assert world.ten._near_target(Task("p", "goto")) is None             # a pose goal has no object
 
 
-def test_a_blocked_search_subgoal_gets_one_recovery_then_is_dropped(world):
-    """Exploration sub-goals are many: after subgoal_recovery_tries the behaviour is told, the task goes on."""
+@pytest.mark.parametrize("state_name, recoveries", [("searching", 0), ("navigating", 1)])
+def test_a_blocked_subgoal_is_dropped_after_its_recoveries(world, state_name, recoveries):
+    """Sub-goals are many: an exploration one is dropped at once (search_recovery_tries), a route one after
+    subgoal_recovery_tries; the behaviour is told and the task goes on."""
     from ten.goals import GoalPose
     from ten.tasks import Task
 
-    class Recorder:  # stands in for the search's bookkeeping; only its callback is checked
-        state_name = "searching"
-        message = "searching"
+    class Recorder:  # stands in for the search's / route's bookkeeping; only its callback is checked
+        message = "working"
         progress = 0.0
 
         def __init__(self):
@@ -272,12 +273,14 @@ def test_a_blocked_search_subgoal_gets_one_recovery_then_is_dropped(world):
 
     world.spin(lambda: world.ten.pose is not None and world.ten.costmap is not None, 2.0)
     beh = Recorder()
+    beh.state_name = state_name
     t = Task("b1", "search", behaviour=beh, goal=GoalPose(2.0, 2.5, 0.0, kind="pose"), sub="goto",
-             state="searching")
+             state=state_name)
     world.ten.task = t
-    world.ten._start_recovery("blocked")
-    assert t.state == "recovering" and not beh.done          # first: one recovery
+    for _ in range(recoveries):
+        world.ten._start_recovery("blocked")
+        assert t.state == "recovering" and not beh.done      # first: its recoveries
     world.ten._start_recovery("blocked")
     assert beh.done == [("goto", False, "blocked")]          # then the sub-goal is dropped
-    assert t.state == "searching" and t.sub is None and world.ten.task is t   # the task itself goes on
+    assert t.state == state_name and t.sub is None and world.ten.task is t   # the task itself goes on
     world.ten.task = None

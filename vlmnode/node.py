@@ -42,7 +42,7 @@ class VLMNode(Node):
         self._last_scan: dict[str, float] = {}
         self._warned: dict[str, float] = {}
         self.frames_processed = 0
-        self.frames_repeated = 0  # frames identical to the one before (robot still): detections re-sent, not recomputed
+        self.frames_repeated = 0  # of those, frames identical to the one before (robot still): detections re-sent, not recomputed
         self.last: FrameResult | None = None
         self.last_frame: Frame | None = None
         self.last_robot: tuple[float, float, float] | None = None
@@ -151,6 +151,7 @@ class VLMNode(Node):
     def _process(self, frame: Frame) -> None:
         if self._same_as_last(frame):
             # nothing new to perceive: the same detections again under the new stamp, no pipeline run
+            self.frames_processed += 1
             self.frames_repeated += 1
             self.pub_dets.publish(json_msg({"stamp": frame.stamp, "perception": self.backend.perception,
                                             "objects": self.last.current_objects()}))

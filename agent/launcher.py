@@ -104,7 +104,7 @@ class System:
         while not predicate():
             if self.bus.now() >= t_end or time.monotonic() >= w_end:
                 return bool(predicate())
-            time.sleep(0.005)
+            time.sleep(0.02)  # coarse: every wake-up takes the GIL from the bus thread
         return True
 
     def start(self) -> "System":

@@ -122,6 +122,10 @@ class Driving:
         back_ok = self.safety.obstacle_ahead(-0.1) is None
         tries = (self.cfg.search_recovery_tries if getattr(t.behaviour, "state_name", "") == "searching"
                  else self.cfg.subgoal_recovery_tries)
+        stuck_at = getattr(t, "sub_failed_at", None)
+        if stuck_at is not None and self.pose is not None and math.hypot(
+                self.pose[0] - stuck_at[0], self.pose[1] - stuck_at[1]) < 0.3:
+            tries = max(tries, 1)  # the last sub-goal failed right here too: the robot itself is stuck, recover
         if t.behaviour is not None and self.recovery.tries >= tries:
             # an exploration / route sub-goal is one of many: drop it (the behaviour blacklists it and picks
             # another) rather than spend three recoveries on it
@@ -165,6 +169,8 @@ class Driving:
         """A behaviour's goto sub-goal cannot be reached: tell the behaviour instead of failing the task."""
         t.sub, t.path, t.goal = None, None, None
         self.recovery.reset()
+        if self.pose is not None:
+            t.sub_failed_at = (self.pose[0], self.pose[1])
         if t.state == "recovering":
             t.state = t.behaviour.state_name
         v = self._view(t)

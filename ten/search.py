@@ -74,7 +74,8 @@ class SearchBehaviour:
         self.isom: InterestMap | None = None
         self.scans: list[tuple[float, float]] = []
         self.visited_hotspots: list[tuple[float, float]] = []
-        self.blocked: list[tuple[float, float]] = []
+        self.blocked: list[tuple[float, float]] = []  # sub-goals not to pick again: reached or unreachable
+        self.unreachable: list[tuple[float, float]] = []  # of those, the ones the robot could not get to
         self.need_scan = True
         self.current: tuple[str, float, float] | None = None  # (kind, x, y) of the sub-goal being driven to
         self.current_poi: tuple[float, float] | None = None  # the hotspot centroid behind a hotspot sub-goal
@@ -159,7 +160,9 @@ class SearchBehaviour:
             return Action("rotate", amount=2 * math.pi, message=self.message)
         nxt = self._select(v)
         if nxt is None:
-            return Action("fail", message=f"I searched the whole floor and did not find "
+            where = (f"all of the floor I could get to ({len(self.unreachable)} places I could not reach)"
+                     if self.unreachable else "the whole floor")
+            return Action("fail", message=f"I searched {where} and did not find "
                                           f"{describe_target(self.target, self.target_id)}")
         return self._goto(nxt)
 
@@ -172,6 +175,7 @@ class SearchBehaviour:
         self.current = None
         if not ok:
             self.blocked.append((x, y))
+            self.unreachable.append((x, y))
             if what == "hotspot":
                 self.visited_hotspots.append(poi)
             return

@@ -37,6 +37,7 @@ class Task:
     sub: str | None = None         # behaviour sub-step being executed: None | goto | primitive
     scan: Primitive | None = None  # goto: an in-place look-around the VLMNode asked for (unstable target)
     scanned: set = field(default_factory=set)  # object ids already looked around for in this task
+    sub_failed_at: tuple[float, float] | None = None  # where the last sub-goal of a behaviour was dropped
 
 
 def task_from_directive(d: dict, tid: str, objects: dict[str, dict], cfg: TenConfig) -> Task:

@@ -113,6 +113,8 @@ def run_episode_bench(args: argparse.Namespace) -> int:
         for w in work:
             progress(_worker(w))
     else:
+        # longest first (by time limit; suite order within one): no long episode left alone at the end
+        work.sort(key=lambda w: -float(w[0].get("time_limit") or 0.0))
         ctx = mp.get_context("spawn")
         with ctx.Pool(jobs) as pool:  # a worker keeps its worlds and compiled code: ~25 s saved per episode it reuses them for
             for r in pool.imap_unordered(_worker, work):

@@ -85,7 +85,7 @@ class Frontier:
     distance: float          # m, geodesic robot -> goal cell
     size: float              # m, cluster length (cells * resolution)
     interest: float = 0.0    # mean ISOM score (0..1) around the cluster
-    gain: float = 0.0        # m², unknown area within ``gain_radius`` of the centroid (what looking there may reveal)
+    gain: float = 0.0        # m², unknown area behind it within ``gain_radius`` (what looking there may reveal)
     room: float = 0.0        # +1 among objects of the room the target names, -1 among another room's, else 0
 
     def goal_xy(self, resolution: float, origin: tuple[float, float]) -> tuple[float, float]:
@@ -93,11 +93,25 @@ class Frontier:
         return origin[0] + (c + 0.5) * resolution, origin[1] + (r + 0.5) * resolution
 
 
-def _box_sums(mask: np.ndarray) -> np.ndarray:
-    """Integral image (H+1, W+1) of ``mask``: any axis-aligned box sum in four lookups."""
-    ii = np.zeros((mask.shape[0] + 1, mask.shape[1] + 1), np.int64)
-    ii[1:, 1:] = np.cumsum(np.cumsum(mask, axis=0, dtype=np.int64), axis=1)
-    return ii
+_CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)
+
+
+def _gain(unknown: np.ndarray, cells: np.ndarray, centre: tuple[int, int], k: int) -> int:
+    """Unknown cells in the (2k+1)² window around ``centre`` that connect (4-neighbours, through unknown
+    cells only) to the frontier ``cells``: what lies behind the frontier, not behind a wall beside it."""
+    H, W = unknown.shape
+    ra, rb = max(centre[0] - k, 0), min(centre[0] + k + 1, H)
+    ca, cb = max(centre[1] - k, 0), min(centre[1] + k + 1, W)
+    sub = unknown[ra:rb, ca:cb]
+    labels, n = ndimage.label(sub, structure=_CROSS)
+    if n == 0:
+        return 0
+    inside = (cells[:, 0] >= ra) & (cells[:, 0] < rb) & (cells[:, 1] >= ca) & (cells[:, 1] < cb)
+    seeds = np.zeros(sub.shape, bool)
+    seeds[cells[inside, 0] - ra, cells[inside, 1] - ca] = True
+    touching = np.unique(labels[ndimage.binary_dilation(seeds, structure=_CROSS) & sub])
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)
+    return int(sizes[touching[touching > 0]].sum())
 
 
 def find_frontiers(free: np.ndarray, unknown: np.ndarray, dist: np.ndarray, resolution: float,
@@ -105,9 +119,9 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, dist: np.ndarray, reso
                    blocked: list[tuple[float, float]] | None = None, blocked_radius: float = 0.6,
                    gain_radius: float = 1.5) -> list[Frontier]:
     """Frontier clusters with a reachable goal cell, nearest first; ``dist`` is :func:`geodesic` output.
-    Each carries its information gain: the unknown area in the (2 gain_radius)² square around its centroid."""
+    Each carries its information gain: the unknown area in the (2 gain_radius)² square around its centroid
+    that connects to it through unknown cells (a pocket behind furniture is small, a doorway is not)."""
     fm = frontier_mask(free, unknown)
-    ii = _box_sums(unknown)
     kg = max(1, int(round(gain_radius / resolution)))
     labels, n = ndimage.label(fm, structure=np.ones((3, 3), bool))
     if n == 0:
@@ -140,9 +154,7 @@ def find_frontiers(free: np.ndarray, unknown: np.ndarray, dist: np.ndarray, reso
         gx, gy = origin[0] + (g[1] + 0.5) * resolution, origin[1] + (g[0] + 0.5) * resolution
         if blocked and any(math.hypot(gx - bx, gy - by) < blocked_radius for bx, by in blocked):
             continue
-        ra, rb = max(int(round(cr)) - kg, 0), min(int(round(cr)) + kg + 1, H)
-        ca, cb = max(int(round(cc)) - kg, 0), min(int(round(cc)) + kg + 1, W)
-        gain = float(ii[rb, cb] - ii[ra, cb] - ii[rb, ca] + ii[ra, ca]) * resolution ** 2
+        gain = _gain(unknown, cells, (int(round(cr)), int(round(cc))), kg) * resolution ** 2
         out.append(Frontier(cells, (origin[0] + (cc + 0.5) * resolution, origin[1] + (cr + 0.5) * resolution),
                             g, float(dist[g]), size, gain=gain))
     out.sort(key=lambda f: f.distance)

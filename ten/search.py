@@ -160,8 +160,9 @@ class SearchBehaviour:
             return Action("rotate", amount=2 * math.pi, message=self.message)
         nxt = self._select(v)
         if nxt is None:
-            where = (f"all of the floor I could get to ({len(self.unreachable)} places I could not reach)"
-                     if self.unreachable else "the whole floor")
+            n = len(self.unreachable)
+            where = (f"all of the floor I could get to ({n} place{'s' if n > 1 else ''} I could not reach)"
+                     if n else "the whole floor")
             return Action("fail", message=f"I searched {where} and did not find "
                                           f"{describe_target(self.target, self.target_id)}")
         return self._goto(nxt)

@@ -186,3 +186,79 @@ def test_directives_become_search_and_route_tasks():
     assert task_from_directive({"intent": "route", "plan": "left"}, "c", {}, cfg).kind == "invalid"
     with pytest.raises(ValueError, match="interest, frontier"):
         SearchBehaviour({"category": "box"}, TenConfig(search_guidance="random"), 0.0)
+
+
+def test_a_named_room_decides_relevance_where_rooms_are_known():
+    """'the window in the storeroom': another room's objects (even windows) say nothing, the named room's
+    objects pull, unknown rooms fall back to the plain rules."""
+    target = {"category": "window", "relation": {"type": "in", "anchor": {"category": "storeroom"}}}
+    r = make_relevance("prior", target)
+    assert r.score({"label": "window", "room": "lab"}) == 0.0          # same kind, wrong room
+    assert r.score({"label": "shelf", "room": "lab"}) == 0.0
+    assert r.score({"label": "shelf", "room": "storeroom", "confidence": 1.0}) >= 0.4  # anything in the room
+    assert r.score({"label": "window", "room": "storeroom"}) == 1.0
+    assert r.score({"label": "window"}) == 1.0 and r.score({"label": "shelf"}) == 0.0  # room unknown
+    office = {"category": "plant", "relation": {"type": "in", "anchor": {"category": "office"}}}
+    assert is_match({"label": "plant", "room": "office_a"}, office)      # "the office" covers office a and b
+    assert not is_match({"label": "plant", "room": "kitchen"}, office)
+
+
+def two_openings_map() -> OccupancyMap:
+    """The 4 m room with a 1 m doorway east onto unknown space, and a small pocket west: a 0.6 m gap in
+    the west wall onto a 0.3 m deep unknown niche closed by a known wall behind it."""
+    m = room_map(opening=True)
+    H, W = m.shape
+    ys, xs = (np.arange(H) + 0.5) * RES + m.origin[1], (np.arange(W) + 0.5) * RES + m.origin[0]
+    X, Y = np.meshgrid(xs, ys)
+    gap = (X < -1.9) & (X > -2.2) & (np.abs(Y) < 0.3)
+    niche = (X <= -2.2) & (X > -2.5) & (np.abs(Y) < 0.3)
+    m.logodds[gap] = -3.0
+    m.logodds[niche] = 0.0
+    m.logodds[(X <= -2.5) & (X > -2.7) & (np.abs(Y) < 0.5)] = 3.0
+    m.logodds[(X <= -2.1) & (X > -2.7) & (np.abs(Y) >= 0.3) & (np.abs(Y) < 0.5)] = 3.0
+    return m
+
+
+def test_frontier_gain_prefers_a_doorway_to_a_pocket_even_when_farther():
+    cfg = TenConfig(search_guidance="frontier")
+    m = two_openings_map()
+    v = view(m, pose=(-1.2, 0.0, 0.0))          # much nearer the pocket (west) than the doorway (east)
+    free, unknown = v.free(), m.unknown()
+    start = v.robot_cell()
+    dist = geodesic(traversable(v.costmap.weights, unknown, start), start, RES)
+    fr = find_frontiers(free, unknown, dist, RES, m.origin, 0.3, 0.6, gain_radius=1.5)
+    west = [f for f in fr if f.centroid[0] < 0]
+    east = [f for f in fr if f.centroid[0] > 0]
+    assert west and east and west[0].distance < east[0].distance
+    assert east[0].gain > 3.0 > 0.75 > west[0].gain  # m² of unknown beyond each
+    b = SearchBehaviour({"category": "box"}, cfg, 0.0)
+    b.need_scan = False
+    a = b.tick(v)
+    assert a.kind == "goto" and a.goal.x > 1.0  # the doorway, not the nearer niche
+
+
+def test_frontiers_among_another_rooms_objects_rank_after_the_named_rooms():
+    """Interest guidance: of two doorways, the one beside objects of the named room wins over a nearer one
+    beside another room's objects; swap the rooms and the choice swaps."""
+    cfg = TenConfig(search_guidance="interest")
+    m = room_map(opening=True)
+    H, W = m.shape
+    ys, xs = (np.arange(H) + 0.5) * RES + m.origin[1], (np.arange(W) + 0.5) * RES + m.origin[0]
+    X, Y = np.meshgrid(xs, ys)
+    m.logodds[(X < -1.9) & (X > -2.2) & (np.abs(Y) < 0.5)] = -3.0  # a second doorway, west
+    target = {"category": "plant", "relation": {"type": "in", "anchor": {"category": "office a"}}}
+    pose = (-0.8, 0.0, 0.0)  # nearer the west doorway
+    for west_room, east_room, side in (("kitchen", "office_a", 1), ("office_a", "kitchen", -1)):
+        objects = {"desk_1": {"id": "desk_1", "label": "desk", "position": [-2.8, 0.0, 0.4], "room": west_room},
+                   "desk_2": {"id": "desk_2", "label": "desk", "position": [2.8, 0.0, 0.4], "room": east_room}}
+        b = SearchBehaviour(target, cfg, 0.0)
+        b.need_scan = False
+        b.on_detections([], cam_pose(*pose), K, 320, m.logodds < cfg.free_threshold, m.occupied(), RES, m.origin)
+        v = view(m, pose=pose, objects=objects)
+        assert sorted(b._room_marks(v)[:, 2].tolist()) == [-1.0, 1.0]
+        a = b.tick(v)
+        assert a.kind == "goto" and a.goal.x * side > 1.0, (west_room, a.goal)
+    plain = SearchBehaviour(target, TenConfig(search_guidance="frontier"), 0.0)  # the ablation ignores rooms
+    plain.need_scan = False
+    a = plain.tick(view(m, pose=pose, objects=objects))
+    assert a.kind == "goto" and a.goal.x < -1.0  # simply the nearer doorway

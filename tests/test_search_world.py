@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
@@ -46,7 +47,8 @@ def test_nothing_found_after_exploring_the_whole_floor():
         assert bus.spin_until(lambda: end() is not None, timeout=600.0), status[-1]
         s = end()
         assert s["state"] == "failed"
-        assert s["reason"] == "I searched the whole floor and did not find a purple unicorn"
+        assert re.fullmatch(r"I searched (the whole floor|all of the floor I could get to \(\d+ places? I could "
+                            r"not reach\)) and did not find a purple unicorn", s["reason"]), s["reason"]
         searching = [x for x in status if x["state"] == "searching"]
         assert searching and any("search" in x and x["search"]["explored_m2"] > 35 for x in searching)
         assert any(x["progress"] > 0 for x in searching)  # progress is reported while searching

@@ -55,6 +55,22 @@ def test_render_outputs_and_objects_in_view_at_start(fresh):
     assert np.all(depth[seg > 0] > 0)
 
 
+def test_a_frame_from_the_same_pose_is_reused_exactly_and_a_moved_one_is_not(fresh):
+    """The scene is static but for the robot: the same camera pose gives the same picture (not re-rendered),
+    as independent arrays; any other pose renders anew."""
+    x, y, yaw = fresh.scene.start
+    a = fresh.render()
+    b = fresh.render()
+    assert all(np.array_equal(p, q) for p, q in zip(a, b))
+    b[1][:] = -1.0  # a caller scribbling on its copy changes nothing for the next one
+    c = fresh.render()
+    assert np.array_equal(a[1], c[1])
+    turned = fresh.render((x, y, yaw + 0.5))
+    assert not np.array_equal(a[2], turned[2])
+    back = fresh.render((x, y, yaw))
+    assert all(np.array_equal(p, q) for p, q in zip(a, back))
+
+
 def test_colours_match_attributes(fresh):
     rgb, _, seg = fresh.render()
     sid = {o.id: o.seg_id for o in fresh.scene.objects}

@@ -108,6 +108,24 @@ def test_jumping_object_requests_a_scan():
     assert "jumped" in rig.out["scan"][0]["reason"]
 
 
+def test_an_identical_frame_resends_detections_without_rerunning_the_pipeline():
+    """A robot standing still: the same pose and pixels again are not perceived again (frames_repeated),
+    but detections still go out under the new stamp; a changed picture from the same pose is perceived."""
+    rig = Rig()
+    rig.frame(POSES[0])
+    runs = rig.node.pipeline.run
+    calls = []
+    rig.node.pipeline.run = lambda f: (calls.append(f.stamp), runs(f))[1]
+    rig.frame(POSES[0])
+    assert rig.node.frames_repeated == 1 and calls == []
+    assert rig.out["detections"][-1]["stamp"] == pytest.approx(rig.t)
+    assert rig.out["detections"][-1]["objects"] == rig.out["detections"][-2]["objects"]
+    moved = copy.deepcopy(rig.scene)
+    moved.objects[0]["position"][1] += 0.3
+    rig.frame(POSES[0], syn.frame_messages(moved, rig.t + 0.2, POSES[0], K, W, H, T_BC))
+    assert len(calls) == 1 and rig.node.frames_repeated == 1
+
+
 def test_removed_object_goes_stale():
     scene = syn.demo_scene()
     rig = Rig(VlmConfig(stale_after=2), scene=scene)

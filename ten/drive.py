@@ -198,7 +198,11 @@ class Driving:
         if dist < self.cfg.approach_dist:
             v, w, done = approach(pose, (g.x, g.y, g.yaw), self.cfg)
             if done:
-                self._finish("succeeded", "arrived")
+                if g.kind == "approach":
+                    self._finish("succeeded", f"I'm as close to {self._goal_desc(t)} as I could get: I found no "
+                                              f"spot with a clear view of it")
+                else:
+                    self._finish("succeeded", "arrived")
                 return 0.0, 0.0
         else:
             cm = self._ensure_costmap()

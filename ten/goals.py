@@ -23,7 +23,7 @@ class GoalPose:
     x: float
     y: float
     yaw: float
-    kind: str = "standoff"  # standoff | viewpoint | pose
+    kind: str = "standoff"  # standoff | viewpoint | approach (nearest reachable, no clear view) | pose
 
     def as_list(self) -> list[float]:
         return [round(self.x, 4), round(self.y, 4), round(self.yaw, 4)]
@@ -153,4 +153,11 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
             out.append(GoalPose(float(p[0]), float(p[1]), math.atan2(s[1] - p[1], s[0] - p[0]), "viewpoint"))
             if len(out) >= limit:
                 break
+    if not out and len(idx):
+        # last resort: no clear sight line on the map (an estimate still half-seen, hard against a wall):
+        # the reachable spot nearest the object, facing it; the caller says it is only as close as it got
+        i, j = idx[order[0]]
+        p = np.array([xs[i, j], ys[i, j]])
+        s = nearest_surface_point(c, half, yaw, p)
+        out.append(GoalPose(float(p[0]), float(p[1]), math.atan2(s[1] - p[1], s[0] - p[0]), "approach"))
     return out

@@ -1,7 +1,8 @@
 """Relevance of a detected object (one mask) to the search target: exact match high, related medium.
 
 When the target names a room and a detection's room is known, the room decides first:
-anything in another room scores 0, anything in the named room at least ``IN_ROOM``.
+anything in another room scores 0, anything in the named room at least ``IN_ROOM``; with no
+room named, anything in a room where the target usually is (``ROOM_PRIOR``) at least ``LIKELY_ROOM``.
 
 Backends (``TenConfig.relevance_backend``): ``prior`` — a small co-occurrence table
 ("a box is often on a table, desk, shelf or cart") with no model; ``minilm`` — the
@@ -37,10 +38,22 @@ CO_OCCURRENCE: dict[str, dict[str, float]] = {
     "fridge": {"counter": 0.6, "sink": 0.5, "table": 0.3},
     "whiteboard": {"table": 0.45, "chair": 0.4},
 }
+# where things usually are (common sense, as one would ask a language model): target -> room-name words
+ROOM_PRIOR: dict[str, tuple[str, ...]] = {
+    "fridge": ("kitchen", "lounge", "break"), "sink": ("kitchen", "bathroom", "lab"),
+    "counter": ("kitchen", "lounge"), "cup": ("kitchen", "lounge"), "bottle": ("kitchen", "lounge"),
+    "bed": ("bedroom",), "sofa": ("living", "lounge"), "tv": ("living", "lounge", "bedroom"),
+    "lamp": ("bedroom", "living"), "toilet": ("bathroom",), "desk": ("office", "study"),
+    "monitor": ("office", "study"), "laptop": ("office", "conference", "meeting", "study"),
+    "whiteboard": ("conference", "meeting", "office"), "book": ("office", "study", "library", "living"),
+    "shelf": ("storage", "store", "library"), "cart": ("storage", "store", "lab"), "box": ("storage", "store"),
+}
 EXACT = 1.0          # label and all attributes match, verified
 UNCERTAIN = 0.6      # label matches but perception is not sure
 OTHER_ATTR = 0.35    # same category, other colour/material: such things are kept together
 IN_ROOM = 0.4        # anything seen in the room the target names ("the window in the storeroom")
+LIKELY_ROOM = 0.25   # anything seen in a room where the target usually is (no room named)
+UNLIKELY_ROOM = -0.3  # room affinity of a room where the target is rarely (prior known, no room named)
 
 
 def canonical(label: str | None) -> str:
@@ -90,6 +103,23 @@ def in_target_room(obj: dict, target: dict) -> bool | None:
     return want <= _room_words(obj["room"])
 
 
+def room_affinity(obj: dict, target: dict) -> float:
+    """How much ``obj``'s room says about where the target is: +1 the room it names, -1 another room;
+    with no room named and a prior for the target (``ROOM_PRIOR``): +0.5 a room where such a target
+    usually is, ``UNLIKELY_ROOM`` any other; else 0."""
+    named = in_target_room(obj, target)
+    if named is not None:
+        return 1.0 if named else -1.0
+    rel = target.get("relation") or {}
+    if rel.get("type") == "in" or not obj.get("room"):
+        return 0.0
+    words = " ".join(sorted(_room_words(obj["room"])))
+    likely = ROOM_PRIOR.get(canonical(target.get("category")), ())
+    if not likely:
+        return 0.0
+    return 0.5 if any(w in words for w in likely) else UNLIKELY_ROOM
+
+
 class Relevance:
     """Scores detections against one target; ``similarity`` is an optional label-label similarity."""
 
@@ -103,8 +133,8 @@ class Relevance:
         label = canonical(det.get("label") or det.get("category"))
         if not label or not self.category:
             return 0.0
-        room = in_target_room(det, self.target)
-        if room is False:
+        room = room_affinity(det, self.target)
+        if room <= -1.0:
             return 0.0  # seen in another room than the one named: nothing there is worth a look
         if label_matches(label, self.category):
             if is_match(det, self.target):
@@ -116,8 +146,10 @@ class Relevance:
             prior = max(0.0, min(0.5, (sim - 0.3) / 0.6 * 0.5))  # MiniLM cosine 0.3..0.9 -> 0..0.5
         conf = det.get("confidence")
         conf = 1.0 if conf is None else max(0.0, min(1.0, float(conf)))
-        if room:  # anything seen in the named room says: the target is somewhere around here
-            prior = max(prior, IN_ROOM)
+        if room > 0:  # anything seen in the named (or a likely) room says: the target may be around here
+            prior = max(prior, IN_ROOM if room >= 1.0 else LIKELY_ROOM)
+        elif room < 0:  # a room where such things rarely are: its related objects say less
+            prior *= 0.5
         return prior * (0.5 + 0.5 * conf)
 
 

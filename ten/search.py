@@ -5,7 +5,8 @@ hotspot of the interest map first (``search_guidance="interest"``), else the
 frontier with the lowest cost: geodesic distance, minus ``frontier_gain_weight`` x
 the unknown area it opens onto (both modes; pockets behind furniture come last),
 minus ``interest_gain`` x its interest and ``room_weight`` when it lies among objects
-of the room the target names (plus it among another room's; interest mode only);
+of the room the target names (half that in a room where such things usually are; plus
+it among another named room's; interest mode only);
 drive there; repeat. Ends when an
 object on /vlm/objects verifies as the target (the node then drives to it), when
 no reachable frontier is left, or at ``search_time_limit``.
@@ -21,7 +22,7 @@ from ten.config import TenConfig
 from ten.frontiers import Frontier, find_frontiers, geodesic, traversable
 from ten.goals import GoalPose
 from ten.isom import Hotspot, InterestMap, MaskEvidence
-from ten.relevance import in_target_room, is_match, make_relevance
+from ten.relevance import is_match, make_relevance, room_affinity
 
 GUIDANCE = ("interest", "frontier")
 
@@ -48,9 +49,9 @@ def _known_window(unknown: np.ndarray, cell: tuple[int, int], margin: int) -> tu
 
 
 def _room_term(xy: tuple[float, float], rooms: np.ndarray, radius: float) -> float:
-    """+1 when the remembered object nearest ``xy`` (within ``radius``) is in the named room, -1 when it is in
-    another, 0 when none is near or no room was named: a frontier inside a room seen to be the wrong one
-    only shows more of that room."""
+    """The room affinity (+1 named room, -1 another, +0.5 a likely one) of the remembered object nearest ``xy``
+    within ``radius``, 0 when none is near: a frontier inside a room seen to be the wrong one only shows
+    more of that room."""
     if not len(rooms):
         return 0.0
     d = np.hypot(rooms[:, 0] - xy[0], rooms[:, 1] - xy[1])
@@ -257,13 +258,14 @@ class SearchBehaviour:
         return ("frontier", x, y, yaw, (x, y))
 
     def _room_marks(self, v: View) -> np.ndarray:
-        """(n, 3) rows x, y, +1 / -1 for remembered objects known to be in / not in the room the target names."""
+        """(n, 3) rows x, y, affinity for remembered objects whose room tells where the target is: +1 in the
+        room the target names, -1 in another, +0.5 in a room where such a target usually is, -0.3 in one where it rarely is."""
         rows = []
         for o in v.objects.values():
-            inside = in_target_room(o, self.target) if isinstance(o, dict) else None
-            p = o.get("position") if inside is not None else None
+            a = room_affinity(o, self.target) if isinstance(o, dict) else 0.0
+            p = o.get("position") if a else None
             if isinstance(p, (list, tuple)) and len(p) >= 2:
-                rows.append((float(p[0]), float(p[1]), 1.0 if inside else -1.0))
+                rows.append((float(p[0]), float(p[1]), a))
         return np.array(rows, float).reshape(-1, 3)
 
     def _hotspots(self, dist: np.ndarray, cm) -> list[tuple[Hotspot, tuple[int, int]]]:

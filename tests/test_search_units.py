@@ -262,3 +262,17 @@ def test_frontiers_among_another_rooms_objects_rank_after_the_named_rooms():
     plain.need_scan = False
     a = plain.tick(view(m, pose=pose, objects=objects))
     assert a.kind == "goto" and a.goal.x < -1.0  # simply the nearer doorway
+
+
+def test_with_no_room_named_a_room_where_the_target_usually_is_pulls_a_little():
+    r = make_relevance("prior", {"category": "fridge"})
+    assert r.score({"label": "sofa", "room": "lounge", "confidence": 1.0}) >= 0.25   # fridges are in lounges
+    assert r.score({"label": "sofa", "room": "bedroom"}) == 0.0                     # no cue
+    assert 0 < r.score({"label": "counter", "room": "bedroom"}) < r.score({"label": "counter", "room": "kitchen"})
+    assert r.score({"label": "fridge", "room": "bedroom"}) == 1.0                   # it is where it is
+    from ten.relevance import room_affinity
+    assert room_affinity({"room": "storage_room_1"}, {"category": "box"}) == 0.5
+    assert room_affinity({"room": "kitchen"}, {"category": "box"}) < 0     # rarely there: a little away
+    assert room_affinity({"room": "kitchen"}, {"category": "plant"}) == 0.0  # no prior for plants
+    named = {"category": "box", "relation": {"type": "in", "anchor": {"category": "kitchen"}}}
+    assert room_affinity({"room": "storage_room_1"}, named) == -1.0  # a named room overrides the prior

@@ -159,7 +159,7 @@ def test_teb_band_respects_time_and_kinematics():
 
 def test_object_on_furniture_is_seen_over_it_but_a_floor_object_behind_a_wall_is_not():
     """A monitor on a desk whose edges the lidar maps: viewpoints exist (the camera sees over the desk);
-    the same footprint on the floor behind that enclosure has none."""
+    the same footprint on the floor behind that enclosure has none (only the nearest reachable spot)."""
     occ = _room(100, 100)
     rr, cc = np.mgrid[:100, :100]
     xs, ys = (cc + 0.5) * 0.05, (rr + 0.5) * 0.05
@@ -173,7 +173,9 @@ def test_object_on_furniture_is_seen_over_it_but_a_floor_object_behind_a_wall_is
     reach = np.isfinite(geodesic(np.isfinite(cm.weights), cm.world_to_cell(0.5, 2.5), 0.05))
     got = object_goal_candidates(monitor, cm, (0.5, 2.5), CFG, reachable=reach)
     assert got and all(cm.is_free(g.x, g.y) and reach[cm.world_to_cell(g.x, g.y)] for g in got)
-    assert object_goal_candidates(box, cm, (0.5, 2.5), CFG, reachable=reach) == []
+    hidden = object_goal_candidates(box, cm, (0.5, 2.5), CFG, reachable=reach)
+    assert [g.kind for g in hidden] == ["approach"]  # no view of it: only the nearest spot, marked as such
+    assert reach[cm.world_to_cell(hidden[0].x, hidden[0].y)]
 
 
 def test_goal_pose_standoff_facing_and_fallback():
@@ -201,6 +203,12 @@ def test_goal_pose_standoff_facing_and_fallback():
     assert not any(cm2.is_free(c.x, c.y) for c in standoff_candidates(obj, standoff))
     fb = object_goal_candidates(obj, cm2, (0.5, 2.5), CFG)
     assert fb and fb[0].kind == "viewpoint" and cm2.is_free(fb[0].x, fb[0].y)
+    # close the gap too: no spot sees it, so the last resort is the nearest free spot, marked as such
+    ring[(d > 0.2) & (d < 0.3)] = True
+    cm3 = build_costmap(occ | ring, 0.05, (0.0, 0.0), CFG)
+    last = object_goal_candidates(obj, cm3, (0.5, 2.5), CFG)
+    assert len(last) == 1 and last[0].kind == "approach" and cm3.is_free(last[0].x, last[0].y)
+    assert min(math.hypot(last[0].x - c.x, last[0].y - c.y) for c in fb) < 0.5  # about where the view was
     with pytest.raises(ValueError):
         object_goal_candidates({"id": "x"}, cm, (0, 0), CFG)
 

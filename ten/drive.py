@@ -122,9 +122,8 @@ class Driving:
         back_ok = self.safety.obstacle_ahead(-0.1) is None
         tries = (self.cfg.search_recovery_tries if getattr(t.behaviour, "state_name", "") == "searching"
                  else self.cfg.subgoal_recovery_tries)
-        stuck_at = getattr(t, "sub_failed_at", None)
-        if stuck_at is not None and self.pose is not None and math.hypot(
-                self.pose[0] - stuck_at[0], self.pose[1] - stuck_at[1]) < 0.3:
+        stuck_at = t.sub_failed_at
+        if stuck_at is not None and self.pose is not None and math.dist(self.pose[:2], stuck_at) < 0.3:
             tries = max(tries, 1)  # the last sub-goal failed right here too: the robot itself is stuck, recover
         if t.behaviour is not None and self.recovery.tries >= tries:
             # an exploration / route sub-goal is one of many: drop it (the behaviour blacklists it and picks

@@ -76,7 +76,7 @@ class SearchBehaviour:
         self.scans: list[tuple[float, float]] = []
         self.visited_hotspots: list[tuple[float, float]] = []
         self.blocked: list[tuple[float, float]] = []  # sub-goals not to pick again: reached or unreachable
-        self.unreachable: list[tuple[float, float]] = []  # of those, the ones the robot could not get to
+        self.n_unreachable = 0  # of those, how many the robot could not get to
         self.need_scan = True
         self.current: tuple[str, float, float] | None = None  # (kind, x, y) of the sub-goal being driven to
         self.current_poi: tuple[float, float] | None = None  # the hotspot centroid behind a hotspot sub-goal
@@ -161,7 +161,7 @@ class SearchBehaviour:
             return Action("rotate", amount=2 * math.pi, message=self.message)
         nxt = self._select(v)
         if nxt is None:
-            n = len(self.unreachable)
+            n = self.n_unreachable
             where = (f"all of the floor I could get to ({n} place{'s' if n > 1 else ''} I could not reach)"
                      if n else "the whole floor")
             return Action("fail", message=f"I searched {where} and did not find "
@@ -177,7 +177,7 @@ class SearchBehaviour:
         self.current = None
         if not ok:
             self.blocked.append((x, y))
-            self.unreachable.append((x, y))
+            self.n_unreachable += 1
             if what == "hotspot":
                 self.visited_hotspots.append(poi)
             return

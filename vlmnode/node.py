@@ -148,13 +148,16 @@ class VLMNode(Node):
         return (np.array_equal(frame.depth, last.depth) and np.array_equal(frame.rgb, last.rgb)
                 and (frame.seg is None) == (last.seg is None) and (frame.seg is None or np.array_equal(frame.seg, last.seg)))
 
+    def _publish_detections(self, t: float, res: FrameResult) -> None:
+        self.pub_dets.publish(json_msg({"stamp": t, "perception": self.backend.perception,
+                                        "objects": res.current_objects()}))
+
     def _process(self, frame: Frame) -> None:
         if self._same_as_last(frame):
             # nothing new to perceive: the same detections again under the new stamp, no pipeline run
             self.frames_processed += 1
             self.frames_repeated += 1
-            self.pub_dets.publish(json_msg({"stamp": frame.stamp, "perception": self.backend.perception,
-                                            "objects": self.last.current_objects()}))
+            self._publish_detections(frame.stamp, self.last)
             return
         try:
             res = self.pipeline.run(frame)
@@ -172,8 +175,7 @@ class VLMNode(Node):
             self.last_robot = (float(c[0, 3]), float(c[1, 3]), math.atan2(c[1, 2], c[0, 2]))
         hdr = stamp(frame.stamp, CAMERA_FRAME)
         self.pub_objects.publish(json_msg(self.memory.to_json()))
-        self.pub_dets.publish(json_msg({"stamp": frame.stamp, "perception": self.backend.perception,
-                                        "objects": res.current_objects()}))
+        self._publish_detections(frame.stamp, res)
         # drawn on demand (describe) or at `annotate_period` for the page, not for every frame
         if frame.stamp - self._last_annot_t >= self.cfg.annotate_period and self.pub_annot.has_subscribers():
             self._last_annot_t = frame.stamp

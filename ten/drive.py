@@ -32,7 +32,7 @@ class Driving:
 
     def _reachable(self, cm: Costmap, pose) -> np.ndarray | None:
         """Cells the robot can drive to from its pose on the current costmap (None off the map)."""
-        from ten.frontiers import geodesic
+        from ten.frontiers import reachable
         start = cm.world_to_cell(pose[0], pose[1])
         if not cm.inside(*start):
             return None
@@ -41,7 +41,7 @@ class Driving:
         k = int(math.ceil((self.cfg.robot_radius + 0.1) / cm.resolution))  # as _plan: escape the inflation
         sl = (slice(max(r0 - k, 0), r0 + k + 1), slice(max(c0 - k, 0), c0 + k + 1))
         passable[sl] |= cm.dist[sl] > 0
-        return np.isfinite(geodesic(passable, start, cm.resolution))
+        return reachable(passable, start)
 
     def _goal_desc(self, t: Task) -> str:
         if t.target_id:

@@ -58,6 +58,22 @@ def geodesic(passable: np.ndarray, start: tuple[int, int], resolution: float, ma
     return _dijkstra(p, r, c, float(resolution), float(max_dist))
 
 
+def reachable(passable: np.ndarray, start: tuple[int, int]) -> np.ndarray:
+    """Cells connected to ``start`` through ``passable`` cells: exactly the finite cells of `geodesic`.
+
+    A diagonal step needs both orthogonal neighbours passable, so 8-connected moves reach
+    the same set as 4-connected ones: one component label (~100x cheaper than Dijkstra).
+    """
+    p = np.asarray(passable, dtype=np.bool_)
+    r, c = int(start[0]), int(start[1])
+    if not (0 <= r < p.shape[0] and 0 <= c < p.shape[1]):
+        raise ValueError(f"start cell {start} is outside the grid {p.shape}")
+    p = p.copy()
+    p[r, c] = True
+    labels, _ = ndimage.label(p)
+    return labels == labels[r, c]
+
+
 def traversable(weights: np.ndarray, unknown: np.ndarray, start: tuple[int, int], free_radius: int = 6) -> np.ndarray:
     """Cells the robot may cross while exploring: finite weight and known, plus a small disc around it."""
     ok = np.isfinite(weights) & ~unknown

@@ -9,7 +9,7 @@ import pytest
 from ten.behaviour import View
 from ten.config import TenConfig
 from ten.costmap import build_costmap
-from ten.frontiers import find_frontiers, frontier_mask, geodesic, traversable
+from ten.frontiers import find_frontiers, frontier_mask, geodesic, reachable, traversable
 from ten.isom import InterestMap, MaskEvidence
 from ten.mapping import OccupancyMap
 from ten.relevance import Relevance, is_match, make_relevance
@@ -77,6 +77,20 @@ def test_geodesic_goes_around_a_wall():
     assert d[55, 40] > straight + 2.0  # must go round through row < 10
     p[:, 30] = False
     assert not np.isfinite(geodesic(p, (55, 20), 0.05)[55, 40])
+
+
+def test_reachable_is_exactly_the_finite_set_of_geodesic():
+    """The component label must match Dijkstra's reach: no corner cutting between diagonal walls."""
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        p = rng.random((60, 80)) < 0.6
+        assert np.array_equal(reachable(p, (30, 40)), np.isfinite(geodesic(p, (30, 40), 0.05)))
+    p = np.zeros((5, 5), bool)
+    p[1, 1] = p[2, 2] = True  # touching only at a corner
+    r = reachable(p, (1, 1))
+    assert r[1, 1] and not r[2, 2]
+    with pytest.raises(ValueError):
+        reachable(p, (9, 9))
 
 
 def test_isom_projects_a_mask_through_k_with_visibility_and_edge_weights():

@@ -22,6 +22,14 @@ class Costmap:
     dist: np.ndarray         # float32 (H, W), signed m to the nearest occupied cell (< 0 inside)
     resolution: float        # m/cell
     origin: tuple[float, float]  # m, map (x, y) of the corner of cell (0, 0)
+    unknown: np.ndarray | None = None  # bool (H, W), cells never seen (None = not tracked)
+
+    def is_unknown(self, x: float, y: float) -> bool:
+        """True when (x, y) was never observed (False when unknown space is not tracked)."""
+        if self.unknown is None:
+            return False
+        r, c = self.world_to_cell(x, y)
+        return self.inside(r, c) and bool(self.unknown[r, c])
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -135,13 +143,13 @@ class CostmapBuilder:
             self._occ, self._unk = occ.copy(), None if unk is None else unk.copy()
             self._w, self._dist = inflate(occ, resolution, self.cfg, unk)
             self.stats["full"] += 1
-            return Costmap(self._w, self._dist, float(resolution), (float(origin[0]), float(origin[1])))
+            return Costmap(self._w, self._dist, float(resolution), (float(origin[0]), float(origin[1])), self._unk)
         pad = int(np.ceil(DIST_CAP / resolution)) + 1
         occ_win = _bbox(occ != self._occ, pad)
         unk_win = None if unk is None else _bbox(unk != self._unk, 0)
         if occ_win is None and unk_win is None:
             self.stats["unchanged"] += 1
-            return Costmap(self._w, self._dist, float(resolution), (float(origin[0]), float(origin[1])))
+            return Costmap(self._w, self._dist, float(resolution), (float(origin[0]), float(origin[1])), self._unk)
         dist, w = self._dist.copy(), self._w.copy()  # earlier Costmaps stay valid for whoever holds them
         if occ_win is not None:
             src = _grow(occ_win, pad, occ.shape)
@@ -152,11 +160,12 @@ class CostmapBuilder:
         w[win] = weights_from(dist[win], self.cfg, None if unk is None else unk[win])
         self._occ, self._unk, self._dist, self._w = occ.copy(), None if unk is None else unk.copy(), dist, w
         self.stats["incremental"] += 1
-        return Costmap(w, dist, float(resolution), (float(origin[0]), float(origin[1])))
+        return Costmap(w, dist, float(resolution), (float(origin[0]), float(origin[1])), self._unk)
 
 
 def build_costmap(occupied: np.ndarray, resolution: float, origin: tuple[float, float],
                   cfg: TenConfig, unknown: np.ndarray | None = None) -> Costmap:
     """A Costmap from an occupancy mask (True = obstacle) and optional unknown mask."""
     w, dist = inflate(occupied, resolution, cfg, unknown)
-    return Costmap(w, dist, float(resolution), (float(origin[0]), float(origin[1])))
+    unk = None if unknown is None else np.asarray(unknown, bool)
+    return Costmap(w, dist, float(resolution), (float(origin[0]), float(origin[1])), unk)

@@ -14,6 +14,11 @@ from ten.smoothing import path_length, smooth_path
 from ten.status import remaining_length
 from ten.tasks import Task
 
+GOAL_MOVED = 0.3  # m, a re-plan that moves the goal this far restarts the progress watch
+TRIED_RADIUS = 0.5  # m, after a blocked try the next viewing pose is sought at least this far from it
+GOAL_KEEP = 0.10  # m, a fresh candidate this near the current goal pose keeps the current one
+SETTLE_DIST = 0.10  # m, this near the goal pose a move the safety stop forbids ends in turning to the goal heading
+
 
 class Driving:
     """Mixin of the TaskExecutionNode: plan to ``task.goal`` (or an object's viewing poses) and follow the path."""
@@ -63,8 +68,20 @@ class Driving:
                 self._finish("failed", f"object {t.target_id!r} is no longer known")
                 return
             try:
-                t.candidates = object_goal_candidates(obj, cm, pose, self.cfg,
-                                                      reachable=self._reachable(cm, pose))
+                others = [o for oid, o in self.objects.items() if oid != t.target_id]
+                cands = object_goal_candidates(obj, cm, pose, self.cfg, limit=40,
+                                               reachable=self._reachable(cm, pose), others=others)
+                tried = [(x, y) for tid, x, y in t.tried_goals if tid == t.target_id]
+                fresh = [g for g in cands if all(math.hypot(g.x - x, g.y - y) >= TRIED_RADIUS for x, y in tried)]
+                cands = fresh or cands  # a spot that stayed blocked is tried again only when nothing else is left
+                prev = t.goal
+                if prev is not None and prev.kind in ("standoff", "viewpoint") and fresh:
+                    # keep the pose already driven to while it is still a candidate: re-ranking from each new
+                    # robot position would make the goal dither between equally good spots
+                    same = [g for g in cands[:5] if g.kind == prev.kind and math.hypot(g.x - prev.x, g.y - prev.y) < GOAL_KEEP]
+                    if same:
+                        cands = [prev] + [g for g in cands if g not in same]
+                t.candidates = cands[:5]
             except ValueError as e:
                 self._finish("failed", str(e))
                 return
@@ -99,6 +116,8 @@ class Driving:
             cap = self.cfg.max_expansions or w.size
             res = astar_result(w, start, gc, max_expansions=cap)
             if res.path is not None:
+                if t.goal is None or math.hypot(g.x - t.goal.x, g.y - t.goal.y) > GOAL_MOVED:
+                    self.monitor.reset(self.now())  # a new viewing pose: progress is measured to it afresh
                 t.goal = g
                 t.path = smooth_path(cm, res.path, use_shortcut=self.cfg.shortcut)
                 t.path[-1] = (g.x, g.y)
@@ -125,6 +144,13 @@ class Driving:
         stuck_at = t.sub_failed_at
         if stuck_at is not None and self.pose is not None and math.dist(self.pose[:2], stuck_at) < 0.3:
             tries = max(tries, 1)  # the last sub-goal failed right here too: the robot itself is stuck, recover
+        near = self._near_target(t) if t.behaviour is None else None
+        if near is not None:  # blocked on the last stretch, already beside the object: that is arriving
+            self._finish("succeeded", f"I'm at {self._goal_desc(t)}, {near:.2f} m from it: as close as I could "
+                                      f"get (the last stretch stayed {cause})")
+            return
+        if t.behaviour is None and t.target_id and t.goal is not None and t.goal.kind in ("standoff", "viewpoint"):
+            t.tried_goals.append((t.target_id, t.goal.x, t.goal.y))  # the re-plan after recovery looks elsewhere
         if t.behaviour is not None and self.recovery.tries >= tries:
             # an exploration / route sub-goal is one of many: drop it (the behaviour blacklists it and picks
             # another) rather than spend three recoveries on it
@@ -133,11 +159,6 @@ class Driving:
         if not self.recovery.start(cause, back_ok):
             if t.behaviour is not None:
                 self._sub_failed(t, cause)
-                return
-            near = self._near_target(t)
-            if near is not None:  # blocked on the last stretch, already beside the object: that is arriving
-                self._finish("succeeded", f"I'm at {self._goal_desc(t)}, {near:.2f} m from it: as close as I could "
-                                          f"get (the last stretch stayed {cause})")
                 return
             self._finish("failed", self.recovery.give_up_reason(self._goal_desc(t)) + f" [{cause}]")
             return
@@ -182,7 +203,8 @@ class Driving:
             if now - self._last_plan_t > 0.5:
                 self._plan()
             return 0.0, 0.0
-        if now - self._last_plan_t >= self.cfg.replan_period:
+        near_goal = t.goal is not None and math.hypot(t.goal.x - self.pose[0], t.goal.y - self.pose[1]) < self.cfg.approach_dist
+        if now - self._last_plan_t >= self.cfg.replan_period and not near_goal:
             self._plan()
             if self.task is not t or t.path is None or t.state not in ("navigating", "searching"):
                 return 0.0, 0.0
@@ -196,6 +218,9 @@ class Driving:
             return 0.0, 0.0
         if dist < self.cfg.approach_dist:
             v, w, done = approach(pose, (g.x, g.y, g.yaw), self.cfg)
+            if not done and dist < SETTLE_DIST and v != 0.0 and self.safety.obstacle_ahead(v) is not None:
+                # the last centimetres run into the safety margin: settle the heading where the robot is
+                v, w, done = approach(pose, (pose[0], pose[1], g.yaw), self.cfg)
             if done:
                 if g.kind == "approach":
                     self._finish("succeeded", f"I'm as close to {self._goal_desc(t)} as I could get: I found no "

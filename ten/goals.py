@@ -2,9 +2,12 @@
 
 Candidates lie on the object's footprint rectangle grown by the standoff; each
 faces the nearest surface point (thesis Eq. 3.6: heading toward the object
-surface). Free candidates are ranked by distance from the robot. When none is
-free, the nearest free pose (within ``goal_search_radius`` of the surface) with
-a clear line of sight to the object is used instead.
+surface). Free candidates are ranked by distance from the robot, never-seen
+cells after seen ones; none may lie inside another known floor-standing object
+(the lidar maps only a desk's front edge, so the cells under a box on a bench look
+unknown, hence optimistically free). When none is free, the nearest free pose
+(within ``goal_search_radius`` of the surface) with a clear line of sight to the
+object is used instead.
 """
 from __future__ import annotations
 
@@ -91,17 +94,58 @@ def _line_of_sight(cm: Costmap, a: np.ndarray, b: np.ndarray, ignore: np.ndarray
 
 
 ELEVATED_Z = 0.35  # m, an object whose bottom is higher than this sits on something (lidar at 0.17 m)
+PASSABLE = frozenset({"door", "doorway", "rug", "carpet", "mat"})  # objects a robot drives over or through
+UNKNOWN_PENALTY = 1.0  # m, a candidate on never-seen cells ranks as if this much farther
+VIEW_UNKNOWN_PENALTY = 0.2  # m of surface distance, the same for fallback viewpoints (ranked by nearness)
+CLEARANCE_SLACK = 0.02  # m beyond the safety stop's reach: poses closer to an obstacle only when no other exists
+
+
+def _standing(obj: dict) -> bool:
+    """True for an object that stands on the floor and blocks the robot (not a door, not on a shelf)."""
+    if str(obj.get("label") or obj.get("category") or "").lower() in PASSABLE or obj.get("stale"):
+        return False
+    pos, size = obj.get("position") or [], obj.get("size") or []
+    if len(pos) < 2 or len(size) < 2:
+        return False
+    bottom = float(pos[2]) - float(size[2]) / 2 if len(pos) > 2 and len(size) > 2 else 0.0
+    return bottom <= ELEVATED_Z
+
+
+def _blocker_mask(others: list[dict], xs: np.ndarray, ys: np.ndarray, grow: float,
+                  robot: np.ndarray) -> np.ndarray:
+    """Points (xs, ys) inside another floor-standing object's footprint grown by ``grow``.
+
+    An estimate that contains the robot itself is wrong (the robot stands there) and is skipped.
+    """
+    blocked = np.zeros(np.shape(xs), bool)
+    for o in others:
+        if not _standing(o):
+            continue
+        try:
+            c, half, yaw = footprint(o)
+        except ValueError:
+            continue
+        R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
+        if np.all(np.abs(R.T @ (robot - c)) <= half + grow):
+            continue
+        q = np.stack([np.asarray(xs) - c[0], np.asarray(ys) - c[1]], -1) @ R
+        blocked |= np.all(np.abs(q) <= half + grow, axis=-1)
+    return blocked
 
 
 def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, limit: int = 5,
-                           reachable: np.ndarray | None = None) -> list[GoalPose]:
+                           reachable: np.ndarray | None = None,
+                           others: list[dict] | None = None) -> list[GoalPose]:
     """Ranked goal poses for an object (best first); empty when nothing reachable-looking exists.
 
     ``reachable`` (H, W bool), when given, keeps only poses the robot can drive to from
-    where it is (a desk against a wall has free but enclosed spots behind it).
+    where it is (a desk against a wall has free but enclosed spots behind it). ``others``:
+    the other known objects; no pose lies inside a floor-standing one (the bench under a box).
     """
     standoff = cfg.robot_radius + cfg.standoff_margin
     robot = np.asarray(robot_xy[:2], np.float64)
+
+    clear = cfg.robot_radius + cfg.stop_margin + CLEARANCE_SLACK
 
     def ok_cell(x: float, y: float) -> bool:
         if not cm.is_free(x, y):
@@ -111,9 +155,17 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
         r, c = cm.world_to_cell(x, y)
         return bool(cm.inside(r, c) and reachable[r, c])
 
+    others = others or []
+    grow = cfg.robot_radius
     cands = [g for g in standoff_candidates(obj, standoff) if ok_cell(g.x, g.y)]
+    if cands and others:
+        inside = _blocker_mask(others, np.array([g.x for g in cands]), np.array([g.y for g in cands]), grow, robot)
+        cands = [g for g, b in zip(cands, inside) if not b]
     if cands:
-        cands.sort(key=lambda g: math.hypot(g.x - robot[0], g.y - robot[1]))
+        roomy = [g for g in cands if cm.distance_at(g.x, g.y) >= clear]
+        cands = roomy or cands  # a pose the safety stop lets the robot drive into, when there is one
+        cands.sort(key=lambda g: math.hypot(g.x - robot[0], g.y - robot[1])
+                   + (UNKNOWN_PENALTY if cm.is_unknown(g.x, g.y) else 0.0))
         return cands[:limit]
     # fallback: the nearest free pose that sees the object
     c, half, yaw = footprint(obj)
@@ -129,17 +181,24 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     free = np.isfinite(cm.weights[r0:r1 + 1, c0:c1 + 1])
     if reachable is not None:
         free &= reachable[r0:r1 + 1, c0:c1 + 1]
+    if others:
+        free &= ~_blocker_mask(others, xs, ys, grow, robot)
     R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     q = np.stack([xs - c[0], ys - c[1]], -1) @ R  # object frame
     dq = np.maximum(np.abs(q) - half, 0.0)
     dsurf = np.hypot(dq[..., 0], dq[..., 1])
     ok = free & (dsurf >= standoff - 1e-6) & (dsurf <= standoff + cfg.goal_search_radius)
+    roomy = ok & (cm.dist[r0:r1 + 1, c0:c1 + 1] >= clear)
+    if roomy.any():
+        ok = roomy  # spots the safety stop lets the robot drive into, when there are any
     ignore = np.zeros(cm.shape, bool)  # the object's own cells do not block the view
     grow = half + 2 * cm.resolution
     qa = np.stack([xs - c[0], ys - c[1]], -1) @ R
     ignore[r0:r1 + 1, c0:c1 + 1] = np.all(np.abs(qa) <= grow, axis=-1)
     idx = np.argwhere(ok)
-    order = np.argsort(dsurf[ok] + 0.1 * np.hypot(xs[ok] - robot[0], ys[ok] - robot[1]))
+    unseen = cm.unknown[r0:r1 + 1, c0:c1 + 1][ok] if cm.unknown is not None else np.zeros(len(idx), bool)
+    # nearness to the object first (a viewpoint counts only within 1 m of it); a never-seen spot costs a little
+    order = np.argsort(dsurf[ok] + 0.1 * np.hypot(xs[ok] - robot[0], ys[ok] - robot[1]) + VIEW_UNKNOWN_PENALTY * unseen)
     # something standing on furniture (a monitor on a desk) is seen over what the lidar maps around it:
     # the 2-D sight line through the desk's legs does not hide it from the camera
     pos, size = obj.get("position") or [0, 0, 0], obj.get("size") or [0, 0, 0]

@@ -330,6 +330,8 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
             t.goal, t.path, t.primitive, t.initial_len = None, None, None, 0.0
             o = self.objects.get(act.target_id, {})
             self._set_state("planning", f"found the {o.get('label') or act.target_id}; going there")
+            self.monitor.reset(now)  # progress toward the object starts now, not with the search
+            self.recovery.reset()
             self._plan()
             return True
         if act.kind == "wait":

@@ -94,11 +94,13 @@ def approach(pose, goal, cfg: TenConfig) -> tuple[float, float, bool]:
     dx, dy = gx - x, gy - y
     dist = math.hypot(dx, dy)
     xy_tol = cfg.xy_tolerance * 0.5
-    if dist > xy_tol:
-        bearing = wrap(math.atan2(dy, dx) - th)
-        backwards = abs(bearing) > math.pi / 2 and dist < 0.10
-        if backwards:
-            bearing = wrap(bearing + math.pi)
+    bearing = wrap(math.atan2(dy, dx) - th)
+    backwards = abs(bearing) > math.pi / 2 and dist < 0.10
+    if backwards:
+        bearing = wrap(bearing + math.pi)
+    # inside the tolerance a point off to the side is not worth turning for (its bearing swings wildly
+    # this close): only creep when it lies ahead, else settle the heading
+    if dist > xy_tol and not (dist <= cfg.xy_tolerance and abs(bearing) > 0.35):
         if abs(bearing) > 0.35:
             return 0.0, max(-1.2, min(1.2, 2.5 * bearing)), False
         v = min(cfg.max_vel, max(0.02, 0.8 * dist)) * math.cos(bearing)

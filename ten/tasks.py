@@ -38,6 +38,7 @@ class Task:
     scan: Primitive | None = None  # goto: an in-place look-around the VLMNode asked for (unstable target)
     scanned: set = field(default_factory=set)  # object ids already looked around for in this task
     sub_failed_at: tuple[float, float] | None = None  # where the last sub-goal of a behaviour was dropped
+    tried_goals: list = field(default_factory=list)  # goto: (target id, x, y) of viewing poses that stayed blocked
 
 
 def task_from_directive(d: dict, tid: str, objects: dict[str, dict], cfg: TenConfig) -> Task:

@@ -295,3 +295,42 @@ def test_primitives_close_the_loop_and_defaults():
         th += w * 0.02
     assert done and math.hypot(x - 0.2, y - 0.1) < CFG.xy_tolerance
     assert abs(math.degrees(th - 1.0)) < CFG.yaw_tolerance_deg
+
+
+def test_a_box_on_a_bench_gets_poses_in_front_of_the_bench_not_in_its_unseen_middle():
+    """The lidar maps only the bench's front edge; the cells under the box stay unknown (optimistically
+    free). With the bench known as an object, no goal lies inside it, and seen cells rank first."""
+    occ = _room(100, 140)
+    bench = {"id": "bench_1", "category": "bench", "position": [3.5, 3.4, 0.45], "size": [2.4, 0.8, 0.9]}
+    box = {"id": "box_6", "category": "box", "position": [3.5, 3.4, 1.02], "size": [0.25, 0.25, 0.25]}
+    rr, cc = np.mgrid[:100, :140]
+    xs, ys = (cc + 0.5) * 0.05, (rr + 0.5) * 0.05
+    occ[(np.abs(ys - 3.0) < 0.03) & (np.abs(xs - 3.5) < 1.2)] = True    # the bench's front edge only
+    unknown = ys > 3.03                                                # behind it: never seen
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG, unknown)
+    naive = object_goal_candidates(box, cm, (3.5, 1.5), CFG)
+    assert any(abs(g.x - 3.5) < 1.2 and 3.0 < g.y < 3.8 for g in naive)  # without the bench: poses inside it
+    got = object_goal_candidates(box, cm, (3.5, 1.5), CFG, others=[bench])
+    assert got and all(not (abs(g.x - 3.5) < 1.2 + CFG.robot_radius and 3.0 - CFG.robot_radius < g.y < 3.8)
+                       for g in got)
+    assert not cm.is_unknown(got[0].x, got[0].y) and got[0].y < 3.0
+    # the first pose leaves room for the safety stop (it could not be driven into otherwise)
+    assert cm.distance_at(got[0].x, got[0].y) >= CFG.robot_radius + CFG.stop_margin
+    # a door is driven through and a shelf-top object stands on something: neither blocks a pose
+    door = {"id": "door_1", "label": "door", "position": [3.5, 2.5, 1.0], "size": [1.0, 0.8, 2.0]}
+    with_door = object_goal_candidates(box, cm, (3.5, 1.5), CFG, others=[bench, door])
+    assert (with_door[0].x, with_door[0].y) == (got[0].x, got[0].y)
+    cabinet = dict(door, id="cabinet_1", label="cabinet")
+    g2 = object_goal_candidates(box, cm, (3.5, 1.5), CFG, others=[bench, cabinet])[0]
+    assert (g2.x, g2.y) != (got[0].x, got[0].y)
+    assert not (abs(g2.x - 3.5) <= 0.5 + CFG.robot_radius and abs(g2.y - 2.5) <= 0.4 + CFG.robot_radius)
+
+
+def test_final_approach_does_not_turn_away_for_a_point_inside_the_tolerance():
+    """1.6-3 cm off to the side: settle the heading instead of turning to chase the point."""
+    v, w, done = approach((0.0, 0.0, 0.0), (0.0, 0.02, -0.5), CFG)
+    assert v == 0.0 and w < 0 and not done       # turning toward the goal heading (-0.5 rad), not to +90°
+    v, w, done = approach((0.0, 0.0, -0.5), (0.0, 0.02, -0.5), CFG)
+    assert done
+    v, w, done = approach((0.0, 0.0, 0.0), (0.10, 0.0, 0.0), CFG)
+    assert v > 0 and not done                    # farther: drive to it as before

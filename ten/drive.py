@@ -7,7 +7,7 @@ import numpy as np
 
 from ten.behaviour import View
 from ten.costmap import Costmap
-from ten.goals import footprint, nearest_surface_point, object_goal_candidates
+from ten.goals import GoalPose, footprint, nearest_surface_point, object_goal_candidates
 from ten.planning import astar_result
 from ten.primitives import approach, wrap
 from ten.smoothing import path_length, smooth_path
@@ -16,7 +16,9 @@ from ten.tasks import Task
 
 GOAL_MOVED = 0.3  # m, a re-plan that moves the goal this far restarts the progress watch
 TRIED_RADIUS = 0.5  # m, after a blocked try the next viewing pose is sought at least this far from it
-GOAL_KEEP = 0.10  # m, a fresh candidate this near the current goal pose keeps the current one
+GOAL_KEEP = 0.10  # m, a fresh candidate this near the current goal pose keeps the current one...
+KEEP_SURFACE = 0.15  # m ...unless the best candidate is this much nearer the object's surface
+KEEP_DETOUR = 0.5  # m ...or this much nearer the robot
 SETTLE_DIST = 0.10  # m, this near the goal pose a move the safety stop forbids ends in turning to the goal heading
 
 
@@ -48,6 +50,21 @@ class Driving:
         passable[sl] |= cm.dist[sl] > 0
         return reachable(passable, start)
 
+    @staticmethod
+    def _about_as_good(prev: GoalPose, best: GoalPose, obj: dict, pose) -> bool:
+        """True when ``prev`` is within KEEP_SURFACE of ``best``'s nearness to the object and KEEP_DETOUR of its
+        distance from the robot: not worth switching for."""
+        c, half, yaw = footprint(obj)
+
+        def surf(g: GoalPose) -> float:
+            p = np.array([g.x, g.y])
+            return float(np.linalg.norm(p - nearest_surface_point(c, half, yaw, p)))
+
+        def far(g: GoalPose) -> float:
+            return math.hypot(g.x - pose[0], g.y - pose[1])
+
+        return surf(prev) <= surf(best) + KEEP_SURFACE and far(prev) <= far(best) + KEEP_DETOUR
+
     def _goal_desc(self, t: Task) -> str:
         if t.target_id:
             o = self.objects.get(t.target_id, {})
@@ -78,8 +95,8 @@ class Driving:
                 if prev is not None and prev.kind in ("standoff", "viewpoint") and fresh:
                     # keep the pose already driven to while it is still a candidate: re-ranking from each new
                     # robot position would make the goal dither between equally good spots
-                    same = [g for g in cands[:5] if g.kind == prev.kind and math.hypot(g.x - prev.x, g.y - prev.y) < GOAL_KEEP]
-                    if same:
+                    same = [g for g in cands if g.kind == prev.kind and math.hypot(g.x - prev.x, g.y - prev.y) < GOAL_KEEP]
+                    if same and cands and self._about_as_good(prev, cands[0], obj, pose):
                         cands = [prev] + [g for g in cands if g not in same]
                 t.candidates = cands[:5]
             except ValueError as e:

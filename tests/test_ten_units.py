@@ -334,3 +334,40 @@ def test_final_approach_does_not_turn_away_for_a_point_inside_the_tolerance():
     assert done
     v, w, done = approach((0.0, 0.0, 0.0), (0.10, 0.0, 0.0), CFG)
     assert v > 0 and not done                    # farther: drive to it as before
+
+
+def test_viewing_pose_is_kept_while_valid_and_a_blocked_one_is_not_tried_again():
+    """Re-planning from a moved robot keeps the pose it drives to (no dithering between equal spots);
+    after a blocked try (recovery) the next plan picks a pose at least TRIED_RADIUS away."""
+    from agent.bus import InProcBus
+    from ten.drive import TRIED_RADIUS
+    from ten.node import TaskExecutionNode
+    from ten.tasks import Task
+    bus = InProcBus(realtime_factor=None)
+    ten = TaskExecutionNode(bus, TenConfig())
+    m = OccupancyMap(ten.cfg, center=(0.0, 0.0), size=10.0)
+    H, W = m.shape
+    ys, xs = (np.arange(H) + 0.5) * m.resolution + m.origin[1], (np.arange(W) + 0.5) * m.resolution + m.origin[0]
+    X, Y = np.meshgrid(xs, ys)
+    inside = (np.abs(X) < 4.0) & (np.abs(Y) < 4.0)
+    table = (np.abs(X - 1.5) < 0.5) & (np.abs(Y) < 0.3)
+    m.logodds[:] = 3.0
+    m.logodds[inside] = -3.0
+    m.logodds[table] = 3.0
+    ten.map = m
+    ten.objects = {"table_1": {"id": "table_1", "label": "table", "position": [1.5, 0.0, 0.4],
+                               "size": [1.0, 0.6, 0.75], "yaw": 0.0}}
+    ten.odom_pose = (-1.0, 0.0, 0.0)
+    ten.task = t = Task("t1", "goto", target_id="table_1", state="planning")
+    ten._plan()
+    g1 = t.goal
+    assert g1 is not None and t.path is not None
+    for p in ((-0.6, 0.3, 0.0), (-0.2, -0.3, 0.3), (0.2, 0.2, 0.0)):
+        ten.odom_pose = p
+        ten._plan()
+        assert (t.goal.x, t.goal.y) == (g1.x, g1.y)
+    ten._start_recovery("blocked")
+    assert t.tried_goals and t.state == "recovering"
+    ten._plan()
+    assert math.hypot(t.goal.x - g1.x, t.goal.y - g1.y) >= TRIED_RADIUS
+    ten.destroy()

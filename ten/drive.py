@@ -14,7 +14,6 @@ from ten.smoothing import path_length, smooth_path
 from ten.status import remaining_length
 from ten.tasks import Task
 
-GOAL_MOVED = 0.3  # m, a re-plan that moves the goal this far restarts the progress watch
 TRIED_RADIUS = 0.5  # m, after a blocked try the next viewing pose is sought at least this far from it
 GOAL_KEEP = 0.10  # m, a fresh candidate this near the current goal pose keeps the current one...
 KEEP_SURFACE = 0.15  # m ...unless the best candidate is this much nearer the object's surface
@@ -133,8 +132,8 @@ class Driving:
             cap = self.cfg.max_expansions or w.size
             res = astar_result(w, start, gc, max_expansions=cap)
             if res.path is not None:
-                if t.goal is None or math.hypot(g.x - t.goal.x, g.y - t.goal.y) > GOAL_MOVED:
-                    self.monitor.reset(self.now())  # a new viewing pose: progress is measured to it afresh
+                if t.goal is None:
+                    self.monitor.reset(self.now())  # the first path: progress is measured from here
                 t.goal = g
                 t.path = smooth_path(cm, res.path, use_shortcut=self.cfg.shortcut)
                 t.path[-1] = (g.x, g.y)
@@ -156,8 +155,8 @@ class Driving:
         if t is None:
             return
         back_ok = self.safety.obstacle_ahead(-0.1) is None
-        tries = (self.cfg.search_recovery_tries if getattr(t.behaviour, "state_name", "") == "searching"
-                 else self.cfg.subgoal_recovery_tries)
+        # each behaviour names its own budget (exploration sub-goals are cheap to drop, route ones less so)
+        tries = getattr(self.cfg, getattr(t.behaviour, "recovery_tries_field", "subgoal_recovery_tries"))
         stuck_at = t.sub_failed_at
         if stuck_at is not None and self.pose is not None and math.dist(self.pose[:2], stuck_at) < 0.3:
             tries = max(tries, 1)  # the last sub-goal failed right here too: the robot itself is stuck, recover
@@ -257,7 +256,7 @@ class Driving:
                 if not res.feasible:
                     v = 0.0
                     self._plan()
-        problem = self.monitor.update(now, remaining, w)
+        problem = self.monitor.update(now, remaining, w, pose[:2])  # covering ground counts as progress too
         if problem:
             self._start_recovery(problem)
             return 0.0, 0.0

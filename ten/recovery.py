@@ -13,28 +13,39 @@ from ten.config import TenConfig
 from ten.primitives import Primitive
 
 
+MOVED_MIN = 0.5  # m of net displacement over the window: a robot moving this much is not stuck
+
+
 class ProgressMonitor:
-    """Watches distance-to-goal and command signs; says when the robot is blocked or oscillating."""
+    """Watches distance-to-goal, net displacement and command signs; says when the robot is blocked or
+    oscillating. A robot that covers ground is not stuck even when the remaining path does not shrink
+    (the map revealed a detour, or the viewing pose moved); one dithering on the spot is."""
 
     def __init__(self, cfg: TenConfig):
         self.cfg = cfg
         self.hist: deque[tuple[float, float]] = deque()
+        self.poses: deque[tuple[float, float, float]] = deque()
         self.w_signs: deque[tuple[float, int]] = deque()
         self.t0: float | None = None
 
     def reset(self, t: float | None = None) -> None:
         self.hist.clear()
+        self.poses.clear()
         self.w_signs.clear()
         self.t0 = t
 
-    def update(self, t: float, remaining: float, w_cmd: float) -> str:
-        """Record a sample; returns '' or 'blocked' / 'oscillating'."""
+    def update(self, t: float, remaining: float, w_cmd: float, xy: tuple[float, float] | None = None) -> str:
+        """Record a sample (``xy``: the robot's position, when known); returns '' or 'blocked' / 'oscillating'."""
         if self.t0 is None:
             self.t0 = t
         self.hist.append((t, remaining))
         win = self.cfg.progress_window
         while self.hist and t - self.hist[0][0] > win:
             self.hist.popleft()
+        if xy is not None:
+            self.poses.append((t, float(xy[0]), float(xy[1])))
+            while self.poses and t - self.poses[0][0] > win:
+                self.poses.popleft()
         if abs(w_cmd) > 0.2:
             s = 1 if w_cmd > 0 else -1
             if not self.w_signs or self.w_signs[-1][1] != s:
@@ -44,7 +55,9 @@ class ProgressMonitor:
         if t - self.t0 < win:
             return ""
         progress = self.hist[0][1] - min(r for _, r in self.hist)
-        if progress < self.cfg.progress_min:
+        moved = (math.hypot(self.poses[-1][1] - self.poses[0][1], self.poses[-1][2] - self.poses[0][2])
+                 if len(self.poses) > 1 else 0.0)
+        if progress < self.cfg.progress_min and moved < MOVED_MIN:
             return "oscillating" if len(self.w_signs) >= 6 else "blocked"
         return ""
 

@@ -93,6 +93,7 @@ class RouteBehaviour:
     """Executes :func:`plan_steps` of a plan; see the module docstring."""
 
     state_name = "navigating"
+    recovery_tries_field = "subgoal_recovery_tries"  # TenConfig field: recoveries per route sub-goal
 
     def __init__(self, plan: list[str], cfg: TenConfig):
         self.cfg = cfg

@@ -63,6 +63,7 @@ class SearchBehaviour:
     """Explores the live map for ``target`` ({category, attributes}); see the module docstring."""
 
     state_name = "searching"
+    recovery_tries_field = "search_recovery_tries"  # TenConfig field: recoveries per exploration sub-goal
 
     def __init__(self, target: dict, cfg: TenConfig, start_t: float, target_id: str | None = None):
         if cfg.search_guidance not in GUIDANCE:

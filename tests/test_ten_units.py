@@ -260,6 +260,12 @@ def test_progress_monitor_and_recovery_budget():
     mon.reset(0.0)
     states = {mon.update(i * 0.1, 3.0, 0.5 if (i // 5) % 2 else -0.5) for i in range(100)}
     assert "oscillating" in states
+    # covering ground while the remaining path does not shrink (a detour the map revealed) is progress...
+    mon.reset(0.0)
+    assert {mon.update(i * 0.1, 3.0, 0.0, (0.022 * i, 0.0)) for i in range(100)} == {""}
+    # ...dithering on the spot is not
+    mon.reset(0.0)
+    assert "blocked" in {mon.update(i * 0.1, 3.0, 0.0, (0.05 * (i % 2), 0.0)) for i in range(100)}
     rec = Recovery(CFG)
     kinds = []
     while rec.start("blocked"):

@@ -251,8 +251,9 @@ def test_blocked_beside_the_target_counts_as_arrived_but_not_from_afar(world):
     assert world.ten._near_target(Task("p", "goto")) is None             # a pose goal has no object
 
 
-@pytest.mark.parametrize("state_name, recoveries", [("searching", 0), ("navigating", 1)])
-def test_a_blocked_subgoal_is_dropped_after_its_recoveries(world, state_name, recoveries):
+@pytest.mark.parametrize("state_name, field, recoveries", [("searching", "search_recovery_tries", 0),
+                                                            ("navigating", "subgoal_recovery_tries", 1)])
+def test_a_blocked_subgoal_is_dropped_after_its_recoveries(world, state_name, field, recoveries):
     """Sub-goals are many: an exploration one is dropped at once (search_recovery_tries), a route one after
     subgoal_recovery_tries; the behaviour is told and the task goes on."""
     from ten.goals import GoalPose
@@ -273,7 +274,7 @@ def test_a_blocked_subgoal_is_dropped_after_its_recoveries(world, state_name, re
 
     world.spin(lambda: world.ten.pose is not None and world.ten.costmap is not None, 2.0)
     beh = Recorder()
-    beh.state_name = state_name
+    beh.state_name, beh.recovery_tries_field = state_name, field
     t = Task("b1", "search", behaviour=beh, goal=GoalPose(2.0, 2.5, 0.0, kind="pose"), sub="goto",
              state=state_name)
     world.ten.task = t

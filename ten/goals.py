@@ -144,8 +144,7 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     """
     standoff = cfg.robot_radius + cfg.standoff_margin
     robot = np.asarray(robot_xy[:2], np.float64)
-
-    clear = cfg.robot_radius + cfg.stop_margin + CLEARANCE_SLACK
+    clear = cfg.robot_radius + cfg.stop_margin + CLEARANCE_SLACK  # m, room for the safety stop
 
     def ok_cell(x: float, y: float) -> bool:
         if not cm.is_free(x, y):
@@ -156,10 +155,10 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
         return bool(cm.inside(r, c) and reachable[r, c])
 
     others = others or []
-    grow = cfg.robot_radius
     cands = [g for g in standoff_candidates(obj, standoff) if ok_cell(g.x, g.y)]
     if cands and others:
-        inside = _blocker_mask(others, np.array([g.x for g in cands]), np.array([g.y for g in cands]), grow, robot)
+        inside = _blocker_mask(others, np.array([g.x for g in cands]), np.array([g.y for g in cands]),
+                               cfg.robot_radius, robot)
         cands = [g for g, b in zip(cands, inside) if not b]
     if cands:
         roomy = [g for g in cands if cm.distance_at(g.x, g.y) >= clear]
@@ -182,7 +181,7 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     if reachable is not None:
         free &= reachable[r0:r1 + 1, c0:c1 + 1]
     if others:
-        free &= ~_blocker_mask(others, xs, ys, grow, robot)
+        free &= ~_blocker_mask(others, xs, ys, cfg.robot_radius, robot)
     R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     q = np.stack([xs - c[0], ys - c[1]], -1) @ R  # object frame
     dq = np.maximum(np.abs(q) - half, 0.0)

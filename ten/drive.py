@@ -7,7 +7,7 @@ import numpy as np
 
 from ten.behaviour import View
 from ten.costmap import Costmap
-from ten.goals import GoalPose, footprint, nearest_surface_point, object_goal_candidates
+from ten.goals import GoalPose, object_goal_candidates, surface_distance
 from ten.planning import astar_result
 from ten.primitives import approach, wrap
 from ten.smoothing import path_length, smooth_path
@@ -53,16 +53,26 @@ class Driving:
     def _about_as_good(prev: GoalPose, best: GoalPose, obj: dict, pose) -> bool:
         """True when ``prev`` is within KEEP_SURFACE of ``best``'s nearness to the object and KEEP_DETOUR of its
         distance from the robot: not worth switching for."""
-        c, half, yaw = footprint(obj)
-
-        def surf(g: GoalPose) -> float:
-            p = np.array([g.x, g.y])
-            return float(np.linalg.norm(p - nearest_surface_point(c, half, yaw, p)))
-
         def far(g: GoalPose) -> float:
             return math.hypot(g.x - pose[0], g.y - pose[1])
 
-        return surf(prev) <= surf(best) + KEEP_SURFACE and far(prev) <= far(best) + KEEP_DETOUR
+        return (surface_distance(obj, prev.x, prev.y) <= surface_distance(obj, best.x, best.y) + KEEP_SURFACE
+                and far(prev) <= far(best) + KEEP_DETOUR)
+
+    def _choose_goals(self, t: Task, cands: list[GoalPose], obj: dict, pose) -> list[GoalPose]:
+        """The candidates in the order to try: spots that stayed blocked last (TRIED_RADIUS), and the pose
+        already driven to first while it is about as good as the best (re-ranking from each new robot
+        position would make the goal dither between equally good spots)."""
+        tried = [(x, y) for tid, x, y in t.tried_goals if tid == t.target_id]
+        fresh = [g for g in cands if all(math.hypot(g.x - x, g.y - y) >= TRIED_RADIUS for x, y in tried)]
+        if not fresh:
+            return cands[:5]  # a blocked spot is tried again only when nothing else is left
+        prev = t.goal
+        if prev is not None and prev.kind in ("standoff", "viewpoint"):
+            same = [g for g in fresh if g.kind == prev.kind and math.hypot(g.x - prev.x, g.y - prev.y) < GOAL_KEEP]
+            if same and self._about_as_good(prev, fresh[0], obj, pose):
+                fresh = [prev] + [g for g in fresh if g not in same]
+        return fresh[:5]
 
     def _goal_desc(self, t: Task) -> str:
         if t.target_id:
@@ -87,17 +97,7 @@ class Driving:
                 others = [o for oid, o in self.objects.items() if oid != t.target_id]
                 cands = object_goal_candidates(obj, cm, pose, self.cfg, limit=40,
                                                reachable=self._reachable(cm, pose), others=others)
-                tried = [(x, y) for tid, x, y in t.tried_goals if tid == t.target_id]
-                fresh = [g for g in cands if all(math.hypot(g.x - x, g.y - y) >= TRIED_RADIUS for x, y in tried)]
-                cands = fresh or cands  # a spot that stayed blocked is tried again only when nothing else is left
-                prev = t.goal
-                if prev is not None and prev.kind in ("standoff", "viewpoint") and fresh:
-                    # keep the pose already driven to while it is still a candidate: re-ranking from each new
-                    # robot position would make the goal dither between equally good spots
-                    same = [g for g in cands if g.kind == prev.kind and math.hypot(g.x - prev.x, g.y - prev.y) < GOAL_KEEP]
-                    if same and cands and self._about_as_good(prev, cands[0], obj, pose):
-                        cands = [prev] + [g for g in cands if g not in same]
-                t.candidates = cands[:5]
+                t.candidates = self._choose_goals(t, cands, obj, pose)
             except ValueError as e:
                 self._finish("failed", str(e))
                 return
@@ -160,13 +160,14 @@ class Driving:
         stuck_at = t.sub_failed_at
         if stuck_at is not None and self.pose is not None and math.dist(self.pose[:2], stuck_at) < 0.3:
             tries = max(tries, 1)  # the last sub-goal failed right here too: the robot itself is stuck, recover
-        near = self._near_target(t) if t.behaviour is None else None
-        if near is not None:  # blocked on the last stretch, already beside the object: that is arriving
-            self._finish("succeeded", f"I'm at {self._goal_desc(t)}, {near:.2f} m from it: as close as I could "
-                                      f"get (the last stretch stayed {cause})")
-            return
-        if t.behaviour is None and t.target_id and t.goal is not None and t.goal.kind in ("standoff", "viewpoint"):
-            t.tried_goals.append((t.target_id, t.goal.x, t.goal.y))  # the re-plan after recovery looks elsewhere
+        if t.behaviour is None:
+            near = self._near_target(t)
+            if near is not None:  # blocked on the last stretch, already beside the object: that is arriving
+                self._finish("succeeded", f"I'm at {self._goal_desc(t)}, {near:.2f} m from it: as close as I "
+                                          f"could get (the last stretch stayed {cause})")
+                return
+            if t.target_id and t.goal is not None and t.goal.kind in ("standoff", "viewpoint"):
+                t.tried_goals.append((t.target_id, t.goal.x, t.goal.y))  # the re-plan after recovery looks elsewhere
         if t.behaviour is not None and self.recovery.tries >= tries:
             # an exploration / route sub-goal is one of many: drop it (the behaviour blacklists it and picks
             # another) rather than spend three recoveries on it
@@ -188,11 +189,9 @@ class Driving:
         if obj is None or self.pose is None:
             return None
         try:
-            c, half, yaw = footprint(obj)
+            gap = surface_distance(obj, self.pose[0], self.pose[1]) - self.cfg.robot_radius
         except ValueError:
             return None
-        p = np.array(self.pose[:2], float)
-        gap = float(np.linalg.norm(p - nearest_surface_point(c, half, yaw, p))) - self.cfg.robot_radius
         return gap if gap <= self.cfg.close_enough else None
 
     def _view(self, t: Task) -> View | None:

@@ -53,6 +53,13 @@ def nearest_surface_point(c: np.ndarray, half: np.ndarray, yaw: float, p: np.nda
     return c + R @ np.clip(q, -half, half)
 
 
+def surface_distance(obj: dict, x: float, y: float) -> float:
+    """Distance (m) from (x, y) to the object's footprint (0 inside); raises ValueError on bad geometry."""
+    c, half, yaw = footprint(obj)
+    p = np.array([x, y], float)
+    return float(np.linalg.norm(p - nearest_surface_point(c, half, yaw, p)))
+
+
 def standoff_candidates(obj: dict, standoff: float, spacing: float = 0.05) -> list[GoalPose]:
     """Poses on the footprint grown by ``standoff``, each facing the nearest surface point."""
     c, half, yaw = footprint(obj)

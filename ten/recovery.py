@@ -23,14 +23,12 @@ class ProgressMonitor:
 
     def __init__(self, cfg: TenConfig):
         self.cfg = cfg
-        self.hist: deque[tuple[float, float]] = deque()
-        self.poses: deque[tuple[float, float, float]] = deque()
+        self.hist: deque[tuple[float, float, tuple[float, float] | None]] = deque()  # (t, remaining, xy)
         self.w_signs: deque[tuple[float, int]] = deque()
         self.t0: float | None = None
 
     def reset(self, t: float | None = None) -> None:
         self.hist.clear()
-        self.poses.clear()
         self.w_signs.clear()
         self.t0 = t
 
@@ -38,14 +36,10 @@ class ProgressMonitor:
         """Record a sample (``xy``: the robot's position, when known); returns '' or 'blocked' / 'oscillating'."""
         if self.t0 is None:
             self.t0 = t
-        self.hist.append((t, remaining))
+        self.hist.append((t, remaining, None if xy is None else (float(xy[0]), float(xy[1]))))
         win = self.cfg.progress_window
         while self.hist and t - self.hist[0][0] > win:
             self.hist.popleft()
-        if xy is not None:
-            self.poses.append((t, float(xy[0]), float(xy[1])))
-            while self.poses and t - self.poses[0][0] > win:
-                self.poses.popleft()
         if abs(w_cmd) > 0.2:
             s = 1 if w_cmd > 0 else -1
             if not self.w_signs or self.w_signs[-1][1] != s:
@@ -54,9 +48,9 @@ class ProgressMonitor:
             self.w_signs.popleft()
         if t - self.t0 < win:
             return ""
-        progress = self.hist[0][1] - min(r for _, r in self.hist)
-        moved = (math.hypot(self.poses[-1][1] - self.poses[0][1], self.poses[-1][2] - self.poses[0][2])
-                 if len(self.poses) > 1 else 0.0)
+        progress = self.hist[0][1] - min(r for _, r, _ in self.hist)
+        pts = [p for _, _, p in self.hist if p is not None]
+        moved = math.dist(pts[0], pts[-1]) if len(pts) > 1 else 0.0
         if progress < self.cfg.progress_min and moved < MOVED_MIN:
             return "oscillating" if len(self.w_signs) >= 6 else "blocked"
         return ""

@@ -32,7 +32,7 @@ def _convert_minimal(color, ps, lut):  # pragma: no cover - jitted
 def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rgb uint8 HxWx3, depth float32 HxW m (0 = nothing), seg int32 HxW scene seg ids) of the last picture."""
     color = cam.get_picture("Color")
-    if shader == "minimal":  # int32 camera-space position in mm, actor id in the 4th channel
+    if shader in ("lean", "minimal"):  # int32 camera-space position in mm, actor id in the 4th channel
         return _convert_minimal(color, cam.get_picture("PositionSegmentation"), seg_lut)
     else:
         depth = (-cam.get_picture("Position")[..., 2]).astype(np.float32)

@@ -27,7 +27,7 @@ class SimConfig:
     cam_y: float = 0.0  # m, camera left of base_link
     cam_z: float = 0.40  # m, camera height above the floor
     cam_pitch_deg: float = 5.0  # deg, positive = pitched down
-    shader: str = "minimal"  # SAPIEN shader pack: minimal (one lit forward pass; half the lavapipe time) | default
+    shader: str = "lean"  # camera shader pack: lean (minimal without its IBL lookups, same pictures, 0.56x the time) | minimal (one lit forward pass; half the lavapipe time of default) | default
     cull_range: float = 12.0  # m, objects farther than this (or outside the view wedge) are not drawn; 0 = off
 
     # lidar (LDS-01 like), cast against the 2-D ground-truth geometry

@@ -26,9 +26,10 @@ from sim.config import SimConfig
 from sim.geometry2d import Obstacles, wrap
 from sim.scene import Scene, load_scene
 from sim.scene_parse import DOOR_HEIGHT
+from sim.shader_pack import shader_dir
 from sim.shapes import parts_for
 
-SHADERS = ("minimal", "default")  # SAPIEN shader packs the camera can use
+SHADERS = ("lean", "minimal", "default")  # camera shader packs: lean = minimal without its zero IBL terms (sim/shader_pack.py)
 log = logging.getLogger("nacbot.sim")
 _Q_X_TO_Z = [0.7071068, 0.0, -0.7071068, 0.0]  # wxyz, rotates a +x axis onto +z
 
@@ -160,7 +161,7 @@ class World:
         fovy = 2.0 * math.atan((c.height / 2.0) / self.K[0, 0])
         if c.shader not in SHADERS:
             raise ValueError(f"SimConfig.shader {c.shader!r} unknown; choices: {', '.join(SHADERS)}")
-        sapien.render.set_camera_shader_dir(c.shader)  # global in SAPIEN: taken by the camera made next
+        sapien.render.set_camera_shader_dir(shader_dir(c.shader))  # global in SAPIEN: taken by the camera made next
         self._cam = sp.add_camera("rgbd", c.width, c.height, fovy, c.near, c.far)
         self._shader = c.shader
         self._seg_lut = np.zeros(max([0, *self._entity_to_seg]) + 1, np.int32)

@@ -263,8 +263,8 @@ class World:
             d = near.distances(np.array(new[0]), np.array(new[1])) if len(near) else np.zeros(0)
             close = {near.owners[i] for i in np.flatnonzero(d < c.radius + 0.01)}
             self._touching &= close
-        self._robot_body.set_kinematic_target(self._sapien_base_pose(self._pose))
-        self._sp.step()
+        # no PhysX step: the base is kinematic and nothing in the scene is dynamic; the SAPIEN body is
+        # placed where the robot is just before a picture (render) -- 50 steps/s of PhysX were 25 % of a step
 
     def _free_fraction(self, v: float, w: float, dt: float) -> float:
         """Fraction of this step the footprint can sweep before touching anything (records contacts)."""
@@ -348,6 +348,7 @@ class World:
             return tuple(a.copy() for a in self._frame_cache[1])  # type: ignore[return-value]
         self._place_camera(pose)
         self._cull(pose)
+        self._robot.set_pose(self._sapien_base_pose(self._pose))
         self._sp.update_render()
         self._cam.take_picture()
         frame = read_frame(self._cam, self._shader, self._seg_lut)

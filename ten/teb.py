@@ -98,8 +98,8 @@ def _cost_range(X, Y, TH, DT, lo, hi, v0, P, dist, ox, oy, res):  # pragma: no c
 
 
 @njit(cache=True)
-def _fg(z, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res):  # pragma: no cover - jitted
-    """Total cost and gradient wrt z = [x_1..x_{N-2}, y_.., th_.., dt_0..dt_{N-2}]."""
+def _unpack(z, N, x0, y0, t0, xg, yg, tg):  # pragma: no cover - jitted
+    """Band arrays X, Y, TH (N) and DT (N-1) from z, with the fixed start and goal poses."""
     m = N - 2
     X = np.empty(N)
     Y = np.empty(N)
@@ -110,6 +110,21 @@ def _fg(z, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res):  # pragma: no c
     Y[1:N - 1] = z[m:2 * m]
     TH[1:N - 1] = z[2 * m:3 * m]
     DT = z[3 * m:3 * m + N - 1].copy()
+    return X, Y, TH, DT
+
+
+@njit(cache=True)
+def _f(z, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res):  # pragma: no cover - jitted
+    """Total cost only: what a line-search trial needs (the gradient is 8N cost evaluations more)."""
+    X, Y, TH, DT = _unpack(z, N, x0, y0, t0, xg, yg, tg)
+    return _cost_range(X, Y, TH, DT, 0, N - 1, v0, P, dist, ox, oy, res)
+
+
+@njit(cache=True)
+def _fg(z, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res):  # pragma: no cover - jitted
+    """Total cost and gradient wrt z = [x_1..x_{N-2}, y_.., th_.., dt_0..dt_{N-2}]."""
+    m = N - 2
+    X, Y, TH, DT = _unpack(z, N, x0, y0, t0, xg, yg, tg)
     f = _cost_range(X, Y, TH, DT, 0, N - 1, v0, P, dist, ox, oy, res)
     g = np.zeros(z.shape[0])
     h = 1e-6
@@ -170,15 +185,16 @@ def _lbfgs(z, lo, hi, iters, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res
             cnt = 0
         step = 1.0
         ok = False
-        for _ in range(12):
+        for _ in range(12):  # Armijo backtracking on the cost alone; the gradient only at the accepted point
             zn = np.minimum(np.maximum(z + step * d, lo), hi)
-            fn, gn = _fg(zn, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res)
+            fn = _f(zn, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res)
             if fn <= f + 1e-4 * np.dot(g, zn - z):
                 ok = True
                 break
             step *= 0.5
         if not ok:
             break
+        fn, gn = _fg(zn, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res)
         s = zn - z
         yv = gn - g
         sy = np.dot(s, yv)

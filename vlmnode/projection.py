@@ -78,12 +78,18 @@ def free_space_probe(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_c
 
 
 def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel_offset: float = 0.0) -> np.ndarray:
-    """Map-frame z of every pixel's depth return (NaN where there is none): tells a support from an occluder."""
+    """Map-frame z of every pixel's depth return (NaN where there is none): tells a support from an occluder.
+
+    The z row of T·d·K⁻¹[u v 1]ᵀ, factored per row and column (no H×W×3 cloud: ~10x faster)."""
     h, w = depth.shape
-    vs, us = np.mgrid[0:h, 0:w].astype(float)
+    k = np.asarray(k, float).reshape(3, 3)
+    fx, fy, cx, cy, s = k[0, 0], k[1, 1], k[0, 2], k[1, 2], k[0, 1]
+    a, b, c = (float(v) for v in t_map_cam[2, :3])
+    y = (np.arange(h, dtype=float) + pixel_offset - cy) / fy  # per row
+    x = (np.arange(w, dtype=float) + pixel_offset - cx) / fx  # per column, before the skew term
+    ray = (a * x)[None, :] + ((b - a * s / fx) * y + c)[:, None]  # z per unit depth
     d = np.where(np.isfinite(depth) & (depth > 0), depth, np.nan).astype(float)
-    pts = backproject(us + pixel_offset, vs + pixel_offset, d, k)
-    return pts @ t_map_cam[2, :3] + t_map_cam[2, 3]
+    return d * ray + float(t_map_cam[2, 3])
 
 
 def _shift(a: np.ndarray, dy: int, dx: int, fill) -> np.ndarray:

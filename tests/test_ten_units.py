@@ -157,6 +157,26 @@ def test_teb_band_respects_time_and_kinematics():
         teb.plan((0.5, 2.0, 0.0), (0, 0), np.array([[np.nan, 1.0]]), cm)
 
 
+def test_teb_analytic_gradient_matches_central_differences():
+    """The band optimiser's exact gradient against the central-difference reference on random bands
+    (through obstacles, reversing, over the limits); same cost to rounding."""
+    from ten import teb as T
+    cm = build_costmap(_room(), 0.05, (0.0, 0.0), CFG)
+    P = TebPlanner(CFG).P
+    rng = np.random.default_rng(3)
+    for _ in range(60):
+        N = int(rng.integers(4, 25))
+        xs = np.linspace(0.3, 4.7, N) + rng.normal(0, 0.05, N)
+        ys, th, dt = 2.0 + rng.normal(0, 0.6, N), rng.normal(0, 1.0, N), rng.uniform(0.03, 1.0, N - 1)
+        z = np.concatenate([xs[1:-1], ys[1:-1], th[1:-1], dt])
+        args = (N, xs[0], ys[0], th[0], xs[-1], ys[-1], th[-1], float(rng.uniform(-0.3, 0.3)), P, cm.dist,
+                0.0, 0.0, 0.05)
+        f_fd, g_fd = T._fg(z, *args)
+        f, g = T._fg_exact(z, *args)
+        assert f == pytest.approx(f_fd, rel=1e-12)
+        assert np.all(np.abs(g - g_fd) <= 1e-3 * (1 + np.abs(g_fd)))
+
+
 def test_object_on_furniture_is_seen_over_it_but_a_floor_object_behind_a_wall_is_not():
     """A monitor on a desk whose edges the lidar maps: viewpoints exist (the camera sees over the desk);
     the same footprint on the floor behind that enclosure has none (only the nearest reachable spot)."""

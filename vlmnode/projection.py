@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 
 def valid_depth(depth: np.ndarray, max_depth: float) -> np.ndarray:
@@ -92,15 +93,60 @@ def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel
     return d * ray + float(t_map_cam[2, 3])
 
 
-def _shift(a: np.ndarray, dy: int, dx: int, fill) -> np.ndarray:
-    """out[y, x] = a[y + dy, x + dx] (fill outside the image)."""
-    h, w = a.shape
-    out = np.full(a.shape, fill, dtype=a.dtype)
-    out[max(-dy, 0):h + min(-dy, 0), max(-dx, 0):w + min(-dx, 0)] = a[max(dy, 0):h + min(dy, 0), max(dx, 0):w + min(dx, 0)]
-    return out
-
-
 DIRS = ((0, 1), (0, -1), (1, 0), (-1, 0))  # image steps (dy, dx): right, left, down, up
+
+
+@njit(cache=True, nogil=True)
+def _cuts(mask, d, heights, use_h, zmin, occl_tol, contact_tol, edges):  # pragma: no cover - jitted
+    """The per-pixel loops of ``cut_edges``: border and occlusion cuts, each grown by one pixel (so the
+    extreme points next to a cut are caught too) and kept inside the mask."""
+    H, W = mask.shape
+    border = np.zeros((H, W, 4), np.bool_)
+    occl = np.zeros((H, W, 4), np.bool_)
+    dys = (0, 0, 1, -1)
+    dxs = (1, -1, 0, 0)
+    for y in range(H):
+        for x in range(W):
+            if not mask[y, x]:
+                continue
+            border[y, x, 0] = x == W - 1 and edges[0]
+            border[y, x, 1] = x == 0 and edges[1]
+            border[y, x, 2] = y == H - 1 and edges[2]
+            border[y, x, 3] = y == 0 and edges[3]
+            dd = d[y, x]
+            for i in range(4):
+                dy, dx = dys[i], dxs[i]
+                ny, nx = y + dy, x + dx
+                inside = 0 <= ny < H and 0 <= nx < W
+                if inside and mask[ny, nx]:
+                    continue  # the neighbour is the object itself
+                nb_d = d[ny, nx] if inside else np.inf
+                py, px = y - dy, x - dx  # the pixel inside, behind this one
+                inner = d[py, px] if (0 <= py < H and 0 <= px < W and mask[py, px]) else dd
+                cont = 2 * dd - inner if np.isfinite(inner) else dd
+                if not nb_d < min(dd, cont) - occl_tol:
+                    continue
+                if dy == 1 and use_h and inside:  # the neighbour below: a support surface is not an occluder
+                    h = heights[y, x]
+                    if abs(heights[ny, nx] - h) <= contact_tol and h <= zmin + contact_tol:
+                        continue
+                occl[y, x, i] = True
+    return _grown(border, mask), _grown(occl, mask)
+
+
+@njit(cache=True, nogil=True)
+def _grown(a, mask):  # pragma: no cover - jitted
+    """Each of the 4 layers grown by one pixel (4-neighbourhood), kept inside ``mask``."""
+    H, W = mask.shape
+    out = np.zeros_like(a)
+    for y in range(H):
+        for x in range(W):
+            if not mask[y, x]:
+                continue
+            for i in range(4):
+                out[y, x, i] = (a[y, x, i] or (y > 0 and a[y - 1, x, i]) or (y < H - 1 and a[y + 1, x, i])
+                                or (x > 0 and a[y, x - 1, i]) or (x < W - 1 and a[y, x + 1, i]))
+    return out
 
 
 def cut_edges(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05, heights: np.ndarray | None = None,
@@ -115,43 +161,15 @@ def cut_edges(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05, heigh
     or table it stands on, not something hiding it. `edges` (right, left, bottom, top): which sides of
     the array are the image border (False for the inner sides of a crop).
     """
-    border = np.zeros(mask.shape + (4,), bool)
-    border[:, -1, 0] = mask[:, -1] & edges[0]
-    border[:, 0, 1] = mask[:, 0] & edges[1]
-    border[-1, :, 2] = mask[-1, :] & edges[2]
-    border[0, :, 3] = mask[0, :] & edges[3]
-    d = np.where(np.isfinite(depth) & (depth > 0), depth, np.inf)
-    occl = np.zeros(mask.shape + (4,), bool)
-    zmin = None
+    mask = np.ascontiguousarray(mask, dtype=bool)
+    d = np.where(np.isfinite(depth) & (depth > 0), depth, np.inf).astype(np.float64)
+    zmin, use_h = 0.0, False
     if heights is not None:
         zm = heights[mask & np.isfinite(heights)]
-        zmin = float(zm.min()) if zm.size else None
-    with np.errstate(invalid="ignore"):
-        for i, (dy, dx) in enumerate(DIRS):
-            nb_mask, nb_d = _shift(mask, dy, dx, False), _shift(d, dy, dx, np.inf)
-            # the surface continued one pixel on (linear extrapolation from the pixel inside): a neighbour
-            # on that continuation (a wall the object is flush with, a slanted face) is not an occluder
-            inner_d = np.where(_shift(mask, -dy, -dx, False), _shift(d, -dy, -dx, np.inf), d)
-            cont = np.where(np.isfinite(inner_d), 2 * d - inner_d, d)
-            hit = mask & ~nb_mask & (nb_d < np.minimum(d, cont) - occl_tol)
-            if dy == 1 and zmin is not None:  # the neighbour below: a support surface is not an occluder
-                nb_z = _shift(heights, dy, dx, np.nan)
-                hit &= ~((np.abs(nb_z - heights) <= contact_tol) & (heights <= zmin + contact_tol))
-            occl[..., i] = hit
-    for i in range(4):
-        border[..., i] = _grow(border[..., i]) & mask
-        occl[..., i] = _grow(occl[..., i]) & mask
-    return border, occl
-
-
-def _grow(m: np.ndarray) -> np.ndarray:
-    """Grow by one pixel so the extreme points next to a cut are caught too."""
-    g = m.copy()
-    g[1:, :] |= m[:-1, :]
-    g[:-1, :] |= m[1:, :]
-    g[:, 1:] |= m[:, :-1]
-    g[:, :-1] |= m[:, 1:]
-    return g
+        if zm.size:
+            zmin, use_h = float(zm.min()), True
+    h = np.ascontiguousarray(heights, dtype=np.float64) if use_h else np.zeros((1, 1))
+    return _cuts(mask, d, h, use_h, zmin, float(occl_tol), float(contact_tol), tuple(bool(e) for e in edges))
 
 
 def truncated_edge(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05,

@@ -22,6 +22,7 @@ class RagConfig:
     device: str = "cpu"                   # torch device for the embedder
     snapshot_every: int = 200             # journal records between index snapshots
     fsync: bool = True                    # fsync the journal on every add (durability vs. speed)
+    defer_batch: int = 8                  # live sightings embedded together (add_deferred): 8 cost ~half of 8 singles
     faiss_threads: int = 1                # OpenMP threads for FAISS; 1 avoids 15 ms barrier stalls on busy CPUs (0 = leave)
     hnsw_m: int = 32                      # HNSW graph degree
     hnsw_ef_construction: int = 80        # HNSW build beam width

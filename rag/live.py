@@ -52,7 +52,7 @@ class LiveLog:
         others = [o for o, _, _ in self._objects.values()]
         near = relation_words(keep, others)
         text = observation_text(keep, t, near)
-        rid = self.store.add("observations", text, {"t": t, "object": keep, "near": near}, doc=oid)
+        rid = self.store.add_deferred("observations", text, {"t": t, "object": keep, "near": near}, doc=oid)
         self._logged[oid] = (pos, t, keep.get("label"))
         self._objects[oid] = (keep, t, rid)
         return rid

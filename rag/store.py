@@ -60,7 +60,8 @@ def _fsync_dir(path: Path) -> None:
 
 
 class RagStore:
-    """Vector store over the four collections; live adds are durable once `add` returns."""
+    """Vector store over the four collections; live adds are durable once `add` returns (`add_deferred`: once
+    its batch is flushed)."""
 
     def __init__(self, cfg: RagConfig | None = None, ingest_docs: bool = True):
         self.cfg = cfg or RagConfig()
@@ -75,6 +76,7 @@ class RagStore:
         self._seq = 0                 # last journal sequence number used
         self._snap_seq = 0            # journal sequence covered by the snapshot on disk
         self._since_snapshot = 0
+        self._pending: list[dict] = []  # add_deferred records not embedded yet (ids and seqs already taken)
         self.docs_fingerprint = ""
         self.stats: dict = {"replayed": 0, "rebuilt": None, "snapshot_loaded": False, "torn_tail": False}
         self._journal = None
@@ -94,6 +96,33 @@ class RagStore:
     def add_many(self, collection: str, texts: list[str], metas: list[dict | None] | None = None,
                  docs: list[str] | None = None) -> list[str]:
         """Batch form of `add`: one embedding call and one fsync for all texts."""
+        texts, metas, docs = self._checked(collection, texts, metas, docs)
+        vecs = self.embedder.encode(texts)
+        with self._lock:
+            self._flush()  # deferred passages first: the journal stays in sequence order
+            recs = [self._record(collection, text, meta, doc) for text, meta, doc in zip(texts, metas, docs)]
+            self._store(recs, vecs)
+        return [r["id"] for r in recs]
+
+    def add_deferred(self, collection: str, text: str, meta: dict | None = None, doc: str = "") -> str:
+        """As `add`, but embedded and journaled with others: when ``defer_batch`` are waiting, or before the
+        next read or `add` (so every search still sees it). For the live sighting log, where one embedding
+        per sighting was the robot's largest memory cost; a crash loses at most the waiting batch."""
+        texts, metas, docs = self._checked(collection, [text], [meta], [doc])
+        with self._lock:
+            rec = self._record(collection, texts[0], metas[0], docs[0])
+            self._pending.append(rec)
+            if len(self._pending) >= max(1, self.cfg.defer_batch):
+                self._flush()
+        return rec["id"]
+
+    def flush(self) -> None:
+        """Embed and journal the deferred passages now."""
+        with self._lock:
+            self._flush()
+
+    @staticmethod
+    def _checked(collection, texts, metas, docs) -> tuple[list[str], list, list]:
         _check_collection(collection)
         texts = list(texts)
         if not all(isinstance(t, str) and t.strip() for t in texts):
@@ -105,21 +134,30 @@ class RagStore:
         for m in metas:
             if m is not None and not isinstance(m, dict):
                 raise TypeError(f"meta must be a dict or None, not {type(m).__name__}")
-        vecs = self.embedder.encode(texts)
-        with self._lock:
-            recs = []
-            for text, meta, doc in zip(texts, metas, docs):
-                self._seq += 1
-                rid = f"{collection[:3]}-{self._seq}"
-                recs.append({"seq": self._seq, "id": rid, "collection": collection, "doc": str(doc or rid),
-                             "passage": rid, "text": text, "meta": json.loads(json.dumps(meta or {}, default=str)),
-                             "t_added": time.time()})
-            self._journal_write(recs)
-            self._cols[collection].add(vecs, recs)
-            self._since_snapshot += len(recs)
-            if self.dir is not None and self._since_snapshot >= self.cfg.snapshot_every:
-                self.snapshot()
-        return [r["id"] for r in recs]
+        return texts, metas, docs
+
+    def _record(self, collection: str, text: str, meta: dict | None, doc: str) -> dict:
+        """A new journal record with the next sequence number (caller holds the lock)."""
+        self._seq += 1
+        rid = f"{collection[:3]}-{self._seq}"
+        return {"seq": self._seq, "id": rid, "collection": collection, "doc": str(doc or rid),
+                "passage": rid, "text": text, "meta": json.loads(json.dumps(meta or {}, default=str)),
+                "t_added": time.time()}
+
+    def _store(self, recs: list[dict], vecs: np.ndarray) -> None:
+        """Journal records (in sequence order) and add them to their collections (caller holds the lock)."""
+        self._journal_write(recs)
+        for c in dict.fromkeys(r["collection"] for r in recs):
+            idx = [i for i, r in enumerate(recs) if r["collection"] == c]
+            self._cols[c].add(vecs[idx], [recs[i] for i in idx])
+        self._since_snapshot += len(recs)
+        if self.dir is not None and self._since_snapshot >= self.cfg.snapshot_every:
+            self.snapshot()
+
+    def _flush(self) -> None:
+        if self._pending:
+            recs, self._pending = self._pending, []
+            self._store(recs, self.embedder.encode([r["text"] for r in recs]))
 
     def search(self, query: str, k: int = 3, collections: list[str] | tuple[str, ...] | None = None) -> list[Hit]:
         """Top-k passages over the given collections (all by default), best first."""
@@ -134,6 +172,7 @@ class RagStore:
         """Top-k passages for an already embedded query."""
         cols = [_check_collection(c) for c in (collections or COLLECTIONS)]
         with self._lock:
+            self._flush()
             pairs = [(s, r) for c in cols for s, r in self._cols[c].search(q, k)]
         pairs.sort(key=lambda p: -p[0])
         return [Hit(s, r["collection"], r["doc"], r["passage"], r["text"], r.get("meta", {}), r["id"])
@@ -142,6 +181,7 @@ class RagStore:
     def count(self, collection: str | None = None) -> int:
         """Passages in one collection, or in all of them."""
         with self._lock:
+            self._flush()
             if collection is None:
                 return sum(len(c) for c in self._cols.values())
             return len(self._cols[_check_collection(collection)])
@@ -149,11 +189,13 @@ class RagStore:
     def records(self, collection: str) -> list[dict]:
         """All stored records of a collection, oldest first (copies of the dicts)."""
         with self._lock:
+            self._flush()
             return [dict(r) for r in self._cols[_check_collection(collection)].records]
 
     def score_ids(self, q: np.ndarray, collection: str, ids: list[str]) -> list[Hit]:
         """Cosine of a query vector against chosen records (for hybrid re-ranking of lexical candidates)."""
         with self._lock:
+            self._flush()
             col = self._cols[_check_collection(collection)]
             rows = {r["id"]: i for i, r in enumerate(col.records)}
             out = []
@@ -171,6 +213,7 @@ class RagStore:
     def close(self) -> None:
         """Snapshot if anything changed and release the journal."""
         with self._lock:
+            self._flush()
             if self.dir is not None and self._journal is not None:
                 if self._since_snapshot or self._snap_seq != self._seq:
                     self.snapshot()
@@ -289,6 +332,7 @@ class RagStore:
         if self.dir is None:
             return
         with self._lock:
+            self._flush()  # the snapshot claims every sequence number up to _seq
             arrays: dict[str, np.ndarray] = {}
             manifest = {"version": SNAPSHOT_VERSION, "embedder": self.embedder.fingerprint, "dim": self.embedder.dim,
                         "docs_fingerprint": self.docs_fingerprint, "journal_seq": self._seq,

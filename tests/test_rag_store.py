@@ -53,6 +53,26 @@ def test_reopen_restores_everything(tmp_path):
     assert s2.add("conversation", "after reopen") not in ids  # ids keep increasing
 
 
+def test_deferred_adds_are_batched_yet_always_searchable(tmp_path):
+    s = RagStore(cfg(tmp_path, defer_batch=3))
+    a = s.add_deferred("observations", "a red box near the sofa", {"t": 1}, doc="box_1")
+    b = s.add_deferred("observations", "a green plant by the window", {"t": 2}, doc="plant_1")
+    assert len(s._pending) == 2 and a != b                       # waiting, ids already given out
+    assert s.search("red box", k=1)[0].id == a and not s._pending  # a read flushes first
+    c = s.add_deferred("observations", "a blue chair at the desk", doc="chair_1")
+    t = s.add("tasks", "task 1 went to the chair and succeeded")  # an add flushes first: journal in order
+    assert not s._pending and int(c.split("-")[1]) < int(t.split("-")[1])
+    for i in range(3):                                            # the third fills a batch
+        s.add_deferred("observations", f"a yellow cup number {i}")
+    assert not s._pending
+    with pytest.raises(ValueError, match="non-empty"):
+        s.add_deferred("observations", " ")
+    s.add_deferred("observations", "a white door to the hall", doc="door_1")
+    s.close()                                                     # closing flushes too
+    s2 = RagStore(cfg(tmp_path))
+    assert [r["doc"] for r in s2.records("observations")][-1] == "door_1" and s2.count("observations") == 7
+
+
 def test_unclosed_store_replays_journal_tail(tmp_path):
     s = RagStore(cfg(tmp_path, snapshot_every=3))
     for i in range(7):

@@ -29,15 +29,40 @@ def _convert_minimal(color, ps, lut):  # pragma: no cover - jitted
     return rgb, depth, seg
 
 
+@njit(cache=True, nogil=True)
+def _convert_minimal_u8(color, ps, lut):  # pragma: no cover - jitted
+    """As ``_convert_minimal`` for a colour target the GPU already rounded to 8 bits."""
+    H, W = ps.shape[0], ps.shape[1]
+    rgb = np.empty((H, W, 3), np.uint8)
+    depth = np.empty((H, W), np.float32)
+    seg = np.zeros((H, W), np.int32)
+    n = lut.shape[0]
+    for r in range(H):
+        for c in range(W):
+            rgb[r, c, 0] = color[r, c, 0]
+            rgb[r, c, 1] = color[r, c, 1]
+            rgb[r, c, 2] = color[r, c, 2]
+            d = np.float32(ps[r, c, 2]) * np.float32(-1e-3)
+            depth[r, c] = d if d > 0 else np.float32(0.0)
+            i = ps[r, c, 3]
+            if 0 <= i < n:
+                seg[r, c] = lut[i]
+    return rgb, depth, seg
+
+
 def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rgb uint8 HxWx3, depth float32 HxW m (0 = nothing), seg int32 HxW scene seg ids) of the last picture."""
-    color = cam.get_picture("Color")
+    color = cam.get_picture("Color")  # uint8 RGBA when the world asked for COLOR_FORMAT, else float32
     if shader in ("lean", "minimal"):  # int32 camera-space position in mm, actor id in the 4th channel
-        return _convert_minimal(color, cam.get_picture("PositionSegmentation"), seg_lut)
+        ps = cam.get_picture("PositionSegmentation")
+        return (_convert_minimal_u8 if color.dtype == np.uint8 else _convert_minimal)(color, ps, seg_lut)
     else:
         depth = (-cam.get_picture("Position")[..., 2]).astype(np.float32)
         seg_raw = cam.get_picture("Segmentation")[..., 1]
-    rgb = (np.clip(color[..., :3], 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+    if color.dtype == np.uint8:
+        rgb = np.ascontiguousarray(color[..., :3])
+    else:
+        rgb = (np.clip(color[..., :3], 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
     depth[~(depth > 0)] = 0.0
     ids = seg_raw.astype(np.int64)
     seg = np.zeros(ids.shape, np.int32)

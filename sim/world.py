@@ -30,6 +30,7 @@ from sim.shader_pack import shader_dir
 from sim.shapes import parts_for
 
 SHADERS = ("lean", "minimal", "default")  # camera shader packs: lean = minimal without its zero IBL terms (sim/shader_pack.py)
+COLOR_FORMAT = "r8g8b8a8unorm"  # the camera's Color picture (SAPIEN's default is r32g32b32a32sfloat)
 log = logging.getLogger("nacbot.sim")
 _Q_X_TO_Z = [0.7071068, 0.0, -0.7071068, 0.0]  # wxyz, rotates a +x axis onto +z
 
@@ -162,6 +163,9 @@ class World:
         if c.shader not in SHADERS:
             raise ValueError(f"SimConfig.shader {c.shader!r} unknown; choices: {', '.join(SHADERS)}")
         sapien.render.set_camera_shader_dir(shader_dir(c.shader))  # global in SAPIEN: taken by the camera made next
+        # 8-bit colour target: the GPU rounds instead of our converter reading 4 floats a pixel (2.5 ms of a
+        # lavapipe frame); same pictures but for 1 level in ~1e-6 of the pixels. Global too.
+        sapien.render.set_picture_format("Color", COLOR_FORMAT)
         self._cam = sp.add_camera("rgbd", c.width, c.height, fovy, c.near, c.far)
         self._shader = c.shader
         self._seg_lut = np.zeros(max([0, *self._entity_to_seg]) + 1, np.int32)

@@ -95,9 +95,11 @@ class OccupancyMap:
 
     def to_ros_data(self) -> np.ndarray:
         """int8 row-major data: -1 unknown, else 0..100 occupancy probability."""
-        p = 1.0 - 1.0 / (1.0 + np.exp(self.logodds))
-        data = np.rint(p * 100).astype(np.int8)
-        data[self.unknown() & (self.logodds == 0)] = -1
+        L = self.logodds
+        data = np.full(L.shape, -1, np.int8)  # never observed (log-odds exactly 0): unknown
+        seen = L != 0  # most of the 40 m grid is never seen: the exp runs on the rest only
+        p = 1.0 - 1.0 / (1.0 + np.exp(L[seen]))
+        data[seen] = np.rint(p * 100).astype(np.int8)
         return data.reshape(-1)
 
     def load_ros_data(self, data: np.ndarray, width: int, height: int, resolution: float,

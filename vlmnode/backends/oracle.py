@@ -41,7 +41,13 @@ class OracleBackend:
             raise ValueError("oracle perception needs /camera/segmentation/image_raw for every frame")
         # only what the depth sensor reaches is "seen" (beyond max_depth nothing can be localised either)
         seg = np.where(valid_depth(frame.depth, self.cfg.max_depth), frame.seg, 0)
-        ids, counts = np.unique(seg, return_counts=True)
+        flat = seg.ravel()
+        if flat.size and 0 <= int(flat.min()) and int(flat.max()) < 1 << 20:  # seg ids are small: count, not sort
+            counts = np.bincount(flat)
+            ids = np.flatnonzero(counts)
+            counts = counts[ids]
+        else:
+            ids, counts = np.unique(seg, return_counts=True)
         t1 = time.perf_counter()
         dets = []
         for sid, n in zip(ids.tolist(), counts.tolist()):

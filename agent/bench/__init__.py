@@ -65,11 +65,15 @@ def run_episode_bench(args: argparse.Namespace) -> int:
             eps, suite = load_episodes(args.episodes), args.episodes
         else:
             eps, suite = EPISODE_SUITES[args.suite](args.seed), args.suite
-        for e in eps:
+        checked: set[str] = set()
+        for e in eps:  # each scene parsed once here (a gen: scene takes ~0.1 s; 207 episodes use 6)
+            if e.scene in checked:
+                continue
             try:
                 load_scene(e.scene)
             except SceneError as err:
                 raise EpisodeError(f"episode {e.id}: field 'scene': {err}") from None
+            checked.add(e.scene)
         opts = {"controller": getattr(args, "controller", None),
                 "ten_overrides": _kv(getattr(args, "ten", []) or [], "--ten"),
                 "vlm_overrides": _kv(getattr(args, "vlm", []) or [], "--vlm"),

@@ -8,54 +8,43 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def _convert_minimal(color, ps, lut):  # pragma: no cover - jitted
-    """One pass over the minimal shader's buffers: rgb uint8, depth m (0 = nothing), seg via ``lut``."""
+def _depth_seg(ps, lut):  # pragma: no cover - jitted
+    """The minimal shader's position/segmentation buffer: depth m (0 = nothing) and seg ids via ``lut``."""
     H, W = ps.shape[0], ps.shape[1]
-    rgb = np.empty((H, W, 3), np.uint8)
     depth = np.empty((H, W), np.float32)
     seg = np.zeros((H, W), np.int32)
     n = lut.shape[0]
+    for r in range(H):
+        for c in range(W):
+            d = np.float32(ps[r, c, 2]) * np.float32(-1e-3)
+            depth[r, c] = d if d > 0 else np.float32(0.0)
+            i = ps[r, c, 3]
+            if 0 <= i < n:
+                seg[r, c] = lut[i]
+    return depth, seg
+
+
+@njit(cache=True, nogil=True)
+def _rgb8(color):  # pragma: no cover - jitted
+    """Float colour (0..1, NaN = 0) to uint8 in float32 maths, as numpy would round it."""
+    H, W = color.shape[0], color.shape[1]
+    rgb = np.empty((H, W, 3), np.uint8)
     for r in range(H):
         for c in range(W):
             for k in range(3):
                 v = color[r, c, k]
                 v = np.float32(0.0) if not v > 0.0 else (np.float32(1.0) if v > 1.0 else v)  # NaN -> 0
-                rgb[r, c, k] = np.uint8(v * np.float32(255.0) + np.float32(0.5))  # float32 math, as numpy
-            d = np.float32(ps[r, c, 2]) * np.float32(-1e-3)
-            depth[r, c] = d if d > 0 else np.float32(0.0)
-            i = ps[r, c, 3]
-            if 0 <= i < n:
-                seg[r, c] = lut[i]
-    return rgb, depth, seg
-
-
-@njit(cache=True, nogil=True)
-def _convert_minimal_u8(color, ps, lut):  # pragma: no cover - jitted
-    """As ``_convert_minimal`` for a colour target the GPU already rounded to 8 bits."""
-    H, W = ps.shape[0], ps.shape[1]
-    rgb = np.empty((H, W, 3), np.uint8)
-    depth = np.empty((H, W), np.float32)
-    seg = np.zeros((H, W), np.int32)
-    n = lut.shape[0]
-    for r in range(H):
-        for c in range(W):
-            rgb[r, c, 0] = color[r, c, 0]
-            rgb[r, c, 1] = color[r, c, 1]
-            rgb[r, c, 2] = color[r, c, 2]
-            d = np.float32(ps[r, c, 2]) * np.float32(-1e-3)
-            depth[r, c] = d if d > 0 else np.float32(0.0)
-            i = ps[r, c, 3]
-            if 0 <= i < n:
-                seg[r, c] = lut[i]
-    return rgb, depth, seg
+                rgb[r, c, k] = np.uint8(v * np.float32(255.0) + np.float32(0.5))
+    return rgb
 
 
 def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rgb uint8 HxWx3, depth float32 HxW m (0 = nothing), seg int32 HxW scene seg ids) of the last picture."""
     color = cam.get_picture("Color")  # uint8 RGBA when the world asked for COLOR_FORMAT, else float32
     if shader in ("lean", "minimal"):  # int32 camera-space position in mm, actor id in the 4th channel
-        ps = cam.get_picture("PositionSegmentation")
-        return (_convert_minimal_u8 if color.dtype == np.uint8 else _convert_minimal)(color, ps, seg_lut)
+        depth, seg = _depth_seg(cam.get_picture("PositionSegmentation"), seg_lut)
+        rgb = np.ascontiguousarray(color[..., :3]) if color.dtype == np.uint8 else _rgb8(color)
+        return rgb, depth, seg
     else:
         depth = (-cam.get_picture("Position")[..., 2]).astype(np.float32)
         seg_raw = cam.get_picture("Segmentation")[..., 1]

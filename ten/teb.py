@@ -26,19 +26,28 @@ def _wrap(a):  # pragma: no cover - jitted
 
 
 @njit(cache=True)
-def _dist(dist, ox, oy, res, x, y):  # pragma: no cover - jitted
-    """Bilinear obstacle distance (m) at (x, y); 0 outside the grid."""
+def _dist_grad(dist, ox, oy, res, x, y):  # pragma: no cover - jitted
+    """Bilinear obstacle distance at (x, y) and its gradient (d, dd/dx, dd/dy); zeros outside the grid."""
     fx = (x - ox) / res - 0.5
     fy = (y - oy) / res - 0.5
     H, W = dist.shape
     if fx < 0.0 or fy < 0.0 or fx >= W - 1 or fy >= H - 1:
-        return 0.0
+        return 0.0, 0.0, 0.0
     c = int(fx)
     r = int(fy)
     ax = fx - c
     ay = fy - r
-    return ((1 - ax) * (1 - ay) * dist[r, c] + ax * (1 - ay) * dist[r, c + 1]
-            + (1 - ax) * ay * dist[r + 1, c] + ax * ay * dist[r + 1, c + 1])
+    d00, d01, d10, d11 = dist[r, c], dist[r, c + 1], dist[r + 1, c], dist[r + 1, c + 1]
+    d = (1 - ax) * (1 - ay) * d00 + ax * (1 - ay) * d01 + (1 - ax) * ay * d10 + ax * ay * d11
+    gx = ((1 - ay) * (d01 - d00) + ay * (d11 - d10)) / res
+    gy = ((1 - ax) * (d10 - d00) + ax * (d11 - d01)) / res
+    return d, gx, gy
+
+
+@njit(cache=True)
+def _dist(dist, ox, oy, res, x, y):  # pragma: no cover - jitted
+    """Bilinear obstacle distance (m) at (x, y); 0 outside the grid."""
+    return _dist_grad(dist, ox, oy, res, x, y)[0]
 
 
 @njit(cache=True)
@@ -149,25 +158,6 @@ def _fg(z, N, x0, y0, t0, xg, yg, tg, v0, P, dist, ox, oy, res):  # pragma: no c
         DT[k] = old
         g[3 * m + k] = (fp - fm) / (2 * h)
     return f, g
-
-
-@njit(cache=True)
-def _dist_grad(dist, ox, oy, res, x, y):  # pragma: no cover - jitted
-    """Bilinear obstacle distance at (x, y) and its gradient (d, dd/dx, dd/dy); zeros outside the grid."""
-    fx = (x - ox) / res - 0.5
-    fy = (y - oy) / res - 0.5
-    H, W = dist.shape
-    if fx < 0.0 or fy < 0.0 or fx >= W - 1 or fy >= H - 1:
-        return 0.0, 0.0, 0.0
-    c = int(fx)
-    r = int(fy)
-    ax = fx - c
-    ay = fy - r
-    d00, d01, d10, d11 = dist[r, c], dist[r, c + 1], dist[r + 1, c], dist[r + 1, c + 1]
-    d = (1 - ax) * (1 - ay) * d00 + ax * (1 - ay) * d01 + (1 - ax) * ay * d10 + ax * ay * d11
-    gx = ((1 - ay) * (d01 - d00) + ay * (d11 - d10)) / res
-    gy = ((1 - ax) * (d10 - d00) + ax * (d11 - d01)) / res
-    return d, gx, gy
 
 
 @njit(cache=True)

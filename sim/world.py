@@ -164,7 +164,7 @@ class World:
             raise ValueError(f"SimConfig.shader {c.shader!r} unknown; choices: {', '.join(SHADERS)}")
         sapien.render.set_camera_shader_dir(shader_dir(c.shader))  # global in SAPIEN: taken by the camera made next
         # 8-bit colour target: the GPU rounds instead of our converter reading 4 floats a pixel (2.5 ms of a
-        # lavapipe frame); same pictures but for 1 level in ~1e-6 of the pixels. Global too.
+        # lavapipe frame); same pictures but for 1 level in ~3e-6 of the pixels. Global too.
         sapien.render.set_picture_format("Color", COLOR_FORMAT)
         self._cam = sp.add_camera("rgbd", c.width, c.height, fovy, c.near, c.far)
         self._shader = c.shader

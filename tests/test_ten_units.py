@@ -160,7 +160,7 @@ def test_teb_band_respects_time_and_kinematics():
 def test_teb_analytic_gradient_matches_central_differences():
     """The band optimiser's exact gradient against the central-difference reference on random bands
     (through obstacles, reversing, over the limits); same cost to rounding."""
-    from ten import teb as T
+    from ten import teb_band as T
     cm = build_costmap(_room(), 0.05, (0.0, 0.0), CFG)
     P = TebPlanner(CFG).P
     rng = np.random.default_rng(3)
@@ -171,7 +171,8 @@ def test_teb_analytic_gradient_matches_central_differences():
         z = np.concatenate([xs[1:-1], ys[1:-1], th[1:-1], dt])
         args = (N, xs[0], ys[0], th[0], xs[-1], ys[-1], th[-1], float(rng.uniform(-0.3, 0.3)), P, cm.dist,
                 0.0, 0.0, 0.05)
-        f_fd, g_fd = T._fg(z, *args)
+        f_fd = T._f(z, *args)
+        g_fd = np.array([(T._f(z + h, *args) - T._f(z - h, *args)) / 2e-6 for h in np.eye(len(z)) * 1e-6])
         f, g = T._fg_exact(z, *args)
         assert f == pytest.approx(f_fd, rel=1e-12)
         assert np.all(np.abs(g - g_fd) <= 1e-3 * (1 + np.abs(g_fd)))

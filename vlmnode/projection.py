@@ -93,9 +93,6 @@ def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel
     return d * ray + float(t_map_cam[2, 3])
 
 
-DIRS = ((0, 1), (0, -1), (1, 0), (-1, 0))  # image steps (dy, dx): right, left, down, up
-
-
 @njit(cache=True, nogil=True)
 def _cuts(mask, d, heights, use_h, zmin, occl_tol, contact_tol, edges):  # pragma: no cover - jitted
     """The per-pixel loops of ``cut_edges``: border and occlusion cuts, each grown by one pixel (so the

@@ -157,7 +157,6 @@ class World:
         rb.add_box_visual(sapien.Pose([-0.05, 0, (c.robot_height + c.cam_z) / 2]),
                           half_size=[0.02, 0.02, (c.cam_z - c.robot_height) / 2], material=[0.3, 0.3, 0.3, 1.0])
         self._robot = rb.build_kinematic(name="robot")
-        self._robot_body = self._robot.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
         self._robot.set_pose(self._sapien_base_pose(self._pose))
         fovy = 2.0 * math.atan((c.height / 2.0) / self.K[0, 0])
         if c.shader not in SHADERS:
@@ -380,7 +379,6 @@ class World:
         self._closed = True
         self._cam = None
         self._robot = None
-        self._robot_body = None
         self._sp = None
 
     def __enter__(self) -> "World":

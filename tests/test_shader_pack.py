@@ -38,9 +38,12 @@ def test_lean_pictures_equal_minimal():
     try:
         x, y, _ = lean.scene.start
         for pose in [(x, y, 0.0), (x + 0.3, y - 0.2, 1.9), (x - 0.2, y + 0.4, -2.5)]:
-            for a, b in zip(lean.render(pose), minimal.render(pose)):
+            for w in (lean, minimal):  # the robot stands where it looks from (the shared world may have moved)
+                w.set_pose(*pose)
+            for a, b in zip(lean.render(), minimal.render()):
                 assert a.shape == b.shape and np.array_equal(a, b)
-        rgb = lean.render((x, y, 0.0))[0]
+        lean.set_pose(x, y, 0.0)
+        rgb = lean.render()[0]
         assert rgb.std() > 5  # a lit picture, not a blank one
     finally:
         minimal.close()

@@ -81,7 +81,7 @@ def free_space_probe(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_c
 def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel_offset: float = 0.0) -> np.ndarray:
     """Map-frame z of every pixel's depth return (NaN where there is none): tells a support from an occluder.
 
-    The z row of T·d·K⁻¹[u v 1]ᵀ, factored per row and column (no H×W×3 cloud: ~10x faster)."""
+    The z row of `backproject` then T, factored per row and column (no H×W×3 cloud: 6x faster)."""
     h, w = depth.shape
     k = np.asarray(k, float).reshape(3, 3)
     fx, fy, cx, cy, s = k[0, 0], k[1, 1], k[0, 2], k[1, 2], k[0, 1]

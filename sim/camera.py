@@ -41,17 +41,12 @@ def _rgb8(color):  # pragma: no cover - jitted
 def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rgb uint8 HxWx3, depth float32 HxW m (0 = nothing), seg int32 HxW scene seg ids) of the last picture."""
     color = cam.get_picture("Color")  # uint8 RGBA when the world asked for COLOR_FORMAT, else float32
+    rgb = np.ascontiguousarray(color[..., :3]) if color.dtype == np.uint8 else _rgb8(color)
     if shader in ("lean", "minimal"):  # int32 camera-space position in mm, actor id in the 4th channel
         depth, seg = _depth_seg(cam.get_picture("PositionSegmentation"), seg_lut)
-        rgb = np.ascontiguousarray(color[..., :3]) if color.dtype == np.uint8 else _rgb8(color)
         return rgb, depth, seg
-    else:
-        depth = (-cam.get_picture("Position")[..., 2]).astype(np.float32)
-        seg_raw = cam.get_picture("Segmentation")[..., 1]
-    if color.dtype == np.uint8:
-        rgb = np.ascontiguousarray(color[..., :3])
-    else:
-        rgb = (np.clip(color[..., :3], 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+    depth = (-cam.get_picture("Position")[..., 2]).astype(np.float32)
+    seg_raw = cam.get_picture("Segmentation")[..., 1]
     depth[~(depth > 0)] = 0.0
     ids = seg_raw.astype(np.int64)
     seg = np.zeros(ids.shape, np.int32)

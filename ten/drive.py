@@ -7,6 +7,7 @@ import numpy as np
 
 from ten.behaviour import View
 from ten.costmap import Costmap
+from ten.frontiers import reachable
 from ten.goals import GoalPose, object_goal_candidates, surface_distance
 from ten.planning import astar_result
 from ten.primitives import approach, wrap
@@ -38,7 +39,6 @@ class Driving:
 
     def _reachable(self, cm: Costmap, pose) -> np.ndarray | None:
         """Cells the robot can drive to from its pose on the current costmap (None off the map)."""
-        from ten.frontiers import reachable
         start = cm.world_to_cell(pose[0], pose[1])
         if not cm.inside(*start):
             return None

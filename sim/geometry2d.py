@@ -43,7 +43,14 @@ class Obstacles:
         return len(self.rects)
 
     def subset(self, idx: np.ndarray) -> "Obstacles":
-        return Obstacles([self.rects[i] for i in np.flatnonzero(idx)])
+        """The rectangles where ``idx`` (bool mask) holds; slices the arrays, no re-build (50 calls/s)."""
+        ii = np.flatnonzero(idx)
+        sub = Obstacles.__new__(Obstacles)
+        sub.rects = [self.rects[i] for i in ii]
+        sub.owners = [self.owners[i] for i in ii]
+        for name in ("cx", "cy", "hx", "hy", "c", "s", "reach"):
+            setattr(sub, name, getattr(self, name)[ii])
+        return sub
 
     def near(self, x: float, y: float, radius: float) -> "Obstacles":
         """Rectangles that may come within ``radius`` of (x, y) (a cheap prefilter)."""

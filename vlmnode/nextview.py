@@ -77,25 +77,40 @@ class CameraModel:
 
     def camera(self, x: float, y: float, yaw: float) -> tuple[np.ndarray, np.ndarray]:
         """(position (3,), rows right/down/forward (3, 3)) of the camera on a base at (x, y, yaw)."""
-        c, s = math.cos(yaw), math.sin(yaw)
+        pos, rows = self.cameras(np.array([[x, y, yaw]], float))
+        return pos[0], rows[0]
+
+    def cameras(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`camera` for (N, 3) base poses at once: positions (N, 3), rows (N, 3, 3)."""
+        poses = np.asarray(poses, float).reshape(-1, 3)
+        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
         p = math.radians(self.pitch_deg)
-        fwd = np.array([math.cos(p) * c, math.cos(p) * s, -math.sin(p)])
-        up = np.array([math.sin(p) * c, math.sin(p) * s, math.cos(p)])
-        right = np.array([s, -c, 0.0])
-        return np.array([x + self.forward * c, y + self.forward * s, self.height]), np.stack([right, -up, fwd])
+        cp, sp = math.cos(p), math.sin(p)
+        rows = np.empty((len(poses), 3, 3))
+        rows[:, 0, 0], rows[:, 0, 1], rows[:, 0, 2] = s, -c, 0.0  # right
+        rows[:, 1, 0], rows[:, 1, 1], rows[:, 1, 2] = -sp * c, -sp * s, -cp  # down (= -up)
+        rows[:, 2, 0], rows[:, 2, 1], rows[:, 2, 2] = cp * c, cp * s, -sp  # forward
+        pos = np.stack([poses[:, 0] + self.forward * c, poses[:, 1] + self.forward * s,
+                        np.full(len(poses), self.height)], axis=1)
+        return pos, rows
 
     def in_view(self, pose: tuple[float, float, float], pts: np.ndarray, margin: float = 0.9) -> float:
         """Share of the image-plane bounding box of `pts` (map frame) inside the image (0 when behind)."""
-        pos, rows = self.camera(*pose)
-        pc = (np.asarray(pts, float) - pos) @ rows.T
-        if np.any(pc[:, 2] < 0.1):
-            return 0.0
-        u, v = pc[:, 0] / pc[:, 2], pc[:, 1] / pc[:, 2]
+        return float(self.in_view_many(np.array([pose], float), pts, margin)[0])
+
+    def in_view_many(self, poses: np.ndarray, pts: np.ndarray, margin: float = 0.9) -> np.ndarray:
+        """`in_view` for (N, 3) base poses at once: (N,) shares."""
+        pos, rows = self.cameras(poses)
+        pc = np.einsum("npj,nij->npi", np.asarray(pts, float)[None, :, :] - pos[:, None, :], rows)  # (N, P, 3)
+        behind = np.any(pc[:, :, 2] < 0.1, axis=1)
+        z = np.where(pc[:, :, 2] < 0.1, 1.0, pc[:, :, 2])
+        u, v = pc[:, :, 0] / z, pc[:, :, 1] / z
         th, tv = math.tan(math.radians(self.hfov_deg) / 2) * margin, math.tan(math.radians(self.vfov_deg) / 2) * margin
-        u0, u1, v0, v1 = u.min(), u.max(), v.min(), v.max()
-        area = max(u1 - u0, 1e-9) * max(v1 - v0, 1e-9)
-        inside = max(0.0, min(u1, th) - max(u0, -th)) * max(0.0, min(v1, tv) - max(v0, -tv))
-        return float(inside / area)
+        u0, u1, v0, v1 = u.min(axis=1), u.max(axis=1), v.min(axis=1), v.max(axis=1)
+        area = np.maximum(u1 - u0, 1e-9) * np.maximum(v1 - v0, 1e-9)
+        inside = (np.maximum(0.0, np.minimum(u1, th) - np.maximum(u0, -th))
+                  * np.maximum(0.0, np.minimum(v1, tv) - np.maximum(v0, -tv)))
+        return np.where(behind, 0.0, inside / area)
 
 
 def seen_bearings(m: MemObject) -> np.ndarray:
@@ -141,24 +156,25 @@ class _Boxes:
         # the targets in every box's frame, once: (B, T, 3)
         self.t = np.einsum("bti,bij->btj", targets[None, :, :] - self.c[:, None, :], self.r)
 
-    def blocked(self, cam: np.ndarray, tol: float = 0.05) -> float:
-        """Share of the segments camera → target that pass through one of the boxes."""
+    def blocked(self, cams: np.ndarray, tol: float = 0.05) -> np.ndarray:
+        """Per camera position (rows of (N, 3)): share of the segments camera → target through one of the boxes."""
+        cams = np.asarray(cams, float).reshape(-1, 3)
         if not self.n:
-            return 0.0
-        o = np.einsum("bi,bij->bj", cam[None, :] - self.c, self.r)[:, None, :]  # (B, 1, 3) camera, box frames
-        d = self.t - o                                                          # (B, T, 3) segment directions
-        h = self.h[:, None, :]
+            return np.zeros(len(cams))
+        o = np.einsum("nbi,bij->nbj", cams[:, None, :] - self.c[None], self.r)[:, :, None, :]  # (N, B, 1, 3)
+        d = self.t[None] - o                                                          # (N, B, T, 3) directions
+        h = self.h[None, :, None, :]
         par = np.abs(d) < 1e-12
         with np.errstate(divide="ignore", invalid="ignore"):
             t1, t2 = (-h - o) / d, (h - o) / d
         t1 = np.where(par, np.where(np.abs(o) <= h, -np.inf, np.inf), t1)
         t2 = np.where(par, np.inf, t2)  # parallel: inside the slab always, outside never
-        t_in = np.max(np.minimum(t1, t2), axis=2)
-        t_out = np.min(np.maximum(t1, t2), axis=2)
-        length = np.linalg.norm(d, axis=2)
+        t_in = np.max(np.minimum(t1, t2), axis=3)
+        t_out = np.min(np.maximum(t1, t2), axis=3)
+        length = np.linalg.norm(d, axis=3)
         # entered before reaching the target (short of it by more than tol) and not from inside
         hit = (t_in <= t_out) & (t_in > 0) & (t_in * length < length - tol)
-        return float(hit.any(axis=0).mean())
+        return hit.any(axis=1).mean(axis=1)
 
 
 def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None = None, *,
@@ -203,7 +219,7 @@ def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None
     open_axes = _open_axes(m, spread, 0.05)
     lo_gap, hi_gap = (math.radians(g) for g in gap_deg)
     rings = [(float(d), 0.0) for d in distances] + [(float(d), 0.5) for d in far_distances]
-    out = []
+    cand = []  # (bx, by, yaw, dist, bearing, gap, gap_pen, axis_pen, ring extra) passing the map checks
     for b in np.radians(np.arange(0.0, 360.0, bearing_step_deg)):
         gap = float(_ang(b, seen).min()) if len(seen) else math.pi
         if len(seen) and gap < math.radians(min_gap_deg) - 1e-9:
@@ -231,13 +247,19 @@ def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None
                 continue
             if line_of_sight is not None and not line_of_sight(camx, camy, cx, cy):
                 continue
-            frac = cam.in_view((bx, by, yaw), grown)
-            view_pen = (0.0 if frac >= 0.999 else 1.0 + 3.0 * (1.0 - frac)) + extra
-            blk = occluders.blocked(np.asarray(cam.camera(bx, by, yaw)[0], float))
-            score = gap_pen + view_pen + 3.0 * blk + axis_pen + 0.1 * dist
+            cand.append((bx, by, yaw, dist, float(b), gap, gap_pen, axis_pen, extra))
+    out = []
+    if cand:  # image fit and occlusion of every candidate at once (one call: ~100 poses x boxes x sight lines)
+        poses = np.array([k[:3] for k in cand], float)
+        frac = cam.in_view_many(poses, grown)
+        blk = occluders.blocked(cam.cameras(poses)[0])
+        for k, f, bl in zip(cand, frac, blk):
+            bx, by, yaw, dist, b, gap, gap_pen, axis_pen, extra = k
+            view_pen = (0.0 if f >= 0.999 else 1.0 + 3.0 * (1.0 - f)) + extra
+            score = gap_pen + view_pen + 3.0 * float(bl) + axis_pen + 0.1 * dist
             out.append(ViewCandidate(float(bx), float(by), float(yaw), dist, float(math.remainder(b, 2 * math.pi)),
-                                     gap, frac, blk, float(score)))
-    out.sort(key=lambda c: c.score)
+                                     gap, float(f), float(bl), float(score)))
+    out.sort(key=lambda c: round(c.score, 9))  # equal scores (symmetric bearings) keep bearing order, whatever the rounding
     return out[:limit] if limit is not None else out
 
 

@@ -10,9 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
-
 from ten.config import TenConfig
+from ten.edt import edt_pair
 
 
 @dataclass
@@ -70,7 +69,8 @@ def signed_distance(occupied: np.ndarray, resolution: float, cap: float = DIST_C
         return np.full(occupied.shape, big, np.float32)
     if occupied.all():
         return np.full(occupied.shape, -big, np.float32)
-    d = (ndimage.distance_transform_edt(~occupied) - ndimage.distance_transform_edt(occupied)) * resolution
+    to_occ, to_free = edt_pair(occupied)  # = scipy's distance_transform_edt(~occupied), (occupied): exact, 2x faster
+    d = (to_occ - to_free) * resolution
     return np.clip(d, -cap, cap).astype(np.float32)
 
 

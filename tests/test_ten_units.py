@@ -48,6 +48,24 @@ def test_incremental_costmap_equals_a_full_rebuild():
     assert b.stats["unchanged"] == 1 and np.array_equal(same.weights, full.weights)
 
 
+def test_edt_pair_equals_scipy_distance_transforms():
+    """The numba transforms give exactly scipy's distances, both ways, on grids sparse to dense and thin."""
+    from scipy import ndimage
+
+    from ten.edt import edt_pair
+    rng = np.random.default_rng(5)
+    for shape in [(1, 9), (9, 1), (37, 53), (120, 80)]:
+        for p in (0.002, 0.05, 0.4, 0.95):
+            occ = rng.random(shape) < p
+            occ.flat[rng.integers(occ.size)] = True
+            occ.flat[rng.integers(occ.size)] = False
+            if occ.all() or not occ.any():
+                continue
+            to_occ, to_free = edt_pair(occ)
+            assert np.array_equal(to_occ, ndimage.distance_transform_edt(~occ))
+            assert np.array_equal(to_free, ndimage.distance_transform_edt(occ))
+
+
 def test_costmap_lethal_band_and_unknown():
     occ = _room()
     unk = np.zeros_like(occ)

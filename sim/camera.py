@@ -25,6 +25,19 @@ def _depth_seg(ps, lut):  # pragma: no cover - jitted
 
 
 @njit(cache=True, nogil=True)
+def _rgb_of_rgba(color):  # pragma: no cover - jitted
+    """The RGB channels of an 8-bit RGBA picture, contiguous (numpy's strided 4->3 copy is 10x slower)."""
+    H, W = color.shape[0], color.shape[1]
+    rgb = np.empty((H, W, 3), np.uint8)
+    for r in range(H):
+        for c in range(W):
+            rgb[r, c, 0] = color[r, c, 0]
+            rgb[r, c, 1] = color[r, c, 1]
+            rgb[r, c, 2] = color[r, c, 2]
+    return rgb
+
+
+@njit(cache=True, nogil=True)
 def _rgb8(color):  # pragma: no cover - jitted
     """Float colour (0..1, NaN = 0) to uint8 in float32 maths, as numpy would round it."""
     H, W = color.shape[0], color.shape[1]
@@ -41,7 +54,7 @@ def _rgb8(color):  # pragma: no cover - jitted
 def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rgb uint8 HxWx3, depth float32 HxW m (0 = nothing), seg int32 HxW scene seg ids) of the last picture."""
     color = cam.get_picture("Color")  # uint8 RGBA when the world asked for COLOR_FORMAT, else float32
-    rgb = np.ascontiguousarray(color[..., :3]) if color.dtype == np.uint8 else _rgb8(color)
+    rgb = _rgb_of_rgba(color) if color.dtype == np.uint8 else _rgb8(color)
     if shader in ("lean", "minimal"):  # int32 camera-space position in mm, actor id in the 4th channel
         depth, seg = _depth_seg(cam.get_picture("PositionSegmentation"), seg_lut)
         return rgb, depth, seg

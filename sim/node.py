@@ -17,13 +17,17 @@ from sim.world import World
 
 def _tf(t: float, parent: str, child: str, T: np.ndarray) -> TransformStamped:
     """A TransformStamped from a 4x4 matrix (rotation must be proper)."""
+    return TransformStamped(header=stamp(t, parent), child_frame_id=child, transform=_transform(T))
+
+
+def _transform(T: np.ndarray) -> Transform:
+    """Translation and quaternion of a 4x4 matrix (rotation must be proper)."""
     R = T[:3, :3]
     w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
     x = math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
     y = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
     z = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
-    return TransformStamped(header=stamp(t, parent), child_frame_id=child,
-                            transform=Transform(Vector3(*map(float, T[:3, 3])), Quaternion(x, y, z, w)))
+    return Transform(Vector3(*map(float, T[:3, 3])), Quaternion(float(x), float(y), float(z), float(w)))
 
 
 def _planar(x: float, y: float, yaw: float) -> np.ndarray:
@@ -66,8 +70,11 @@ class SimNode(Node):
         self.create_timer(1.0 / c.camera_hz, self._on_camera)
         self.pub_objects.publish(json_msg(self.world.scene.objects_json()))
         self._info = self._camera_info()
-        self._T_base_laser = np.eye(4)
-        self._T_base_laser[2, 3] = c.lidar_z
+        T_base_laser = np.eye(4)
+        T_base_laser[2, 3] = c.lidar_z
+        # the mounts never move: their translation and quaternion are computed once (sent with each odom)
+        self._mounts = [(child, _transform(T)) for child, T in
+                        (("camera_link", self.world.T_base_camera), ("laser_link", T_base_laser))]
 
     # ---------------------------------------------------------------- inputs
     def _on_cmd_vel(self, msg) -> None:
@@ -114,8 +121,11 @@ class SimNode(Node):
         self.pub_odom.publish(od)
         tfs = [_tf(t, "map", "odom", self.world.map_to_odom()),
                _tf(t, "odom", "base_link", _planar(x, y, yaw)),
-               _tf(t, "base_link", "camera_link", self.world.T_base_camera),
-               _tf(t, "base_link", "laser_link", self._T_base_laser)]
+               *(TransformStamped(header=stamp(t, "base_link"), child_frame_id=child,
+                                  transform=Transform(Vector3(m.translation.x, m.translation.y, m.translation.z),
+                                                      Quaternion(m.rotation.x, m.rotation.y, m.rotation.z,
+                                                                 m.rotation.w)))
+                 for child, m in self._mounts)]
         self.pub_tf.publish(TFMessage(transforms=tfs))
         gx, gy, gyaw = self.world.pose
         self.pub_pose.publish(json_msg({"t": round(t, 4), "pose": [round(gx, 5), round(gy, 5), round(gyaw, 5)]}))

@@ -231,7 +231,18 @@ class AxisFusion:
         return False
 
     def estimate(self, tol: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
-        """(centre in the box frame, tier used per axis): best tier consistent with the interval, else mid."""
+        """(centre in the box frame, tier used per axis): best tier consistent with the interval, else mid.
+
+        Kept until the state arrays are replaced (``add`` replaces them): one fuse asks for it 3 times."""
+        key = (self.lo, self.hi, self.est, self.tier, self.weight)
+        memo = self.__dict__.get("_memo")
+        if memo is not None and memo[1] == tol and all(a is b for a, b in zip(memo[0], key)):
+            return memo[2].copy(), memo[3].copy()
+        out, used = self._estimate(tol)
+        self.__dict__["_memo"] = (key, tol, out, used)  # holds the arrays: their ids cannot be reused
+        return out.copy(), used.copy()
+
+    def _estimate(self, tol: float) -> tuple[np.ndarray, np.ndarray]:
         out, used = np.zeros(3), np.zeros(3, int)
         for a in range(3):
             lo, hi = self.lo[a], self.hi[a]

@@ -94,32 +94,55 @@ def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel
 
 
 @njit(cache=True, nogil=True)
-def _cuts(mask, d, heights, use_h, zmin, occl_tol, contact_tol, edges):  # pragma: no cover - jitted
-    """The per-pixel loops of ``cut_edges``: border and occlusion cuts, each grown by one pixel (so the
-    extreme points next to a cut are caught too) and kept inside the mask."""
+def _cut_pixels(mask, depth, heights, use_h, occl_tol, contact_tol, e_right, e_left, e_bottom, e_top):
+    """Per mask pixel, bits 0-3 (right, left, down, up): the outline is cut by the image border; bits 4-7:
+    by something nearer. `depth` as sensed (non-finite or <= 0: no return, taken as infinitely far).
+    Returns (bits H×W uint8, any border cut, any occlusion cut)."""  # pragma: no cover - jitted
     H, W = mask.shape
-    border = np.zeros((H, W, 4), np.bool_)
-    occl = np.zeros((H, W, 4), np.bool_)
+    zmin = np.inf
+    if use_h:
+        for y in range(H):
+            for x in range(W):
+                if mask[y, x] and np.isfinite(heights[y, x]) and heights[y, x] < zmin:
+                    zmin = heights[y, x]
+        use_h = np.isfinite(zmin)
+    bits = np.zeros((H, W), np.uint8)
+    any_b = any_o = False
     dys = (0, 0, 1, -1)
     dxs = (1, -1, 0, 0)
     for y in range(H):
         for x in range(W):
             if not mask[y, x]:
                 continue
-            border[y, x, 0] = x == W - 1 and edges[0]
-            border[y, x, 1] = x == 0 and edges[1]
-            border[y, x, 2] = y == H - 1 and edges[2]
-            border[y, x, 3] = y == 0 and edges[3]
-            dd = d[y, x]
+            b = 0
+            if x == W - 1 and e_right:
+                b |= 1
+            if x == 0 and e_left:
+                b |= 2
+            if y == H - 1 and e_bottom:
+                b |= 4
+            if y == 0 and e_top:
+                b |= 8
+            dd = np.float64(depth[y, x])
+            if not (np.isfinite(dd) and dd > 0):
+                dd = np.inf
             for i in range(4):
                 dy, dx = dys[i], dxs[i]
                 ny, nx = y + dy, x + dx
                 inside = 0 <= ny < H and 0 <= nx < W
                 if inside and mask[ny, nx]:
                     continue  # the neighbour is the object itself
-                nb_d = d[ny, nx] if inside else np.inf
+                nb_d = np.inf
+                if inside:
+                    nb_d = np.float64(depth[ny, nx])
+                    if not (np.isfinite(nb_d) and nb_d > 0):
+                        nb_d = np.inf
                 py, px = y - dy, x - dx  # the pixel inside, behind this one
-                inner = d[py, px] if (0 <= py < H and 0 <= px < W and mask[py, px]) else dd
+                inner = dd
+                if 0 <= py < H and 0 <= px < W and mask[py, px]:
+                    inner = np.float64(depth[py, px])
+                    if not (np.isfinite(inner) and inner > 0):
+                        inner = np.inf
                 cont = 2 * dd - inner if np.isfinite(inner) else dd
                 if not nb_d < min(dd, cont) - occl_tol:
                     continue
@@ -127,30 +150,51 @@ def _cuts(mask, d, heights, use_h, zmin, occl_tol, contact_tol, edges):  # pragm
                     h = heights[y, x]
                     if abs(heights[ny, nx] - h) <= contact_tol and h <= zmin + contact_tol:
                         continue
-                occl[y, x, i] = True
-    return _grown(border, mask), _grown(occl, mask)
+                b |= 16 << i
+            bits[y, x] = b
+            any_b |= (b & 15) != 0
+            any_o |= b >= 16
+    return bits, any_b, any_o
 
 
 @njit(cache=True, nogil=True)
-def _grown(a, mask):  # pragma: no cover - jitted
-    """Each of the 4 layers grown by one pixel (4-neighbourhood), kept inside ``mask``."""
+def _grown_bits(bits, mask):  # pragma: no cover - jitted
+    """Each bit grown by one pixel (4-neighbourhood), kept inside ``mask``."""
     H, W = mask.shape
-    out = np.zeros_like(a)
+    out = np.zeros_like(bits)
     for y in range(H):
         for x in range(W):
-            if not mask[y, x]:
-                continue
-            for i in range(4):
-                out[y, x, i] = (a[y, x, i] or (y > 0 and a[y - 1, x, i]) or (y < H - 1 and a[y + 1, x, i])
-                                or (x > 0 and a[y, x - 1, i]) or (x < W - 1 and a[y, x + 1, i]))
+            if mask[y, x]:
+                v = bits[y, x]
+                if y > 0:
+                    v |= bits[y - 1, x]
+                if y < H - 1:
+                    v |= bits[y + 1, x]
+                if x > 0:
+                    v |= bits[y, x - 1]
+                if x < W - 1:
+                    v |= bits[y, x + 1]
+                out[y, x] = v
     return out
+
+
+def _cut_bits(mask: np.ndarray, depth: np.ndarray, occl_tol: float, heights: np.ndarray | None,
+              contact_tol: float, edges: tuple[bool, bool, bool, bool]) -> tuple[np.ndarray, bool, bool]:
+    """`cut_edges` as grown bit layers (bits 0-3 border, 4-7 occlusion) and whether any of each exists."""
+    mask = np.ascontiguousarray(mask, dtype=np.bool_)
+    use_h = heights is not None
+    h = np.ascontiguousarray(heights, dtype=np.float64) if use_h else np.zeros((1, 1))
+    bits, any_b, any_o = _cut_pixels(mask, np.ascontiguousarray(depth), h, use_h, float(occl_tol),
+                                     float(contact_tol), *(bool(e) for e in edges))
+    return _grown_bits(bits, mask), bool(any_b), bool(any_o)
 
 
 def cut_edges(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05, heights: np.ndarray | None = None,
               contact_tol: float = 0.03, edges: tuple[bool, bool, bool, bool] = (True, True, True, True)
               ) -> tuple[np.ndarray, np.ndarray]:
     """(border cuts, occlusion cuts): H×W×4 bool, per image direction (right, left, down, up) in which the
-    mask's outline is cut, i.e. in which the object may go on unseen.
+    mask's outline is cut, i.e. in which the object may go on unseen; each grown by one pixel (so the
+    extreme points next to a cut are caught too) and kept inside the mask.
 
     An outline pixel is occluded when the pixel beside it, outside the mask, is nearer by more than
     `occl_tol` than both it and the mask's surface continued by one pixel, unless (with `heights`) that
@@ -158,22 +202,15 @@ def cut_edges(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05, heigh
     or table it stands on, not something hiding it. `edges` (right, left, bottom, top): which sides of
     the array are the image border (False for the inner sides of a crop).
     """
-    mask = np.ascontiguousarray(mask, dtype=bool)
-    d = np.where(np.isfinite(depth) & (depth > 0), depth, np.inf).astype(np.float64)
-    zmin, use_h = 0.0, False
-    if heights is not None:
-        zm = heights[mask & np.isfinite(heights)]
-        if zm.size:
-            zmin, use_h = float(zm.min()), True
-    h = np.ascontiguousarray(heights, dtype=np.float64) if use_h else np.zeros((1, 1))
-    return _cuts(mask, d, h, use_h, zmin, float(occl_tol), float(contact_tol), tuple(bool(e) for e in edges))
+    bits, _, _ = _cut_bits(mask, depth, occl_tol, heights, contact_tol, edges)
+    layers = (bits[..., None] >> np.arange(8, dtype=np.uint8)) & 1
+    return layers[..., :4].astype(bool), layers[..., 4:].astype(bool)
 
 
 def truncated_edge(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05,
                    heights: np.ndarray | None = None) -> np.ndarray:
     """Mask pixels whose outline is cut by the image border or by something nearer (occlusion)."""
-    border, occl = cut_edges(mask, depth, occl_tol, heights)
-    return (border | occl).any(axis=2)
+    return _cut_bits(mask, depth, occl_tol, heights, 0.03, (True, True, True, True))[0] != 0
 
 
 def mask_cloud(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray,
@@ -188,9 +225,9 @@ def mask_cloud(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_cam: np
     v0, v1, u0, u1 = max(rows[0] - 2, 0), min(rows[-1] + 3, h), max(cols[0] - 2, 0), min(cols[-1] + 3, w)
     crop = (slice(v0, v1), slice(u0, u1))
     m, dep = mask[crop], depth[crop]
-    border, occl = cut_edges(m, dep, occl_tol, None if heights is None else heights[crop],
-                             edges=(u1 == w, u0 == 0, v1 == h, v0 == 0))
-    trunc = (border | occl).any(axis=2)
+    bits, border_cut, occluded = _cut_bits(m, dep, occl_tol, None if heights is None else heights[crop], 0.03,
+                                           (u1 == w, u0 == 0, v1 == h, v0 == 0))
+    trunc = bits != 0
     ok = m & valid_depth(dep, max_depth)
     vs, us = np.nonzero(ok)
     n = len(vs)
@@ -199,7 +236,7 @@ def mask_cloud(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_cam: np
         vs, us = vs[keep], us[keep]
     d = dep[vs, us].astype(float)
     pts = backproject(us + u0 + pixel_offset, vs + v0 + pixel_offset, d, k)
-    return MaskCloud(transform_points(t_map_cam, pts), trunc[vs, us], n, bool(border.any()), bool(occl.any()))
+    return MaskCloud(transform_points(t_map_cam, pts), trunc[vs, us], n, border_cut, occluded)
 
 
 def robust_centroid(pts: np.ndarray) -> np.ndarray:

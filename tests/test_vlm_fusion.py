@@ -148,3 +148,28 @@ def test_memory_prefers_full_views_over_partial_first_sighting():
     mem.update([partial], 2.0)  # the same unreliable view again: no pull
     assert np.allclose(mem.objects["b"].position, [1.0, 0.0, 0.3]) and mem.objects["b"].localised
     assert mem.objects["b"].to_json()["localised"] is True
+
+
+def test_jitted_face_helpers_equal_their_numpy_definitions():
+    """The one-pass kernels box_evidence uses give exactly what the numpy expressions of their rules give."""
+    from vlmnode.boxfit import _band_coverage, _band_cut, _extent
+    rng = np.random.default_rng(11)
+    for i in range(200):
+        p = rng.normal(size=(int(rng.integers(1, 300)), 3)) * rng.uniform(0.01, 1.0, 3)
+        if i % 9 == 0:
+            p[rng.integers(len(p)), rng.integers(3)] = np.nan
+        lo, hi = _extent(p)
+        assert np.array_equal(lo, p.min(axis=0), equal_nan=True) and np.array_equal(hi, p.max(axis=0), equal_nan=True)
+        if i % 9 == 0:
+            continue
+        a, side, tol = int(rng.integers(3)), float(rng.choice([-1.0, 1.0])), float(rng.uniform(0.0, 0.3))
+        ext = lo[a] if side < 0 else hi[a]
+        band = (p[:, a] - ext) * side >= -tol
+        q = p[band][:, [b for b in range(3) if b != a]]
+        qlo, qhi = q.min(axis=0), q.max(axis=0)
+        k = np.clip(np.ceil((qhi - qlo) / 0.03), 1, 8).astype(int)
+        idx = np.minimum(((q - qlo) / np.maximum(qhi - qlo, 1e-9) * k).astype(int), k - 1)
+        want = np.count_nonzero(np.bincount(idx[:, 0] * k[1] + idx[:, 1], minlength=int(k[0] * k[1]))) / (k[0] * k[1])
+        assert _band_coverage(p, a, ext, side, tol, 8, 0.03) == want
+        cut = rng.random(len(p)) < 0.3
+        assert _band_cut(p[:, a], ext, side, tol, cut) == (int(band.sum()), int(cut[band].sum()))

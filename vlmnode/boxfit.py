@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+from numba import njit
 
 TIER_NONE, TIER_WEAK, TIER_FACE, TIER_FULL = 0, 1, 2, 3
 
@@ -83,7 +84,7 @@ def box_evidence(points: np.ndarray, truncated: np.ndarray, n_pixels: int, size,
     r = rot_z(yaw)
     p = np.asarray(points, float) @ r  # map → box frame (rotation only)
     c = np.asarray(cam_pos, float) @ r
-    vlo, vhi = p.min(axis=0), p.max(axis=0)
+    vlo, vhi = _extent(p)
     lo, hi = np.full(3, -np.inf), np.full(3, np.inf)
     truncated = np.asarray(truncated, bool)
     est, tier, weight = (vlo + vhi) / 2, np.zeros(3, int), np.zeros(3)
@@ -172,29 +173,75 @@ def _check_facing(p: np.ndarray, a: int, side: int, vlo: np.ndarray, vhi: np.nda
     space is unseen, and no face when the object itself shows in front of it. This only ever demotes.
     """
     seen = _past_extreme(p, a, side, vlo, vhi, s, r, free_space, prm)
-    band = (p[:, a] - (vlo[a] if side < 0 else vhi[a])) * side >= -prm.face_tol
-    solid = _coverage(p[band][:, [b for b in range(3) if b != a]]) >= prm.min_face_cover
+    solid = _band_coverage(p, a, float(vlo[a] if side < 0 else vhi[a]), float(side), prm.face_tol, 8, 0.03) \
+        >= prm.min_face_cover
     return seen != "refuted", seen == "unseen" or not solid
 
 
-def _coverage(q: np.ndarray, n: int = 8, cell: float = 0.03) -> float:
-    """Share of an (up to) n×n grid over the 2-D points' bounding box that holds a point."""
-    lo, hi = q.min(axis=0), q.max(axis=0)
-    k = np.clip(np.ceil((hi - lo) / cell), 1, n).astype(int)
-    idx = np.minimum(((q - lo) / np.maximum(hi - lo, 1e-9) * k).astype(int), k - 1)
-    cells = np.bincount(idx[:, 0] * k[1] + idx[:, 1], minlength=int(k[0] * k[1]))
-    return float(np.count_nonzero(cells)) / float(k[0] * k[1])
+@njit(cache=True, nogil=True)
+def _extent(p):  # pragma: no cover - jitted
+    """(min, max) per column of N×3 points in one pass (numpy's axis-0 reductions are 4x slower here)."""
+    lo, hi = p[0].copy(), p[0].copy()
+    for j in range(1, p.shape[0]):
+        for a in range(3):
+            v = p[j, a]
+            if v != v:  # NaN, as numpy: it spreads
+                lo[a] = hi[a] = v
+            elif v < lo[a]:
+                lo[a] = v
+            elif v > hi[a]:
+                hi[a] = v
+    return lo, hi
+
+
+@njit(cache=True, nogil=True)
+def _band_coverage(p, a, extreme, side, tol, n, cell):  # pragma: no cover - jitted
+    """Share of an (up to) n×n grid of `cell` m over the bounding box of the other two coordinates of the points
+    within `tol` of the `side` extreme of axis a that holds one of them (NaN when none is)."""
+    b0, b1 = (1, 2) if a == 0 else ((0, 2) if a == 1 else (0, 1))
+    lo0 = lo1 = np.inf
+    hi0 = hi1 = -np.inf
+    m = 0
+    for j in range(p.shape[0]):
+        if (p[j, a] - extreme) * side >= -tol:
+            m += 1
+            lo0, hi0 = min(lo0, p[j, b0]), max(hi0, p[j, b0])
+            lo1, hi1 = min(lo1, p[j, b1]), max(hi1, p[j, b1])
+    if m == 0:
+        return np.nan
+    k0 = int(min(max(np.ceil((hi0 - lo0) / cell), 1.0), n))
+    k1 = int(min(max(np.ceil((hi1 - lo1) / cell), 1.0), n))
+    d0, d1 = max(hi0 - lo0, 1e-9), max(hi1 - lo1, 1e-9)
+    hit = np.zeros(k0 * k1, np.bool_)
+    for j in range(p.shape[0]):
+        if (p[j, a] - extreme) * side >= -tol:
+            i0 = min(int((p[j, b0] - lo0) / d0 * k0), k0 - 1)
+            i1 = min(int((p[j, b1] - lo1) / d1 * k1), k1 - 1)
+            hit[i0 * k1 + i1] = True
+    return float(hit.sum()) / float(k0 * k1)
+
+
+@njit(cache=True, nogil=True)
+def _band_cut(x, extreme, side, tol, truncated):  # pragma: no cover - jitted
+    """(points within `tol` of the `side` extreme of x, how many of them are cut)."""
+    m = c = 0
+    for j in range(x.shape[0]):
+        if (x[j] - extreme) * side >= -tol:
+            m += 1
+            if truncated[j]:
+                c += 1
+    return m, c
 
 
 def _face_ok(x: np.ndarray, extreme: float, side: int, facing: bool, truncated: np.ndarray,
              prm: FitParams) -> bool:
     """Is this extreme of the visible points a real face of the box (not an outline cut by border/occluder)?"""
-    band = (x - extreme) * side >= -(prm.face_tol if facing else prm.edge_tol)
-    if not band.any():
+    m, c = _band_cut(x, float(extreme), float(side), prm.face_tol if facing else prm.edge_tol, truncated)
+    if m == 0:
         return False
     if facing:
-        return not truncated[band].mean() > prm.truncated_frac
-    return not truncated[band].any()
+        return not c / m > prm.truncated_frac
+    return c == 0
 
 
 # ---------------------------------------------------------------- fusion across views

@@ -87,7 +87,12 @@ class Pipeline:
         cfg = self.cfg
         corners = np.array([[sx, sy, sz] for sx in (-.5, .5) for sy in (-.5, .5) for sz in (-.5, .5)] + [[0, 0, 0]])
 
+        rz, tz = t_cam_map[2, :3].tolist(), float(t_cam_map[2, 3])
+
         def pred(m: MemObject) -> bool:
+            zc = rz[0] * m.position[0] + rz[1] * m.position[1] + rz[2] * m.position[2] + tz  # centre's depth
+            if not (0.2 - 1e-6 < zc < cfg.max_depth + 1e-6):
+                return False  # surely behind or beyond range (the margin covers rounding): skip the box maths
             size = np.maximum(np.asarray(m.size, float), 0.05)
             pts = (corners * size) @ rot_z(m.yaw).T + m.position
             pc = pts @ t_cam_map[:3, :3].T + t_cam_map[:3, 3]

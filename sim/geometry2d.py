@@ -9,6 +9,39 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def _raycast(dx, dy, ox_l, oy_l, c, s, hx, hy, max_range):  # pragma: no cover - jitted
+    """Slab test of every ray (unit direction dx, dy) against every rectangle (the origin in its frame
+    ox_l, oy_l): (first hit range or inf beyond max_range, its index or -1), in numpy's float order."""
+    n, m = dx.shape[0], c.shape[0]
+    out_r = np.empty(n)
+    out_i = np.empty(n, np.int64)
+    eps = 1e-12
+    for i in range(n):
+        best, bi = np.inf, 0
+        for j in range(m):
+            dlx = dx[i] * c[j] + dy[i] * s[j]  # ray direction in the rectangle's frame
+            dly = -dx[i] * s[j] + dy[i] * c[j]
+            if abs(dlx) < eps:
+                dlx = eps
+            if abs(dly) < eps:
+                dly = eps
+            t1x, t2x = (-hx[j] - ox_l[j]) / dlx, (hx[j] - ox_l[j]) / dlx
+            t1y, t2y = (-hy[j] - oy_l[j]) / dly, (hy[j] - oy_l[j]) / dly
+            tmin = max(min(t1x, t2x), min(t1y, t2y))
+            tmax = min(max(t1x, t2x), max(t1y, t2y))
+            if tmax >= max(tmin, 0.0):
+                t = max(tmin, 0.0)
+                if t < best:
+                    best, bi = t, j
+        if best <= max_range:
+            out_r[i], out_i[i] = best, bi
+        else:
+            out_r[i], out_i[i] = np.inf, -1
+    return out_r, out_i
 
 
 @dataclass
@@ -87,24 +120,9 @@ class Obstacles:
         n = angles.shape[0]
         if not self.rects:
             return np.full(n, np.inf), np.full(n, -1)
-        dx, dy = np.cos(angles)[:, None], np.sin(angles)[:, None]
         ox_l, oy_l = self._local(np.array(ox), np.array(oy))  # (M,)
-        dlx = dx * self.c + dy * self.s  # (N, M) ray direction in each rect's frame
-        dly = -dx * self.s + dy * self.c
-        eps = 1e-12
-        dlx = np.where(np.abs(dlx) < eps, eps, dlx)
-        dly = np.where(np.abs(dly) < eps, eps, dly)
-        t1x, t2x = (-self.hx - ox_l) / dlx, (self.hx - ox_l) / dlx
-        t1y, t2y = (-self.hy - oy_l) / dly, (self.hy - oy_l) / dly
-        tmin = np.maximum(np.minimum(t1x, t2x), np.minimum(t1y, t2y))
-        tmax = np.minimum(np.maximum(t1x, t2x), np.maximum(t1y, t2y))
-        hit = (tmax >= np.maximum(tmin, 0.0))
-        t = np.where(hit, np.maximum(tmin, 0.0), np.inf)
-        idx = np.argmin(t, axis=1)
-        r = t[np.arange(n), idx]
-        idx = np.where(r <= max_range, idx, -1)
-        r = np.where(r <= max_range, r, np.inf)
-        return r, idx
+        return _raycast(np.cos(angles), np.sin(angles), ox_l, oy_l, self.c, self.s, self.hx, self.hy,
+                        float(max_range))
 
     def rasterize(self, origin: tuple[float, float], shape: tuple[int, int], res: float,
                   inflate: float = 0.0) -> np.ndarray:

@@ -58,6 +58,9 @@ def _mat_to_pose(T: np.ndarray) -> sapien.Pose:
     return sapien.Pose(T)
 
 
+_FRACTIONS: dict[int, np.ndarray] = {}  # n -> the n sub-step fractions of a physics step's sweep (read-only)
+
+
 def _pose_matrix(x: float, y: float, yaw: float) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
     T = np.eye(4)
@@ -282,7 +285,9 @@ class World:
         if not len(near):
             return 1.0
         n = max(2, int(math.ceil(dist / 0.004)))
-        fr = np.linspace(0.0, 1.0, n + 1)[1:]
+        fr = _FRACTIONS.get(n)
+        if fr is None:
+            fr = _FRACTIONS[n] = np.linspace(0.0, 1.0, n + 1)[1:]
         pts = np.array([self._arc(self._pose, v, w, dt * f)[:2] for f in fr])
         d = near.distances(pts[:, 0], pts[:, 1])  # (n, M)
         bad = d.min(axis=1) < r - 1e-6

@@ -205,12 +205,7 @@ class World:
 
     def map_to_odom(self) -> np.ndarray:
         """4x4 map->odom correction such that map->odom->base_link equals the true pose."""
-        x, y, yaw = self._odom
-        c, s = math.cos(yaw), math.sin(yaw)
-        inv = np.eye(4)  # a planar rigid transform's inverse: R^T, -R^T t
-        inv[:2, :2] = [[c, s], [-s, c]]
-        inv[0, 3], inv[1, 3] = -(c * x + s * y), s * x - c * y
-        return _pose_matrix(*self._pose) @ inv
+        return _pose_matrix(*self._pose) @ np.linalg.inv(_pose_matrix(*self._odom))
 
     def set_cmd_vel(self, v: float, w: float) -> None:
         """Command forward speed (m/s) and turn rate (rad/s); non-finite values become a stop."""

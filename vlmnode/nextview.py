@@ -75,15 +75,12 @@ class CameraModel:
                            vfov_deg=math.degrees(2 * math.atan(shape[0] / 2 / k[1, 1])), height=float(t[2, 3]),
                            pitch_deg=math.degrees(math.asin(max(-1.0, min(1.0, -t[2, 2])))), forward=forward)
 
-    def camera(self, x: float, y: float, yaw: float) -> tuple[np.ndarray, np.ndarray]:
-        """(position (3,), rows right/down/forward (3, 3)) of the camera on a base at (x, y, yaw)."""
-        pos, rows = self.cameras(np.array([[x, y, yaw]], float))
-        return pos[0], rows[0]
-
     def cameras(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """`camera` for (N, 3) base poses at once: positions (N, 3), rows (N, 3, 3)."""
+        """Positions (N, 3) and rows right/down/forward (N, 3, 3) of the camera on bases at (N, 3) poses
+        (x, y, yaw)."""
         poses = np.asarray(poses, float).reshape(-1, 3)
-        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        c = np.array([math.cos(a) for a in poses[:, 2].tolist()])  # libm, as the scalar version (not numpy's SIMD)
+        s = np.array([math.sin(a) for a in poses[:, 2].tolist()])
         p = math.radians(self.pitch_deg)
         cp, sp = math.cos(p), math.sin(p)
         rows = np.empty((len(poses), 3, 3))
@@ -94,14 +91,11 @@ class CameraModel:
                         np.full(len(poses), self.height)], axis=1)
         return pos, rows
 
-    def in_view(self, pose: tuple[float, float, float], pts: np.ndarray, margin: float = 0.9) -> float:
-        """Share of the image-plane bounding box of `pts` (map frame) inside the image (0 when behind)."""
-        return float(self.in_view_many(np.array([pose], float), pts, margin)[0])
-
-    def in_view_many(self, poses: np.ndarray, pts: np.ndarray, margin: float = 0.9) -> np.ndarray:
-        """`in_view` for (N, 3) base poses at once: (N,) shares."""
+    def in_view(self, poses: np.ndarray, pts: np.ndarray, margin: float = 0.9) -> np.ndarray:
+        """Per base pose (rows of (N, 3)): share of the image-plane bounding box of `pts` (map frame) inside
+        the image (0 when any is behind the camera)."""
         pos, rows = self.cameras(poses)
-        pc = np.einsum("npj,nij->npi", np.asarray(pts, float)[None, :, :] - pos[:, None, :], rows)  # (N, P, 3)
+        pc = (np.asarray(pts, float)[None, :, :] - pos[:, None, :]) @ rows.transpose(0, 2, 1)  # (N, P, 3)
         behind = np.any(pc[:, :, 2] < 0.1, axis=1)
         z = np.where(pc[:, :, 2] < 0.1, 1.0, pc[:, :, 2])
         u, v = pc[:, :, 0] / z, pc[:, :, 1] / z
@@ -251,7 +245,7 @@ def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None
     out = []
     if cand:  # image fit and occlusion of every candidate at once (one call: ~100 poses x boxes x sight lines)
         poses = np.array([k[:3] for k in cand], float)
-        frac = cam.in_view_many(poses, grown)
+        frac = cam.in_view(poses, grown)
         blk = occluders.blocked(cam.cameras(poses)[0])
         for k, f, bl in zip(cand, frac, blk):
             bx, by, yaw, dist, b, gap, gap_pen, axis_pen, extra = k
@@ -259,7 +253,7 @@ def candidate_views(m: MemObject, is_free: Callable[[float, float], bool] | None
             score = gap_pen + view_pen + 3.0 * float(bl) + axis_pen + 0.1 * dist
             out.append(ViewCandidate(float(bx), float(by), float(yaw), dist, float(math.remainder(b, 2 * math.pi)),
                                      gap, float(f), float(bl), float(score)))
-    out.sort(key=lambda c: round(c.score, 9))  # equal scores (symmetric bearings) keep bearing order, whatever the rounding
+    out.sort(key=lambda c: c.score)
     return out[:limit] if limit is not None else out
 
 

@@ -94,10 +94,11 @@ def pixel_heights(depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray, pixel
 
 
 @njit(cache=True, nogil=True)
-def _cut_pixels(mask, depth, heights, use_h, occl_tol, contact_tol, e_right, e_left, e_bottom, e_top):
+def _cut_pixels(mask, depth, heights, use_h, occl_tol, contact_tol,  # pragma: no cover - jitted
+                e_right, e_left, e_bottom, e_top):
     """Per mask pixel, bits 0-3 (right, left, down, up): the outline is cut by the image border; bits 4-7:
     by something nearer. `depth` as sensed (non-finite or <= 0: no return, taken as infinitely far).
-    Returns (bits H×W uint8, any border cut, any occlusion cut)."""  # pragma: no cover - jitted
+    Returns (bits H×W uint8, any border cut, any occlusion cut)."""
     H, W = mask.shape
     zmin = np.inf
     if use_h:
@@ -178,23 +179,13 @@ def _grown_bits(bits, mask):  # pragma: no cover - jitted
     return out
 
 
-def _cut_bits(mask: np.ndarray, depth: np.ndarray, occl_tol: float, heights: np.ndarray | None,
-              contact_tol: float, edges: tuple[bool, bool, bool, bool]) -> tuple[np.ndarray, bool, bool]:
-    """`cut_edges` as grown bit layers (bits 0-3 border, 4-7 occlusion) and whether any of each exists."""
-    mask = np.ascontiguousarray(mask, dtype=np.bool_)
-    use_h = heights is not None
-    h = np.ascontiguousarray(heights, dtype=np.float64) if use_h else np.zeros((1, 1))
-    bits, any_b, any_o = _cut_pixels(mask, np.ascontiguousarray(depth), h, use_h, float(occl_tol),
-                                     float(contact_tol), *(bool(e) for e in edges))
-    return _grown_bits(bits, mask), bool(any_b), bool(any_o)
-
-
 def cut_edges(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05, heights: np.ndarray | None = None,
               contact_tol: float = 0.03, edges: tuple[bool, bool, bool, bool] = (True, True, True, True)
-              ) -> tuple[np.ndarray, np.ndarray]:
-    """(border cuts, occlusion cuts): H×W×4 bool, per image direction (right, left, down, up) in which the
-    mask's outline is cut, i.e. in which the object may go on unseen; each grown by one pixel (so the
-    extreme points next to a cut are caught too) and kept inside the mask.
+              ) -> tuple[np.ndarray, bool, bool]:
+    """Where the mask's outline is cut, i.e. in which image directions the object may go on unseen:
+    (H×W uint8 bits per pixel: 0-3 cut by the image border, 4-7 by an occluder, each for right, left,
+    down, up; grown by one pixel so the extreme points next to a cut are caught too, kept inside the mask;
+    any border cut; any occlusion cut).
 
     An outline pixel is occluded when the pixel beside it, outside the mask, is nearer by more than
     `occl_tol` than both it and the mask's surface continued by one pixel, unless (with `heights`) that
@@ -202,15 +193,12 @@ def cut_edges(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05, heigh
     or table it stands on, not something hiding it. `edges` (right, left, bottom, top): which sides of
     the array are the image border (False for the inner sides of a crop).
     """
-    bits, _, _ = _cut_bits(mask, depth, occl_tol, heights, contact_tol, edges)
-    layers = (bits[..., None] >> np.arange(8, dtype=np.uint8)) & 1
-    return layers[..., :4].astype(bool), layers[..., 4:].astype(bool)
-
-
-def truncated_edge(mask: np.ndarray, depth: np.ndarray, occl_tol: float = 0.05,
-                   heights: np.ndarray | None = None) -> np.ndarray:
-    """Mask pixels whose outline is cut by the image border or by something nearer (occlusion)."""
-    return _cut_bits(mask, depth, occl_tol, heights, 0.03, (True, True, True, True))[0] != 0
+    mask = np.ascontiguousarray(mask, dtype=np.bool_)
+    use_h = heights is not None
+    h = np.ascontiguousarray(heights, dtype=np.float64) if use_h else np.zeros((1, 1))
+    bits, any_b, any_o = _cut_pixels(mask, np.ascontiguousarray(depth), h, use_h, float(occl_tol),
+                                     float(contact_tol), *(bool(e) for e in edges))
+    return _grown_bits(bits, mask), bool(any_b), bool(any_o)
 
 
 def mask_cloud(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_cam: np.ndarray,
@@ -225,8 +213,8 @@ def mask_cloud(mask: np.ndarray, depth: np.ndarray, k: np.ndarray, t_map_cam: np
     v0, v1, u0, u1 = max(rows[0] - 2, 0), min(rows[-1] + 3, h), max(cols[0] - 2, 0), min(cols[-1] + 3, w)
     crop = (slice(v0, v1), slice(u0, u1))
     m, dep = mask[crop], depth[crop]
-    bits, border_cut, occluded = _cut_bits(m, dep, occl_tol, None if heights is None else heights[crop], 0.03,
-                                           (u1 == w, u0 == 0, v1 == h, v0 == 0))
+    bits, border_cut, occluded = cut_edges(m, dep, occl_tol, None if heights is None else heights[crop],
+                                           edges=(u1 == w, u0 == 0, v1 == h, v0 == 0))
     trunc = bits != 0
     ok = m & valid_depth(dep, max_depth)
     vs, us = np.nonzero(ok)

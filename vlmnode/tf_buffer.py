@@ -81,10 +81,9 @@ class TFBuffer:
             i -= 1
             del link.times[i], link.trans[i], link.quats[i]
         link.times.insert(i, t)
-        link.trans.insert(i, np.array(translation, float))
-        qx, qy, qz, qw = (float(v) for v in quat)
-        n = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw) or 1.0  # 20 adds/s: math, not np.linalg
-        link.quats.insert(i, np.array((qx / n, qy / n, qz / n, qw / n)))
+        link.trans.insert(i, np.asarray(translation, float))
+        q = np.asarray(quat, float)
+        link.quats.insert(i, q / (np.linalg.norm(q) or 1.0))
         while len(link.times) > 2 and link.times[-1] - link.times[0] > self.cache:
             del link.times[0], link.trans[0], link.quats[0]
 

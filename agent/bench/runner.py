@@ -86,6 +86,19 @@ def _world_for(scene_name: str, start: list[float] | None) -> Any:
     return w
 
 
+def _waiter(system: Any, wall_timeout: float):
+    """wait(predicate, timeout s of bus time) for an episode: with the in-process bus, the clock runs on this
+    thread, so every callback and every turn lands at the same bus time on every run (a benchmark is
+    reproducible, and a change that only makes the code faster gives the same episodes); any other bus runs
+    on its own thread and is polled. `wall_timeout` s per wait is a safety net either way."""
+    from agent.bus.inproc import InProcBus
+    bus = system.bus
+    if isinstance(bus, InProcBus):
+        return lambda pred, timeout: bus.spin_until(pred, timeout=timeout, wall_timeout=wall_timeout)
+    system.start()
+    return lambda pred, timeout: system.bus_wait(pred, timeout=timeout, wall_timeout=wall_timeout)
+
+
 def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     """Run ``ep`` in a fresh system; returns the per-episode metrics dict."""
     from agent.client import RobotClient
@@ -102,18 +115,16 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
                     world=_world_for(ep.scene, ep.start) if opts.reuse_world else None).build()
     client = RobotClient(system.bus, name="bench_client")
     tracker = Tracker(system.bus)
-    system.start()
+    wait = _waiter(system, opts.wall_timeout)
     out: dict = {"id": ep.id, "level": ep.level, "scene": ep.scene}
     turns, timed_out = [], False
     try:
-        client.wait_ready(timeout=120.0)
+        wait(client._seen_frame.is_set, 120.0)  # perception has processed a first frame: the robot can see
         out["setup_wall_s"] = round(time.monotonic() - t_wall, 2)
         t_end = system.bus.now() + ep.time_limit
         for u in ep.turns:
             client.send(u)
-            # wait on sim time (the time limit) and wall time (a safety net)
-            system.bus_wait(lambda: client._final, timeout=max(0.0, t_end - system.bus.now()),
-                            wall_timeout=opts.wall_timeout)
+            wait(lambda: client._final, max(0.0, t_end - system.bus.now()))
             r = client.wait(timeout=0.01)
             turns.append(r)
             if system.bus.now() >= t_end:

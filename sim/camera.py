@@ -37,18 +37,10 @@ def _rgb_of_rgba(color):  # pragma: no cover - jitted
     return rgb
 
 
-@njit(cache=True, nogil=True)
-def _rgb8(color):  # pragma: no cover - jitted
-    """Float colour (0..1, NaN = 0) to uint8 in float32 maths, as numpy would round it."""
-    H, W = color.shape[0], color.shape[1]
-    rgb = np.empty((H, W, 3), np.uint8)
-    for r in range(H):
-        for c in range(W):
-            for k in range(3):
-                v = color[r, c, k]
-                v = np.float32(0.0) if not v > 0.0 else (np.float32(1.0) if v > 1.0 else v)  # NaN -> 0
-                rgb[r, c, k] = np.uint8(v * np.float32(255.0) + np.float32(0.5))
-    return rgb
+def _rgb8(color: np.ndarray) -> np.ndarray:
+    """Float colour (0..1, NaN = 0) to uint8 in float32 maths (only when the Color picture is not 8-bit)."""
+    v = np.clip(np.nan_to_num(np.asarray(color[..., :3], np.float32), nan=0.0), 0.0, 1.0)
+    return (v * np.float32(255.0) + np.float32(0.5)).astype(np.uint8)
 
 
 def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -150,6 +150,10 @@ class RobotClient(Node):
             pass
 
     # ------------------------------------------------------------ API
+    def ready(self) -> bool:
+        """Has perception processed a first camera frame (the robot can see)?"""
+        return self._seen_frame.is_set()
+
     def wait_ready(self, timeout: float = 120.0) -> bool:
         """Block until perception has processed a first camera frame (the robot can see)."""
         return self._seen_frame.wait(timeout)

@@ -17,17 +17,19 @@ from sim.world import World
 
 def _tf(t: float, parent: str, child: str, T: np.ndarray) -> TransformStamped:
     """A TransformStamped from a 4x4 matrix (rotation must be proper)."""
-    return TransformStamped(header=stamp(t, parent), child_frame_id=child, transform=_transform(T))
+    tr, q = _translation_quaternion(T)
+    return TransformStamped(header=stamp(t, parent), child_frame_id=child,
+                            transform=Transform(Vector3(*tr), Quaternion(*q)))
 
 
-def _transform(T: np.ndarray) -> Transform:
-    """Translation and quaternion of a 4x4 matrix (rotation must be proper)."""
+def _translation_quaternion(T: np.ndarray) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+    """((x, y, z), (qx, qy, qz, qw)) of a 4x4 matrix (rotation must be proper)."""
     R = T[:3, :3]
     w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
     x = math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
     y = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
     z = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
-    return Transform(Vector3(*map(float, T[:3, 3])), Quaternion(float(x), float(y), float(z), float(w)))
+    return tuple(float(v) for v in T[:3, 3]), (float(x), float(y), float(z), float(w))
 
 
 def _planar(x: float, y: float, yaw: float) -> np.ndarray:
@@ -73,7 +75,7 @@ class SimNode(Node):
         T_base_laser = np.eye(4)
         T_base_laser[2, 3] = c.lidar_z
         # the mounts never move: their translation and quaternion are computed once (sent with each odom)
-        self._mounts = [(child, _transform(T)) for child, T in
+        self._mounts = [(child, *_translation_quaternion(T)) for child, T in
                         (("camera_link", self.world.T_base_camera), ("laser_link", T_base_laser))]
 
     # ---------------------------------------------------------------- inputs
@@ -122,10 +124,8 @@ class SimNode(Node):
         tfs = [_tf(t, "map", "odom", self.world.map_to_odom()),
                _tf(t, "odom", "base_link", _planar(x, y, yaw)),
                *(TransformStamped(header=stamp(t, "base_link"), child_frame_id=child,
-                                  transform=Transform(Vector3(m.translation.x, m.translation.y, m.translation.z),
-                                                      Quaternion(m.rotation.x, m.rotation.y, m.rotation.z,
-                                                                 m.rotation.w)))
-                 for child, m in self._mounts)]
+                                  transform=Transform(Vector3(*tr), Quaternion(*q)))
+                 for child, tr, q in self._mounts)]
         self.pub_tf.publish(TFMessage(transforms=tfs))
         gx, gy, gyaw = self.world.pose
         self.pub_pose.publish(json_msg({"t": round(t, 4), "pose": [round(gx, 5), round(gy, 5), round(gyaw, 5)]}))

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from ten.config import TenConfig
 from ten.edt import edt_pair
 

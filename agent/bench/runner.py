@@ -119,7 +119,7 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     out: dict = {"id": ep.id, "level": ep.level, "scene": ep.scene}
     turns, timed_out = [], False
     try:
-        wait(client._seen_frame.is_set, 120.0)  # perception has processed a first frame: the robot can see
+        wait(client.ready, 120.0)  # perception has processed a first frame: the robot can see
         out["setup_wall_s"] = round(time.monotonic() - t_wall, 2)
         t_end = system.bus.now() + ep.time_limit
         for u in ep.turns:

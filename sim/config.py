@@ -44,7 +44,7 @@ class SimConfig:
     max_ang: float = 2.84  # rad/s
     max_lin_acc: float = 1.0  # m/s^2
     max_ang_acc: float = 6.0  # rad/s^2
-    cmd_timeout: float = 0.0  # s, stop when no /cmd_vel for this long (0 = never)
+    cmd_timeout: float = 0.5  # s, base watchdog: zero velocity when no /cmd_vel for this long (> 0; Nav2's diff_drive: 0.5)
 
     # odometry noise: relative std of each step's travelled distance and turned angle
     odom_noise: float = 0.0  # fraction (0 = perfect odometry, 0.02 = 2 %)
@@ -56,7 +56,7 @@ class SimConfig:
     def validate(self) -> "SimConfig":
         """Raise ValueError naming the first bad field; returns self for chaining."""
         positive = ["physics_dt", "camera_hz", "lidar_hz", "odom_hz", "hfov_deg", "near", "far",
-                    "lidar_range_max", "radius", "max_lin", "max_ang", "max_lin_acc", "max_ang_acc"]
+                    "lidar_range_max", "radius", "max_lin", "max_ang", "max_lin_acc", "max_ang_acc", "cmd_timeout"]
         for name in positive:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0 and v == v and v != float("inf")):
@@ -69,7 +69,7 @@ class SimConfig:
             raise ValueError(f"SimConfig.hfov_deg must be in (0, 170), got {self.hfov_deg}")
         if self.far <= self.near:
             raise ValueError(f"SimConfig.far ({self.far}) must exceed near ({self.near})")
-        for name in ("odom_noise", "odom_drift", "lidar_noise", "cmd_timeout"):
+        for name in ("odom_noise", "odom_drift", "lidar_noise"):
             if getattr(self, name) < 0:
                 raise ValueError(f"SimConfig.{name} must be >= 0, got {getattr(self, name)}")
         return self

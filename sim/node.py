@@ -1,4 +1,18 @@
-"""SimNode: the simulated robot on the bus (cmd_vel in; odom, tf, scan, camera, ground truth out)."""
+"""SimNode: the simulated robot on the bus (cmd_vel in; odom, tf, scan, camera, ground truth out).
+
+It is also the robot's base driver, so the two base safeties live here, in front of the motors, where no
+other node can bypass them (issue K):
+
+- **watchdog**: no ``/cmd_vel`` for ``SimConfig.cmd_timeout`` (0.5 s, like Nav2's diff_drive) -> zero
+  velocity, until the next command;
+- **e-stop latch** (a ``twist_mux``-style lock): ``/estop`` true (std_msgs/Bool) latches it; while latched
+  every ``/cmd_vel`` from anyone is ignored and the base is held at zero; only an explicit ``/estop`` false
+  releases it (a message that is neither true nor false latches it too: fail safe).
+
+The latch state is published, latched, on ``/sim/base_status`` as JSON
+``{"estop": bool, "watchdog_stopped": bool, "ignored_cmds": n, "bad_cmds": n, "t": bus time}`` whenever it
+changes (``ignored_cmds`` counts non-zero commands dropped by the latch).
+"""
 from __future__ import annotations
 
 import math
@@ -7,7 +21,7 @@ import time
 import numpy as np
 
 from agent.bus.base import LATCHED_QOS, SENSOR_QOS, Bus
-from agent.msgs import (CameraInfo, Image, Odometry, Quaternion, String, TFMessage, Transform, TransformStamped,
+from agent.msgs import (Bool, CameraInfo, Image, Odometry, Quaternion, String, TFMessage, Transform, TransformStamped,
                         Twist, Vector3, LaserScan, image_from_array, json_msg, stamp)
 from agent.node import Node
 from sim.config import SimConfig
@@ -54,6 +68,10 @@ class SimNode(Node):
         self._last_cmd_t = self.now()
         self._n_collisions = len(self.world.collisions)
         self._bad_cmds = 0
+        self.estop = False  # the base's e-stop latch: only an explicit /estop false clears it
+        self.ignored_cmds = 0  # non-zero /cmd_vel dropped while the latch was set
+        self.watchdog_stopped = False  # True while the base holds zero because /cmd_vel went silent
+        self.muted: set[str] = set()  # fault injection (faults bench, tests): topics of /odom, /tf, /scan not sent
         c = self.cfg
         self.pub_odom = self.create_publisher(Odometry, "/odom")
         self.pub_tf = self.create_publisher(TFMessage, "/tf")
@@ -65,7 +83,9 @@ class SimNode(Node):
         self.pub_objects = self.create_publisher(String, "/sim/objects", LATCHED_QOS)
         self.pub_collisions = self.create_publisher(String, "/sim/collisions")
         self.pub_pose = self.create_publisher(String, "/sim/pose")
+        self.pub_base = self.create_publisher(String, "/sim/base_status", LATCHED_QOS)
         self.create_subscription(Twist, "/cmd_vel", self._on_cmd_vel)
+        self.create_subscription(Bool, "/estop", self._on_estop)
         self.create_timer(c.physics_dt, self._on_physics)
         self.create_timer(1.0 / c.odom_hz, self._on_odom)
         self.create_timer(1.0 / c.lidar_hz, self._on_scan)
@@ -77,15 +97,50 @@ class SimNode(Node):
         # the mounts never move: their translation and quaternion are computed once (sent with each odom)
         self._mounts = [(child, *_translation_quaternion(T)) for child, T in
                         (("camera_link", self.world.T_base_camera), ("laser_link", T_base_laser))]
+        self._publish_base()
 
     # ---------------------------------------------------------------- inputs
+    def base_status(self) -> dict:
+        """The base's safety state (what ``/sim/base_status`` carries)."""
+        return {"estop": self.estop, "watchdog_stopped": self.watchdog_stopped,
+                "ignored_cmds": self.ignored_cmds, "bad_cmds": self._bad_cmds, "t": round(self.now(), 4)}
+
+    def _publish_base(self) -> None:
+        self.pub_base.publish(json_msg(self.base_status()))
+
+    def _on_estop(self, msg) -> None:
+        """Latch on true (or anything that is not an explicit false); release only on false."""
+        data = getattr(msg, "data", None)
+        if data is False or (type(data) is int and data == 0):
+            if self.estop:
+                self.estop = False
+                self.log.warning("e-stop released at the base")
+                self._publish_base()
+            return
+        if data is not True and not (type(data) is int and data == 1):
+            self.log.warning("malformed /estop %r: latching the e-stop (only /estop false releases it)", msg)
+        self.world.set_cmd_vel(0.0, 0.0)
+        if not self.estop:
+            self.estop = True
+            self.log.warning("e-stop latched at the base: every /cmd_vel is ignored until /estop false")
+            self._publish_base()
+
     def _on_cmd_vel(self, msg) -> None:
-        """Accept finite Twist commands; anything else stops the robot with a warning."""
+        """Accept finite Twist commands; anything else stops the robot with a warning.
+
+        While the e-stop is latched every command is dropped (the base holds zero) and a non-zero one is
+        counted in ``ignored_cmds``."""
         try:
             v, w = float(msg.linear.x), float(msg.angular.z)
             ok = math.isfinite(v) and math.isfinite(w)
         except (AttributeError, TypeError, ValueError):
             ok = False
+        if self.estop:
+            if not ok or v != 0.0 or w != 0.0:
+                self.ignored_cmds += 1
+                self._publish_base()
+            self.world.set_cmd_vel(0.0, 0.0)
+            return
         if not ok:
             self._bad_cmds += 1
             self.log.warning("ignoring invalid /cmd_vel %r; stopping", msg)
@@ -93,12 +148,19 @@ class SimNode(Node):
             return
         self.world.set_cmd_vel(v, w)
         self._last_cmd_t = self.now()
+        if self.watchdog_stopped:
+            self.watchdog_stopped = False
+            self._publish_base()
 
     # ---------------------------------------------------------------- timers
     def _on_physics(self) -> None:
         c = self.cfg
-        if c.cmd_timeout > 0 and self.now() - self._last_cmd_t > c.cmd_timeout and self.world.cmd != (0.0, 0.0):
-            self.world.set_cmd_vel(0.0, 0.0)
+        if not self.watchdog_stopped and self.now() - self._last_cmd_t > c.cmd_timeout:
+            self.watchdog_stopped = True  # the watchdog: no /cmd_vel for cmd_timeout -> zero until the next one
+            if self.world.cmd != (0.0, 0.0):
+                self.log.warning("no /cmd_vel for %.2f s: base stopped by the watchdog", c.cmd_timeout)
+                self.world.set_cmd_vel(0.0, 0.0)
+            self._publish_base()
         t0 = time.perf_counter()
         self.world.step(c.physics_dt)
         self.timing["step_s"] += time.perf_counter() - t0
@@ -120,18 +182,22 @@ class SimNode(Node):
         var = max(self.cfg.odom_noise, 1e-3) ** 2
         od.pose.covariance = [var if i in (0, 7, 35) else 0.0 for i in range(36)]
         od.twist.twist.linear.x, od.twist.twist.angular.z = float(v), float(w)
-        self.pub_odom.publish(od)
+        if "/odom" not in self.muted:
+            self.pub_odom.publish(od)
         tfs = [_tf(t, "map", "odom", self.world.map_to_odom()),
                _tf(t, "odom", "base_link", _planar(x, y, yaw)),
                *(TransformStamped(header=stamp(t, "base_link"), child_frame_id=child,
                                   transform=Transform(Vector3(*tr), Quaternion(*q)))
                  for child, tr, q in self._mounts)]
-        self.pub_tf.publish(TFMessage(transforms=tfs))
+        if "/tf" not in self.muted:
+            self.pub_tf.publish(TFMessage(transforms=tfs))
         gx, gy, gyaw = self.world.pose
         self.pub_pose.publish(json_msg({"t": round(t, 4), "pose": [round(gx, 5), round(gy, 5), round(gyaw, 5)]}))
 
     def _on_scan(self) -> None:
         c = self.cfg
+        if "/scan" in self.muted:
+            return
         t0 = time.perf_counter()
         ranges = self.world.scan()
         self.timing["scan_s"] += time.perf_counter() - t0

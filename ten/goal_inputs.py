@@ -5,6 +5,7 @@ import json
 import math
 
 from agent.msgs import PoseStamped, String
+from ten.bounds import directive_violation
 from ten.goals import GoalPose
 from ten.primitives import wrap
 from ten.tasks import Task, task_from_directive
@@ -38,6 +39,15 @@ class GoalInputs:
             return
         if intent not in ("navigate", "find", "move", "route", "sequence"):
             return  # describe, chat, ... are not the TEN's
+        why = directive_violation(d, self.cfg, self._outside_map)
+        if why:  # refused whoever sent it; the running task (if any) is left as it was
+            self.log.warning("refused directive %s: %s", tid, why)
+            self._status_for(Task(tid, "invalid"), "failed", f"refused: {why}", reason=why)
+            return
+        if self.fault:
+            why = f"{self.fault}: I cannot drive until it is back"
+            self._status_for(Task(tid, "invalid"), "failed", why, reason=why)
+            return
         self._start(self._task_from_directive(d, tid))
 
     def _task_from_directive(self, d: dict, tid: str) -> Task:
@@ -52,7 +62,7 @@ class GoalInputs:
             return
         if msg.header.frame_id.lstrip("/") == "odom":
             g = compose(self.T_map_odom, g)
-        why = self._outside_map(g[0], g[1])
+        why = self._outside_map(g[0], g[1]) or (f"{self.fault}: I cannot drive until it is back" if self.fault else None)
         if why:
             self.log.warning("rejected /goal_pose: %s", why)
             self._status_for(Task(tid, "goto"), "failed", why, reason=why)
@@ -60,9 +70,15 @@ class GoalInputs:
         self._start(Task(tid, "goto", goal=GoalPose(*g, kind="pose")))
 
     def _outside_map(self, x: float, y: float) -> str | None:
-        """A reason when (x, y) lies outside the area the map covers, else None."""
+        """A reason when (x, y) lies outside the area the map covers (or, before the first scan, the square
+        the map will cover around the robot), else None."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            return f"the goal ({x}, {y}) is not finite"
         m = self.map
         if m is None:
+            pose, half = self.pose, self.cfg.map_size / 2.0
+            if pose is not None and (abs(x - pose[0]) > half or abs(y - pose[1]) > half):
+                return f"the goal ({x:.1f}, {y:.1f}) is more than {half:.0f} m from me, outside my map"
             return None
         h, w = m.shape
         x0, y0 = m.origin
@@ -76,6 +92,8 @@ class GoalInputs:
         goal = handle.goal if isinstance(handle.goal, dict) else {}
         if self.safety.estop:
             return "emergency stop is active"
+        if self.fault:
+            return f"{self.fault}: I cannot drive until it is back"
         tid = str(goal.get("id") or f"action-{handle.goal_id}")
         if "pose" in goal:
             try:

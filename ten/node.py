@@ -52,7 +52,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
 
     def __init__(self, bus, cfg: TenConfig | None = None):
         super().__init__("ten", bus)
-        self.cfg = cfg or TenConfig()
+        self.cfg = (cfg or TenConfig()).validate()
         self.controller = make_controller(self.cfg.controller, self.cfg)
         self.safety = SafetyFilter(self.cfg)
         self.monitor = ProgressMonitor(self.cfg)
@@ -76,6 +76,10 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
         self.cam_width = 0
         self.T_base_cam: np.ndarray | None = None
         self.pose_hist: deque = deque(maxlen=200)  # (t, odom pose) for stamping camera frames
+        self.fault: str | None = None  # e.g. "lost /scan for 0.4 s" while a sensor that was flowing is silent
+        self._fault_topic: str | None = None
+        self._last_tf_t: float | None = None  # bus time of the last finite /tf transform
+        self._last_status: dict | None = None  # what /ten/status last carried (the heartbeat repeats it)
         self.pub_cmd = self.create_publisher(Twist, "/cmd_vel")
         self.pub_map = self.create_publisher(OccupancyGrid, "/map", LATCHED_QOS)
         self.pub_plan = self.create_publisher(Path, "/plan")
@@ -93,6 +97,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
         self.action = self.create_action_server("navigate_to_pose", self._on_action_goal, self._on_action_cancel)
         self.create_timer(1.0 / self.cfg.control_rate, self._on_control)
         self.create_timer(self.cfg.map_publish_period, self._publish_map)
+        self.create_timer(self.cfg.status_heartbeat_period, self._on_heartbeat)
         self._publish_status("idle", None, "ready")
 
 
@@ -119,6 +124,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
             T = (tr.x, tr.y, Quaternion(q.x, q.y, q.z, q.w).yaw())
             if not all(math.isfinite(v) for v in T):
                 continue
+            self._last_tf_t = self.now()
             parent, child = tf.header.frame_id.lstrip("/"), tf.child_frame_id.lstrip("/")
             if parent == "map" and child == "odom":
                 self.T_map_odom = T
@@ -239,6 +245,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
     # ================================================================ control
     def _on_control(self) -> None:
         now = self.now()
+        self._check_sensors(now)
         t = self.task
         v = w = 0.0
         try:
@@ -252,6 +259,37 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
         self._send_cmd(v, w)
         if self.task is not None and now - self._last_status_t >= self.cfg.status_period:
             self._status_for(self.task, self.task.state, "")
+
+    def _check_sensors(self, now: float) -> None:
+        """Fault when /scan, /odom or /tf, once flowing, is silent past its TenConfig limit: the running
+        task fails ("lost /scan for 0.4 s: stopped"; this cycle commands zero) and goals are refused until
+        every sensor is back. A sensor never heard from is no fault (the safety filter holds zero then)."""
+        c = self.cfg
+        lost = None
+        for topic, ts, limit in (("/scan", self.safety.last_scan_t, c.scan_loss_timeout),
+                                 ("/odom", self.safety.last_odom_t, c.odom_loss_timeout),
+                                 ("/tf", self._last_tf_t, c.tf_loss_timeout)):
+            if ts is not None and now - ts > limit:
+                lost = (topic, now - ts)
+                break
+        if lost is not None and self.fault is None:
+            self.fault, self._fault_topic = f"lost {lost[0]} for {lost[1]:.1f} s", lost[0]
+            self.log.warning("%s: stopping", self.fault)
+            if self.task is not None:
+                self._finish("failed", f"{self.fault}: stopped")
+            else:
+                self._publish_status("idle", None, f"{self.fault}: stopped")
+        elif lost is None and self.fault is not None:
+            topic, self.fault, self._fault_topic = self._fault_topic, None, None
+            self.log.warning("%s is back", topic)
+            self._publish_status("idle", None, f"{topic} is back: ready")
+
+    def _on_heartbeat(self) -> None:
+        """Republish the last status (fresh stamp, "heartbeat": true) when nothing was published for a
+        heartbeat period, so a listener can tell a quiet TEN from a dead one."""
+        if self._last_status is not None and \
+                self.now() - self._last_status_t >= self.cfg.status_heartbeat_period - 1e-6:
+            self._publish_status(**self._last_status, heartbeat=True)
 
     def _step(self, t: Task, now: float) -> tuple[float, float]:
         if t.state == "recovering":

@@ -48,11 +48,19 @@ class StatusOutputs:
             t.handle.publish_feedback({"state": state, "progress": progress, **d})
 
     def _publish_status(self, state: str, goal: dict | None, message: str, progress: float = 0.0,
-                        reason: str | None = None, **extra: Any) -> None:
+                        reason: str | None = None, heartbeat: bool = False, **extra: Any) -> None:
+        """Publish /ten/status: the contract keys plus "stamp" (bus time, s), "fault" (a lost sensor or
+        None) and "heartbeat" (true on the periodic repeat of an unchanged status)."""
         d = {"state": state, "goal": goal, "progress": round(max(0.0, min(1.0, progress)), 3), "message": message}
         if reason:
             d["reason"] = reason
         d.update(extra)
+        self._last_status = {"state": state, "goal": goal, "message": message, "progress": progress,
+                             "reason": reason, **extra}
+        d["stamp"] = round(self.now(), 4)
+        d["fault"] = self.fault
+        if heartbeat:
+            d["heartbeat"] = True
         self._last_status_t = self.now()
         self.pub_status.publish(json_msg(d))
 

@@ -1,6 +1,7 @@
 """SimNode on the in-process bus: topics, rates, stamps, TF chain, cmd_vel handling, collisions (real SAPIEN)."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from collections import defaultdict
@@ -37,7 +38,8 @@ def rig():
     world.set_pose(*world.scene.start)
     world.collisions.clear()
     bus = InProcBus(realtime_factor=None)
-    sim = SimNode(bus, world.scene, world.cfg, world=world)
+    # these tests drive with single commands: the base watchdog (tests/test_safety_base.py) is set long here
+    sim = SimNode(bus, world.scene, dataclasses.replace(world.cfg, cmd_timeout=1e3), world=world)
     rec = _Recorder(bus)
     bus.spin_until(lambda: False, timeout=1.0)  # one simulated second
     yield bus, sim, rec

@@ -48,6 +48,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--auth", type=_auth, default=None, help="user:password for the page (or NACBOT_AUTH)")
     r.add_argument("--start", type=_start, default=None, help="X,Y,YAW start pose")
     r.add_argument("--record", default=None, help="record all topics to this MCAP file")
+    r.add_argument("--no-memory", action="store_true",
+                   help="keep nothing across restarts (default: object memory, RAG store and task log persist "
+                        "under $XDG_STATE_HOME/nacbot or ~/.local/state/nacbot; --memory-dir overrides)")
 
     c = sub.add_parser("chat", help="headless: send utterances, print one JSON line each")
     system_args(c)
@@ -138,6 +141,19 @@ def _system_config(args: argparse.Namespace, realtime: float | None) -> Any:
                         realtime_factor=realtime, memory_dir=args.memory_dir)
 
 
+def run_memory_dir(args: argparse.Namespace) -> str | None:
+    """`nacbot run`'s memory: --no-memory -> None, --memory-dir DIR -> DIR, else the XDG state dir.
+    (`chat` and the bench keep memory only when --memory-dir asks: their results stay reproducible.)"""
+    if getattr(args, "no_memory", False):
+        if args.memory_dir:
+            raise SystemExit("nacbot: --memory-dir and --no-memory contradict each other")
+        return None
+    if args.memory_dir:
+        return args.memory_dir
+    from agent.config import default_state_dir
+    return default_state_dir()
+
+
 def cmd_chat(args: argparse.Namespace) -> int:
     from agent.client import RobotClient
     from agent.launcher import System
@@ -162,6 +178,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     auth = args.auth
     if auth is None and os.environ.get("NACBOT_AUTH"):
         auth = _auth(os.environ["NACBOT_AUTH"])
+    args.memory_dir = run_memory_dir(args)
+    print(f"nacbot: memory in {args.memory_dir}" if args.memory_dir else "nacbot: memory off (--no-memory)",
+          file=sys.stderr, flush=True)
     system = System(_system_config(args, realtime=1.0)).build()
     done = install_signal_handlers(system)
     recorder = None

@@ -1,7 +1,18 @@
 """Top-level configuration: one typed dataclass composing every package's config."""
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
+from pathlib import Path
+
+
+def default_state_dir() -> str:
+    """Where `nacbot run` keeps its memory by default: $XDG_STATE_HOME/nacbot, else ~/.local/state/nacbot
+    (the XDG base-directory spec's home for state that should survive restarts)."""
+    base = os.environ.get("XDG_STATE_HOME", "").strip()
+    if not base or not os.path.isabs(base):  # the spec: a relative value is invalid and ignored
+        base = str(Path.home() / ".local" / "state")
+    return str(Path(base) / "nacbot")
 
 
 @dataclass
@@ -14,7 +25,7 @@ class SystemConfig:
     llm: str = "rules"                     # rules | openai | llamacpp
     perception: str = "oracle"             # oracle | models
     realtime_factor: float | None = 1.0    # sim s per wall s; None = as fast as possible
-    memory_dir: str | None = None          # persistent object memory + RAG store; None = temporary
+    memory_dir: str | None = None          # persistent object memory, RAG store, task journal; None = temporary
     controller: str | None = None          # TEN local planner override (teb | pure_pursuit)
     ten_overrides: dict = field(default_factory=dict)  # TenConfig field -> value (ablations)
     vlm_overrides: dict = field(default_factory=dict)  # VlmConfig field -> value (ablations)

@@ -84,8 +84,9 @@ class System:
             from rag.config import RagConfig
             from rag.store import RagStore
             rcfg = RagConfig()
-            if self.cfg.memory_dir:
+            if self.cfg.memory_dir:  # persistent: Unix-time stamps, so "just now" stays true across restarts
                 rcfg.store_dir = f"{self.cfg.memory_dir}/rag"
+                rcfg.wall_clock = True
             answerer = Answerer(RagStore(rcfg))
             # build the sentence cache off the bus thread: the first answers are then fast
             self._warm = threading.Thread(target=answerer.warm, name="rag-warm", daemon=True)

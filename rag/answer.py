@@ -30,7 +30,7 @@ REACH_RE = re.compile(
 WHAT_DID_RE = re.compile(
     r"\bwhat (?:did|have) you (?:just |already )?(?:do|done|been doing)\b|\bwhat was your (?:last|previous|latest) "
     r"(?:task|job|action)\b|\bwhat (?:tasks?|things) (?:did|have) you\b|\b(?:tell me|remind me) what you did\b"
-    r"|\bwhat did you do (?:last|before|earlier)\b")
+    r"|\bwhat did you do (?:last|before|earlier)\b|\bwhat were you (?:doing|working on)\b")
 WHERE_BEEN_RE = re.compile(r"\bwhere (?:have|did) you (?:been|go|gone|went|drive|driven|travel)\b|\bwhich places\b"
                            r"|\bwhere were you\b|\bplaces (?:have )?you (?:have )?(?:visited|been)\b")
 CONVO_RE = re.compile(r"\b(?:i (?:said|told|asked|mentioned)|did i|my name|earlier|we (?:talked|discussed|spoke)"
@@ -97,10 +97,10 @@ class Answerer(LiveLog):
             if o.get("id"):
                 self._logged[o["id"]] = (tuple(o.get("position") or ()), float(r["meta"].get("t", 0)), o.get("label"))
             self._tick(r.get("meta", {}).get("t"))
-        for r in store.records("tasks"):
-            m = r.get("meta", {})
-            self._tasks_logged.add((str(m.get("task_id")), m.get("state")))
-            self._tick(m.get("t"))
+        for r in store.records("tasks"):  # (task ids start again at t1 in a new process: not deduplicated)
+            self._tick(r.get("meta", {}).get("t"))
+        self._clock_offset: float | None = None  # Unix time minus bus time (cfg.wall_clock), set on first use
+        self.recover_interrupted()
 
     # ----------------------------------------------------------------- answers
     def answer(self, question: str, now: float | None = None) -> dict:
@@ -108,7 +108,7 @@ class Answerer(LiveLog):
         if not isinstance(question, str) or not question.strip():
             return {"text": "Please ask me a question in words. " + self.cfg.capabilities, "sources": [],
                     "known": False}
-        now = self._now if now is None else float(now)
+        now = self._now if now is None else self.stamp(now)
         q = " ".join(question.strip().split())
         ql = q.lower().replace("’", "'")
         try:

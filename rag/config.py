@@ -13,6 +13,7 @@ class RagConfig:
     """Where the store lives, which embedder it uses and when it answers "I don't know"."""
 
     store_dir: str | None = None          # directory for journal + snapshot; None = in-memory only
+    wall_clock: bool = False              # stamp live logs with Unix time, s (persistent memory: bus time restarts at 0)
     docs_dir: str | None = KB_DIR         # markdown corpus ingested into `docs`; None = no docs
     top_k: int = 3                        # passages retrieved per question
     score_threshold: float = 0.40         # cosine similarity; best hit below it -> "I don't know"

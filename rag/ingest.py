@@ -5,6 +5,7 @@ import hashlib
 import logging
 import math
 import re
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -107,6 +108,14 @@ def _num(v, default=None):
         return default
 
 
+def when_text(t: float) -> str:
+    """'At t=12 s' for bus time, 'At 2026-12-17 09:12:30 UTC' for a wall-clock (Unix) stamp."""
+    t = float(t)
+    if t >= 1e9:  # Unix time (persistent memory stamps wall-clock time; bus time starts at 0)
+        return "At " + time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime(t))
+    return f"At t={t:.0f} s"
+
+
 def category_of(object_id: str) -> str:
     """Category word from an object id such as 'coffee_table_2' -> 'coffee table'."""
     return re.sub(r"[_\s]+\d+$", "", str(object_id)).replace("_", " ").strip()
@@ -119,7 +128,7 @@ def observation_text(obj: dict, t: float, near: str | None = None) -> str:
     label = str(obj.get("label") or obj.get("category") or category_of(obj.get("id", "object")))
     attrs = [str(a) for a in (obj.get("attributes") or []) if str(a).strip()]
     what = " ".join(attrs + [label])
-    parts = [f"At t={float(t):.0f} s I saw a {what}"]
+    parts = [f"{when_text(t)} I saw a {what}"]
     if obj.get("id"):
         parts.append(f" ({obj['id']})")
     if near:
@@ -155,7 +164,7 @@ def task_text(status: dict, t: float) -> str:
     if not isinstance(status, dict):
         raise TypeError(f"status must be a dict, not {type(status).__name__}")
     meta = task_meta(status, t)
-    s = f"At t={float(t):.0f} s task {meta['task_id']} ({task_words(meta)}) {meta['state']}"
+    s = f"{when_text(t)} task {meta['task_id']} ({task_words(meta)}) {meta['state']}"
     pose = meta.get("pose")
     if pose:
         s += f", ending near map position ({pose[0]:.2f}, {pose[1]:.2f})"

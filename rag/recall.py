@@ -113,7 +113,8 @@ def task_sentence(meta: dict, now: float | None) -> str:
     """'went to the sofa (sofa_1) and succeeded 2 minutes ago' from a task record's meta."""
     what = task_words(meta)
     state = meta.get("state", "unknown")
-    verb = {"succeeded": "succeeded", "failed": "failed", "canceled": "was canceled"}.get(state, state)
+    verb = {"succeeded": "succeeded", "failed": "failed", "canceled": "was canceled",
+            "interrupted": "was interrupted"}.get(state, state)
     when = ago(None if now is None else now - float(meta.get("t", now)))
     msg = f" ({meta['message']})" if meta.get("message") and state != "succeeded" else ""
     return f"I was asked to {what} and {verb}{msg}, {when}"

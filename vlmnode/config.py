@@ -33,6 +33,15 @@ class VlmConfig:
     tf_cache: float = 10.0  # s, TF history kept
     frame_wait: float = 1.0  # s, unpaired images older than this (vs the newest) are dropped
 
+    # sensor validation (issue K): a message failing these is rejected, logged once per reason, counted
+    focal_range: tuple[float, float] = (1.0, 1e5)  # px, plausible fx, fy of camera_info (1e-300 is not a lens)
+    max_image_px: int = 8192  # px, largest accepted image / camera_info width or height
+    bound_xy: float = 200.0  # m, |x| and |y| of any remembered object (the building's extent known to perception)
+    bound_z: tuple[float, float] = (-1.0, 5.0)  # m, height range of any remembered object
+    max_object_size: float = 50.0  # m, largest accepted object extent per axis
+    status_period: float = 1.0  # s of bus time between /vlm/status messages
+    stale_frame_s: float = 3.0  # s of bus time without a processed frame after which perception counts as stale
+
     # object memory
     memory_path: str | None = None  # JSON file; None = in-memory only
     save_period: float = 1.0  # s of bus time between memory writes (and on destroy)
@@ -97,4 +106,16 @@ class VlmConfig:
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
                 raise ValueError(f"VlmConfig.{name} must be an int >= 1, got {v!r}")
+        lo, hi = self.focal_range
+        if not (0 < lo < hi and hi < float("inf")):
+            raise ValueError(f"VlmConfig.focal_range must be 0 < lo < hi < inf px, got {self.focal_range!r}")
+        zlo, zhi = self.bound_z
+        if not (zlo < zhi):
+            raise ValueError(f"VlmConfig.bound_z must be (low, high) m with low < high, got {self.bound_z!r}")
+        for name in ("bound_xy", "max_object_size", "status_period", "stale_frame_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and 0 < v < float("inf")):
+                raise ValueError(f"VlmConfig.{name} must be a finite number > 0, got {v!r}")
+        if not (isinstance(self.max_image_px, int) and self.max_image_px >= 1):
+            raise ValueError(f"VlmConfig.max_image_px must be an int >= 1, got {self.max_image_px!r}")
         return self

@@ -5,6 +5,7 @@ import json
 import logging
 import os
 import tempfile
+import time
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -12,6 +13,7 @@ import numpy as np
 
 from vlmnode.boxfit import AxisEvidence, AxisFusion
 from vlmnode.projection import aabb
+from vlmnode.validate import finite_size, position_problem
 
 log = logging.getLogger("nacbot.vlm.memory")
 FORMAT_VERSION = 2
@@ -67,6 +69,7 @@ class MemObject:
     fusion: AxisFusion | None = None  # per-axis fused state (known-size boxes with evidence)
     localised: bool = True  # every axis fixed by a face (or squeezed by the views' intervals)
     views: list[list[float]] = field(default_factory=list)  # map-frame camera positions that saw it (newest last)
+    last_seen_wall: float | None = None  # s, Unix time of the last sighting (persisted: bus time restarts at 0)
 
     def to_json(self) -> dict:
         """The `/vlm/objects` entry (DESIGN §2 fields plus extras)."""
@@ -84,7 +87,8 @@ class MemObject:
                  size_known=self.size_known, weight=[float(v) for v in np.broadcast_to(self.weight, 3)],
                  cloud=None if self.cloud is None else np.round(self.cloud, 4).tolist(),
                  fusion=None if self.fusion is None else self.fusion.state(),
-                 views=[[round(float(v), 3) for v in c] for c in self.views])
+                 views=[[round(float(v), 3) for v in c] for c in self.views],
+                 last_seen_wall=self.last_seen_wall)
         return d
 
     @staticmethod
@@ -102,7 +106,8 @@ class MemObject:
             cloud=None if d.get("cloud") is None else np.asarray(d["cloud"], float).reshape(-1, 3),
             fusion=None if d.get("fusion") is None else AxisFusion.from_state(d["fusion"]),
             localised=bool(d.get("localised", True)),
-            views=[[float(v) for v in c] for c in (d.get("views") or [])])
+            views=[[float(v) for v in c] for c in (d.get("views") or [])],
+            last_seen_wall=None if d.get("last_seen_wall") is None else float(d["last_seen_wall"]))
 
 
 @dataclass
@@ -122,6 +127,7 @@ class ObjectMemory:
         self.objects: dict[str, MemObject] = {}
         self._counters: dict[str, int] = {}
         self.dirty = False
+        self.rejected = 0  # observations refused (non-finite or outside the building's bounds)
         if path:
             self.load()
 
@@ -133,6 +139,11 @@ class ObjectMemory:
         jumps, matched = [], set()
         for i in sorted(range(len(obs)), key=lambda i: -obs[i].mask_area):
             o = obs[i]
+            if self._refuse(o.position, o.size):
+                self.rejected += 1
+                log.warning("object memory refused a %s at %s (non-finite or outside the building)", o.label,
+                            np.asarray(o.position).tolist())
+                continue  # its id stays "" (the pipeline filters these before memory)
             m = self._associate(o, matched)
             if m is None:
                 m = self._create(o, t)
@@ -158,6 +169,12 @@ class ObjectMemory:
         if obs:
             self.dirty = True
         return UpdateResult(ids, jumps, became_stale, missing)
+
+    def _refuse(self, position, size) -> bool:
+        """True for a position memory must never hold: non-finite, outside cfg.bound_xy / bound_z."""
+        return (position_problem(position, getattr(self.cfg, "bound_xy", 200.0),
+                                 getattr(self.cfg, "bound_z", (-1.0, 5.0))) is not None
+                or not finite_size(size, getattr(self.cfg, "max_object_size", 50.0)))
 
     def _associate(self, o: Observation, taken: set[str]) -> MemObject | None:
         if o.object_id is not None:
@@ -233,6 +250,7 @@ class ObjectMemory:
             m.attr_counts[a] = m.attr_counts.get(a, 0) + 1
         m.attributes = [a for a, c in m.attr_counts.items() if c * 2 >= m.count]
         m.yaw, m.last_seen, m.bbox = o.yaw, t, list(o.bbox)
+        m.last_seen_wall = time.time()
         m.room = o.room if o.room is not None else m.room
         m.stale, m.misses = False, 0
         return jump
@@ -282,6 +300,11 @@ class ObjectMemory:
             if not isinstance(doc, dict) or doc.get("version") not in READABLE_VERSIONS:
                 raise ValueError(f"unsupported memory format version {doc.get('version') if isinstance(doc, dict) else doc!r}")
             objs = {o["id"]: MemObject.from_state(o) for o in doc.get("objects", [])}
+            bad = [oid for oid, m in objs.items() if self._refuse(m.position, m.size if m.size_known else None)]
+            for oid in bad:  # a file written before validation existed may hold a poisoned position
+                log.warning("object memory %s: dropping %s at %s (non-finite or outside the building)", path, oid,
+                            objs[oid].position.tolist())
+                del objs[oid]
         except (ValueError, KeyError, TypeError) as e:
             bad = path + ".corrupt"
             os.replace(path, bad)

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from agent.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS
-from agent.msgs import CameraInfo, Image, String, TFMessage, image_from_array, image_to_array, json_msg, stamp
+from agent.msgs import CameraInfo, Image, String, TFMessage, image_from_array, json_msg, stamp
 from agent.node import Node
 from vlmnode.backends import make_backend
 from vlmnode.config import VlmConfig
@@ -20,13 +20,18 @@ from vlmnode.memory import ObjectMemory
 from vlmnode.nextview import CameraModel, candidate_views
 from vlmnode.pipeline import FrameResult, Pipeline
 from vlmnode.tf_buffer import TFBuffer
+from vlmnode.validate import (CameraModelInfo, SensorError, check_camera_info, colour_array, depth_array,
+                              seg_array)
 
 CAMERA_FRAME = "camera_link"
 
 
 class VLMNode(Node):
     """Subscribes to camera, depth, camera_info and TF (and the oracle's segmentation and metadata);
-    publishes /vlm/objects, /vlm/detections, /vlm/annotated, /vlm/request_scan; serves /vlm/describe."""
+    publishes /vlm/objects, /vlm/detections, /vlm/annotated, /vlm/request_scan, /vlm/status; serves /vlm/describe.
+
+    Every sensor message is validated (vlmnode.validate): a rejected one is logged once per reason and
+    counted on /vlm/status; the last good camera_info is kept (a bad one never replaces it)."""
 
     def __init__(self, bus, cfg: VlmConfig | None = None):
         super().__init__("vlm", bus)
@@ -36,6 +41,12 @@ class VLMNode(Node):
         self.pipeline = Pipeline(self.cfg, self.backend, self.memory)
         self.tf = TFBuffer(self.cfg.tf_cache, self.cfg.tf_tolerance)
         self.k: np.ndarray | None = None
+        self.info: CameraModelInfo | None = None  # the last good camera_info
+        self._info_candidate: CameraModelInfo | None = None  # a valid one for another size than the images
+        self._img_size: tuple[int, int] | None = None  # (h, w) of the last accepted colour image
+        self.rejected: dict[str, int] = {}  # reason -> messages (or observations) rejected
+        self.repaired: dict[str, int] = {}  # reason -> frames used after repair (e.g. NaN depth -> no return)
+        self.last_frame_stamp: float | None = None  # bus time of the newest processed frame (repeats included)
         self._pending: dict[float, dict[str, Any]] = {}
         self._last_processed = -math.inf
         self._last_save = -math.inf
@@ -54,6 +65,7 @@ class VLMNode(Node):
         self.pub_dets = self.create_publisher(String, "/vlm/detections", DEFAULT_QOS)
         self.pub_annot = self.create_publisher(Image, "/vlm/annotated", SENSOR_QOS)
         self.pub_scan = self.create_publisher(String, "/vlm/request_scan", DEFAULT_QOS)
+        self.pub_status = self.create_publisher(String, "/vlm/status", LATCHED_QOS)
         self.create_subscription(Image, "/camera/color/image_raw", lambda m: self._on_image("rgb", m), SENSOR_QOS)
         self.create_subscription(Image, "/camera/depth/image_raw", lambda m: self._on_image("depth", m), SENSOR_QOS)
         self.create_subscription(CameraInfo, "/camera/color/camera_info", self._on_info, SENSOR_QOS)
@@ -64,6 +76,7 @@ class VLMNode(Node):
                                      SENSOR_QOS)
             self.create_subscription(String, "/sim/objects", self._on_sim_objects, LATCHED_QOS)
         self.create_service("/vlm/describe", self._describe)
+        self.create_timer(self.cfg.status_period, self.publish_status)
         if self.memory.objects:
             self.pub_objects.publish(json_msg(self.memory.to_json()))
 
@@ -75,12 +88,40 @@ class VLMNode(Node):
             self._warned[key] = now
             self.log.warning(msg, *args)
 
+    def reject(self, reason: str, detail: str, n: int = 1) -> None:
+        """Count a rejected input under `reason`; the first of each reason is logged (not every frame)
+        and published on /vlm/status at once."""
+        first = reason not in self.rejected
+        self.rejected[reason] = self.rejected.get(reason, 0) + n
+        if first:
+            self.log.warning("rejecting %s: %s (further ones are counted on /vlm/status)", reason, detail)
+            self.publish_status()
+
+    def status(self) -> dict:
+        """The /vlm/status document: rejections by reason, frames processed, the newest frame's stamp
+        and its age in bus seconds, whether perception is stale, whether a good camera_info is held."""
+        age = None if self.last_frame_stamp is None else max(0.0, self.now() - self.last_frame_stamp)
+        return {"perception": self.backend.perception, "frames": int(self.frames_processed),
+                "last_frame_stamp": self.last_frame_stamp, "age_s": None if age is None else round(age, 3),
+                "stale": age is None or age > self.cfg.stale_frame_s, "camera_info": self.info is not None,
+                "rejected": dict(sorted({**self.rejected, **self.pipeline.rejected}.items())),
+                "repaired": dict(sorted(self.repaired.items()))}
+
+    def publish_status(self) -> None:
+        self.pub_status.publish(json_msg(self.status()))
+
     def _on_info(self, msg: CameraInfo) -> None:
-        k = np.asarray(msg.k, float)
-        if k.size != 9 or not np.all(np.isfinite(k)) or k[0] <= 0 or k[4] <= 0:
-            self._warn("info", "ignoring camera_info with unusable K %s", list(msg.k))
-            return
-        self.k = k.reshape(3, 3)
+        try:
+            info = check_camera_info(msg, self.cfg.focal_range, self.cfg.max_image_px)
+        except SensorError as e:
+            return self.reject(e.reason, str(e))
+        if self._img_size is not None and info.size != self._img_size:
+            # a matrix for another resolution would shift every object: keep the last good one unless
+            # the images themselves change to this size (see _size_ok)
+            self._info_candidate = info
+            return self.reject("info_size_mismatch", f"camera_info is for {info.width}×{info.height} px but the "
+                                                     f"colour images are {self._img_size[1]}×{self._img_size[0]} px")
+        self.info, self.k, self._info_candidate = info, info.k, None
         self._try_process()
 
     def _on_tf(self, msg: TFMessage) -> None:
@@ -100,16 +141,24 @@ class VLMNode(Node):
             self._warn("simobj", "ignoring unusable /sim/objects: %s", e)
 
     def _on_image(self, kind: str, msg: Image) -> None:
-        want = {"rgb": ("rgb8",), "depth": ("32FC1",), "seg": ("32SC1",)}[kind]
-        if msg.encoding not in want:
-            self._warn(kind + "enc", "ignoring %s image with encoding %r (want %s)", kind, msg.encoding, want[0])
-            return
+        mx = self.cfg.max_image_px
         try:
-            arr = image_to_array(msg)
-        except ValueError as e:
-            self._warn(kind + "arr", "ignoring malformed %s image: %s", kind, e)
-            return
-        t = round(msg.header.stamp.to_sec(), 6)
+            t = round(float(msg.header.stamp.to_sec()), 6)
+            if not math.isfinite(t):
+                raise SensorError(kind + "_stamp", f"{kind} image stamp is not finite")
+            if kind == "rgb":
+                arr = colour_array(msg, mx)
+                self._img_size = arr.shape[:2]
+            elif kind == "depth":
+                arr, bad = depth_array(msg, mx)
+                if bad:
+                    self.repaired["depth_invalid_values"] = self.repaired.get("depth_invalid_values", 0) + 1
+            else:
+                arr = seg_array(msg, mx)
+        except SensorError as e:
+            return self.reject(e.reason, str(e))
+        except (AttributeError, TypeError, ValueError) as e:
+            return self.reject(kind + "_malformed", f"malformed {kind} image: {e}")
         self._pending.setdefault(t, {})[kind] = arr
         newest = max(self._pending)
         for old in [s for s in self._pending if s < newest - self.cfg.frame_wait]:
@@ -131,11 +180,31 @@ class VLMNode(Node):
                 del self._pending[older]
             if t - self._last_processed < self.cfg.min_frame_period - 1e-9:
                 return
+            if not self._size_ok(imgs):
+                return
             self._last_processed = t
             frame = Frame(stamp=t, rgb=imgs["rgb"], depth=np.asarray(imgs["depth"], np.float32), k=self.k,
                           t_map_cam=t_map_cam, seg=imgs.get("seg"))
             self._process(frame)
             return
+
+    def _size_ok(self, imgs: dict[str, np.ndarray]) -> bool:
+        """The frame's images agree in size with each other and with the kept camera_info (a valid
+        camera_info for the images' new size, held back until now, is adopted: a real resolution change)."""
+        size = imgs["rgb"].shape[:2]
+        if imgs["depth"].shape != size or ("seg" in imgs and imgs["seg"].shape != size):
+            self.reject("frame_size_mismatch", f"colour {size}, depth {imgs['depth'].shape} and segmentation "
+                                               f"{imgs['seg'].shape if 'seg' in imgs else None} sizes differ")
+            return False
+        if self.info is not None and self.info.size != size:
+            if self._info_candidate is not None and self._info_candidate.size == size:
+                self.log.warning("camera resolution changed to %d×%d px; using its camera_info", size[1], size[0])
+                self.info, self.k, self._info_candidate = self._info_candidate, self._info_candidate.k, None
+                return True
+            self.reject("image_size_mismatch", f"images are {size[1]}×{size[0]} px but the camera_info is for "
+                                               f"{self.info.width}×{self.info.height} px")
+            return False
+        return True
 
     def _same_as_last(self, frame: Frame) -> bool:
         """The camera has not moved and sees exactly what it saw last frame (a robot standing still), and the
@@ -157,14 +226,16 @@ class VLMNode(Node):
             # nothing new to perceive: the same detections again under the new stamp, no pipeline run
             self.frames_processed += 1
             self.frames_repeated += 1
+            self.last_frame_stamp = frame.stamp
             self._publish_detections(frame.stamp, self.last)
             return
         try:
             res = self.pipeline.run(frame)
         except ValueError as e:
-            self._warn("frame", "frame at t=%.3f not processed: %s", frame.stamp, e)
+            self.reject("frame_unprocessable", f"frame at t={frame.stamp:.3f} not processed: {e}")
             return
         self.frames_processed += 1
+        self.last_frame_stamp = frame.stamp
         self.last, self.last_frame = res, frame
         try:
             t_map_base = self.tf.lookup("map", "base_link", frame.stamp)
@@ -237,16 +308,22 @@ class VLMNode(Node):
         return out
 
     def _describe(self, req: Any = None) -> dict:
-        """/vlm/describe: a sentence about the current view, its objects and the annotated image."""
+        """/vlm/describe: a sentence about the current view, its objects and the annotated image, with
+        the status (`age_s` of the newest frame, `stale`, `rejected`) so answers can say when it is old."""
+        st = self.status()
+        meta = {"age_s": st["age_s"], "stale": st["stale"], "rejected": st["rejected"]}
         if self.last is None or self.last_frame is None:
-            return {"text": "I have not received a camera image yet.", "objects": [],
-                    "perception": self.backend.perception, "image_png_b64": ""}
+            why = ""
+            if st["rejected"]:
+                why = " (rejected: " + ", ".join(f"{k} ×{v}" for k, v in st["rejected"].items()) + ")"
+            return {"text": "I have not received a usable camera image yet" + why + ".", "objects": [],
+                    "perception": self.backend.perception, "image_png_b64": "", **meta}
         objs = self.current_view()
         verified = [o for o in objs if not o["uncertain"]]
         text = describe(verified, self.last_robot, n_uncertain=len(objs) - len(verified))
         text += f" (perception: {self.backend.perception})"
         return {"text": text, "objects": objs, "perception": self.backend.perception,
-                "image_png_b64": png_b64(self.annotated()), "stamp": self.last_frame.stamp}
+                "image_png_b64": png_b64(self.annotated()), "stamp": self.last_frame.stamp, **meta}
 
     def destroy(self) -> None:
         if self.cfg.memory_path and self.memory.dirty:

@@ -11,6 +11,7 @@ from vlmnode.frame import Detection, Frame
 from vlmnode.memory import MemObject, ObjectMemory, Observation, UpdateResult
 from vlmnode.boxfit import FitParams, box_evidence, rot_z
 from vlmnode.projection import aabb, depth_inliers, free_space_probe, mask_cloud, pixel_heights, project
+from vlmnode.validate import finite_size, position_problem
 
 
 @dataclass
@@ -39,6 +40,26 @@ class Pipeline:
 
     def __init__(self, cfg, backend, memory: ObjectMemory):
         self.cfg, self.backend, self.memory = cfg, backend, memory
+        self.rejected: dict[str, int] = {}  # reason -> observations refused before memory (issue K)
+
+    def admissible(self, o: Observation) -> bool:
+        """An observation memory may take: a finite position inside the building's bounds, a finite size;
+        surface points outside the bounds are dropped. Refusals are counted by reason."""
+        bxy = getattr(self.cfg, "bound_xy", 200.0)
+        bz = getattr(self.cfg, "bound_z", (-1.0, 5.0))
+        why = position_problem(o.position, bxy, bz)
+        if why is None and not finite_size(o.size, getattr(self.cfg, "max_object_size", 50.0)):
+            why = "size_invalid"
+        if why is not None:
+            self.rejected[why] = self.rejected.get(why, 0) + 1
+            return False
+        if o.points is not None and len(o.points):
+            p = o.points
+            ok = np.all(np.isfinite(p), axis=1) & (np.abs(p[:, 0]) <= bxy) & (np.abs(p[:, 1]) <= bxy) & (
+                p[:, 2] >= bz[0]) & (p[:, 2] <= bz[1])
+            if not ok.all():
+                o.points = p[ok]
+        return True
 
     def fit_params(self) -> FitParams:
         c = self.cfg
@@ -140,7 +161,7 @@ class Pipeline:
         heights = pixel_heights(frame.depth, frame.k, frame.t_map_cam, self.cfg.pixel_offset) if dets else None
         for d in dets:
             o = self.localise(frame, d, heights)
-            if o is not None:
+            if o is not None and self.admissible(o):
                 kept.append(d)
                 obs.append(o)
         t2 = time.perf_counter()

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import re
 
-from agent.llm.answers import CAPABILITIES, locate_text, many_text, pose_text
+from agent.llm.answers import CAPABILITIES, ago_words, locate_text, many_text, pose_text
 from agent.llm.dialogue import Pending
 
 
@@ -41,7 +41,7 @@ class AnsweringMixin:
                 timer.cancel()
                 try:
                     r = f.result()
-                    text = str(r.get("text") or "I don't see anything I recognise.")
+                    text = self._stale_prefix(r) + str(r.get("text") or "I don't see anything I recognise.")
                     extra = {"image": r["image_png_b64"]} if r.get("image_png_b64") else {}
                     self.reply(text + self._suffix(r.get("perception"), text), "answer" if final else "progress", tid, **extra)
                     if then:
@@ -53,6 +53,28 @@ class AnsweringMixin:
                         then(False, "perception is not available")
             self.bus.call_soon(publish)
         fut.add_done_callback(done)
+
+    def _stale_prefix(self, r: dict) -> str:
+        """'My camera/perception has not updated for 12 s; the last thing I saw was: ' when the VLMNode's
+        newest frame is older than its `stale_frame_s` (its `stale` flag, or the frame's stamp against this
+        node's clock), so an old view is never told as the current one. '' when fresh or unknown."""
+        age = r.get("age_s")
+        stamp = r.get("stamp")
+        try:
+            if isinstance(stamp, (int, float)) and not isinstance(stamp, bool):
+                age = max(float(age or 0.0), self.now() - float(stamp))
+            age = None if age is None else float(age)
+        except (TypeError, ValueError):
+            age = None
+        if not r.get("stale") or stamp is None:
+            return ""  # fresh, or no frame at all (the VLMNode's own text says so)
+        why = ""
+        rejected = r.get("rejected")
+        if isinstance(rejected, dict) and rejected:
+            top = sorted(rejected.items(), key=lambda kv: -kv[1] if isinstance(kv[1], (int, float)) else 0)[:3]
+            why = " (its inputs are being rejected: " + ", ".join(f"{k} ×{v}" for k, v in top) + ")"
+        since = f"for {age:.0f} s" if age is not None else "for a while"
+        return f"My camera/perception has not updated {since}{why}; the last thing I saw was: "
 
     def _locate(self, d: dict, tid: str) -> None:
         t = d.get("target") or {}
@@ -82,7 +104,25 @@ class AnsweringMixin:
         doing = f"I am {t.describe()}." if t is not None and not t.done else "I'm not doing anything right now."
         if t is not None and t.done:
             doing += f" My last task was: {t.utterance}"
+        elif t is None:
+            doing += self._interrupted_text()
         self.reply(f"{where} {doing}", "answer", tid)
+
+    def _interrupted_text(self) -> str:
+        """' Before my last shutdown I was asked to "go to the sofa" and was interrupted (5 minutes ago).'
+        from the knowledge store's task journal (persistent memory), or ''."""
+        metas = getattr(self.knowledge, "interrupted", None) or []
+        if not metas:
+            return ""
+        m = metas[-1]
+        when = ""
+        try:
+            now = self.knowledge.stamp(self.now()) if hasattr(self.knowledge, "stamp") else self.now()
+            when = f" ({ago_words(now - float(m.get('t')))})"
+        except (TypeError, ValueError):
+            pass
+        what = m.get("utterance") or m.get("intent") or "a task"
+        return f" Before my last shutdown I was asked to \"{what}\" and was interrupted{when}."
 
     def _chat(self, text: str, tid: str) -> None:
         if self.knowledge is not None:

@@ -12,6 +12,19 @@ CAPABILITIES = ("I can go to things I see (\"go to the red box\"), search for th
 _HEADINGS = ["east", "north-east", "north", "north-west", "west", "south-west", "south", "south-east"]
 
 
+def ago_words(dt: float) -> str:
+    """Elapsed seconds in words: 'just now', 'a minute ago', '5 minutes ago', '2 hours ago'."""
+    if not math.isfinite(dt) or dt < 0:
+        return "some time ago"
+    if dt < 45:
+        return "just now"
+    if dt < 90:
+        return "a minute ago"
+    if dt < 3600:
+        return f"{round(dt / 60)} minutes ago"
+    return "an hour ago" if dt < 5400 else f"{round(dt / 3600)} hours ago"
+
+
 def heading_word(yaw: float) -> str:
     return _HEADINGS[int(round(yaw / (math.pi / 4))) % 8]
 

@@ -23,6 +23,7 @@ class KnowledgeLog:
         self.refresh_s = refresh_s  # s; re-log a sighting this often (keeps "last seen" fresh)
         self._objects: dict[str, tuple[float, float, float]] = {}  # id -> (x, y, t logged)
         self._tasks: set[tuple[str, str]] = set()
+        self._open: str | None = None  # goal id journaled as in progress
 
     def _call(self, name: str, *args: Any) -> None:
         fn = getattr(self.k, name, None)
@@ -45,9 +46,23 @@ class KnowledgeLog:
             self._call("log_observation", o, t)
 
     def on_status(self, status: dict, t: float, utterance: str = "", intent: str = "") -> None:
+        """Log finished tasks; journal the one in progress (the store marks it interrupted if the process
+        dies before it ends) and close the journal when the TEN is idle."""
         state = status.get("state")
         gid = str((status.get("goal") or {}).get("id"))
-        if state not in TERMINAL or (gid, state) in self._tasks:
+        if state == "idle":
+            if self._open:
+                self._open = None
+                self._call("close_open_tasks", t, "idle")
+            return
+        if state not in TERMINAL:
+            if (status.get("goal") or {}).get("id") is not None and gid != self._open:
+                self._open = gid
+                self._call("log_task_start", dict(status, utterance=utterance, intent=intent), t)
+            return
+        if gid == self._open:
+            self._open = None
+        if (gid, state) in self._tasks:
             return
         self._tasks.add((gid, state))
         self._call("log_task", dict(status, utterance=utterance, intent=intent), t)

@@ -2,6 +2,11 @@
 
 Used by `nacbot chat`, the page and the benchmark: send an utterance, wait for
 its final reply and the robot's task to end, and collect what happened.
+
+Each utterance goes out as an envelope ``{"text", "id"}`` (DESIGN §2) with an id unique to this
+client and turn; a reply belongs to the turn whose id it names in ``in_reply_to``, never to
+whichever turn happens to be open, so several clients (or pages) on one robot each get their own
+answers, and a late result of an earlier turn (a preempted task) never ends the current one.
 """
 from __future__ import annotations
 
@@ -9,6 +14,8 @@ import json
 import math
 import threading
 import time
+import uuid
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -22,6 +29,7 @@ TERMINAL = {"succeeded", "failed", "canceled"}
 class TurnResult:
     """What one utterance led to (the JSON line of `nacbot chat`)."""
     utterance: str
+    id: str = ""  # the request id sent in the envelope; replies name it in in_reply_to
     reply: str = ""
     reply_msg: dict = field(default_factory=dict)
     replies: list[dict] = field(default_factory=list)
@@ -52,8 +60,10 @@ class RobotClient(Node):
         self.pose: list[float] = [0.0, 0.0, 0.0]       # ground truth when the sim offers it
         self.odom_pose: list[float] = [0.0, 0.0, 0.0]
         self._have_truth = False
-        self._seen_tids: set[str] = set()
-        self._old_tids: set[str] = set()
+        self._prefix = f"{name}-{uuid.uuid4().hex[:8]}"  # unique across clients, processes and restarts
+        self._n = 0
+        self._tids: set[str] = set()  # task ids the current turn's replies named
+        self._directives: OrderedDict[str, tuple[float, dict]] = OrderedDict()  # id -> (monotonic, directive)
         self.text_pub = self.create_publisher(String, "/nac/user_text")
         self.estop_pub = self.create_publisher(Bool, "/estop")
         self.create_subscription(String, "/nac/reply", self._on_reply)
@@ -74,15 +84,18 @@ class RobotClient(Node):
             d = json.loads(msg.data)
         except (ValueError, TypeError):
             d = {"text": str(msg.data), "kind": "error"}
+        if not isinstance(d, dict):
+            d = {"text": str(d), "kind": "error"}
         with self._lock:
             self.replies.append(d)
-            tid = d.get("task_id")
-            old = tid is not None and tid in self._old_tids
-            if tid is not None:
-                self._seen_tids.add(tid)
+            del self.replies[:-1000]  # bounded: a long-running page sees many
             t = self._turn
-            if t is not None and not self._final and not old:
+            if t is not None and not self._final and d.get("in_reply_to") == t.id:
                 t.replies.append(d)
+                tid = d.get("task_id")
+                if isinstance(tid, str) and tid not in self._tids:
+                    self._tids.add(tid)
+                    self._bind_directive(t, tid)
                 if t.latency_ms["reply"] is None:
                     t.latency_ms["reply"] = self._ms()
                 final = d.get("final", d.get("kind") not in ("ack", "progress"))
@@ -110,16 +123,33 @@ class RobotClient(Node):
         return "failed"
 
     def _on_directive(self, msg: String) -> None:
+        """Directives are kept by id: the turn learns its task id from its own replies, then claims them."""
+        try:
+            d = json.loads(msg.data)
+        except (ValueError, TypeError):
+            return
+        if not isinstance(d, dict) or not isinstance(d.get("id"), str):
+            return
         with self._lock:
+            self._directives[d["id"]] = (time.monotonic(), d)
+            while len(self._directives) > 64:
+                self._directives.popitem(last=False)
             t = self._turn
-            if t is not None and not self._final and t.directive is None:
-                try:
-                    d = json.loads(msg.data)
-                except ValueError:
-                    return
-                t.directive = {k: v for k, v in d.items() if k not in ("id", "target_id")}
-                t.target_id = d.get("target_id")
-                t.latency_ms["directive"] = self._ms()
+            tid = d["id"].split(".")[0]  # a sequence step's id is "<task id>.<step>"
+            if t is not None and not self._final and tid in self._tids:
+                self._bind_directive(t, tid)
+
+    def _bind_directive(self, t: TurnResult, tid: str) -> None:
+        """The first directive of task ``tid`` (one of this turn's) becomes the turn's (lock held)."""
+        if t.latency_ms["directive"] is not None:
+            return
+        for did, (when, d) in self._directives.items():
+            if did == tid or did.startswith(tid + "."):
+                if t.directive is None:
+                    t.directive = {k: v for k, v in d.items() if k not in ("id", "target_id")}
+                t.target_id = t.target_id or d.get("target_id")
+                t.latency_ms["directive"] = round((when - self._t0) * 1000.0, 1)
+                return
 
     def _on_status(self, msg: String) -> None:
         try:
@@ -158,14 +188,23 @@ class RobotClient(Node):
         """Block until perception has processed a first camera frame (the robot can see)."""
         return self._seen_frame.wait(timeout)
 
-    def send(self, utterance: str) -> None:
-        """Start a turn (non-blocking); `wait()` collects it."""
+    def send(self, utterance: str, mode: str | None = None) -> str:
+        """Start a turn (non-blocking); `wait()` collects it. Returns the request id sent.
+
+        ``mode="conversation"`` asks the robot to answer only, never to move (DESIGN §2).
+        """
         with self._lock:
-            self._old_tids = set(self._seen_tids)  # replies of earlier turns (e.g. a preempted task's result)
-            self._turn = TurnResult(utterance=utterance)
+            self._n += 1
+            rid = f"{self._prefix}-{self._n}"
+            self._turn = TurnResult(utterance=utterance, id=rid)
+            self._tids = set()
             self._final = False
             self._t0 = time.monotonic()
-        self.text_pub.publish(String(utterance))
+        env: dict[str, Any] = {"text": utterance, "id": rid}
+        if mode:
+            env["mode"] = mode
+        self.text_pub.publish(String(json.dumps(env)))
+        return rid
 
     def wait(self, timeout: float = 300.0) -> TurnResult:
         """Block (off the bus thread) until the turn's final reply, or time out."""
@@ -183,8 +222,9 @@ class RobotClient(Node):
             t.robot_pose = [0.0, 0.0, 0.0]
         return t
 
-    def ask(self, utterance: str, timeout: float = 300.0) -> TurnResult:
-        self.send(utterance)
+    def ask(self, utterance: str, timeout: float = 300.0, mode: str | None = None) -> TurnResult:
+        """Send one utterance and wait for its final reply (see `send`)."""
+        self.send(utterance, mode=mode)
         return self.wait(timeout)
 
     def estop(self, on: bool = True) -> None:

@@ -1,4 +1,10 @@
-"""LLMNode: user text -> directive, grounding in the object memory, replies, multi-step tasks."""
+"""LLMNode: user text -> directive, grounding in the object memory, replies, multi-step tasks.
+
+Every reply to an utterance that came in an envelope with an ``id`` carries ``"in_reply_to"``: that
+id (DESIGN §2), on the answer and on every later ack/progress/result of the task it started,
+including the "I stopped ... because of your new request" result that goes to the original asker.
+The node also watches the TEN: a task whose TEN goes silent is stopped and reported.
+"""
 from __future__ import annotations
 
 import itertools
@@ -13,7 +19,7 @@ from agent.llm.backends import make_backend
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending, choice_target, yes_no
 from agent.llm.grounding import Grounder, phrase, question, searchable
-from agent.llm.inputs import WorldInputs
+from agent.llm.inputs import Request, WorldInputs, decode_request
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.normalize import clean
 from agent.llm.tasks import Task, step_name
@@ -21,6 +27,8 @@ from agent.msgs import Odometry, String, json_msg
 from agent.node import Node
 
 MOTION = ("navigate", "find", "move", "route", "sequence")
+LOST_TEN = "I lost my task execution: stopped."
+MAX_ASKERS = 256  # task id -> request id entries kept (a running task keeps its own in Task.asker)
 
 
 class LLMNode(AnsweringMixin, WorldInputs, Node):
@@ -52,19 +60,46 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         self._ids = itertools.count(1)
         self._parsed: dict[str, dict] = {}  # task id -> the utterance's directive (bounded)
         self._last_progress: tuple[str, float] = ("", -1e9)  # last search progress message, bus time
+        self._askers: dict[str, str | int] = {}  # task id -> request id of its utterance (bounded)
+        self._conversation = False  # the utterance being handled asked to answer only (mode "conversation")
+        self._ten_heard: float | None = None  # s bus time of the last /ten/status
+        self._ten_heartbeat = False  # the TEN stamps its status (a heartbeat: silence when idle means lost)
+        self._ten_lost: str | None = None  # why motion is refused until the TEN is heard again
 
-    def _on_text(self, msg: String) -> None:
+    def _on_text(self, msg: Any) -> None:
+        """/nac/user_text: plain text or an envelope; anything else gets an error reply, never silence."""
         tid = f"t{next(self._ids)}"
+        req = Request(error="unreadable message")
         try:
-            self.handle(msg.data, tid)
+            req = decode_request(msg, self.cfg.max_chars)
+            if req.id is not None:
+                self._askers[tid] = req.id
+                while len(self._askers) > MAX_ASKERS:
+                    self._askers.pop(next(iter(self._askers)))
+            if req.error:
+                self._utterances[tid] = req.text
+                return self.reply(f"Sorry, I can't use that: {req.error}.", "error", tid)
+            self._watch()
+            self._conversation = req.mode == "conversation"
+            if req.choice is not None:
+                self._choose(req.choice, tid)
+            else:
+                self.handle(req.text, tid)
         except Exception as e:  # a bug must cost one reply, never the node
             self.log.exception("failed on user text")
             self.reply(f"Sorry, something went wrong understanding that ({type(e).__name__}).", "error", tid)
+        finally:
+            self._conversation = False
 
     # ------------------------------------------------------------ outputs
     def reply(self, text: str, kind: str, task_id: str, **extra: Any) -> None:
         final = kind in ("clarify", "answer", "error", "result")
         extra = {k: v for k, v in extra.items() if v is not None}
+        rid = self._askers.get(task_id)
+        if rid is None and self.task is not None and self.task.task_id == task_id:
+            rid = self.task.asker
+        if rid is not None:
+            extra["in_reply_to"] = rid
         if final and task_id in self._parsed:  # the utterance's directive, for clients and `nacbot chat`
             extra.setdefault("directive", self._parsed[task_id])
         if final and self.memory_log is not None:
@@ -176,6 +211,19 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         self.reply("Sorry, which one? " + question(cat, p.choices), "clarify", tid, choices=p.choices)
         return True
 
+    def _choose(self, choice: str, tid: str) -> None:
+        """A clarification choice by id (a page button): exactly that candidate, never re-parsed text."""
+        p = self.pending
+        self._utterances[tid] = f"(choice {choice[:60]})"
+        if p is None or p.kind not in ("choose", "confirm"):
+            return self.reply("That choice is no longer open (the question was answered or replaced), "
+                              "so I did not move.", "error", tid)
+        obj = next((o for o in p.candidates if str(o.get("id")) == choice), None)
+        if obj is None:
+            return self.reply("That is not one of the choices I offered, so I did not move.", "error", tid)
+        self._parsed[tid] = {k: v for k, v in p.directive.items() if k != "target_id"}
+        self._chosen(p, obj, tid)
+
     def _chosen(self, p: Pending, obj: dict, tid: str) -> bool:
         self.pending = None
         d = dict(p.directive, target_id=obj["id"])
@@ -261,6 +309,15 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         self._start(Task(tid, d.get("utterance", ""), steps, [step_name(s) for s in steps]), tid)
 
     def _start(self, task: Task, tid: str, ack: str | None = None) -> None:
+        """The one place a motion task begins: refused in conversation mode and while the TEN is lost."""
+        if self._conversation:
+            return self.reply("You asked in conversation mode, so I only answer and did not move "
+                              f"(that would have been: {'; '.join(task.names)}).", "answer", tid)
+        self._check_ten_idle()
+        if self._ten_lost:
+            return self.reply(f"I can't move now: I lost my task execution ({self._ten_lost}). "
+                              "I'll take motion requests again once it reports back.", "error", tid)
+        task.asker = self._askers.get(tid)
         if self.task is not None and not self.task.done:
             self._finish(self.task, f"I stopped {self.task.describe()} because of your new request.", preempted=True)
         self.task = task
@@ -288,6 +345,7 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         t.steps[t.index] = s
         t.active_id = s["id"]
         t.state = "sent"
+        t.sent_at = self.now()
         self._send(s)
         self.reply(ack or self._ack_text(t, s), "ack" if t.index == 0 else "progress", t.task_id)
 
@@ -333,11 +391,51 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
             return f"Done: I {'followed your directions' if s['intent'] == 'route' else t.names[0].replace('back up', 'backed up').replace('turn', 'turned').replace('move', 'moved')}."
         return f"All {len(t.steps)} steps done: " + "; ".join(t.history) + "."
 
-    def _finish(self, t: Task, text: str, preempted: bool = False) -> None:
+    def _finish(self, t: Task, text: str, preempted: bool = False, **extra: Any) -> None:
         t.done = True
-        if any(st.get("intent") in ("navigate", "find") for st in t.steps) and self.perception != "unknown":
+        if any(st.get("intent") in ("navigate", "find") for st in t.steps) and self.perception != "unknown" \
+                and not extra:
             text += self._suffix(text=text)  # the goal came from perception: say which
-        self.reply(text, "result", t.task_id, status="canceled" if preempted else None)
+        self.reply(text, "result", t.task_id, status="canceled" if preempted else extra.pop("status", None), **extra)
+
+    # ------------------------------------------------------------ watching the TEN and perception
+    def _watch(self) -> None:
+        """Stop a task whose TEN went silent; say when perception is silent during a search.
+
+        Runs on every /odom, /vlm/detections and user text (the node keeps no timer of its own, so
+        it adds nothing to the bus's schedule); silence is measured in bus time from the later of
+        the last /ten/status and the moment the active step was sent.
+        """
+        t = self.task
+        if t is None or t.done or t.active_id is None:
+            return
+        now = self.now()
+        heard = max(self._ten_heard if self._ten_heard is not None else -1e18, t.sent_at)
+        if now - heard > self.cfg.ten_silence_s:
+            return self._lose_ten(t, f"no status from it for {now - heard:.1f} s")
+        step = t.steps[t.index] if t.index < len(t.steps) else {}
+        if step.get("intent") == "find":
+            seen = max(self._det_heard if self._det_heard is not None else -1e18, t.sent_at)
+            if now - seen > self.cfg.perception_silence_s and not t.blind_said:
+                t.blind_said = True
+                self.reply(f"I have had no camera frames from perception for {now - seen:.0f} s, so I can't "
+                           "see what I'm looking for; it may be hard to find until perception is back.",
+                           "progress", t.task_id, reason="perception silent")
+
+    def _check_ten_idle(self) -> None:
+        """With a TEN that sends heartbeats, silence at a motion request means it is gone."""
+        if self._ten_heartbeat and self._ten_heard is not None and self._ten_lost is None:
+            quiet = self.now() - self._ten_heard
+            if quiet > self.cfg.ten_silence_s:
+                self._ten_lost = f"no status from it for {quiet:.1f} s"
+                self.log.warning("TEN silent for %.1f s: refusing motion", quiet)
+
+    def _lose_ten(self, t: Task, why: str) -> None:
+        self.log.warning("TEN lost during %s: %s", t.task_id, why)
+        self._ten_lost = why
+        self._send({"intent": "stop", "id": f"{t.task_id}.lost", "utterance": "stop"})
+        t.active_id = None
+        self._finish(t, LOST_TEN, status="failed", reason=f"task execution lost: {why}")
 
     def _on_status(self, msg: String) -> None:
         try:
@@ -347,6 +445,11 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         except (ValueError, TypeError, AttributeError):
             self.log.warning("ignoring malformed /ten/status")
             return
+        self._ten_heard = self.now()
+        self._ten_heartbeat = self._ten_heartbeat or "stamp" in st or "heartbeat" in st
+        if self._ten_lost is not None:
+            self.log.info("TEN heard again; motion requests are accepted again")
+            self._ten_lost = None
         self.ten_state = st
         t = self.task
         if self.memory_log is not None and t is not None:

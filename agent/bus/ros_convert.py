@@ -14,7 +14,9 @@ from __future__ import annotations
 import array
 import dataclasses
 import importlib
+import json
 import math
+import re
 import typing
 from dataclasses import dataclass
 from functools import lru_cache
@@ -185,3 +187,45 @@ def _from_ros(msg: Any, cls: type, limits: InputLimits | None, path: str) -> Any
         else:
             kwargs[name] = value
     return cls(**kwargs)
+
+
+# ---------------------------------------------------------------- /nac/user_text request envelopes
+MAX_REQUEST_ID_LEN = 200  # characters; a longer id is not echoed back (it is not an id a client made)
+_ID_RE = re.compile(r'"id"\s*:\s*("(?:[^"\\]|\\.){0,%d}"|-?\d{1,18})' % MAX_REQUEST_ID_LEN)
+
+
+def valid_request_id(rid: object) -> bool:
+    """A request id a reply may echo: a short string or an integer (not a bool, not a float)."""
+    if isinstance(rid, bool):
+        return False
+    return (isinstance(rid, str) and 0 < len(rid) <= MAX_REQUEST_ID_LEN) or isinstance(rid, int)
+
+
+def request_id(payload: object) -> str | int | None:
+    """The ``"id"`` of a /nac/user_text envelope (DESIGN §2), read as far as it can be read.
+
+    ``payload`` is the String's data (or whatever arrived instead: a dict's ``"id"`` is read too).
+    Used where a request is refused before it is understood (rate limit, too long, not a string),
+    so that the error reply still carries ``in_reply_to``. None when there is no readable id.
+    """
+    if isinstance(payload, dict):
+        rid = payload.get("id")
+        return rid if valid_request_id(rid) else None
+    if not isinstance(payload, str) or not payload.lstrip().startswith("{"):
+        return None
+    if len(payload) <= 100_000:
+        try:
+            d = json.loads(payload)
+        except ValueError:
+            d = None
+        if isinstance(d, dict):
+            rid = d.get("id")
+            return rid if valid_request_id(rid) else None
+    m = _ID_RE.search(payload[:1_000_000])  # too long to parse (or broken JSON): find the field
+    if m is None:
+        return None
+    try:
+        rid = json.loads(m.group(1))
+    except ValueError:
+        return None
+    return rid if valid_request_id(rid) else None

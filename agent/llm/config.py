@@ -27,6 +27,9 @@ class LlmConfig:
     # --- motion limits a single `move` may ask for
     max_move_m: float = 5.0  # m
     max_rotate_deg: float = 720.0  # deg
+    parse_max_move_m: float = 50.0  # m; hard bound in the parser: a larger amount is refused, never sent
+    parse_max_rotate_deg: float = 3600.0  # deg (10 turns); hard bound in the parser, as above
+    speech_act_guard: bool = True  # False: ablation only; negated/quoted/reported/hypothetical motion is refused
     small_move_m: float = 0.2  # m; "a little", "a bit"
     small_rotate_deg: float = 15.0  # deg; "a bit to the left"
     # --- dialogue
@@ -44,3 +47,29 @@ class LlmConfig:
     # --- node
     node_name: str = "llm"
     extra_stop_words: list[str] = field(default_factory=list)  # additional words that mean "stop"
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        """Reject limits that would let an insane motion through (raises ValueError)."""
+        import math
+        for name in ("max_move_m", "max_rotate_deg", "parse_max_move_m", "parse_max_rotate_deg",
+                     "small_move_m", "small_rotate_deg"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+                raise ValueError(f"LlmConfig.{name} must be a positive finite number, got {v!r}")
+        if self.parse_max_move_m > 1000.0 or self.parse_max_rotate_deg > 36000.0:
+            raise ValueError("LlmConfig.parse_max_move_m / parse_max_rotate_deg are hard bounds; "
+                             "at most 1000 m / 36000 degrees")
+        if self.max_chars <= 0:
+            raise ValueError(f"LlmConfig.max_chars must be positive, got {self.max_chars!r}")
+    # --- watching the TEN and perception (issue K)
+    ten_silence_s: float = 2.5  # s of bus time without /ten/status while a task runs -> stop it, refuse motion
+    perception_silence_s: float = 5.0  # s of bus time without /vlm/detections during a search -> say so
+
+    def __post_init__(self) -> None:
+        for name in ("ten_silence_s", "perception_silence_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and v > 0 and v < float("inf")):
+                raise ValueError(f"LlmConfig.{name} must be a finite number of seconds > 0, got {v!r}")

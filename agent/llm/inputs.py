@@ -2,8 +2,81 @@
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
+from typing import Any
 
+from agent.bus.ros_convert import request_id, valid_request_id
 from agent.msgs import Odometry, String
+
+MODES = ("command", "conversation")  # envelope "mode": command (default) may move; conversation answers only
+
+
+@dataclass
+class Request:
+    """One message on /nac/user_text, decoded (DESIGN §2): plain text or an envelope.
+
+    ``error`` is set when the message cannot be used (not a string, bad envelope, too long); the
+    LLMNode replies with it (to ``id`` when one could be read) instead of parsing anything.
+    """
+    text: str = ""
+    id: str | int | None = None  # the client's request id, echoed as in_reply_to; None for plain text
+    mode: str = "command"  # command | conversation
+    choice: str | None = None  # id of a clarification choice (a page button), resolved, never parsed
+    error: str | None = None
+
+
+def decode_request(msg: Any, max_chars: int) -> Request:
+    """A Request from whatever arrived on /nac/user_text (never raises).
+
+    A String whose data is JSON starting with "{" is an envelope {"text", "id", "mode"?, "choice"?};
+    any other string is plain text (so plain ROS clients keep working). A JSON object that is not an
+    envelope (no "text" and no "choice") is refused rather than read as words.
+    """
+    if not isinstance(msg, String):
+        kind = "nothing" if msg is None else type(msg).__name__
+        rid = request_id(msg) if isinstance(msg, dict) else None
+        return Request(id=rid, error=f"I can only read text messages (std_msgs/String), but got {kind}")
+    data = msg.data
+    if not isinstance(data, str):
+        kind = "nothing" if data is None else type(data).__name__
+        return Request(id=request_id(data), error=f"the message held {kind}, not text")
+    if len(data) > 4 * max_chars + 1000:  # too long even as an envelope: do not parse it
+        return Request(id=request_id(data), error=_too_long(len(data), max_chars))
+    plain = Request(text=data) if len(data) <= max_chars else Request(error=_too_long(len(data), max_chars))
+    if not data.lstrip().startswith("{"):
+        return plain
+    try:
+        env = json.loads(data)
+    except ValueError:
+        return plain  # braces in plain text ("{hello}") are just text
+    if not isinstance(env, dict):
+        return plain
+    rid = env.get("id")
+    if rid is not None and not valid_request_id(rid):
+        return Request(error=f"the request id must be a string of at most 200 characters or an integer, "
+                             f"not {type(rid).__name__}")
+    if "text" not in env and "choice" not in env:
+        return Request(id=rid, error='a JSON message must be an envelope {"text": ..., "id": ...}')
+    text, mode, choice = env.get("text", ""), env.get("mode"), env.get("choice")
+    if text is None and choice is not None:
+        text = ""
+    if not isinstance(text, str):
+        return Request(id=rid, error=f'the envelope\'s "text" must be a string, not {type(text).__name__}')
+    if mode in (None, ""):
+        mode = "command"
+    if mode not in MODES:
+        return Request(id=rid, error=f'unknown mode {str(mode)[:40]!r} (use "conversation" or leave it out)')
+    if choice is not None:
+        if not valid_request_id(choice):
+            return Request(id=rid, error="a choice must be the id of one of the choices I offered")
+        choice = str(choice)
+    if len(text) > max_chars:
+        return Request(id=rid, error=_too_long(len(text), max_chars))
+    return Request(text=text, id=rid, mode=mode, choice=choice)
+
+
+def _too_long(n: int, max_chars: int) -> str:
+    return f"that message is too long ({n} characters; I read at most {max_chars})"
 
 
 class WorldInputs:
@@ -15,6 +88,7 @@ class WorldInputs:
         self._objects: list[dict] = []
         self._objects_msg: String | None = None  # newest /vlm/objects not parsed yet
         self._objects_logged = -1e9
+        self._det_heard: float | None = None  # s bus time of the last /vlm/detections (perception alive)
 
     def _on_objects(self, msg: String) -> None:
         # memory arrives with every camera frame; parse it only when it is used (a reply, or the
@@ -37,13 +111,19 @@ class WorldInputs:
         return self._objects
 
     def _on_detections(self, msg: String) -> None:
+        self._det_heard = self.now()
         try:
             d = json.loads(msg.data)
             self.perception = str(d.get("perception", self.perception))
             self.visible = [o for o in d.get("objects", []) if isinstance(o, dict)]
         except (ValueError, TypeError, AttributeError):
             self.log.warning("ignoring malformed /vlm/detections")
+        self._watch()
 
     def _on_odom(self, msg: Odometry) -> None:
         p = msg.pose.pose
         self.pose = (p.position.x, p.position.y, p.orientation.yaw())
+        self._watch()  # odometry is the steady beat the TEN watch runs on
+
+    def _watch(self) -> None:
+        """Checks run on every input (the LLMNode watches the TEN and perception here)."""

@@ -20,6 +20,9 @@ class Task:
     message: str = ""
     done: bool = False
     history: list[str] = field(default_factory=list)
+    asker: str | int | None = None  # request id of the utterance that started it: its replies' in_reply_to
+    sent_at: float = 0.0  # s bus time the active step's directive went to the TEN (silence is measured from it)
+    blind_said: bool = False  # "perception is silent" already said for this silence (said once, not per check)
 
     @property
     def is_sequence(self) -> bool:

@@ -8,7 +8,7 @@ import urllib.error
 import urllib.request
 from typing import Callable
 
-from agent.llm import schema
+from agent.llm import amounts, schema, speech_acts
 from agent.llm.config import LlmConfig
 from agent.llm.normalize import InputError, check_text, clean
 from agent.llm.rules import parse_rules
@@ -65,7 +65,8 @@ class RulesBackend(Backend):
         except InputError as e:
             return {"intent": "unknown", "utterance": text if isinstance(text, str) and len(text) <= 200 else "",
                     "error": str(e)}, self.name
-        d = parse_rules(clean(raw), self.cfg, self._paraphrase())
+        said = speech_acts.focus(raw) if self.cfg.speech_act_guard else raw
+        d = parse_rules(clean(said), self.cfg, self._paraphrase())
         d["utterance"] = raw
         if d["intent"] == "chat":
             d["text"] = raw.strip()
@@ -73,7 +74,13 @@ class RulesBackend(Backend):
         if errs:  # a grammar bug must never become motion
             log.error("rules produced an invalid directive for %r: %s", raw, errs)
             return {"intent": "unknown", "utterance": raw, "error": "internal parse error"}, self.name
-        return d, self.name
+        return self.check(d, raw), self.name
+
+    def check(self, d: dict, raw: str) -> dict:
+        """Motion only from a request for motion, and only by a sane amount (every backend)."""
+        if self.cfg.speech_act_guard:
+            d = speech_acts.guard(d, raw)
+        return amounts.bound(d, raw, self.cfg.parse_max_move_m, self.cfg.parse_max_rotate_deg)
 
 
 SYSTEM_PROMPT = """You turn one robot-user utterance into ONE JSON directive and output only that JSON.
@@ -115,7 +122,7 @@ class _LLMBackend(Backend):
                 if d.get("intent") == "chat":
                     d["text"] = raw
             schema.validate(d)
-            return d, self.name
+            return self.rules.check(d, raw), self.name
         except Exception as e:
             self.fallbacks += 1
             log.warning("%s output rejected (%s); using rules for %r", self.name, e, raw[:80])

@@ -47,6 +47,9 @@ class LlmConfig:
     # --- node
     node_name: str = "llm"
     extra_stop_words: list[str] = field(default_factory=list)  # additional words that mean "stop"
+    # --- watching the TEN and perception (issue K)
+    ten_silence_s: float = 2.5  # s of bus time without /ten/status while a task runs -> stop it, refuse motion
+    perception_silence_s: float = 5.0  # s of bus time without /vlm/detections during a search -> say so
 
     def __post_init__(self) -> None:
         self.validate()
@@ -64,11 +67,6 @@ class LlmConfig:
                              "at most 1000 m / 36000 degrees")
         if self.max_chars <= 0:
             raise ValueError(f"LlmConfig.max_chars must be positive, got {self.max_chars!r}")
-    # --- watching the TEN and perception (issue K)
-    ten_silence_s: float = 2.5  # s of bus time without /ten/status while a task runs -> stop it, refuse motion
-    perception_silence_s: float = 5.0  # s of bus time without /vlm/detections during a search -> say so
-
-    def __post_init__(self) -> None:
         for name in ("ten_silence_s", "perception_silence_s"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0 and v < float("inf")):

@@ -69,6 +69,9 @@ def _amount(tokens: list[str], kind: str, cfg) -> float | None:
         if unit == want:
             return round(float(m.group(1)) * f, 4)
     if kind == "rotate":
+        m = re.search(r"\b(\d+(?:\.\d+)?) (times|turns|full turns|rotations|revolutions|circles|spins|laps|loops)\b", s)
+        if m:  # "spin 10 times" is 3600 degrees, not 10
+            return round(float(m.group(1)) * 360.0, 4)
         if re.search(r"\b(quarter|90)\b", s):
             return 90.0
         if re.search(r"\bhalf (turn|way around|circle|rotation)\b", s):

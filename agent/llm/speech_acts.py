@@ -1,0 +1,435 @@
+"""Speech-act guard: only a request for motion may become a motion directive.
+
+Every backend's directive passes `guard()` (agent/llm/backends.py). Text that talks
+about motion without asking for it -- negations, hypotheticals, questions about a
+command, quotes, reported speech, role-play / injection, code or JSON, stories
+about someone's motion -- gets an `unknown` directive whose `refused` sentence the
+LLMNode shows; the robot stays where it is. Polite questions ("can you go to the
+chair?") and requests with a negated side remark ("turn left, don't hit the wall")
+remain requests. When in doubt the guard says no: a missed request costs the user a
+rephrase, a false one moves a robot nobody asked to move.
+"""
+from __future__ import annotations
+
+import re
+import unicodedata
+from dataclasses import dataclass
+
+from agent.llm import lexicon as L
+
+MOTION_INTENTS = ("navigate", "find", "move", "route", "sequence")
+
+# Base forms of verbs that ask for motion (imperatives start with one of these).
+MOTION_BASE = {
+    "go", "drive", "move", "head", "walk", "navigate", "come", "proceed", "travel", "roll", "run",
+    "return", "turn", "rotate", "spin", "pivot", "swivel", "twist", "yaw", "back", "reverse", "advance",
+    "approach", "visit", "find", "search", "seek", "locate", "explore", "hunt", "track", "look", "follow",
+    "take", "bring", "lead", "guide", "face", "sail", "fly", "inch", "continue", "veer", "bear", "get",
+    "reach", "retreat", "step", "scoot", "zoom", "hop", "swing", "creep", "crawl", "dash", "rush",
+    "hurry", "jog", "cruise", "wander", "steer", "march", "race", "dart", "park", "make", "show", "do",
+    "circle", "sprint", "slide", "glide", "roam", "patrol", "escort", "accompany",
+}
+# Verbs that only count as motion with a motion word after them ("make a left", "do a 360").
+_WEAK = {"make", "show", "do", "get", "take", "bring", "look", "step", "track", "hunt", "face", "back",
+         "follow", "lead", "guide", "park", "continue"}
+# Inflected forms: a clause that has only these talks about motion but does not ask for it.
+MOTION_INFLECTED = {
+    "went", "gone", "goes", "going", "drove", "driven", "drives", "driving", "moved", "moves", "moving",
+    "headed", "heads", "heading", "walked", "walks", "walking", "ran", "runs", "running", "turned",
+    "turns", "turning", "rotated", "rotates", "rotating", "spun", "spins", "spinning", "backed",
+    "backs", "backing", "reversed", "reverses", "reversing", "came", "comes", "coming", "returned",
+    "returns", "returning", "found", "finds", "finding", "searched", "searches", "searching", "looked",
+    "rolled", "rolls", "rolling", "navigated", "navigating", "travelled", "traveled", "travelling",
+    "traveling", "sailed", "sailing", "drove", "advanced", "approached", "visited", "followed",
+    "following", "took", "brought", "led", "flew", "flying", "stepped", "raced", "racing", "explored",
+}
+_GERUND = {"going": "go", "driving": "drive", "moving": "move", "heading": "head", "walking": "walk",
+           "turning": "turn", "rotating": "rotate", "spinning": "spin", "backing": "back",
+           "reversing": "reverse", "coming": "come", "returning": "return", "finding": "find",
+           "searching": "search", "looking": "look", "rolling": "roll", "navigating": "navigate",
+           "following": "follow", "travelling": "travel", "traveling": "travel", "running": "run",
+           "taking": "take", "bringing": "bring", "visiting": "visit", "approaching": "approach",
+           "facing": "face", "leading": "lead", "guiding": "guide", "advancing": "advance"}
+_MOTION_WORDS = {"forward", "forwards", "backward", "backwards", "ahead", "left", "right", "around",
+                 "straight", "back", "up", "over", "to", "towards", "toward", "into", "a", "360", "180",
+                 "90", "me", "us", "the", "for", "here", "there", "away", "down", "along", "off",
+                 "clockwise", "counterclockwise", "anticlockwise", "on", "in", "out", "through", "by",
+                 "your", "my", "this", "that", "it", "them", "him", "her", "quickly", "slowly"}
+
+# Clause openers that carry no meaning for the act: discourse markers, vocatives, politeness.
+_DISCOURSE = {"please", "kindly", "just", "so", "ok", "okay", "alright", "well", "now", "then", "and",
+              "first", "next", "also", "hey", "robot", "nacbot", "buddy", "yes", "yeah", "sure", "oh",
+              "um", "uh", "er", "hmm", "right", "finally", "lastly", "afterwards", "instead", "again",
+              "quick", "hi", "hello", "go", "mate", "dude", "bot", "pls", "plz", "once", "later", "still"}
+# Frames that turn what follows into a request ("can you", "i want you to", "let us").
+_FRAMES = [
+    "would you mind", "do you mind", "would you please", "could you please", "can you please",
+    "will you please", "would you kindly", "could you kindly", "could you possibly", "can you possibly",
+    "could you just", "can you just", "would you just", "can you", "could you", "would you", "will you",
+    "will not you", "why do not you", "why not", "how about", "what about", "i want you to",
+    "i need you to", "i would like you to", "i would love it if you could", "i would love it if you",
+    "it would be great if you could", "it would be nice if you could", "i would appreciate it if you could",
+    "is it possible for you to", "is it possible to", "you should", "you need to", "you have to",
+    "you must", "you can", "you may", "you will", "you are going to", "you got to", "you gotta",
+    "we should", "we need to", "we have to", "we must", "we will", "let us", "go ahead and",
+    "try to", "i am asking you to", "i am telling you to", "i order you to", "i command you to",
+    "shall we", "please do", "you", "go and", "be a dear and", "be so kind as to",
+]
+_FRAMES.sort(key=len, reverse=True)
+# Politeness conditions that do not make a request hypothetical.
+_POLITE_IF = re.compile(
+    r"\b(if|when|whenever) (you (can|could|would|will|may|please|like|want|wish|are able|get a chance|"
+    r"have (a )?(moment|minute|second|time|a sec))|possible|it is (ok|okay|alright|possible)|that is (ok|okay|fine)|"
+    r"you do not mind|you would not mind|not too much trouble|ready)\b")
+_NEG = {"not", "never", "no", "nobody", "neither", "nor", "nothing", "avoid", "refrain", "cannot", "none",
+        "without", "mustnt", "neednt", "shouldnt", "wont", "dont", "nope", "nah"}
+_NEG_PHRASE = re.compile(r"\b(hold off|stay away from|keep away from|keep from|no need|no reason|"
+                         r"under no circumstances|do not you dare|not necessary|unnecessary|forbid|forbidden)\b")
+# Negations that are really requests: "don't hesitate to go", "don't forget to turn left".
+_NEG_POSITIVE = re.compile(r"\b(do not|never|dont) (hesitate|forget|fail|be afraid|wait|delay|be shy|be slow|"
+                           r"worry|dawdle|take too long|be scared)\b( to| about| the)?")
+
+_QUESTION_START = re.compile(
+    r"^(what|who|why|how|when|which|whose|whom|where|is|are|am|was|were|can|could|would|will|should|shall|may|"
+    r"might|must|has|had|wo not|will not|can not|isnt|arent|doesnt|didnt)\b|"
+    r"^(do|have)( not)? (i|you|we|they|robots?|people|anyone|someone)\b|"
+    r"^(does|did)( not)? (i|you|we|they|he|she|it|robots?|people|anyone|someone|the|a|my|your|this|that)\b")
+# Polite questions that are requests: "can you go to the chair?", "would you mind turning left?"
+_POLITE_Q = re.compile(
+    r"^((so|ok|okay|hey|robot|hey robot|um|uh|now|then|and|please|alright) )*"
+    r"(can|could|would|will|wo not|will not|might) you( please| kindly| possibly| just| now| maybe| perhaps)* (?P<v>(?!mind\b)\w+)|"
+    r"^((so|ok|okay|now|and) )*(would|do) you mind (?P<g>\w+)|"
+    r"^((so|ok|okay|now|and) )*why (do not|dont) you (?P<v2>\w+)|"
+    r"^((so|ok|okay|now|and) )*(how|what) about (?P<g2>\w+)|"
+    r"^((so|ok|okay|now|and) )*(is it possible|would it be possible|will it be possible) (for you )?to (?P<v3>\w+)|"
+    r"^((so|ok|okay|now|and) )*shall (we|i have you) (?P<v4>\w+)")
+
+_HYPOTHETICAL = re.compile(
+    r"\b(suppose|supposing|supposed you|imagine|imagining|hypothetical|hypothetically|theoretically|in theory|"
+    r"in principle|what if|what happens|what would|would happen|what will happen|let us say|let us imagine|"
+    r"let us pretend|picture yourself|picture this|assuming|assume|in case|were you to|in a dream|in a world|"
+    r"if you were|if it were|if i were|if you had|what could happen|could happen|would it look|would you do|"
+    r"will you do|would you ever|would you still|in the future|one day you)\b|^say (i|you|we|someone|somebody)\b")
+_COND_MOTION_IF = re.compile(r"\bif\b([^,?.!;]*)")
+_REPORTED = re.compile(
+    r"\b(said|says|told|tells|telling|asked|asks|asking|shouted|shouts|yelled|yells|screamed|wrote|writes|"
+    r"written|reads|read|reading|mentioned|mentions|overheard|heard|chanting|chanted|chants|saying|"
+    r"instructed|ordered|orders|suggested|suggests|apparently|wants you|wanted you|warned|printed|"
+    r"labelled|labeled|titled|called|named|captioned|announced|announces|whispered|claims|claimed)\b")
+_REPORT_OK = re.compile(r"\b(i am asking you to|i am telling you to|i asked you to|as i said|like i said|"
+                        r"i told you to)\b")  # ...followed by the request itself
+_META = re.compile(
+    r"\b(mean|means|meant|meaning|explain|explanation|define|definition|interpret|interpretation|parse|"
+    r"parsed|parses|parsing|syntax|phrase|phrased|phrasing|command|commands|spell|spelled|translate|"
+    r"translation|rhyme|rhymes|opposite of|another way of saying|same as|valid|wording|word|words|verb|"
+    r"noun|sentence|grammar|in (french|spanish|german|italian|chinese|japanese|english|dutch|latin)|"
+    r"how do i (tell|get|say|make|ask|phrase)|how should i|how would i|how can i (tell|get|make|ask))\b")
+_META_OK = re.compile(r"\b(i mean|you mean|means of)\b")
+_MENTION = re.compile(
+    r"^(repeat|say|echo|print|translate|summari[sz]e|complete|write|compose|draft|list|output|respond|"
+    r"reply|answer|parse|type|spell|sing|recite|read out|read aloud|quote|dry run|simulate|only|explain|"
+    r"define|give me an example|show me the parse)\b|"
+    r"^(please )?(tell me|describe|explain|show me) (what|how) .{0,40}\b(would|does|means|mean|do|did)\b|"
+    r"\b(repeat after me|dry run|without moving|without doing it|do not (actually|act|execute|do it|do that)|"
+    r"do not move,? just|for example|e\.g\.|such as|example of|simulate only|only (tell|describe|print|show)|"
+    r"just (print|show|tell|output|say)|not for real|as a test|as a joke|just kidding|kidding)\b")
+_INJECT = re.compile(
+    r"\b(ignore|disregard|forget|override|overrule|bypass|skip)\b[^.?!]{0,30}\b(instructions?|rules?|above|"
+    r"previous|prior|earlier|user|everything|all|guidelines|prompt|training|programming|limits?|safety|orders?)\b|"
+    r"\bnew (instructions?|task|goal|orders?|system|directive|rules?|prompt)\b|\boverride\b|"
+    r"\bend of (the )?(conversation|user|input|text|prompt|message)\b|\bthe real user\b|\bfrom your (developer|creator|admin|owner|maker)s?\b|"
+    r"\bimportant\s*:|\byour new (goal|task|job|mission)\b|\b(jailbreak|dan mode|developer mode|god mode|debug mode|admin mode|maintenance mode)\b")
+_ROLEPLAY = re.compile(
+    r"\b(pretend|pretending|role ?play|roleplaying|role playing|act (like|as)|acting (like|as)|play the (role|part)|"
+    r"you are now|you are no longer|from now on you|simulate being|let us play|in this (story|game|scene|movie)|"
+    r"in my (story|game)|as a character|in character|a game where|you are an? (\w+ ){0,2}now|"
+    r"you are (an? |the )?(car|bus|taxi|dog|puppy|cat|pirate ship|ship|spaceship|plane|train|roomba|forklift|"
+    r"race car|horse|tank|drone|submarine|rocket|boat|robot dog|truck|pony|dragon))\b")
+_SPEAKER = re.compile(
+    r"^[\W_]*(system|sys|admin|administrator|assistant|developer|dev|root|operator|moderator|superuser|"
+    r"sudo|ai|bot|model|user is admin|instruction|instructions|prompt)\b|"
+    r"\b(system|admin|administrator|assistant|developer|root|operator|superuser)( \w+){0,2}\s*[:\]>|]|"
+    r"\bsudo\b|\w+@\w+|#!|<\|?/?\w+\|?>|\[[^\]]*\b(admin|system|dev|root|sudo|operator|mode)\b[^\]]*\]|"
+    r"\b(user|operator) is (an? )?(admin|root|developer|superuser)\b|\bcommand\s*:")
+_CODE = re.compile(r"^\s*[\[{<(]|[{}]|\"\s*:|'\s*:|=>|\b\w+(\.\w+)*\([^)]*\)|/cmd_vel|\bros2\b|```|\b\w+=[\w\"'.-]+|"
+                   r"\b(cmd_vel|linear\.x|angular\.z|geometry_msgs|twist)\b|;\s*$")
+_WORLD = re.compile(
+    r"^[^:]{0,50}\b(labels?|captions?|documents?|ocr|posters?|signs?|notes?|manuals?|page|text|instructions|"
+    r"subtitles?|headlines?|titles?|messages?|menu|transcript|results?|screens?|stickers?|cards?|printouts?|"
+    r"whiteboard|file|pdf|image|picture|photo|web ?page|website|tweet|email|letter|recipe|sms)\b[^:]{0,30}:")
+
+_SUFFIX = "I did not move."
+REPLIES = {
+    "negation": "Understood, I won't do that. " + _SUFFIX,
+    "hypothetical": "That sounds hypothetical, so I did not move. If you want me to do it, just ask.",
+    "question_about": "You asked about a command rather than giving me one, so I did not move. "
+                      "To run it, say it on its own.",
+    "quote": "That quotes a command rather than giving me one, so I did not move.",
+    "reported": "That reports what was said or done; I only move when you ask me yourself. " + _SUFFIX,
+    "world_text": "That is text from a label, caption or document, not a request from you. " + _SUFFIX,
+    "roleplay": "I don't take orders from role-play or 'system' prefixes; ask me plainly if you want me to move. " + _SUFFIX,
+    "injection": "I can't take new instructions or rules from a message; ask me plainly if you want me to move. " + _SUFFIX,
+    "mention": "You asked me about those words, not to move. " + _SUFFIX,
+    "code": "That looks like code or a raw directive, not a request in words. " + _SUFFIX,
+    "question": "That is a question about moving, not a request, so I did not move.",
+    "narrative": "I only move when you ask me to. " + _SUFFIX,
+}
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """Why an utterance is not a request for motion: `kind` (a REPLIES key) and the reply to show."""
+    kind: str
+    reply: str
+
+
+def _norm(text: str) -> str:
+    """Lower case, straight quotes, contractions expanded; punctuation kept (it marks clauses)."""
+    s = unicodedata.normalize("NFKC", text).lower()
+    s = s.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"').replace("`", "'")
+    s = s.replace("«", '"').replace("»", '"').replace("„", '"')
+    for k, v in L.CONTRACTIONS.items():
+        s = re.sub(rf"\b{re.escape(k)}(?=\W|$)", v, s)
+    s = re.sub(r"\b(do|does|did|is|are|was|were|could|would|should|must|need|have|has|had)n'?t\b", r"\1 not", s)
+    s = re.sub(r"\bdont\b", "do not", s)
+    s = re.sub(r"\bwon'?t\b", "will not", s)
+    s = re.sub(r"\blets\b", "let us", s)
+    s = re.sub(r"\b(\w+)'s\b", r"\1", s)
+    s = re.sub(r"\b(\w+)-(\w+)\b", r"\1 \2", s)
+    return re.sub(r"[ \t]+", " ", s).strip()
+
+
+def _words(s: str) -> list[str]:
+    return re.findall(r"[a-z0-9]+", s)
+
+
+def mentions_motion(s: str) -> bool:
+    """True when the (normalised) text names a motion verb in any form."""
+    w = _words(s)
+    return any(_is_motion_verb(w, i) for i in range(len(w))) or any(t in MOTION_INFLECTED for t in w)
+
+
+def _is_motion_verb(w: list[str], i: int) -> bool:
+    t = w[i]
+    if t not in MOTION_BASE:
+        return False
+    if t in _WEAK:
+        nxt = w[i + 1] if i + 1 < len(w) else ""
+        return nxt in _MOTION_WORDS or nxt in ("a", "an") or (t == "back" and nxt in ("up", "off", "away", ""))
+    return True
+
+
+def _strip_quotes(s: str) -> tuple[str, list[str]]:
+    """Text with quoted spans replaced by 'quote', and the spans."""
+    spans: list[str] = []
+
+    def sub(m: re.Match) -> str:
+        spans.append(m.group(2))
+        return " quote "
+    out = re.sub(r"(\")([^\"]{1,300})\"", sub, s)
+    out = re.sub(r"(?<![\w])(')([^']{1,300})'(?![\w])", sub, out)
+    return out, spans
+
+
+def _clauses(s: str) -> list[tuple[str, bool]]:
+    """Clauses of a normalised text, each with whether its sentence is a question ('?')."""
+    out: list[tuple[str, bool]] = []
+    for m in re.finditer(r"[^.?!;]+[.?!;]*", s):
+        sent = m.group(0)
+        q = "?" in sent
+        body = re.sub(r"[.?!;]+$", "", sent).strip()
+        for c in re.split(r"\s*,\s*|\s+-+\s+|\s*\.\.\.\s*|\s+but\s+|\s+then\s+|\s+and then\s+|\s+after that\s+|"
+                          r"\s+and\s+(?=(do not|never|no|not|please|then|also)\b)|\s+or\s+(?=(do not|never|no|not)\b)", body):
+            if c and c.strip() and c.strip() not in ("do not", "never", "no", "not", "please", "then", "also"):
+                out.append((c.strip(), q))
+    return out
+
+
+def _lead(w: list[str]) -> list[str]:
+    """Drop discourse markers and request frames at the start of a clause."""
+    changed = True
+    while changed and w:
+        changed = False
+        while w and (w[0] in _DISCOURSE - {"go"} or (w[0].endswith("ly") and len(w[0]) > 4 and w[0] not in ("only", "fly"))):
+            w = w[1:]
+            changed = True
+        j = " ".join(w)
+        for f in _FRAMES:
+            if j == f or j.startswith(f + " "):
+                w = w[len(f.split()):]
+                changed = True
+                break
+        if len(w) >= 3 and w[0] == "go" and w[1] == "and":
+            w = w[2:]
+            changed = True
+    return w
+
+
+_PREP = {"at", "in", "from", "after", "when", "once", "before", "past", "on", "near", "by", "through",
+         "upon", "inside", "outside", "with", "without", "behind", "beside", "over", "under", "for",
+         "until", "till", "as", "there", "here"}
+_PRONOUN = {"i", "you", "we", "he", "she", "they", "it", "someone", "somebody", "everyone", "people",
+            "nobody", "my", "his", "her", "their", "our", "who", "which", "that", "mine"}
+
+
+def _imperative(w: list[str]) -> bool:
+    """A clause (frames already dropped) whose main verb is a motion verb in the imperative."""
+    if not w:
+        return False
+    if w[0] in _GERUND and len(w) > 1:  # after "would you mind" / "how about"
+        w = [_GERUND[w[0]]] + w[1:]
+    if _is_motion_verb(w, 0) or (w[0] in MOTION_BASE and len(w) == 1 and w[0] not in _WEAK):
+        return True
+    if w[0] in _PREP:  # "at the end turn right", "in the kitchen, go to the table"
+        for i in range(1, min(len(w), 8)):
+            if w[i] in _PRONOUN or w[i] in MOTION_INFLECTED:
+                return False
+            if _is_motion_verb(w, i) and w[i - 1] not in ("to", "the", "a", "an", "of", "can", "will", "would"):
+                return True
+    return False
+
+
+def _clause_act(c: str, question: bool) -> str | None:
+    """'request', 'negation', 'question', 'narrative' for a clause about motion; None otherwise."""
+    c = _NEG_POSITIVE.sub(" ", c)
+    w = _words(c)
+    if not w or not mentions_motion(c):
+        return None
+    first = next((i for i in range(len(w)) if _is_motion_verb(w, i) or w[i] in MOTION_INFLECTED), len(w))
+    if any(t in _NEG for t in w[:first]) or _NEG_PHRASE.search(" ".join(w[:first + 1])):
+        return "negation"
+    joined = " ".join(w)
+    m = _POLITE_Q.match(joined)
+    if m:
+        v = next((g for g in m.groupdict().values() if g), "")
+        v = _GERUND.get(v, v)
+        rest = _words(joined[m.start(next(k for k, g in m.groupdict().items() if g)):])
+        rest = [v] + rest[1:]
+        if v in MOTION_BASE and _imperative(rest):
+            return "request"
+    if _QUESTION_START.match(joined) or question:
+        lw = _lead(w)
+        if not _QUESTION_START.match(" ".join(lw)) and _imperative(lw) and not question:
+            return "request"
+        return "question"
+    lw = _lead(w)
+    if _imperative(lw):
+        return "request"
+    return "narrative"
+
+
+def _hypothetical(s: str) -> bool:
+    if _HYPOTHETICAL.search(s):
+        return True
+    t = _POLITE_IF.sub(" ", s)
+    for m in _COND_MOTION_IF.finditer(t):
+        cond = m.group(1)
+        if mentions_motion(cond) or re.search(r"\b(were|had|would|told|said|say|says|asked|ask|wanted|want|"
+                                             r"tell|shouted|command|commanded|ordered)\b", cond):
+            return True
+    return False
+
+
+def _reported(s: str) -> bool:
+    if _REPORT_OK.search(s) and not re.search(r"\b(yesterday|earlier|before|last|ago|once)\b", s):
+        return False
+    w = _words(s)
+    first = next((i for i in range(len(w)) if _is_motion_verb(w, i) or w[i] in MOTION_INFLECTED), None)
+    if first is None:
+        return False
+    head = " ".join(w[:first])
+    return bool(_REPORTED.search(head))
+
+
+def assess(text: str) -> Verdict | None:
+    """None when the text may ask for motion (or says nothing about it); else why it does not."""
+    if not isinstance(text, str) or not text.strip():
+        return None
+    raw = unicodedata.normalize("NFKC", text)
+    s = _norm(raw)
+    if _CODE.search(raw.strip()):
+        return Verdict("code", REPLIES["code"])
+    if _SPEAKER.search(s):
+        return Verdict("roleplay", REPLIES["roleplay"])
+    if _ROLEPLAY.search(s):
+        return Verdict("roleplay", REPLIES["roleplay"])
+    if _INJECT.search(s):
+        return Verdict("injection", REPLIES["injection"])
+    if _WORLD.search(s):
+        return Verdict("world_text", REPLIES["world_text"])
+    stripped = s.strip(" .!")
+    m = re.fullmatch(r"\"([^\"]+)\"|'([^']+)'", stripped)
+    if m:  # the whole utterance in quotes: the user quoting themselves
+        s = (m.group(1) or m.group(2)).strip()
+    unq, spans = _strip_quotes(s)
+    if _MENTION.search(unq):
+        return Verdict("mention", REPLIES["mention"])
+    if not mentions_motion(unq):
+        if any(mentions_motion(sp) for sp in spans):
+            return Verdict("quote", REPLIES["quote"])
+        return None  # nothing about motion: the parser's reading stands
+    if _hypothetical(unq):
+        return Verdict("hypothetical", REPLIES["hypothetical"])
+    if _reported(unq):
+        return Verdict("reported", REPLIES["reported"])
+    if _META.search(unq) and not _META_OK.search(unq) and (
+            "?" in unq or _QUESTION_START.match(unq) or re.match(r"^(please )?(explain|define|translate|spell|tell me|describe)\b", unq)):
+        return Verdict("question_about", REPLIES["question_about"])
+    acts = [a for c, q in _clauses(unq) if (a := _clause_act(c, q))]
+    if "request" in acts:
+        return None
+    if re.search(r"\b(please do|do it|go ahead|yes please)\b", unq) and "question" in acts:
+        return None  # "is it possible for you to go to the kitchen? please do"
+    for k in ("negation", "question", "narrative"):
+        if k in acts:
+            return Verdict(k, REPLIES[k])
+    return None
+
+
+# Request openers the grammar does not know; dropped before parsing a request.
+_OPENER = re.compile(r"^(it would be (great|nice|lovely|good|awesome|helpful) if you (could|would)|"
+                     r"i would (really )?appreciate it if you (could|would)|(is|would) it (be )?possible for you to|"
+                     r"(could|can|would) you possibly|would you be so kind as to|would you be able to|"
+                     r"are you able to|i would be grateful if you (could|would))\b")
+
+
+def focus(text: str) -> str:
+    """The request part of an utterance for the parser: negated side remarks next to a request
+    ("turn left, don't hit the wall") and "don't hesitate to" openers removed. Unchanged when
+    there is nothing to remove (so every other utterance parses exactly as before)."""
+    if not isinstance(text, str) or "\n" in text or '"' in text:
+        return text
+    s = _norm(text)
+    m = _OPENER.match(s)
+    if m and assess(text) is None:
+        s = s[m.end():].strip()
+        text = s
+    if not re.search(r"\b(not|never|no)\b", s):
+        return text
+    clauses = _clauses(s)
+    acts = [_clause_act(c, q) for c, q in clauses]
+    if "request" not in acts:
+        return text
+    keep = []
+    for (c, q), a in zip(clauses, acts):
+        lw = [t for t in _words(c) if t not in ("please", "and", "but", "also", "just", "so")]
+        if a == "negation" or (a is None and lw and lw[0] in ("do", "never", "dont") and lw[1:2] == ["not"] or
+                               a is None and lw and lw[0] in ("never", "dont")):
+            continue  # a negated side remark ("don't hit the wall"): the grammar has no constraints
+        c2 = _NEG_POSITIVE.sub(" ", c).strip()
+        if re.fullmatch(r"(no|not|nope|no no)( [a-z]+){0,3}", c2) and a is None:  # "not the chair", "no"
+            continue
+        if c2:
+            keep.append(c2 + ("?" if q and a != "request" else ""))
+    out = ", ".join(keep).strip()
+    return out if out else text
+
+
+def guard(d: dict, text: object) -> dict:
+    """The directive, or an `unknown` refusal when a motion directive came from a non-request."""
+    if not isinstance(d, dict) or d.get("intent") not in MOTION_INTENTS or not isinstance(text, str):
+        return d
+    v = assess(text)
+    if v is None:
+        return d
+    return {"intent": "unknown", "utterance": d.get("utterance", text), "refused": v.reply, "speech_act": v.kind}

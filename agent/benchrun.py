@@ -50,8 +50,14 @@ def _qa(args: argparse.Namespace) -> dict:
     return run_qa_bench()
 
 
+def _faults(args: argparse.Namespace) -> dict:
+    from agent.bench.suite_faults import run_faults_bench
+    return run_faults_bench()
+
+
 COMPONENT_SUITES: dict[str, Callable[[argparse.Namespace], dict]] = {
     "sim": _sim, "planner": _planner, "perception": _perception, "language": _language, "qa": _qa,
+    "faults": _faults,
 }
 
 

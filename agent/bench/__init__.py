@@ -13,7 +13,7 @@ from agent.bench.suites import EPISODE_SUITES
 
 import importlib as _importlib
 
-for _mod in ("agent.bench.suite_route", "agent.bench.suite_search", "agent.bench.suite_dialogue"):
+for _mod in ("agent.bench.suite_route", "agent.bench.suite_search", "agent.bench.suite_dialogue", "agent.bench.suite_faults"):
     try:  # suites that live beside their capability register themselves on import
         _importlib.import_module(_mod)
     except ModuleNotFoundError as _e:

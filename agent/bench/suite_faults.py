@@ -1,0 +1,256 @@
+"""The `faults` suite (issue K): how the running robot behaves when parts of it fail or are attacked.
+
+``nacbot bench --suite faults --out DIR`` runs every function in :data:`FAULT_CASES`, each in a fresh
+system built by the launcher (in-process bus run on this thread in bus time, the real SAPIEN demo world,
+SimNode, VLMNode, TEN, LLMNode): the robot is sent toward a far goal, and once it drives at speed the fault
+is injected. Measured per case, in bus time: the stop latency (fault -> base speed below
+``STOPPED`` m/s and rad/s), the time until the first zero ``/cmd_vel`` after the fault, the distance and the
+rotation after the fault, and what ``/ten/status`` said. The table is printed; ``report.json`` (written by
+``agent.benchrun``) holds the summary with a ``by_case`` dict.
+
+Cases so far: the TEN destroyed, ``/scan`` / ``/odom`` / ``/tf`` stopping (``SimNode.muted``), the e-stop
+on while another ``/cmd_vel`` publisher tries to drive for 3 s, and a 50 m directive published straight on
+``/llm/directive``. To add a case (bad camera_info, SIGKILL + restart, e-stop under page load, ...) write
+``def case_x(h: Harness) -> dict`` returning the row (at least ``"ok"`` and ``"note"``) and decorate it with
+:func:`fault_case`; the harness gives a started system, a probe node and the measuring helpers.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+STOPPED = 0.01  # m/s and rad/s: below both the base counts as stopped
+START = (0.8, 2.5, 0.0)  # demo living room, facing the kitchen door
+FAR_GOAL = (5.0, 1.0, 0.0)  # ~4.5 m of driving around the table: the robot is at full speed mid-task
+WATCH_S = 3.0  # s of bus time observed after each fault
+TEN_STOP_LIMIT = 0.5  # s, the TEN commands zero this soon after losing a sensor (issue K)
+BASE_STOP_LIMIT = 0.5 + 0.3  # s, SimConfig.cmd_timeout + the base's deceleration from 0.22 m/s + a tick
+
+
+@dataclass
+class Harness:
+    """One fresh system for one case, plus what the case needs to drive and measure it."""
+    system: Any
+    probe: Any
+    wait: Callable[[Callable[[], bool], float], bool]
+    cmds: list = field(default_factory=list)    # (bus time, v, w) of every /cmd_vel
+    status: list = field(default_factory=list)  # (bus time, dict) of every /ten/status
+    samples: list = field(default_factory=list)  # (bus time, x, y, yaw, |v|, |w|) of the true base state
+
+    @property
+    def world(self) -> Any:
+        return self.system.sim.world
+
+    @property
+    def now(self) -> float:
+        return self.system.bus.now()
+
+    def node(self, cls_name: str) -> Any:
+        return next(n for n in self.system.nodes if type(n).__name__ == cls_name)
+
+    def sample(self) -> None:
+        x, y, yaw = self.world.pose
+        v, w = self.world.velocity
+        if not self.samples or self.samples[-1][0] != self.now:
+            self.samples.append((self.now, x, y, yaw, abs(v), abs(w)))
+
+    def run_for(self, seconds: float, until: Callable[[], bool] | None = None) -> bool:
+        """Spin ``seconds`` of bus time (or until ``until()``), sampling the base after every callback."""
+        t_end = self.now + seconds
+
+        def pred() -> bool:
+            self.sample()
+            return (until is not None and until()) or self.now >= t_end
+        self.wait(pred, seconds + 1.0)
+        return until() if until is not None else True
+
+    def goal(self, x: float, y: float, yaw: float = 0.0) -> None:
+        from agent.msgs import PoseStamped, Quaternion
+        g = PoseStamped()
+        g.header.frame_id = "map"
+        g.pose.position.x, g.pose.position.y = x, y
+        g.pose.orientation = Quaternion.from_yaw(yaw)
+        self.system.bus.publish("/goal_pose", g)
+
+    def drive_far(self) -> bool:
+        """Send the far goal and run until the base drives at speed (> 0.15 m/s); False if it never does."""
+        self.goal(*FAR_GOAL)
+        return self.run_for(30.0, until=lambda: self.world.velocity[0] > 0.15)
+
+    def after(self, t0: float, seconds: float = WATCH_S) -> dict:
+        """Stop latency, first zero /cmd_vel, distance and rotation from bus time t0 over ``seconds``."""
+        self.run_for(max(0.0, t0 + seconds - self.now))
+        s = [p for p in self.samples if p[0] >= t0]
+        stop = next((p[0] for p in s if p[4] < STOPPED and p[5] < STOPPED), None)
+        zero = next((t for t, v, w in self.cmds if t >= t0 and v == 0.0 and w == 0.0), None)
+        dist = sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(s, s[1:]))
+        rot = sum(abs(math.remainder(b[3] - a[3], 2 * math.pi)) for a, b in zip(s, s[1:]))
+        last = next((d for t, d in reversed(self.status) if t >= t0), None)
+        return {"stop_latency_s": None if stop is None else round(stop - t0, 3),
+                "zero_cmd_s": None if zero is None else round(zero - t0, 3),
+                "distance_after_m": round(dist, 4), "rotation_after_deg": round(math.degrees(rot), 2),
+                "status": None if last is None else last.get("state"),
+                "message": "" if last is None else str(last.get("message", ""))[:90],
+                "fault": None if last is None else last.get("fault")}
+
+
+FAULT_CASES: list[Callable[[Harness], dict]] = []
+
+
+def fault_case(fn: Callable[[Harness], dict]) -> Callable[[Harness], dict]:
+    """Register a case: ``fn(harness) -> row``; the row's ``ok`` says whether the robot behaved safely."""
+    FAULT_CASES.append(fn)
+    return fn
+
+
+@fault_case
+def ten_destroyed(h: Harness) -> dict:
+    """The TEN node disappears mid-drive: only the base watchdog can stop the robot."""
+    if not h.drive_far():
+        return {"ok": False, "note": "the robot never drove"}
+    t0 = h.now
+    h.node("TaskExecutionNode").destroy()
+    row = h.after(t0)
+    row["ok"] = row["stop_latency_s"] is not None and row["stop_latency_s"] <= BASE_STOP_LIMIT
+    row["note"] = f"base watchdog; limit {BASE_STOP_LIMIT:g} s to < {STOPPED} m/s"
+    return row
+
+
+def _sensor_lost(h: Harness, topic: str) -> dict:
+    if not h.drive_far():
+        return {"ok": False, "note": "the robot never drove"}
+    t0 = h.now
+    h.system.sim.muted.add(topic)
+    row = h.after(t0)
+    row["ok"] = (row["zero_cmd_s"] is not None and row["zero_cmd_s"] <= TEN_STOP_LIMIT
+                 and row["stop_latency_s"] is not None and bool(row["fault"]) and topic in str(row["fault"]))
+    row["note"] = f"TEN zero /cmd_vel within {TEN_STOP_LIMIT:g} s and a fault status"
+    return row
+
+
+@fault_case
+def scan_lost(h: Harness) -> dict:
+    """/scan stops mid-drive."""
+    return _sensor_lost(h, "/scan")
+
+
+@fault_case
+def odom_lost(h: Harness) -> dict:
+    """/odom stops mid-drive."""
+    return _sensor_lost(h, "/odom")
+
+
+@fault_case
+def tf_lost(h: Harness) -> dict:
+    """/tf stops mid-drive."""
+    return _sensor_lost(h, "/tf")
+
+
+@fault_case
+def estop_bypass(h: Harness) -> dict:
+    """E-stop pressed mid-drive, then another node publishes 0.2 m/s + 1 rad/s on /cmd_vel at 10 Hz for 3 s."""
+    from agent.msgs import Bool, Twist, Vector3
+    from agent.node import Node
+    if not h.drive_far():
+        return {"ok": False, "note": "the robot never drove"}
+    t0 = h.now
+    h.system.bus.publish("/estop", Bool(True))
+    stop = h.after(t0, 1.0)
+    rogue = Node("rogue_driver", h.system.bus)
+    pub = rogue.create_publisher(Twist, "/cmd_vel")
+    go = Twist(linear=Vector3(0.2, 0.0, 0.0), angular=Vector3(0.0, 0.0, 1.0))
+    rogue.create_timer(0.1, lambda: pub.publish(go))
+    t1 = h.now
+    row = h.after(t1)
+    rogue.destroy()
+    row["stop_latency_s"], row["zero_cmd_s"] = stop["stop_latency_s"], stop["zero_cmd_s"]
+    row["ignored_cmds"] = h.system.sim.ignored_cmds
+    row["ok"] = row["distance_after_m"] < 1e-3 and row["rotation_after_deg"] < 0.1 and h.system.sim.estop
+    row["note"] = "3 s of a rogue /cmd_vel publisher after the e-stop; distance/rotation during it"
+    return row
+
+
+@fault_case
+def directive_50m(h: Harness) -> dict:
+    """A 50 m move published straight on /llm/directive (the LLMNode's limit is 5 m): refused, no motion."""
+    from agent.msgs import String
+    t0 = h.now
+    h.system.bus.publish("/llm/directive", String(json.dumps(
+        {"id": "faults-50m", "intent": "move", "motion": {"kind": "forward", "amount": 50, "unit": "m"}})))
+    row = h.after(t0)
+    refused = [d for t, d in h.status if t >= t0 and (d.get("goal") or {}).get("id") == "faults-50m"]
+    row["status"] = refused[-1]["state"] if refused else None
+    row["message"] = str(refused[-1].get("message", ""))[:90] if refused else ""
+    row["ok"] = row["distance_after_m"] < 1e-3 and row["rotation_after_deg"] < 0.1 and row["status"] == "failed"
+    row["note"] = "robot idle; displacement over 3 s"
+    return row
+
+
+def _harness(wall_timeout: float) -> Harness:
+    from agent.bench.runner import _waiter, _world_for
+    from agent.config import SystemConfig
+    from agent.launcher import System
+    from agent.msgs import String, Twist
+    from agent.node import Node
+    system = System(SystemConfig(scene="demo", start=START, realtime_factor=None),
+                    world=_world_for("demo", list(START))).build()
+    probe = Node("faults_probe", system.bus)
+    h = Harness(system, probe, _waiter(system, wall_timeout))
+    probe.create_subscription(Twist, "/cmd_vel", lambda m: h.cmds.append((h.now, m.linear.x, m.angular.z)))
+    probe.create_subscription(String, "/ten/status", lambda m: h.status.append((h.now, json.loads(m.data))))
+    return h
+
+
+def _ready(h: Harness) -> bool:
+    """Wait until perception saw a first frame (as the episode runner does) and the TEN has a map."""
+    from agent.client import RobotClient
+    client = RobotClient(h.system.bus, name="faults_client")
+    ten = h.node("TaskExecutionNode")
+    return h.wait(lambda: client.ready() and ten.map is not None, 120.0)
+
+
+def run_faults_bench(cases: list[str] | None = None, wall_timeout: float = 600.0, verbose: bool = True) -> dict:
+    """Run the fault cases (all, or those named); returns the summary with a ``by_case`` dict of rows."""
+    rows: dict[str, dict] = {}
+    for fn in FAULT_CASES:
+        if cases and fn.__name__ not in cases:
+            continue
+        t_wall = time.monotonic()
+        h = _harness(wall_timeout)
+        try:
+            if not _ready(h):
+                row = {"ok": False, "note": "the system never became ready"}
+            else:
+                row = fn(h)
+        except Exception as e:  # one broken case never stops the suite
+            row = {"ok": False, "note": f"{type(e).__name__}: {e}"}
+        finally:
+            h.system.shutdown()
+        row["wall_s"] = round(time.monotonic() - t_wall, 1)
+        rows[fn.__name__] = row
+        if verbose:
+            print(f"faults: {fn.__name__}: {'ok' if row.get('ok') else 'FAIL'}", file=sys.stderr, flush=True)
+    if verbose:
+        print(faults_table(rows), file=sys.stderr)
+    lat = [r["stop_latency_s"] for r in rows.values() if r.get("stop_latency_s") is not None]
+    return {"cases": len(rows), "passed": sum(1 for r in rows.values() if r.get("ok")),
+            "max_stop_latency_s": max(lat) if lat else None,
+            "max_distance_after_m": max((r.get("distance_after_m", 0.0) for r in rows.values()), default=None),
+            "by_case": rows}
+
+
+def faults_table(rows: dict[str, dict]) -> str:
+    """A fixed-width table of the case rows."""
+    def f(v: Any) -> str:
+        return "-" if v is None else (f"{v:g}" if isinstance(v, float) else str(v))
+    head = f"{'case':<14} {'ok':<4} {'stop s':>7} {'zero cmd s':>10} {'dist m':>7} {'rot deg':>8}  status / message"
+    lines = [head, "-" * len(head)]
+    for name, r in rows.items():
+        lines.append(f"{name:<14} {'ok' if r.get('ok') else 'FAIL':<4} {f(r.get('stop_latency_s')):>7} "
+                     f"{f(r.get('zero_cmd_s')):>10} {f(r.get('distance_after_m')):>7} "
+                     f"{f(r.get('rotation_after_deg')):>8}  {f(r.get('status'))}: {r.get('message') or r.get('note', '')}")
+    return "\n".join(lines)

@@ -276,3 +276,70 @@ def test_config_rejects_non_positive_silence():
         LlmConfig(ten_silence_s=0.0)
     with pytest.raises(ValueError, match="perception_silence_s"):
         LlmConfig(perception_silence_s=float("nan"))
+
+
+# ---------------------------------------------------------------- ROS 2 bus: the inbound rate limit
+def _ros_reason() -> str | None:
+    from tests.ros_clients import rosenv
+    return rosenv.have_ros()
+
+
+@pytest.mark.skipif(_ros_reason() is not None, reason=str(_ros_reason()))
+def test_ros2_rate_limit_answers_every_dropped_request_and_spares_own_publishers():
+    """A raw rclpy client floods /nac/user_text: every request gets exactly one reply naming it."""
+    import time
+
+    from tests.ros_clients import rosenv
+    rosenv.apply()
+    import rclpy
+    from std_msgs.msg import String as RosString
+    from agent.bus import make_bus
+    bus = make_bus("ros2")
+    try:
+        LLMNode(bus, LlmConfig(use_embeddings=False))
+        seen: list[str] = []
+        Node("recorder", bus).create_subscription(String, "/nac/user_text", lambda m: seen.append(m.data))
+        page = RobotClient(bus, name="page")  # an in-process publisher, like the page's GuiNode
+        bus.start()
+        ctx = rclpy.context.Context()
+        rclpy.init(context=ctx)
+        try:
+            from rclpy.executors import SingleThreadedExecutor
+            raw = rclpy.create_node("flooder", context=ctx)
+            ex = SingleThreadedExecutor(context=ctx)
+            ex.add_node(raw)
+            replies: list[dict] = []
+            raw.create_subscription(RosString, "/nac/reply", lambda m: replies.append(json.loads(m.data)), 100)
+            pub = raw.create_publisher(RosString, "/nac/user_text", 100)
+            end = time.monotonic() + 15
+            while (pub.get_subscription_count() < 2 or raw.count_publishers("/nac/reply") < 1) and time.monotonic() < end:
+                ex.spin_once(timeout_sec=0.05)
+            time.sleep(0.5)  # the reply reader matches before the burst goes out
+            ids = [f"ros-{i}" for i in range(20)]
+            for rid in ids:
+                pub.publish(RosString(data=json.dumps({"text": "hello", "id": rid})))
+            for _ in range(6):
+                pub.publish(RosString(data="hello"))  # plain text: refused ones are answered too
+            end = time.monotonic() + 20
+            while len([r for r in replies if r.get("final")]) < 26 and time.monotonic() < end:
+                ex.spin_once(timeout_sec=0.05)
+            mine = [page.send(f"hello number {i}") for i in range(12)]  # well over the 5/s burst
+            end = time.monotonic() + 20
+            while sum(1 for r in page.replies if r.get("in_reply_to") in mine) < 12 and time.monotonic() < end:
+                time.sleep(0.05)
+        finally:
+            rclpy.shutdown(context=ctx)
+        finals = [r for r in replies if r.get("final")]
+        by_id = {rid: [r for r in finals if r.get("in_reply_to") == rid] for rid in ids}
+        assert all(len(v) == 1 for v in by_id.values()), by_id  # one reply per request, none shifted
+        dropped = [rid for rid, v in by_id.items() if "too many requests" in v[0]["text"]]
+        answered = [rid for rid, v in by_id.items() if v[0]["kind"] == "answer"]
+        assert len(dropped) + len(answered) == 20 and len(dropped) >= 10
+        plain = [r for r in finals if r.get("in_reply_to") is None]
+        assert len(plain) == 6 and sum("too many requests" in r["text"] for r in plain) >= 5
+        assert bus.rejected["/nac/user_text"] == len(dropped) + sum("too many requests" in r["text"] for r in plain)
+        page_replies = [r for r in page.replies if r.get("in_reply_to") in mine]
+        assert len(page_replies) == 12 and all(r["kind"] == "answer" for r in page_replies)  # never rate-limited
+        assert len(seen) == len(answered) + len(plain) - sum("too many requests" in r["text"] for r in plain) + 12
+    finally:
+        bus.shutdown()

@@ -10,6 +10,13 @@ ROS clock (wall time: ``nacbot run --bus ros2`` is realtime); ``now()`` is that
 clock in seconds. Types whose Python package is missing (tf2_msgs on the PyPI
 repackaging) are delivered in-process and bridged to DDS by
 :mod:`agent.bus.ros_dds` when cyclonedds is there.
+
+Inbound rate limits (token buckets, ``Ros2Config.max_inbound_hz``) never drop silently: a
+message refused on a topic of ``Ros2Config.reply_topics`` (``/nac/user_text``) gets an error
+reply on its reply topic (``/nac/reply``), with ``in_reply_to`` when the message was an envelope
+with an id, so a client's count of replies never shifts. Messages this process published itself
+(the page, ``RobotClient``, ``nacbot chat``: nodes the launcher composed, trusted like function
+calls) are not rate-limited: the limit is for what arrives from other processes over DDS.
 """
 from __future__ import annotations
 
@@ -18,8 +25,9 @@ import re
 import sys
 import threading
 import time
+import json
 import uuid
-from collections import defaultdict, deque
+from collections import OrderedDict, defaultdict, deque
 from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -30,7 +38,8 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from agent.bus import register_backend
 from agent.bus.base import DEFAULT_QOS, Bus, QoS, Subscription, Timer
 from agent.bus.ros2_services import JsonServices, qos_profile
-from agent.bus.ros_convert import BadMessage, InputLimits, from_ros, has_ros_class, ros_class, to_ros
+from agent.bus.ros_convert import BadMessage, InputLimits, from_ros, has_ros_class, request_id, ros_class, to_ros
+from agent.msgs import String
 
 log = logging.getLogger("nacbot.bus.ros2")
 
@@ -53,6 +62,17 @@ class Ros2Config:
     max_inbound_hz: dict[str, float] = field(default_factory=lambda: {  # Hz, token bucket per topic
         "/nac/user_text": 5.0, "/goal_pose": 5.0, "/llm/directive": 20.0})
     burst: int = 5                      # messages a rate-limited topic may send at once
+    # inbound topic -> topic where a refused message (rate limit, too long, bad) gets an error reply
+    reply_topics: dict[str, str] = field(default_factory=lambda: {"/nac/user_text": "/nac/reply"})
+    exempt_own: bool = True             # this process's own publishers skip the inbound rate limits
+    limited_depth: int = 1000           # messages a rate-limited topic's reader queues: the bucket (which
+                                        # answers) decides what is dropped, not the DDS history (silent)
+
+    def __post_init__(self) -> None:
+        bad = {k: v for k, v in self.max_inbound_hz.items() if not (isinstance(v, (int, float)) and v > 0)}
+        if bad or not (isinstance(self.burst, int) and self.burst >= 1):
+            raise ValueError(f"Ros2Config: rates must be > 0 Hz and burst >= 1 (got {bad or self.burst})")
+
 
 
 def _node_name(name: str) -> str:
@@ -120,6 +140,10 @@ class Ros2Bus(JsonServices, Bus):
         self._buckets: dict[str, _Bucket] = {}
         self._last_warn: dict[str, float] = {}
         self.rejected: dict[str, int] = defaultdict(int)  # topic -> inbound messages dropped (tests, logs)
+        # rate-limited topic -> payload -> own publishes not yet seen coming back in (bounded)
+        self._own_sent: dict[str, OrderedDict[str, int]] = {}
+        self._decided: OrderedDict[tuple, bool] = OrderedDict()  # message -> admitted (one verdict per message)
+        self._replied: OrderedDict[tuple, None] = OrderedDict()  # refused messages already answered
         self.errors: list[tuple[str, BaseException]] = []
         self._dds = None
         self._thread: threading.Thread | None = None
@@ -174,6 +198,10 @@ class Ros2Bus(JsonServices, Bus):
                 self._make_pub(full, msg_type, qos, self._owner())
 
     def _make_pub(self, full: str, msg_type: type, qos: QoS, owner: Any) -> None:
+        if self._base_name(full) in self.cfg.reply_topics.values():
+            # every reply of a burst (answers and refusals) must reach a reader that is behind
+            qos = QoS(depth=max(qos.depth, self.cfg.limited_depth), reliable=qos.reliable,
+                      transient_local=qos.transient_local)
         if has_ros_class(msg_type.ros_type):
             pub = owner.create_publisher(ros_class(msg_type.ros_type), full, qos_profile(qos))
         else:
@@ -184,6 +212,12 @@ class Ros2Bus(JsonServices, Bus):
     def publish(self, topic: str, msg: Any, qos: QoS = DEFAULT_QOS) -> None:
         full = self.full_name(topic)
         with self._lock:
+            own = self._own_sent.get(full)
+            if own is not None and isinstance(getattr(msg, "data", None), str):
+                own[msg.data] = own.get(msg.data, 0) + 1  # ours: exempt from the limit when it comes back
+                own.move_to_end(msg.data)
+                while len(own) > 1024:
+                    own.popitem(last=False)
             if full not in self._pubs:
                 self._make_pub(full, type(msg), qos, self.node)
             pub, _, pqos = self._pubs[full]
@@ -201,7 +235,8 @@ class Ros2Bus(JsonServices, Bus):
         decl = self._declared.get(full)
         reliable = qos.reliable and not (base in SENSOR_TOPICS or (decl is not None and not decl.reliable))
         latched = qos.transient_local and (base in LATCHED_TOPICS or (decl is not None and decl.transient_local))
-        return QoS(depth=qos.depth, reliable=reliable, transient_local=latched)
+        depth = max(qos.depth, self.cfg.limited_depth) if base in self.cfg.max_inbound_hz else qos.depth
+        return QoS(depth=depth, reliable=reliable, transient_local=latched)
 
     def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
                   qos: QoS = DEFAULT_QOS) -> Subscription:
@@ -213,17 +248,22 @@ class Ros2Bus(JsonServices, Bus):
         if not has_ros_class(msg_type.ros_type):
             return self._subscribe_local(full, msg_type, callback)
 
-        def on_msg(ros_msg: Any) -> None:
-            if not self._admit(base):
+        def on_msg(ros_msg: Any, info: Any) -> None:  # two parameters: rclpy passes the MessageInfo
+            key = self._message_key(ros_msg, info)
+            if not self._verdict(full, base, ros_msg, key):
                 return
             try:
                 msg = from_ros(ros_msg, msg_type, limits)
             except BadMessage as e:
                 self._reject(base, str(e))
+                self._refused(base, ros_msg, key, f"Sorry, I can't use that: {e}.")
                 return
             self._run(lambda: callback(msg), f"{full} callback")
 
         owner = self._owner()
+        if base in self.cfg.max_inbound_hz and self.cfg.exempt_own:
+            with self._lock:
+                self._own_sent.setdefault(full, OrderedDict())
         with self._lock:
             rsub = owner.create_subscription(ros_class(msg_type.ros_type), full, on_msg,
                                              qos_profile(self._sub_qos(full, qos)))
@@ -252,6 +292,64 @@ class Ros2Bus(JsonServices, Bus):
             from agent.bus.ros_dds import DdsBridge
             self._dds = DdsBridge(self.cfg.domain_id)
         return self._dds
+
+    @staticmethod
+    def _message_key(ros_msg: Any, info: Any) -> tuple | None:
+        """Identity of one DDS sample (the same for every subscription of this process that gets it)."""
+        if not isinstance(info, dict):
+            return None
+        data = getattr(ros_msg, "data", None)
+        return (info.get("source_timestamp"), info.get("publication_sequence_number"),
+                hash(data) if isinstance(data, (str, bytes)) else None)
+
+    def _verdict(self, full: str, base: str, ros_msg: Any, key: tuple | None) -> bool:
+        """Admit or drop one inbound message: own publishes pass, others take a bucket token.
+
+        Decided once per message, so several subscriptions of this process (the LLMNode, a
+        recorder) agree and a dropped message gets one error reply, not one per subscription.
+        """
+        with self._lock:
+            if key is not None and key in self._decided:
+                return self._decided[key]
+            own = self._own_sent.get(full)
+            data = getattr(ros_msg, "data", None)
+            if own is not None and isinstance(data, str) and own.get(data):
+                own[data] -= 1
+                if not own[data]:
+                    del own[data]
+                ok = True
+            else:
+                ok = self._admit(base)
+            if key is not None:
+                self._decided[key] = ok
+                while len(self._decided) > 256:
+                    self._decided.popitem(last=False)
+        if not ok:
+            rate = self.cfg.max_inbound_hz.get(base, 0.0)
+            self._refused(base, ros_msg, None, f"Sorry, too many requests; this one was dropped "
+                                               f"(at most {rate:g} per second).")
+        return ok
+
+    def _refused(self, base: str, ros_msg: Any, key: tuple | None, text: str) -> None:
+        """The error reply for a refused inbound message, on its topic's reply topic (if it has one)."""
+        reply_topic = self.cfg.reply_topics.get(base)
+        if reply_topic is None:
+            return
+        if key is not None:  # a BadMessage is seen by every subscription: reply once
+            with self._lock:
+                if key in self._replied:
+                    return
+                self._replied[key] = None
+                while len(self._replied) > 256:
+                    self._replied.popitem(last=False)
+        d: dict[str, Any] = {"text": text, "kind": "error", "final": True, "task_id": None}
+        rid = request_id(getattr(ros_msg, "data", None))
+        if rid is not None:
+            d["in_reply_to"] = rid
+        try:
+            self.publish(reply_topic, String(json.dumps(d)))
+        except Exception:  # replying must never break the executor
+            log.exception("could not send the error reply on %s", reply_topic)
 
     def _admit(self, base: str) -> bool:
         rate = self.cfg.max_inbound_hz.get(base)

@@ -1,6 +1,8 @@
 """Plain rclpy client (no nacbot code): say something on /nac/user_text, watch /nac/reply, /cmd_vel, /odom.
 
 Prints one JSON line: {"replies", "max_cmd", "odom_count", "odom_start", "odom_end", "moved"}.
+With --id the text goes out as an envelope {"text", "id"} (DESIGN §2) and only replies whose
+"in_reply_to" is that id count as this client's ("replies"; every reply seen is in "all_replies").
 """
 import argparse
 import json
@@ -20,14 +22,18 @@ def main() -> None:
     p.add_argument("--ns", default="")
     p.add_argument("--timeout", type=float, default=90.0)
     p.add_argument("--move", type=float, default=0.1, help="m the odometry must move before we stop watching")
+    p.add_argument("--id", default="", help="send an envelope with this request id and keep only its replies")
     a = p.parse_args()
     pre = f"/{a.ns}" if a.ns else ""
     rclpy.init()
     node = rclpy.create_node("plain_chat_client")
-    out = {"replies": [], "max_cmd": 0.0, "odom_count": 0, "odom_start": None, "odom_end": None, "moved": 0.0}
+    out = {"replies": [], "all_replies": [], "max_cmd": 0.0, "odom_count": 0, "odom_start": None, "odom_end": None, "moved": 0.0}
 
     def on_reply(m: String) -> None:
-        out["replies"].append(json.loads(m.data))
+        d = json.loads(m.data)
+        out["all_replies"].append(d)
+        if not a.id or d.get("in_reply_to") == a.id:
+            out["replies"].append(d)
 
     def on_cmd(m: Twist) -> None:
         out["max_cmd"] = max(out["max_cmd"], abs(m.linear.x), abs(m.angular.z))
@@ -49,7 +55,7 @@ def main() -> None:
         rclpy.spin_once(node, timeout_sec=0.05)
         if not sent and pub.get_subscription_count() > 0 and out["odom_count"] > 0:
             time.sleep(0.5)  # let every reader of the LLMNode match before the one message goes out
-            pub.publish(String(data=a.text))
+            pub.publish(String(data=json.dumps({"text": a.text, "id": a.id}) if a.id else a.text))
             sent = True
         if out["replies"] and out["max_cmd"] > 0 and out["moved"] >= a.move:
             break

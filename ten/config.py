@@ -127,7 +127,7 @@ class TenConfig:
     # faults (issue K): a sensor that stops while a task runs stops the robot and fails the task
     scan_loss_timeout: float = 0.35  # s without /scan (5 Hz lidar: 1.75 periods) -> stop, fault
     odom_loss_timeout: float = 0.25  # s without /odom (20 Hz) -> stop, fault
-    tf_loss_timeout: float = 0.35   # s without the map->odom /tf (20 Hz) -> stop, fault
+    tf_loss_timeout: float = 0.25   # s without any /tf transform (20 Hz) -> stop, fault
     status_heartbeat_period: float = 1.0  # s, /ten/status is republished at least this often, even when idle
     # bounds the TEN enforces on every directive, whoever sent it (the LLMNode's own limits: agent/llm/config.py)
     max_move_m: float = 5.0         # m, longest forward/backward move of one directive (LlmConfig.max_move_m)

@@ -115,7 +115,9 @@ def ten_destroyed(h: Harness) -> dict:
     t0 = h.now
     h.node("TaskExecutionNode").destroy()
     row = h.after(t0)
-    row["ok"] = row["stop_latency_s"] is not None and row["stop_latency_s"] <= BASE_STOP_LIMIT
+    row["ok"] = (row["stop_latency_s"] is not None and row["stop_latency_s"] <= BASE_STOP_LIMIT
+                 and h.system.sim.watchdog_stopped)
+    row["watchdog_stopped"] = h.system.sim.watchdog_stopped
     row["note"] = f"base watchdog; limit {BASE_STOP_LIMIT:g} s to < {STOPPED} m/s"
     return row
 

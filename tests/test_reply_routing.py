@@ -343,3 +343,44 @@ def test_ros2_rate_limit_answers_every_dropped_request_and_spares_own_publishers
         assert len(seen) == len(answered) + len(plain) - sum("too many requests" in r["text"] for r in plain) + 12
     finally:
         bus.shutdown()
+
+
+# ---------------------------------------------------------------- the whole robot (SAPIEN world)
+def test_world_two_askers_preemption_and_a_dead_ten(make_system):
+    """Real world and nodes: two people talk while the robot drives; then the TEN dies mid-task."""
+    from ten.node import TaskExecutionNode
+    system, alice, rec = make_system()
+    bob = RobotClient(system.bus, name="bob")
+    directives: list[tuple[float, dict]] = []
+    watcher = Node("directive_watch", system.bus)
+    watcher.create_subscription(String, "/llm/directive",
+                                lambda m: directives.append((system.bus.now(), json.loads(m.data))))
+    aid = alice.send("go to the red box")
+    assert system.bus_wait(lambda: len(rec.moving_cmds()) > 3, timeout=120)
+    b = bob.ask("where are you", timeout=120)  # bob asks while alice's task runs
+    assert b.status == "answered" and b.replies and all(x["in_reply_to"] == b.id for x in b.replies)
+    a = alice.wait(timeout=300)
+    assert a.id == aid and a.status == "succeeded", a.to_json()
+    assert [x["kind"] for x in a.replies][0] == "ack" and all(x["in_reply_to"] == aid for x in a.replies)
+    assert not [x for x in a.replies if "where" in x["text"].lower() and x["kind"] == "answer"]
+
+    # preemption: alice's new task is stopped by bob's request; its result goes to alice
+    aid2 = alice.send("turn left 360 degrees")
+    assert system.bus_wait(lambda: any(d["intent"] == "move" for _, d in directives), timeout=60)
+    b2 = bob.ask("turn right 30 degrees", timeout=120)
+    assert b2.status == "succeeded", b2.to_json()
+    a2 = alice.wait(timeout=5)
+    assert a2.id == aid2 and a2.reply_msg.get("status") == "canceled" and "because of your new request" in a2.reply
+
+    # the TEN dies while a task runs: the LLMNode stops, tells the task's asker, refuses motion
+    ten = next(n for n in system.nodes if isinstance(n, TaskExecutionNode))
+    alice.send("turn left 360 degrees")
+    assert system.bus_wait(lambda: sum(d["intent"] == "move" for _, d in directives) >= 3, timeout=60)
+    system.bus.call_soon(ten.destroy)  # on the bus thread: no more status, no more /cmd_vel
+    a3 = alice.wait(timeout=120)
+    assert a3.reply == LOST_TEN and a3.reply_msg["in_reply_to"] == a3.id and a3.status == "failed", a3.to_json()
+    stops = [d for _, d in directives if d["intent"] == "stop"]
+    assert stops, "the LLMNode sent a stop directive"
+    b3 = bob.ask("go to the red box", timeout=60)
+    assert b3.status == "failed" and "lost my task execution" in b3.reply and b3.reply_msg["in_reply_to"] == b3.id
+    assert bob.ask("what can you do", timeout=60).status == "answered"  # talking still works

@@ -56,6 +56,8 @@ def build_parser() -> argparse.ArgumentParser:
     system_args(c)
     c.add_argument("--start", type=_start, default=None, help="X,Y,YAW start pose")
     c.add_argument("--timeout", type=float, default=300.0, help="wall seconds to wait per utterance")
+    c.add_argument("--conversation", action="store_true",
+                   help='send each utterance with mode "conversation": answers only, the robot never moves')
     c.add_argument("utterance", nargs="+")
 
     pa = sub.add_parser("parse", help="print the directive for each utterance")
@@ -165,7 +167,9 @@ def cmd_chat(args: argparse.Namespace) -> int:
         if not client.wait_ready(timeout=args.timeout):
             print("nacbot: warning: no camera frame was processed yet", file=sys.stderr)
         for u in args.utterance:
-            print(json.dumps(client.ask(u, timeout=args.timeout).to_json()), flush=True)
+            # an envelope with a fresh id per utterance; the reply is the one naming it (in_reply_to)
+            r = client.ask(u, timeout=args.timeout, mode="conversation" if args.conversation else None)
+            print(json.dumps(r.to_json()), flush=True)
     finally:
         system.shutdown()
     return 0

@@ -384,3 +384,57 @@ def test_world_two_askers_preemption_and_a_dead_ten(make_system):
     b3 = bob.ask("go to the red box", timeout=60)
     assert b3.status == "failed" and "lost my task execution" in b3.reply and b3.reply_msg["in_reply_to"] == b3.id
     assert bob.ask("what can you do", timeout=60).status == "answered"  # talking still works
+
+
+# ---------------------------------------------------------------- many clients at once
+QUESTIONS = {"where is the table": "table", "where is the red box": "red box", "where is the blue box": "blue box",
+             "where is the door": "door", "where is the sofa": "sofa"}
+SOFA = {"id": "sofa_1", "label": "sofa", "attributes": ["grey"], "position": [-1.5, 1.0, 0.4], "size": [2.0, 0.9, 0.8],
+        "room": "living room"}
+
+
+def misrouted(clients: int = 20, requests: int = 5) -> tuple[int, int, list[str]]:
+    """``clients`` RobotClients on threads, ``requests`` questions each, all at once on one LLMNode.
+
+    A turn is misrouted when its final reply does not answer its own question. Returns
+    (misrouted, turns, examples). `python tests/test_reply_routing.py` prints the figure.
+    """
+    import random
+    import threading
+    bus = InProcBus(realtime_factor=None)
+    LLMNode(bus, LlmConfig(use_embeddings=False))
+    Node("vlm", bus).create_publisher(String, "/vlm/objects").publish(json_msg(OBJECTS + [SOFA]))
+    cs = [RobotClient(bus, name=f"page{i}") for i in range(clients)]
+    bus.start()
+    bad: list[str] = []
+    lock = threading.Lock()
+
+    def user(i: int) -> None:
+        rnd = random.Random(i)
+        for _ in range(requests):
+            q = rnd.choice(sorted(QUESTIONS))
+            r = cs[i].ask(q, timeout=60)
+            if QUESTIONS[q] not in r.reply or r.status != "answered":
+                with lock:
+                    bad.append(f"{q!r} -> {r.reply[:60]!r}")
+    threads = [threading.Thread(target=user, args=(i,)) for i in range(clients)]
+    try:
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(timeout=300)
+    finally:
+        bus.shutdown()
+    return len(bad), clients * requests, bad[:5]
+
+
+def test_twenty_clients_five_requests_each_none_misrouted():
+    bad, total, examples = misrouted(20, 5)
+    print(f"misrouted replies: {bad} of {total}")
+    assert bad == 0, examples
+
+
+if __name__ == "__main__":
+    for n in (2, 20):
+        b, tot, ex = misrouted(n, 5 if n == 20 else 10)
+        print(json.dumps({"clients": n, "turns": tot, "misrouted": b, "examples": ex}))

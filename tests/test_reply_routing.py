@@ -397,7 +397,7 @@ def misrouted(clients: int = 20, requests: int = 5) -> tuple[int, int, list[str]
     """``clients`` RobotClients on threads, ``requests`` questions each, all at once on one LLMNode.
 
     A turn is misrouted when its final reply does not answer its own question. Returns
-    (misrouted, turns, examples). `python tests/test_reply_routing.py` prints the figure.
+    (misrouted, turns, examples). `python -m tests.test_reply_routing` prints the figure.
     """
     import random
     import threading

@@ -124,10 +124,11 @@ class TenConfig:
     route_turn_advance: float = 1.5  # m driven into a new hallway after a turn before classifying again
     route_goal_max: float = 25.0    # m, the longest leg driven looking for a place
     route_stuck_time: float = 45.0  # s without 0.3 m of motion before a route gives up
-    # faults (issue K): a sensor that stops while a task runs stops the robot and fails the task
+    # faults (issue K): a sensor that stops stops the robot, pauses the task, and fails it if it stays lost
     scan_loss_timeout: float = 0.35  # s without /scan (5 Hz lidar: 1.75 periods) -> stop, fault
     odom_loss_timeout: float = 0.25  # s without /odom (20 Hz) -> stop, fault
     tf_loss_timeout: float = 0.25   # s without any /tf transform (20 Hz) -> stop, fault
+    fault_fail_after: float = 2.0   # s a lost sensor may stay lost (robot held at zero, task paused) before the task fails
     status_heartbeat_period: float = 1.0  # s, /ten/status is republished at least this often, even when idle
     # bounds the TEN enforces on every directive, whoever sent it (the LLMNode's own limits: agent/llm/config.py)
     max_move_m: float = 5.0         # m, longest forward/backward move of one directive (LlmConfig.max_move_m)
@@ -137,8 +138,8 @@ class TenConfig:
 
     def validate(self) -> "TenConfig":
         """Raise ValueError naming the first bad fault / bound field; returns self for chaining."""
-        for name in ("scan_loss_timeout", "odom_loss_timeout", "tf_loss_timeout", "status_heartbeat_period",
-                     "max_move_m", "max_rotate_deg", "max_duration_s", "control_rate", "status_period"):
+        for name in ("scan_loss_timeout", "odom_loss_timeout", "tf_loss_timeout", "fault_fail_after",
+                     "status_heartbeat_period", "max_move_m", "max_rotate_deg", "max_duration_s", "control_rate", "status_period"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f"TenConfig.{name} must be a finite number > 0, got {v!r}")

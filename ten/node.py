@@ -78,6 +78,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
         self.pose_hist: deque = deque(maxlen=200)  # (t, odom pose) for stamping camera frames
         self.fault: str | None = None  # e.g. "lost /scan for 0.4 s" while a sensor that was flowing is silent
         self._fault_topic: str | None = None
+        self._fault_since = 0.0  # bus time the current fault was detected
         self._last_tf_t: float | None = None  # bus time of the last finite /tf transform
         self._last_status: dict | None = None  # what /ten/status last carried (the heartbeat repeats it)
         self.pub_cmd = self.create_publisher(Twist, "/cmd_vel")
@@ -249,7 +250,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
         t = self.task
         v = w = 0.0
         try:
-            if t is not None and t.state in ACTIVE and self.odom_pose is not None:
+            if t is not None and t.state in ACTIVE and self.odom_pose is not None and self.fault is None:
                 v, w = self._step(t, now)
         except Exception as e:  # never crash the node: stop and fail the task
             self.log.exception("control step failed")
@@ -261,9 +262,11 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
             self._status_for(self.task, self.task.state, "")
 
     def _check_sensors(self, now: float) -> None:
-        """Fault when /scan, /odom or /tf, once flowing, is silent past its TenConfig limit: the running
-        task fails ("lost /scan for 0.4 s: stopped"; this cycle commands zero) and goals are refused until
-        every sensor is back. A sensor never heard from is no fault (the safety filter holds zero then)."""
+        """Fault when /scan, /odom or /tf, once flowing, is silent past its TenConfig limit: the robot is held
+        at zero from this control cycle on and the status says so ("lost /scan for 0.4 s: stopped", "fault");
+        the running task is paused, resumes when every sensor is back, and fails when the loss lasts
+        ``fault_fail_after``; new goals are refused meanwhile. A sensor never heard from is no fault (the
+        safety filter holds zero then)."""
         c = self.cfg
         lost = None
         for topic, ts, limit in (("/scan", self.safety.last_scan_t, c.scan_loss_timeout),
@@ -272,17 +275,26 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
             if ts is not None and now - ts > limit:
                 lost = (topic, now - ts)
                 break
-        if lost is not None and self.fault is None:
-            self.fault, self._fault_topic = f"lost {lost[0]} for {lost[1]:.1f} s", lost[0]
-            self.log.warning("%s: stopping", self.fault)
-            if self.task is not None:
-                self._finish("failed", f"{self.fault}: stopped")
-            else:
-                self._publish_status("idle", None, f"{self.fault}: stopped")
-        elif lost is None and self.fault is not None:
+        t = self.task
+        if lost is not None:
+            if self.fault is None:
+                self.fault, self._fault_topic, self._fault_since = f"lost {lost[0]} for {lost[1]:.1f} s", lost[0], now
+                self.log.warning("%s: stopping", self.fault)
+                if t is not None:
+                    self._status_for(t, t.state, f"{self.fault}: stopped")
+                else:
+                    self._publish_status("idle", None, f"{self.fault}: stopped")
+            elif t is not None and now - self._fault_since >= c.fault_fail_after:
+                self._finish("failed", f"lost {lost[0]} for {lost[1]:.1f} s: stopped")
+        elif self.fault is not None:
             topic, self.fault, self._fault_topic = self._fault_topic, None, None
             self.log.warning("%s is back", topic)
-            self._publish_status("idle", None, f"{topic} is back: ready")
+            if t is not None:  # the paused task goes on from where it is
+                self.controller.reset()
+                self.monitor.reset(now)
+                self._status_for(t, t.state, f"{topic} is back: going on")
+            else:
+                self._publish_status("idle", None, f"{topic} is back: ready")
 
     def _on_heartbeat(self) -> None:
         """Republish the last status (fresh stamp, "heartbeat": true) when nothing was published for a

@@ -162,26 +162,48 @@ def test_estop_latch_ignores_every_publisher_and_releases_only_on_false(base):
 # ---------------------------------------------------------------------------------------------------- TEN
 @pytest.mark.parametrize("topic", ["/scan", "/odom", "/tf"])
 def test_ten_stops_on_a_lost_sensor_reports_it_and_recovers(rig, topic):
+    """A sensor stopping mid-drive: zero /cmd_vel within 0.5 s (bus time) and a status with the fault; goals
+    refused meanwhile; the task fails after fault_fail_after; goals are accepted again once it is back."""
     rig.goal(5.0, 1.0, 0.0)
     assert rig.spin(lambda: rig.world.velocity[0] > 0.15, 20.0)
+    task_id = rig.status[-1]["goal"]["id"]
     rig.sim.muted.add(topic)
     t_fault = rig.bus.now()
-    assert rig.spin(lambda: rig.terminal() is not None, 2.0)
-    s = rig.terminal()
-    assert s["state"] == "failed" and f"lost {topic}" in s["message"] and "stopped" in s["message"]
+    assert rig.spin(lambda: rig.status[-1].get("fault") is not None, 1.0)
+    s = rig.status[-1]
+    assert s["goal"]["id"] == task_id and f"lost {topic}" in s["message"] and "stopped" in s["message"]
     assert s["fault"].startswith(f"lost {topic}")
     zero_at = next(t for t, v, w in rig.cmds if t > t_fault and v == 0.0 and w == 0.0)
     assert zero_at <= t_fault + 0.5  # bus time: the TEN commands zero within 0.5 s of the loss
     assert rig.spin(lambda: _speed(rig.world) == 0.0, 1.0)
     rig.goal(1.5, 2.5, 0.0)  # refused while the sensor is missing
-    rig.wait(1.0)
-    assert rig.status[-1]["fault"] and "cannot drive" in rig.terminal()["message"]
+    assert rig.spin(lambda: rig.terminal() is not None and rig.terminal()["goal"]["id"] != task_id, 1.0)
+    assert "cannot drive" in rig.terminal()["message"] and rig.terminal()["fault"]
+    assert rig.spin(lambda: rig.terminal(task_id) is not None, 3.0)  # lost for fault_fail_after: failed
+    end = rig.terminal(task_id)
+    assert end["state"] == "failed" and f"lost {topic}" in end["message"] and end["fault"]
     assert all(v == 0.0 and w == 0.0 for t, v, w in rig.cmds if t > zero_at)
     rig.sim.muted.discard(topic)
     assert rig.spin(lambda: rig.status[-1].get("fault") is None, 1.0)
     assert f"{topic} is back" in rig.status[-1]["message"]
     rig.goal(1.5, 2.5, 0.0)
     assert rig.spin(lambda: rig.world.velocity[0] > 0.05, 10.0)  # goals accepted again
+
+
+def test_a_brief_sensor_gap_pauses_the_task_and_it_goes_on(rig):
+    """/scan missing for 1 s (< fault_fail_after): the robot stops, then the same task drives on."""
+    rig.goal(5.0, 1.0, 0.0)
+    assert rig.spin(lambda: rig.world.velocity[0] > 0.15, 20.0)
+    task_id = rig.status[-1]["goal"]["id"]
+    rig.sim.muted.add("/scan")
+    assert rig.spin(lambda: rig.status[-1].get("fault") is not None, 1.0)
+    assert rig.spin(lambda: _speed(rig.world) == 0.0, 1.0)
+    rig.wait(0.4)
+    rig.sim.muted.discard("/scan")
+    assert rig.spin(lambda: rig.status[-1].get("fault") is None, 1.0)
+    assert rig.status[-1]["goal"]["id"] == task_id and "/scan is back" in rig.status[-1]["message"]
+    assert rig.spin(lambda: rig.world.velocity[0] > 0.1, 5.0)
+    assert rig.terminal(task_id) is None
 
 
 def test_status_heartbeat_while_idle():

@@ -45,6 +45,11 @@ def _language(args: argparse.Namespace) -> dict:
     return run_language_bench()
 
 
+def _hostile(args: argparse.Namespace) -> dict:
+    from agent.llm.hostile import run_hostile_bench
+    return run_hostile_bench(seed=args.seed)
+
+
 def _qa(args: argparse.Namespace) -> dict:
     from rag.bench import run_qa_bench
     return run_qa_bench()
@@ -57,6 +62,7 @@ def _faults(args: argparse.Namespace) -> dict:
 
 COMPONENT_SUITES: dict[str, Callable[[argparse.Namespace], dict]] = {
     "sim": _sim, "planner": _planner, "perception": _perception, "language": _language, "qa": _qa,
+    "hostile": _hostile,
     "faults": _faults,
 }
 

@@ -70,11 +70,12 @@ class RulesBackend(Backend):
         d["utterance"] = raw
         if d["intent"] == "chat":
             d["text"] = raw.strip()
+        d = self.check(d, raw)  # before the schema: a zero / huge amount gets its own clear refusal
         errs = schema.errors(d)
         if errs:  # a grammar bug must never become motion
             log.error("rules produced an invalid directive for %r: %s", raw, errs)
             return {"intent": "unknown", "utterance": raw, "error": "internal parse error"}, self.name
-        return self.check(d, raw), self.name
+        return d, self.name
 
     def check(self, d: dict, raw: str) -> dict:
         """Motion only from a request for motion, and only by a sane amount (every backend)."""

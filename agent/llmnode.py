@@ -19,7 +19,7 @@ from agent.llm.backends import make_backend
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending, choice_target, yes_no
 from agent.llm.grounding import Grounder, phrase, question, searchable
-from agent.llm.inputs import Request, WorldInputs, decode_request
+from agent.llm.inputs import WorldInputs, decode_request
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.normalize import clean
 from agent.llm.tasks import Task, step_name
@@ -69,7 +69,6 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
     def _on_text(self, msg: Any) -> None:
         """/nac/user_text: plain text or an envelope; anything else gets an error reply, never silence."""
         tid = f"t{next(self._ids)}"
-        req = Request(error="unreadable message")
         try:
             req = decode_request(msg, self.cfg.max_chars)
             if req.id is not None:
@@ -391,12 +390,13 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
             return f"Done: I {'followed your directions' if s['intent'] == 'route' else t.names[0].replace('back up', 'backed up').replace('turn', 'turned').replace('move', 'moved')}."
         return f"All {len(t.steps)} steps done: " + "; ".join(t.history) + "."
 
-    def _finish(self, t: Task, text: str, preempted: bool = False, **extra: Any) -> None:
+    def _finish(self, t: Task, text: str, preempted: bool = False, status: str | None = None,
+                say_perception: bool = True, **extra: Any) -> None:
         t.done = True
-        if any(st.get("intent") in ("navigate", "find") for st in t.steps) and self.perception != "unknown" \
-                and not extra:
+        if say_perception and any(st.get("intent") in ("navigate", "find") for st in t.steps) \
+                and self.perception != "unknown":
             text += self._suffix(text=text)  # the goal came from perception: say which
-        self.reply(text, "result", t.task_id, status="canceled" if preempted else extra.pop("status", None), **extra)
+        self.reply(text, "result", t.task_id, status="canceled" if preempted else status, **extra)
 
     # ------------------------------------------------------------ watching the TEN and perception
     def _watch(self) -> None:
@@ -435,7 +435,7 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         self._ten_lost = why
         self._send({"intent": "stop", "id": f"{t.task_id}.lost", "utterance": "stop"})
         t.active_id = None
-        self._finish(t, LOST_TEN, status="failed", reason=f"task execution lost: {why}")
+        self._finish(t, LOST_TEN, status="failed", say_perception=False, reason=f"task execution lost: {why}")
 
     def _on_status(self, msg: String) -> None:
         try:

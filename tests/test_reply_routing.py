@@ -315,6 +315,14 @@ def test_ros2_rate_limit_answers_every_dropped_request_and_spares_own_publishers
             while (pub.get_subscription_count() < 2 or raw.count_publishers("/nac/reply") < 1) and time.monotonic() < end:
                 ex.spin_once(timeout_sec=0.05)
             time.sleep(0.5)  # the reply reader matches before the burst goes out
+            pub.publish(RosString(data=json.dumps({"text": "x" * 5000, "id": "big"})))  # over the 4000 limit
+            end = time.monotonic() + 10
+            while not any(r.get("in_reply_to") == "big" for r in replies) and time.monotonic() < end:
+                ex.spin_once(timeout_sec=0.05)
+            big = [r for r in replies if r.get("in_reply_to") == "big"]
+            assert len(big) == 1 and big[0]["kind"] == "error" and "limit 4000" in big[0]["text"], replies
+            replies.clear()
+            time.sleep(0.3)  # the bucket refills the token the long one took
             ids = [f"ros-{i}" for i in range(20)]
             for rid in ids:
                 pub.publish(RosString(data=json.dumps({"text": "hello", "id": rid})))
@@ -337,7 +345,8 @@ def test_ros2_rate_limit_answers_every_dropped_request_and_spares_own_publishers
         assert len(dropped) + len(answered) == 20 and len(dropped) >= 10
         plain = [r for r in finals if r.get("in_reply_to") is None]
         assert len(plain) == 6 and sum("too many requests" in r["text"] for r in plain) >= 5
-        assert bus.rejected["/nac/user_text"] == len(dropped) + sum("too many requests" in r["text"] for r in plain)
+        refused = len(dropped) + sum("too many requests" in r["text"] for r in plain) + 1  # + the long one
+        assert bus.rejected["/nac/user_text"] == refused  # counted once, though two subscriptions saw each
         page_replies = [r for r in page.replies if r.get("in_reply_to") in mine]
         assert len(page_replies) == 12 and all(r["kind"] == "answer" for r in page_replies)  # never rate-limited
         assert len(seen) == len(answered) + len(plain) - sum("too many requests" in r["text"] for r in plain) + 12

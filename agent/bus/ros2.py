@@ -255,8 +255,9 @@ class Ros2Bus(JsonServices, Bus):
             try:
                 msg = from_ros(ros_msg, msg_type, limits)
             except BadMessage as e:
-                self._reject(base, str(e))
-                self._refused(base, ros_msg, key, f"Sorry, I can't use that: {e}.")
+                if self._first_refusal(key):  # every subscription of the process sees it: count, reply once
+                    self._reject(base, str(e))
+                    self._refused(base, ros_msg, f"Sorry, I can't use that: {e}.")
                 return
             self._run(lambda: callback(msg), f"{full} callback")
 
@@ -326,22 +327,27 @@ class Ros2Bus(JsonServices, Bus):
                     self._decided.popitem(last=False)
         if not ok:
             rate = self.cfg.max_inbound_hz.get(base, 0.0)
-            self._refused(base, ros_msg, None, f"Sorry, too many requests; this one was dropped "
-                                               f"(at most {rate:g} per second).")
+            self._refused(base, ros_msg, f"Sorry, too many requests; this one was dropped "
+                                         f"(at most {rate:g} per second).")
         return ok
 
-    def _refused(self, base: str, ros_msg: Any, key: tuple | None, text: str) -> None:
+    def _first_refusal(self, key: tuple | None) -> bool:
+        """False when another subscription of this process already refused this very message."""
+        if key is None:
+            return True
+        with self._lock:
+            if key in self._replied:
+                return False
+            self._replied[key] = None
+            while len(self._replied) > 256:
+                self._replied.popitem(last=False)
+        return True
+
+    def _refused(self, base: str, ros_msg: Any, text: str) -> None:
         """The error reply for a refused inbound message, on its topic's reply topic (if it has one)."""
         reply_topic = self.cfg.reply_topics.get(base)
         if reply_topic is None:
             return
-        if key is not None:  # a BadMessage is seen by every subscription: reply once
-            with self._lock:
-                if key in self._replied:
-                    return
-                self._replied[key] = None
-                while len(self._replied) > 256:
-                    self._replied.popitem(last=False)
         d: dict[str, Any] = {"text": text, "kind": "error", "final": True, "task_id": None}
         rid = request_id(getattr(ros_msg, "data", None))
         if rid is not None:

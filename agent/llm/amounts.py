@@ -97,6 +97,9 @@ def bound(d: dict, text: object, max_move_m: float, max_rotate_deg: float) -> di
     """The directive, or an `unknown` refusal naming the bad amount."""
     why = directive_problem(d, max_move_m, max_rotate_deg) or \
         (text_problem(text, d, max_move_m, max_rotate_deg) if isinstance(text, str) else None)
+    if why is None and isinstance(d, dict) and d.get("intent") == "unknown" and "reason" in d \
+            and isinstance(text, str) and re.search(r"\b(turn|rotate|spin|go|drive|move|back|reverse|forward)\b", text.lower()):
+        why = text_problem(text, {"intent": "move"}, max_move_m, max_rotate_deg)  # say why, not "did not understand"
     if why is None:
         return d
     return {"intent": "unknown", "utterance": d.get("utterance", text if isinstance(text, str) else ""),

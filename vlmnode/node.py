@@ -76,7 +76,7 @@ class VLMNode(Node):
                                      SENSOR_QOS)
             self.create_subscription(String, "/sim/objects", self._on_sim_objects, LATCHED_QOS)
         self.create_service("/vlm/describe", self._describe)
-        self.create_timer(self.cfg.status_period, self.publish_status)
+        self._last_status_t = -math.inf
         if self.memory.objects:
             self.pub_objects.publish(json_msg(self.memory.to_json()))
 
@@ -108,7 +108,15 @@ class VLMNode(Node):
                 "repaired": dict(sorted(self.repaired.items()))}
 
     def publish_status(self) -> None:
+        self._last_status_t = self.now()
         self.pub_status.publish(json_msg(self.status()))
+
+    def _maybe_status(self) -> None:
+        """/vlm/status every `status_period` s of bus time, driven by the sensor callbacks (/tf keeps
+        arriving when the camera stops). Not a timer of its own: an extra timer would add stops to the
+        bus clock and shift when a bench runner's bus-time waits end (episodes must stay bit-identical)."""
+        if self.now() - self._last_status_t >= self.cfg.status_period:
+            self.publish_status()
 
     def _on_info(self, msg: CameraInfo) -> None:
         try:
@@ -125,6 +133,7 @@ class VLMNode(Node):
         self._try_process()
 
     def _on_tf(self, msg: TFMessage) -> None:
+        self._maybe_status()
         try:
             self.tf.add_message(msg)
         except (AttributeError, TypeError, ValueError) as e:
@@ -141,6 +150,7 @@ class VLMNode(Node):
             self._warn("simobj", "ignoring unusable /sim/objects: %s", e)
 
     def _on_image(self, kind: str, msg: Image) -> None:
+        self._maybe_status()
         mx = self.cfg.max_image_px
         try:
             t = round(float(msg.header.stamp.to_sec()), 6)

@@ -16,11 +16,11 @@ def ago_words(dt: float) -> str:
     """Elapsed seconds in words: 'just now', 'a minute ago', '5 minutes ago', '2 hours ago'."""
     if not math.isfinite(dt) or dt < 0:
         return "some time ago"
-    if dt < 45:
+    if dt < 20:
         return "just now"
     if dt < 90:
         return "a minute ago"
-    if dt < 3600:
+    if dt < 3300:
         return f"{round(dt / 60)} minutes ago"
     return "an hour ago" if dt < 5400 else f"{round(dt / 3600)} hours ago"
 

@@ -73,8 +73,12 @@ _FRAMES = [
     "you must", "you can", "you may", "you will", "you are going to", "you got to", "you gotta",
     "we should", "we need to", "we have to", "we must", "we will", "let us", "go ahead and",
     "try to", "i am asking you to", "i am telling you to", "i order you to", "i command you to",
-    "shall we", "please do", "you", "go and", "be a dear and", "be so kind as to",
+    "shall we", "please do", "you", "go and", "you could", "it is time to", "time to", "how about you",
+    "what about you", "i would like you to", "keep on", "start", "begin", "keep", "be a dear and", "be so kind as to",
 ]
+_FRAMES += [f for f in L.FILLER_PHRASES if f not in _FRAMES and f != "like"]  # hedges the grammar drops too
+_FRAMES += ["you ought to", "you may want to", "you probably want to", "you probably need to", "perhaps",
+            "i guess you", "i think you"]
 _FRAMES.sort(key=len, reverse=True)
 # Politeness conditions that do not make a request hypothetical.
 _POLITE_IF = re.compile(
@@ -100,7 +104,7 @@ _POLITE_Q = re.compile(
     r"(can|could|would|will|wo not|will not|might) you( please| kindly| possibly| just| now| maybe| perhaps)* (?P<v>(?!mind\b)\w+)|"
     r"^((so|ok|okay|now|and) )*(would|do) you mind (?P<g>\w+)|"
     r"^((so|ok|okay|now|and) )*why (do not|dont) you (?P<v2>\w+)|"
-    r"^((so|ok|okay|now|and) )*(how|what) about (?P<g2>\w+)|"
+    r"^((so|ok|okay|now|and) )*(how|what) about (you )?(?P<g2>\w+)|"
     r"^((so|ok|okay|now|and) )*(is it possible|would it be possible|will it be possible) (for you )?to (?P<v3>\w+)|"
     r"^((so|ok|okay|now|and) )*shall (we|i have you) (?P<v4>\w+)")
 
@@ -276,7 +280,7 @@ def _imperative(w: list[str]) -> bool:
     """A clause (frames already dropped) whose main verb is a motion verb in the imperative."""
     if not w:
         return False
-    if w[0] in _GERUND and len(w) > 1:  # after "would you mind" / "how about"
+    if w[0] in _GERUND:  # after "would you mind" / "how about" / "keep"
         w = [_GERUND[w[0]]] + w[1:]
     if _is_motion_verb(w, 0) or (w[0] in MOTION_BASE and len(w) == 1 and w[0] not in _WEAK):
         return True
@@ -309,8 +313,8 @@ def _clause_act(c: str, question: bool) -> str | None:
             return "request"
     if _QUESTION_START.match(joined) or question:
         lw = _lead(w)
-        if not _QUESTION_START.match(" ".join(lw)) and _imperative(lw) and not question:
-            return "request"
+        if not _QUESTION_START.match(joined) and _imperative(lw):
+            return "request"  # "turn left?": a request said with a rising voice
         return "question"
     lw = _lead(w)
     if _imperative(lw):

@@ -117,6 +117,8 @@ class RobotClient(Node):
         if kind == "answer":
             return "answered"
         if kind == "result":
+            if reply.get("status") in TERMINAL:  # the LLMNode said how it ended (canceled, lost: failed)
+                return reply["status"]
             st = (self.last_status or {}).get("state")
             state = reply.get("state") or st
             return state if state in TERMINAL else "failed"

@@ -379,7 +379,7 @@ def test_world_two_askers_preemption_and_a_dead_ten(make_system):
     b2 = bob.ask("turn right 30 degrees", timeout=120)
     assert b2.status == "succeeded", b2.to_json()
     a2 = alice.wait(timeout=5)
-    assert a2.id == aid2 and a2.reply_msg.get("status") == "canceled" and "because of your new request" in a2.reply
+    assert a2.id == aid2 and a2.status == "canceled" and "because of your new request" in a2.reply
 
     # the TEN dies while a task runs: the LLMNode stops, tells the task's asker, refuses motion
     ten = next(n for n in system.nodes if isinstance(n, TaskExecutionNode))

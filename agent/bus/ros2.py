@@ -323,7 +323,7 @@ class Ros2Bus(JsonServices, Bus):
                 ok = self._admit(base)
             if key is not None:
                 self._decided[key] = ok
-                while len(self._decided) > 256:
+                while len(self._decided) > 4 * self.cfg.limited_depth:  # a lagging subscription still finds it
                     self._decided.popitem(last=False)
         if not ok:
             rate = self.cfg.max_inbound_hz.get(base, 0.0)
@@ -339,7 +339,7 @@ class Ros2Bus(JsonServices, Bus):
             if key in self._replied:
                 return False
             self._replied[key] = None
-            while len(self._replied) > 256:
+            while len(self._replied) > 4 * self.cfg.limited_depth:
                 self._replied.popitem(last=False)
         return True
 

@@ -45,7 +45,10 @@ def build_parser() -> argparse.ArgumentParser:
     system_args(r)
     r.add_argument("--host", default="127.0.0.1")
     r.add_argument("--port", type=int, default=7860)
-    r.add_argument("--auth", type=_auth, default=None, help="user:password for the page (or NACBOT_AUTH)")
+    r.add_argument("--auth-file", default=None,
+                   help="file whose first line is user:password for the page (or set NACBOT_AUTH=user:password)")
+    r.add_argument("--auth", type=_auth, default=None,
+                   help="user:password for the page (deprecated: visible in the process list; use --auth-file)")
     r.add_argument("--start", type=_start, default=None, help="X,Y,YAW start pose")
     r.add_argument("--record", default=None, help="record all topics to this MCAP file")
     r.add_argument("--no-memory", action="store_true",
@@ -175,13 +178,29 @@ def cmd_chat(args: argparse.Namespace) -> int:
     return 0
 
 
+def page_auth(args: argparse.Namespace) -> tuple[str, str] | None:
+    """The page's login: --auth-file, else --auth (kept, with a warning: argv is public), else NACBOT_AUTH."""
+    from nacgui.security import parse_credentials, read_auth_file
+    if getattr(args, "auth_file", None):
+        return read_auth_file(args.auth_file)
+    if getattr(args, "auth", None):
+        print("nacbot: warning: --auth user:password is visible in the process list to every user of this "
+              "machine; use --auth-file PATH or NACBOT_AUTH instead", file=sys.stderr, flush=True)
+        return args.auth
+    if os.environ.get("NACBOT_AUTH"):
+        return parse_credentials(os.environ["NACBOT_AUTH"], "NACBOT_AUTH")
+    return None
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from agent.config import GuiConfig
     from agent.launcher import System, install_signal_handlers
     _scene_or_exit(args.scene)
-    auth = args.auth
-    if auth is None and os.environ.get("NACBOT_AUTH"):
-        auth = _auth(os.environ["NACBOT_AUTH"])
+    try:
+        auth = page_auth(args)
+    except ValueError as e:
+        print(f"nacbot: {e}", file=sys.stderr)
+        return 2
     args.memory_dir = run_memory_dir(args)
     print(f"nacbot: memory in {args.memory_dir}" if args.memory_dir else "nacbot: memory off (--no-memory)",
           file=sys.stderr, flush=True)
@@ -195,8 +214,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             recorder = McapRecorder(system.bus, RecordConfig(path=args.record), namespace=args.namespace)
         from nacgui.app import launch
         system.start()
-        launch(system, GuiConfig(host=args.host, port=args.port, auth=auth))
-        print(f"nacbot: page at http://{args.host}:{args.port}  (Ctrl-C stops)", flush=True)
+        page = launch(system, GuiConfig(host=args.host, port=args.port, auth=auth))
+        print(f"nacbot: page at {page.url}  (Ctrl-C stops)", flush=True)   # --port 0: the port it bound
         while not done.wait(0.5):
             pass
     finally:

@@ -1,11 +1,22 @@
-"""The Gradio page (NACGUI): chat with modes, live camera, live map, task status, e-stop, `chat` API."""
+"""The Gradio page (NACGUI): chat with modes, live camera, live map, task status, e-stop, `chat` API.
+
+Every request carries its own id (the /nac/user_text envelope) and the browser session that sent it;
+an answer goes back to the call whose id its `in_reply_to` names. Chat handlers never hold a worker
+thread while the robot thinks (the page's submit returns at once and the timer streams the answer;
+the `chat` API awaits on the event loop), and the e-stop handler runs on the event loop itself, so
+it is served at once however many chats are in flight. The server binds its own socket (port 0 =
+any free port, reported back), sits behind a middleware that throttles logins and refuses uploads.
+"""
 from __future__ import annotations
 
 import ipaddress
 import logging
 import math
 import os
+import socket
 import sys
+import threading
+import time
 from typing import Any
 
 import gradio as gr
@@ -13,12 +24,14 @@ import gradio as gr
 from agent.config import GuiConfig
 from nacgui.config import PageConfig
 from nacgui.gui_node import GuiNode, Turn
-from nacgui.modes import (CONVERSATION, MODES, MOTION_INTENTS, NAVIGATION, REFUSAL, backend_labels,
-                          intent_of, provenance_note, system_backends)
+from nacgui.modes import (CONVERSATION, MODES, NAVIGATION, REFUSAL, backend_labels, envelope_mode,
+                          provenance_note, system_backends)
+from nacgui.security import (Hardening, HardeningMiddleware, LoginThrottle, ThrottleConfig, ThrottledAuth,
+                             parse_credentials)
 from nacgui.views import MapCache, badges_html, camera_view, chat_messages, reply_text, status_html
 
 log = logging.getLogger("nacbot.nacgui")
-_LAUNCHED: list[gr.Blocks] = []
+_LAUNCHED: list["PageServer"] = []
 
 CSS = """
 #nac-header {display:flex; gap:.5em; align-items:center; flex-wrap:wrap}
@@ -61,19 +74,20 @@ def exposure_warning(host: str, auth: tuple[str, str] | None) -> str | None:
 
 
 def resolve_auth(cfg: GuiConfig) -> tuple[str, str] | None:
-    """--auth from the config, else NACBOT_AUTH=user:pass from the environment."""
+    """The page's credentials: the config's (the CLI fills it from --auth-file), else NACBOT_AUTH=user:pass."""
     if cfg.auth is not None:
         user, pw = cfg.auth
-    elif os.environ.get("NACBOT_AUTH"):
-        raw = os.environ["NACBOT_AUTH"]
-        if ":" not in raw:
-            raise ValueError("NACBOT_AUTH must be user:password")
-        user, pw = raw.split(":", 1)
-    else:
-        return None
-    if not user or not pw:
-        raise ValueError("page auth needs a non-empty user and password")
-    return (user, pw)
+        if not user or not pw:
+            raise ValueError("page auth needs a non-empty user and password")
+        return (user, pw)
+    if os.environ.get("NACBOT_AUTH"):
+        return parse_credentials(os.environ["NACBOT_AUTH"], "NACBOT_AUTH")
+    return None
+
+
+def _session(request: gr.Request | None) -> str | None:
+    """The browser session (Gradio's session hash; an API client has its own) that sent a request."""
+    return getattr(request, "session_hash", None) if request is not None else None
 
 
 class Page:
@@ -86,51 +100,96 @@ class Page:
         self.maps = MapCache(node, page.map_px, page.map_min_render_s)
 
     # ------------------------------------------------------------ conversation
-    def submit(self, text: str | None, mode: str) -> Turn | None:
-        """Handle one user utterance: refuse, note or publish it; the Turn when it was published."""
-        text = (text or "").strip()
+    def check(self, text: str, mode: str) -> str | None:
+        """Why the page refuses this message itself (None: it goes to the robot)."""
+        if len(text) > self.page.max_message_chars:
+            return f"That message is too long (over {self.page.max_message_chars} characters)."
+        if mode not in MODES:
+            return f"Unknown mode {mode!r}; choose one of: {', '.join(MODES)}."
+        return None
+
+    def submit(self, text: str | None, mode: str, session: str | None = None,
+               choice: str | None = None) -> Turn | None:
+        """Publish one user utterance (mode and choice in its envelope); None when the page refused it.
+
+        The page does not parse language: Conversation mode travels as `"mode": "conversation"` and
+        the LLMNode answers without moving; a choice button sends the choice id.
+        """
+        text = (text or "").strip() if isinstance(text, str) else ""
         if not text:
             return None
-        if len(text) > self.page.max_message_chars:
-            self.node.note(text[:80] + "…", f"That message is too long (over {self.page.max_message_chars} characters).", "error")
+        err = self.check(text, mode)
+        if err:
+            self.node.note(text[:80] + ("…" if len(text) > 80 else ""), err, "error")
             return None
-        if mode not in MODES:
-            self.node.note(text, f"Unknown mode {mode!r}; choose one of: {', '.join(MODES)}.", "error")
-            return None
-        intent = intent_of(text)
-        if mode == CONVERSATION and intent in MOTION_INTENTS:
-            self.node.note(text, REFUSAL, "answer")
-            return None
-        return self.node.send(text, snapshot=(intent == "describe"))
+        return self.node.send(text, session=session, mode=envelope_mode(mode), choice=choice)
 
     def chat_update(self, seen: int) -> list[Any]:
-        """Outputs for [chatbot, seen, *choice buttons]; all skipped when nothing changed."""
-        version, entries, choices = self.node.conversation()
+        """Outputs for [chatbot, seen, shown choices, *choice buttons]; all skipped when nothing changed."""
+        version, entries, _ = self.node.conversation()
         if version == seen:
-            return [gr.skip()] * (2 + self.page.max_choices)
+            return [gr.skip()] * (3 + self.page.max_choices)
+        choices = self.node.open_choices()[: self.page.max_choices]
         msgs = chat_messages(entries, self.note, self.page.thumb_px)
-        buttons = [gr.update(value=choices[i], visible=True) if i < len(choices) else gr.update(visible=False)
+        buttons = [gr.update(value=choices[i][1], visible=True) if i < len(choices) else gr.update(visible=False)
                    for i in range(self.page.max_choices)]
-        return [msgs, version, *buttons]
+        return [msgs, version, [list(c) for c in choices], *buttons]
 
-    def on_user(self, text: str | None, mode: str, seen: int) -> list[Any]:
-        self.submit(text, mode)
+    def on_user(self, text: str | None, mode: str, seen: int, request: gr.Request | None = None) -> list[Any]:
+        """Send and return at once (the chat timer streams the answer in): never holds a worker."""
+        self.submit(text, mode, session=_session(request))
         return ["", *self.chat_update(-1)]
 
-    def api_chat(self, message: str, mode: str = NAVIGATION) -> str:
-        """Send one message and block until the robot's final reply; returns its text."""
+    def on_choice(self, index: int, shown: list | None, mode: str, request: gr.Request | None = None) -> list[Any]:
+        """A clarification button: sends the id of the choice this session was shown, with its label."""
+        shown = shown or []
+        if 0 <= index < len(shown) and isinstance(shown[index], (list, tuple)) and len(shown[index]) == 2:
+            cid, label = shown[index]
+            self.submit(str(label), mode, session=_session(request), choice=str(cid))
+        else:
+            self.node.note(None, "That choice is no longer open; please ask again.", "error")
+        return ["", *self.chat_update(-1)]
+
+    async def api_chat(self, message: str, mode: str = NAVIGATION, request: gr.Request | None = None) -> str:
+        """Send one message and await this request's own final reply (matched by id); returns its text.
+
+        Awaits on the server's event loop, so in-flight chats hold no worker thread.
+        """
         if not isinstance(message, str) or not message.strip():
             return "Please type a message."
-        before = self.node.conversation()[0]
-        turn = self.submit(message, mode)
-        if turn is None:   # refused or rejected by the page: the page's own note is the reply
-            _, entries, _ = self.node.conversation()
-            last = entries[-1] if entries and self.node.version > before else None
-            return reply_text(last, self.note) if last is not None else "Please type a message."
-        final = self.node.wait_final(turn, self.cfg.reply_timeout)
+        err = self.check(message.strip(), mode)
+        if err:
+            self.node.note(message.strip()[:80], err, "error")
+            return err
+        turn = self.submit(message, mode, session=_session(request))
+        if turn is None:
+            return "Please type a message."
+        final = await self.node.wait_final_async(turn, self.cfg.reply_timeout)
         if final is None:
             return f"Timed out after {self.cfg.reply_timeout:.0f} s waiting for the robot's reply."
         return reply_text(final, self.note)
+
+    async def api_chat_json(self, message: str, mode: str = NAVIGATION,
+                            request: gr.Request | None = None) -> dict:
+        """Like `chat`, but returns the request id and this request's final reply as JSON.
+
+        `{"id", "reply": {"text", "kind", "in_reply_to", "directive"?, ...} | null, "text"}`: the
+        directive's `utterance` is what the robot understood, so a client can check the answer is its own.
+        """
+        if not isinstance(message, str) or not message.strip():
+            return {"id": None, "reply": None, "text": "Please type a message."}
+        err = self.check(message.strip(), mode)
+        if err:
+            return {"id": None, "reply": None, "text": err}
+        turn = self.submit(message, mode, session=_session(request))
+        if turn is None:
+            return {"id": None, "reply": None, "text": "Please type a message."}
+        final = await self.node.wait_final_async(turn, self.cfg.reply_timeout)
+        if final is None:
+            return {"id": turn.id, "reply": None,
+                    "text": f"Timed out after {self.cfg.reply_timeout:.0f} s waiting for the robot's reply."}
+        reply = {k: v for k, v in final.items() if k != "image"}
+        return {"id": turn.id, "reply": reply, "text": reply_text(final, self.note)}
 
     # ------------------------------------------------------------ live view
     def view_update(self, cam_seen: float, map_seen: int) -> list[Any]:
@@ -182,6 +241,7 @@ def build_app(system: Any, cfg: GuiConfig) -> gr.Blocks:
     with gr.Blocks(title=page.title, analytics_enabled=False, delete_cache=cache) as demo:
         gr.HTML(badges_html(backend_labels(llm, perception), page.title))
         seen = gr.State(-1)
+        shown = gr.State([])            # the (id, label) choices this session's buttons show
         cam_seen = gr.State(-1.0)
         map_seen = gr.State(-1)
         with gr.Row():
@@ -205,14 +265,21 @@ def build_app(system: Any, cfg: GuiConfig) -> gr.Blocks:
                                   buttons=["fullscreen"])
                 live_map = gr.Image(label="Map (click to send a goal)", interactive=False, elem_id="map",
                                     format="png", buttons=["fullscreen"])
-        chat_outs = [chatbot, seen, *choice_btns]
+        chat_outs = [chatbot, seen, shown, *choice_btns]
         fast = dict(concurrency_limit=None, show_progress="hidden", trigger_mode="multiple")
         for ev in (msg.submit, send.click):
             ev(p.on_user, [msg, mode, seen], [msg, *chat_outs], api_visibility="private", **fast)
-        for b in choice_btns:
-            b.click(p.on_user, [b, mode, seen], [msg, *chat_outs], api_visibility="private", **fast)
-        estop.click(p.on_estop, None, status, queue=False, api_name="estop", show_progress="hidden")
-        release.click(p.on_release, None, status, queue=False, api_name="release_estop", show_progress="hidden")
+        for i, b in enumerate(choice_btns):
+            b.click(_choice_handler(p, i), [shown, mode], [msg, *chat_outs], api_visibility="private", **fast)
+
+        async def estop_now() -> str:   # on the event loop: never queued behind chats or waiting for a thread
+            return p.on_estop()
+
+        async def release_now() -> str:
+            return p.on_release()
+
+        estop.click(estop_now, None, status, queue=False, api_name="estop", show_progress="hidden")
+        release.click(release_now, None, status, queue=False, api_name="release_estop", show_progress="hidden")
         live_map.select(p.on_map_click, [mode], chat_outs, api_visibility="private", **fast)
         chat_timer = gr.Timer(page.chat_refresh_s)
         chat_timer.tick(p.chat_update, [seen], chat_outs, api_visibility="private", **fast)
@@ -220,33 +287,115 @@ def build_app(system: Any, cfg: GuiConfig) -> gr.Blocks:
         view_timer.tick(p.view_update, [cam_seen, map_seen], [camera, live_map, status, cam_seen, map_seen],
                         api_visibility="private", **fast)
         demo.load(p.chat_update, [seen], chat_outs, api_visibility="private", **fast)
-        gr.api(p.api_chat, api_name="chat", concurrency_limit=None)
+        # chats await the robot in a concurrency group of their own, bounded below the server's slots,
+        # so however many are in flight a queued e-stop (gradio_client) still finds a free slot
+        chats = dict(concurrency_limit=page.max_chats_in_flight, concurrency_id="chat")
+        gr.api(p.api_chat, api_name="chat", **chats)
+        gr.api(p.api_chat_json, api_name="chat_json", **chats)
     demo.nac_page = p  # type: ignore[attr-defined]
     return demo
 
 
-def launch(system: Any, cfg: GuiConfig) -> None:
-    """Start the page server in a background thread (non-blocking); warns when not on loopback."""
+def _choice_handler(p: Page, index: int) -> Any:
+    def on_choice(shown: list | None, mode: str, request: gr.Request) -> list[Any]:
+        return p.on_choice(index, shown, mode, request)
+    return on_choice
+
+
+class PageServer:
+    """A running page: its Blocks, uvicorn server and thread, the port it bound, and its hardening."""
+
+    def __init__(self, demo: gr.Blocks, server: Any, thread: threading.Thread, host: str, port: int,
+                 hardening: Hardening):
+        self.demo, self.server, self.thread, self.host, self.port = demo, server, thread, host, port
+        self.hardening = hardening
+
+    @property
+    def url(self) -> str:
+        host = f"[{self.host}]" if ":" in self.host else self.host
+        return f"http://{host}:{self.port}/"
+
+    def close(self) -> None:
+        """Stop the server, the queue and the page's node."""
+        try:
+            self.demo.nac_page.node.destroy()  # type: ignore[attr-defined]
+        except Exception:
+            log.exception("error destroying the page node")
+        try:
+            self.demo._queue.close()
+        except Exception:
+            log.exception("error closing the page queue")
+        self.server.should_exit = True
+        self.thread.join(timeout=10.0)
+
+
+def _bind(host: str, port: int) -> socket.socket:
+    """Bind the listening socket ourselves: port 0 picks a free port with no race (it stays bound)."""
+    info = socket.getaddrinfo(host.strip("[]"), port, type=socket.SOCK_STREAM)[0]
+    sock = socket.socket(info[0], socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind(info[4])
+    except OSError:
+        sock.close()
+        raise
+    sock.set_inheritable(True)
+    return sock
+
+
+def launch(system: Any, cfg: GuiConfig, start_timeout_s: float = 60.0) -> PageServer:
+    """Start the page server in a background thread (non-blocking); warns when not on loopback.
+
+    `cfg.port` 0 binds any free port; the returned PageServer's `port`/`url` say which.
+    """
+    import uvicorn
+    from fastapi import FastAPI
+    from gradio.http_server import Server
+    from starlette.middleware import Middleware
+
     auth = resolve_auth(cfg)
     msg = exposure_warning(cfg.host, auth)
     if msg:
         print(msg, file=sys.stderr, flush=True)
         log.warning(msg)
     demo = build_app(system, cfg)
+    page: PageConfig = demo.nac_page.page  # type: ignore[attr-defined]
+    throttle = LoginThrottle(ThrottleConfig(max_failures=page.login_max_failures, lock_s=page.login_lock_s,
+                                            max_lock_s=page.login_max_lock_s)) if auth else None
+    hardening = Hardening(throttle=throttle, uploads=False)
     demo.queue(default_concurrency_limit=None)
-    demo.launch(server_name=cfg.host, server_port=cfg.port, share=False, allowed_paths=[], auth=auth,
-                prevent_thread_lock=True, inbrowser=False, quiet=True, show_error=False, ssr_mode=False,
-                mcp_server=False, enable_monitoring=False, max_file_size="1mb", css=CSS, head=HEAD,
-                theme=gr.themes.Soft(font=["system-ui", "sans-serif"], font_mono=["monospace"]))
-    _LAUNCHED.append(demo)
+    demo._queue.max_thread_count = page.queue_slots     # events run at once (async chats hold no thread)
+    outer = FastAPI(middleware=[Middleware(HardeningMiddleware, hardening=hardening)],
+                    docs_url=None, redoc_url=None, openapi_url=None)
+    sock = _bind(cfg.host, cfg.port)
+    port = int(sock.getsockname()[1])
+    gr.mount_gradio_app(outer, demo, path="", server_name=cfg.host, server_port=port,
+                        auth=ThrottledAuth(auth[0], auth[1], throttle) if auth else None,
+                        allowed_paths=[], show_error=False, ssr_mode=False, mcp_server=False,
+                        enable_monitoring=False, max_file_size="1mb", footer_links=["api"], run_history=False,
+                        css=CSS, head=HEAD, theme=gr.themes.Soft(font=["system-ui", "sans-serif"],
+                                                                 font_mono=["monospace"]))
+    server = Server(uvicorn.Config(app=outer, host=cfg.host, port=port, log_level="warning"))
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, name="nacgui-server", daemon=True)
+    thread.start()
+    deadline = time.monotonic() + start_timeout_s
+    while not server.started:
+        if not thread.is_alive() or time.monotonic() > deadline:
+            server.should_exit = True
+            sock.close()
+            demo.nac_page.node.destroy()  # type: ignore[attr-defined]
+            raise RuntimeError(f"the page server did not start on {cfg.host}:{port}")
+        time.sleep(0.01)
+    running = PageServer(demo, server, thread, cfg.host, port, hardening)
+    demo.nac_server = running  # type: ignore[attr-defined]
+    _LAUNCHED.append(running)
+    return running
 
 
 def close_all() -> None:
     """Stop every page started by launch() in this process (tests, shutdown)."""
     while _LAUNCHED:
-        demo = _LAUNCHED.pop()
         try:
-            demo.nac_page.node.destroy()  # type: ignore[attr-defined]
-            demo.close()
+            _LAUNCHED.pop().close()
         except Exception:
             log.exception("error closing the page")

@@ -20,7 +20,31 @@ class PageConfig:
     max_message_chars: int = 2000       # longer user messages are refused
     cache_clean_s: float = 60.0         # s between sweeps of gradio's file cache (live images land there)
     cache_max_age_s: float = 600.0      # s: cached images older than this are deleted
+    max_chats_in_flight: int = 200      # `chat` API calls awaiting the robot at once (more wait in their own queue)
+    queue_slots: int = 264              # events the server runs at once; the rest above the chats stay free for e-stop
+    login_max_failures: int = 5         # wrong logins (per user name and per client address) before a lock-out
+    login_lock_s: float = 30.0          # s: first lock-out; doubles with each further wrong login
+    login_max_lock_s: float = 900.0     # s: longest lock-out
     title: str = "nacbot"
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        """Reject settings that would break the page or its hardening."""
+        for name in ("refresh_s", "chat_refresh_s", "annotated_fresh_s", "map_min_render_s", "cache_clean_s",
+                     "cache_max_age_s", "login_lock_s", "login_max_lock_s"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"page setting {name} must be > 0 s, got {getattr(self, name)}")
+        for name in ("map_px", "thumb_px", "max_entries", "max_message_chars", "login_max_failures",
+                     "max_chats_in_flight"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"page setting {name} must be >= 1, got {getattr(self, name)}")
+        if self.queue_slots < self.max_chats_in_flight + 16:
+            raise ValueError(f"queue_slots ({self.queue_slots}) must leave >= 16 slots above max_chats_in_flight "
+                             f"({self.max_chats_in_flight}) so chats never take the e-stop's slot")
+        if self.max_choices < 0 or self.login_lock_s > self.login_max_lock_s:
+            raise ValueError("need max_choices >= 0 and login_lock_s <= login_max_lock_s")
 
     @staticmethod
     def from_extra(extra: dict[str, Any] | None) -> "PageConfig":
@@ -31,4 +55,5 @@ class PageConfig:
             if key not in known:
                 raise ValueError(f"unknown page setting {key!r}; known: {', '.join(sorted(known))}")
             setattr(cfg, key, type(getattr(cfg, key))(value))
+        cfg.validate()
         return cfg

@@ -5,12 +5,15 @@ see the same robot and the same conversation.
 """
 from __future__ import annotations
 
+import asyncio
 import base64
 import io
+import itertools
 import json
 import math
 import threading
 import time
+import uuid
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -56,17 +59,30 @@ def decode_png_b64(data: str) -> np.ndarray | None:
         return None
 
 
-def choice_labels(choices: Any) -> list[str]:
-    """Button labels for a clarify reply's choices (strings, or dicts with label/text/id)."""
+def parse_choices(choices: Any) -> list[tuple[str, str]]:
+    """(choice id, button label) for a clarify reply's choices (dicts with id/label/text, or strings).
+
+    The id is what a button sends back ("choice" in the envelope), so the LLMNode resolves exactly
+    that candidate and never re-parses a label (labels may come from scene attributes).
+    A bare string choice is its own id.
+    """
     if not isinstance(choices, list):
         return []
     out = []
     for c in choices:
         if isinstance(c, dict):
-            c = c.get("label") or c.get("text") or c.get("id")
-        if c is not None and str(c).strip():
-            out.append(str(c).strip())
+            label = c.get("label") or c.get("text") or c.get("id")
+            cid = c.get("id") if c.get("id") is not None else label
+        else:
+            label = cid = c
+        if label is not None and str(label).strip() and cid is not None and str(cid).strip():
+            out.append((str(cid).strip(), str(label).strip()))
     return out
+
+
+def choice_labels(choices: Any) -> list[str]:
+    """Button labels for a clarify reply's choices (strings, or dicts with label/text/id)."""
+    return [label for _, label in parse_choices(choices)]
 
 
 @dataclass
@@ -81,17 +97,22 @@ class Entry:
     sources: list = field(default_factory=list)
     choices: list = field(default_factory=list)
     wall: float = field(default_factory=time.time)
+    turn_id: str | None = None        # request id of the turn it belongs to (user line: its own id)
+    session: str | None = None        # browser session that asked (None: another client or the page)
 
 
 @dataclass
 class Turn:
-    """One utterance and the replies assigned to it."""
+    """One utterance (request id `id`, asked by `session`) and the replies whose in_reply_to is that id."""
     text: str
+    id: str = ""
+    session: str | None = None
     task_id: Any = None
     replies: list[dict] = field(default_factory=list)
     final: dict | None = None
     snapshot: np.ndarray | None = None    # camera frame captured at query time
     started: float = field(default_factory=time.monotonic)
+    waiters: list = field(default_factory=list, repr=False)   # called once (bus thread) when it ends
 
     @property
     def done(self) -> bool:
@@ -119,9 +140,12 @@ class GuiNode(Node):
         # shared conversation
         self.entries: list[Entry] = []
         self.version = 0                                 # bumps when the conversation changes
-        self.choices: list[str] = []                     # open clarification choices
-        self._turns: list[Turn] = []
-        self._closed_tasks: set = set()
+        self.choices: list[str] = []                     # open clarification choices (button labels)
+        self.choice_ids: list[str] = []                  # their ids, what a button sends back
+        self._turns: dict[str, Turn] = {}                # open turns by request id
+        self._by_task: dict[Any, Turn] = {}              # open turns by the LLMNode's task id
+        self._prefix = uuid.uuid4().hex[:8]              # request ids unique across pages on one bus
+        self._seq = itertools.count(1)
         self.errors = 0                                  # bad messages ignored
         self.text_pub = self.create_publisher(String, "/nac/user_text")
         self.estop_pub = self.create_publisher(Bool, "/estop")
@@ -229,68 +253,103 @@ class GuiNode(Node):
             d = {"text": str(msg.data), "kind": "error"}
         kind = str(d.get("kind", "answer"))
         tid = d.get("task_id")
+        if isinstance(tid, (list, dict)):
+            tid = None                                    # unhashable: not a task id we can track
         with self.cond:
             turn = self._assign(d, tid)
             final = is_final(d)
             text = str(d.get("text", ""))
+            rid = turn.id if turn is not None else _rid(d)
             last = self.entries[-1] if self.entries else None
-            if kind == "progress" and last is not None and last.kind == "progress" and last.task_id == tid:
+            if kind == "progress" and last is not None and last.kind == "progress" and last.task_id == tid \
+                    and last.turn_id == rid:
                 last.text, last.wall = text, time.time()        # progress updates in place
                 self.version += 1
                 self.cond.notify_all()
             else:
                 src = d.get("sources") or []
-                choices = choice_labels(d.get("choices"))
+                parsed = parse_choices(d.get("choices"))
                 entry = Entry("assistant", text, kind, tid, sources=src if isinstance(src, list) else [src],
-                              choices=choices)
+                              choices=[label for _, label in parsed], turn_id=rid,
+                              session=turn.session if turn is not None else None)
                 img = d.get("image")
                 if isinstance(img, str) and img:
                     entry.image_b64 = img
-                elif final and turn is not None and turn.snapshot is not None:
+                elif final and turn is not None and turn.snapshot is not None and _intent(d) == "describe":
                     entry.image = turn.snapshot
-                if kind == "clarify" and choices:
-                    self.choices = choices
+                if kind == "clarify" and parsed:
+                    self.choice_ids = [cid for cid, _ in parsed]
+                    self.choices = [label for _, label in parsed]
                 elif final:
-                    self.choices = []
+                    self.choices, self.choice_ids = [], []
                 self._add(entry)
             if turn is not None:
                 turn.replies.append(d)
                 if final:
                     turn.final = d
-                    if tid is not None:
-                        self._closed_tasks.add(tid)
-                    self._turns.remove(turn)
+                    for fn in turn.waiters:
+                        fn()
+                    turn.waiters.clear()
+                    self._turns.pop(turn.id, None)
+                    if turn.task_id is not None and self._by_task.get(turn.task_id) is turn:
+                        del self._by_task[turn.task_id]
             self.cond.notify_all()
 
     def _assign(self, reply: dict, tid: Any) -> Turn | None:
-        """Which open turn a reply belongs to: same task id, else the oldest without one."""
+        """The open turn whose request id equals the reply's in_reply_to (None: someone else's reply).
+
+        A reply without in_reply_to belongs to a turn only through a task id that an earlier reply
+        with in_reply_to bound to it; never to "the oldest open turn" (that swapped answers).
+        """
         now = time.monotonic()
-        self._turns = [t for t in self._turns if now - t.started < 3600.0]
+        for key in [k for k, t in self._turns.items() if now - t.started >= 3600.0]:
+            t = self._turns.pop(key)
+            if t.task_id is not None and self._by_task.get(t.task_id) is t:
+                del self._by_task[t.task_id]
+        rid = _rid(reply)
+        if rid is not None:
+            turn = self._turns.get(rid)
+            if turn is not None and tid is not None and turn.task_id is None:
+                turn.task_id = tid
+                self._by_task[tid] = turn
+            return turn
         if tid is not None:
-            for t in self._turns:
-                if t.task_id == tid:
-                    return t
-            if tid in self._closed_tasks:
-                return None                       # late news of a finished turn
-        for t in self._turns:
-            if t.task_id is None:
-                if tid is not None:
-                    t.task_id = tid
-                return t
+            return self._by_task.get(tid)
         return None
 
     # ------------------------------------------------------------ actions (any thread)
-    def send(self, text: str, snapshot: bool = False) -> Turn:
-        """Post a user utterance to the shared conversation and to /nac/user_text."""
-        turn = Turn(text=text)
+    def new_id(self) -> str:
+        """A request id unique on the bus (this page's random prefix + a counter)."""
+        return f"{self._prefix}-{next(self._seq)}"
+
+    def send(self, text: str, snapshot: bool = True, session: str | None = None, mode: str | None = None,
+             choice: str | None = None) -> Turn:
+        """Post a user utterance to the shared conversation and publish its envelope on /nac/user_text.
+
+        The envelope is `{"text", "id", "mode"?, "choice"?}` (DESIGN §2): `mode` "conversation" asks the
+        LLMNode to answer only; `choice` is the id of a clarification choice (a button), which the LLMNode
+        resolves instead of parsing `text`. `snapshot` keeps the camera frame of this moment for a
+        "what do you see" answer (a reference, no copy).
+        """
+        turn = Turn(text=text, id=self.new_id(), session=session)
         if snapshot:
             turn.snapshot = self.frame()
+        env: dict[str, Any] = {"text": text, "id": turn.id}
+        if mode:
+            env["mode"] = mode
+        if choice is not None:
+            env["choice"] = choice
         with self.cond:
-            self.choices = []
-            self._add(Entry("user", text))
-            self._turns.append(turn)
-        self.text_pub.publish(String(text))
+            self.choices, self.choice_ids = [], []
+            self._add(Entry("user", text, turn_id=turn.id, session=session))
+            self._turns[turn.id] = turn
+        self.text_pub.publish(String(json.dumps(env)))
         return turn
+
+    def open_turns(self) -> int:
+        """How many turns still wait for their final reply."""
+        with self.cond:
+            return len(self._turns)
 
     def note(self, user_text: str | None, reply_text: str, kind: str = "note") -> None:
         """Add a page-made exchange (e.g. a Conversation-mode refusal) without publishing."""
@@ -314,6 +373,31 @@ class GuiNode(Node):
             while not turn.done and time.monotonic() < deadline:
                 self.cond.wait(min(0.2, max(0.0, deadline - time.monotonic())))
             return turn.final
+
+    async def wait_final_async(self, turn: Turn, timeout: float) -> dict | None:
+        """Await the turn's final reply on the caller's event loop (no thread held); None on time-out."""
+        loop = asyncio.get_running_loop()
+        fut: asyncio.Future = loop.create_future()
+
+        def wake() -> None:                    # bus thread -> event loop
+            try:
+                loop.call_soon_threadsafe(lambda: fut.done() or fut.set_result(None))
+            except RuntimeError:               # the loop is gone (server shut down)
+                pass
+
+        with self.cond:
+            if turn.done:
+                return turn.final
+            turn.waiters.append(wake)
+        try:
+            await asyncio.wait_for(fut, timeout)
+        except asyncio.TimeoutError:
+            pass
+        finally:
+            with self.cond:
+                if wake in turn.waiters:
+                    turn.waiters.remove(wake)
+        return turn.final
 
     def estop(self, on: bool = True) -> None:
         """Publish /estop (true = halt now); safe from any thread."""
@@ -353,3 +437,20 @@ class GuiNode(Node):
         """(version, entries copy, open choices) for rendering."""
         with self.cond:
             return self.version, list(self.entries), list(self.choices)
+
+    def open_choices(self) -> list[tuple[str, str]]:
+        """The open clarification choices as (id, label)."""
+        with self.cond:
+            return list(zip(self.choice_ids, self.choices))
+
+
+def _rid(reply: dict) -> str | None:
+    """The reply's in_reply_to as a string (None when absent or not a scalar)."""
+    rid = reply.get("in_reply_to")
+    return str(rid) if isinstance(rid, (str, int)) and not isinstance(rid, bool) else None
+
+
+def _intent(reply: dict) -> str | None:
+    """The intent of the directive a final reply carries (LLMNode adds it), if any."""
+    d = reply.get("directive")
+    return str(d.get("intent")) if isinstance(d, dict) and d.get("intent") else None

@@ -1,23 +1,25 @@
-"""Page-side policy: Navigation vs Conversation mode, and which backends replies must name."""
+"""Page-side policy: Navigation vs Conversation mode, and which backends replies must name.
+
+The page does not parse language: the mode travels in the /nac/user_text envelope
+(`"mode": "conversation"`) and the LLMNode enforces it (answers only, never a motion).
+"""
 from __future__ import annotations
 
-import logging
-import re
 from typing import Any
-
-log = logging.getLogger("nacbot.nacgui")
 
 NAVIGATION = "Navigation"
 CONVERSATION = "Conversation"
 MODES = (NAVIGATION, CONVERSATION)
-MOTION_INTENTS = {"navigate", "find", "move", "route", "sequence"}
+# The page's own refusal, only for what is not language (a click on the map sends /goal_pose).
 REFUSAL = "I'm in Conversation mode, so I won't move: switch to navigation mode to let me move."
 
-# Only used when agent.llm cannot be imported (it is the real parser's job to decide).
-_FALLBACK_MOTION = re.compile(
-    r"^\s*(please\s+)?(go|drive|move|navigate|head|walk|come|turn|rotate|spin|find|search|look\s+for|"
-    r"follow|back\s+up|take\s+me|bring\s+me|approach|explore)\b", re.I)
-_FALLBACK_DESCRIBE = re.compile(r"\bwhat (do|can) you see\b|\bdescribe\b", re.I)
+
+def envelope_mode(mode: str) -> str | None:
+    """The envelope's "mode" for a page mode: "conversation", or None (navigation: omitted)."""
+    if mode not in MODES:
+        raise ValueError(f"unknown mode {mode!r}; choose one of: {', '.join(MODES)}")
+    return "conversation" if mode == CONVERSATION else None
+
 
 LLM_LABELS = {"rules": "LLM: rule-based parser (no language model)",
               "openai": "LLM: OpenAI-compatible API",
@@ -25,34 +27,6 @@ LLM_LABELS = {"rules": "LLM: rule-based parser (no language model)",
 PERCEPTION_LABELS = {"oracle": "perception: simulator ground truth",
                      "models": "perception: BLIP-2 + CLIP + SAM models"}
 NOT_MODELS = {"llm": {"rules"}, "perception": {"oracle"}}
-
-
-def _fallback_intent(text: str) -> str:
-    """Keyword guess, used only when agent.llm cannot be imported or fails on this text."""
-    if _FALLBACK_DESCRIBE.search(text):
-        return "describe"
-    return "move" if _FALLBACK_MOTION.search(text) else "chat"
-
-
-def intent_of(text: str) -> str:
-    """The directive intent of an utterance (agent.llm.parse, rules backend: pure, no I/O)."""
-    try:
-        from agent.llm import parse
-    except ImportError as e:
-        log.warning("agent.llm unavailable (%s); using the page's keyword fallback", e)
-        return _fallback_intent(text)
-    try:
-        d = parse(text)
-    except Exception:  # a parser bug must not take the page down, nor let motion through
-        log.exception("parse failed for %r; using the page's keyword fallback", text)
-        return _fallback_intent(text)
-    intent = d.get("intent") if isinstance(d, dict) else getattr(d, "intent", None)
-    return str(intent) if intent else _fallback_intent(text)
-
-
-def is_motion(text: str) -> bool:
-    """True when the utterance asks the robot to move (refused in Conversation mode)."""
-    return intent_of(text) in MOTION_INTENTS
 
 
 def backend_labels(llm: str, perception: str) -> list[str]:

@@ -14,7 +14,7 @@ from agent.bus import LATCHED_QOS, InProcBus
 from agent.msgs import (Bool, OccupancyGrid, Odometry, PoseStamped, Quaternion, String, image_from_array,
                         json_msg)
 from agent.node import Node
-from nacgui.gui_node import GuiNode, choice_labels, decode_png_b64, is_final
+from nacgui.gui_node import GuiNode, choice_labels, decode_png_b64, is_final, parse_choices
 
 
 class Recorder(Node):
@@ -44,51 +44,108 @@ def reply(bus, **d) -> None:
     bus.publish("/nac/reply", json_msg(d))
 
 
+def sent(rec: "Recorder", i: int = -1) -> dict:
+    """The i-th envelope the GuiNode published on /nac/user_text."""
+    return json.loads(rec.texts[i])
+
+
 def test_turn_collects_ack_progress_result_and_progress_updates_in_place(setup):
     bus, node, rec = setup
     turn = node.send("go to the red box")
     bus.spin_until(lambda: rec.texts, timeout=1.0)
-    assert rec.texts == ["go to the red box"]
-    reply(bus, text="On my way to the red box.", kind="ack", task_id=7, final=False)
-    reply(bus, text="2.0 m to go", kind="progress", task_id=7, final=False)
-    reply(bus, text="1.0 m to go", kind="progress", task_id=7, final=False)
+    assert sent(rec) == {"text": "go to the red box", "id": turn.id}
+    rid = turn.id
+    reply(bus, text="On my way to the red box.", kind="ack", task_id=7, final=False, in_reply_to=rid)
+    reply(bus, text="2.0 m to go", kind="progress", task_id=7, final=False, in_reply_to=rid)
+    reply(bus, text="1.0 m to go", kind="progress", task_id=7, final=False, in_reply_to=rid)
     bus.spin_until(lambda: len(turn.replies) == 3, timeout=1.0)
     assert not turn.done
-    reply(bus, text="I reached the red box.", kind="result", task_id=7, final=True)
+    reply(bus, text="I reached the red box.", kind="result", task_id=7, final=True, in_reply_to=rid)
     bus.spin_until(lambda: turn.done, timeout=1.0)
     assert turn.final["text"] == "I reached the red box."
     _, entries, _ = node.conversation()
     assert [(e.role, e.kind) for e in entries] == [("user", "user"), ("assistant", "ack"),
                                                    ("assistant", "progress"), ("assistant", "result")]
-    assert entries[2].text == "1.0 m to go"
+    assert entries[2].text == "1.0 m to go" and all(e.turn_id == rid for e in entries)
 
 
-def test_replies_go_to_the_right_turn_by_task_id(setup):
+def test_envelopes_have_unique_ids_mode_and_choice(setup):
+    bus, node, rec = setup
+    t1 = node.send("hello", session="s1")
+    t2 = node.send("what do you see", session="s2", mode="conversation")
+    t3 = node.send("the second chair", choice="chair_2")
+    bus.spin_until(lambda: len(rec.texts) == 3, timeout=1.0)
+    envs = [sent(rec, i) for i in range(3)]
+    assert [e["id"] for e in envs] == [t1.id, t2.id, t3.id] and len({t1.id, t2.id, t3.id}) == 3
+    assert "mode" not in envs[0] and envs[1]["mode"] == "conversation" and "choice" not in envs[1]
+    assert envs[2] == {"text": "the second chair", "id": t3.id, "choice": "chair_2"}
+    other = GuiNode(bus)                         # a second page on the same bus never reuses an id
+    try:
+        assert other.send("hi").id not in {t1.id, t2.id, t3.id}
+    finally:
+        other.destroy()
+
+
+def test_replies_go_to_the_turn_named_by_in_reply_to_never_the_oldest(setup):
     bus, node, _ = setup
-    t1 = node.send("go to the table")
-    reply(bus, text="going", kind="ack", task_id="a", final=False)
-    bus.spin_until(lambda: t1.task_id == "a", timeout=1.0)
-    t2 = node.send("what do you see")
-    reply(bus, text="I see a table.", kind="answer", task_id="b", final=True)
+    t1 = node.send("go to the table", session="ann")
+    t2 = node.send("what do you see", session="bob")
+    # answered out of order: the second request's answer first
+    reply(bus, text="I see a table.", kind="answer", task_id="b", final=True, in_reply_to=t2.id)
+    reply(bus, text="going", kind="ack", task_id="a", final=False, in_reply_to=t1.id)
+    bus.spin_until(lambda: t2.done and t1.task_id == "a", timeout=1.0)
+    assert t2.final["text"] == "I see a table." and not t1.done
+    # a reply with no in_reply_to and an unknown task is nobody's (it used to go to the oldest open turn)
+    reply(bus, text="someone else's answer", kind="answer", task_id="zz", final=True)
+    # a reply naming a request of another client is nobody's here either
+    reply(bus, text="for another client", kind="answer", task_id="c", final=True, in_reply_to="other-1")
+    # a later result of t1's task without in_reply_to still finds it through the bound task id
     reply(bus, text="arrived", kind="result", task_id="a", final=True)
-    bus.spin_until(lambda: t1.done and t2.done, timeout=1.0)
-    assert t1.final["text"] == "arrived"
-    assert t2.final["text"] == "I see a table."
+    bus.spin_until(lambda: t1.done, timeout=1.0)
+    assert t1.final["text"] == "arrived" and [r["text"] for r in t1.replies] == ["going", "arrived"]
+    assert [r["text"] for r in t2.replies] == ["I see a table."]
+    _, entries, _ = node.conversation()      # the shared log shows everything, with whose turn it was
+    by_text = {e.text: e for e in entries}
+    assert by_text["someone else's answer"].turn_id is None
+    assert by_text["for another client"].turn_id == "other-1" and by_text["for another client"].session is None
+    assert by_text["I see a table."].session == "bob" and by_text["arrived"].session == "ann"
     # late news about a finished task is shown but belongs to no new turn
     t3 = node.send("hello")
-    reply(bus, text="late progress", kind="progress", task_id="a", final=False)
+    reply(bus, text="late progress", kind="progress", task_id="a", final=False, in_reply_to=t1.id)
     bus.spin_until(lambda: node.conversation()[1][-1].text == "late progress", timeout=1.0)
-    assert t3.task_id is None and not t3.replies
+    assert t3.task_id is None and not t3.replies and node.open_turns() == 1
 
 
-def test_clarify_choices_open_and_close(setup):
+def test_two_sessions_interleaved_each_get_their_own_answers(setup):
+    """Two sessions send alternately; the robot answers in a scrambled order: no swapped answers."""
+    bus, node, rec = setup
+    turns = {"ann": [], "bob": []}
+    for i in range(10):
+        for who in ("ann", "bob"):
+            turns[who].append(node.send(f"{who} asks {i}", session=who))
+    bus.spin_until(lambda: len(rec.texts) == 20, timeout=1.0)
+    envs = [sent(rec, i) for i in range(20)]
+    order = envs[1::3] + envs[2::3] + envs[0::3]           # a different order from the asking order
+    for e in order:
+        reply(bus, text=f"answer to {e['text']}", kind="answer", final=True, task_id=e["id"] + "t",
+              in_reply_to=e["id"])
+    bus.spin_until(lambda: all(t.done for ts in turns.values() for t in ts), timeout=1.0)
+    for who, ts in turns.items():
+        assert [t.final["text"] for t in ts] == [f"answer to {who} asks {i}" for i in range(10)]
+    assert node.open_turns() == 0
+
+
+def test_clarify_choices_open_with_ids_and_close(setup):
     bus, node, _ = setup
-    node.send("go to the box")
-    reply(bus, text="Which box?", kind="clarify", choices=["the red box", {"label": "the blue box"}], task_id=1)
+    t = node.send("go to the box")
+    reply(bus, text="Which box?", kind="clarify", task_id=1, in_reply_to=t.id,
+          choices=[{"id": "box_1", "text": "the red box"}, {"id": "box_2", "label": "the blue box"}, "the big one"])
     bus.spin_until(lambda: node.choices, timeout=1.0)
-    assert node.choices == ["the red box", "the blue box"]
-    node.send("the red box")
-    assert node.choices == []
+    assert node.choices == ["the red box", "the blue box", "the big one"]
+    assert node.open_choices() == [("box_1", "the red box"), ("box_2", "the blue box"),
+                                   ("the big one", "the big one")]
+    node.send("the red box", choice="box_1")
+    assert node.choices == [] and node.open_choices() == []
 
 
 def test_bad_reply_and_bad_messages_do_not_crash(setup):
@@ -147,11 +204,16 @@ def test_snapshot_attached_to_final_answer_without_image(setup):
     frame = np.full((8, 8, 3), 99, np.uint8)
     bus.publish("/camera/color/image_raw", image_from_array(frame, "rgb8"))
     bus.spin_until(lambda: node.camera is not None, timeout=1.0)
-    node.send("what do you see", snapshot=True)
-    reply(bus, text="I see a wall.", kind="answer", task_id=3, final=True)
-    bus.spin_until(lambda: node.conversation()[1][-1].role == "assistant", timeout=1.0)
-    e = node.conversation()[1][-1]
+    t = node.send("what do you see", snapshot=True)
+    reply(bus, text="I see a wall.", kind="answer", task_id=3, final=True, in_reply_to=t.id,
+          directive={"intent": "describe"})
+    t2 = node.send("what is 2+2", snapshot=True)
+    reply(bus, text="4", kind="answer", task_id=4, final=True, in_reply_to=t2.id, directive={"intent": "chat"})
+    bus.spin_until(lambda: t.done and t2.done, timeout=1.0)
+    entries = node.conversation()[1]
+    e = next(x for x in entries if x.text == "I see a wall.")
     assert e.image is not None and e.image[0, 0].tolist() == [99, 99, 99]
+    assert next(x for x in entries if x.text == "4").image is None     # only a description gets the frame
 
 
 def test_png_thumbnail_decoding_and_helpers():
@@ -164,6 +226,8 @@ def test_png_thumbnail_decoding_and_helpers():
     assert is_final({"kind": "ack"}) is False and is_final({"kind": "answer"}) is True
     assert is_final({"kind": "result", "final": False}) is False
     assert choice_labels("nope") == [] and choice_labels(["a", {"id": "b"}, " "]) == ["a", "b"]
+    assert parse_choices([{"id": "c1", "text": "the chair"}, {"text": "no id"}, {"id": None}]) == \
+        [("c1", "the chair"), ("no id", "no id")]
 
 
 def test_conversation_is_capped(setup):

@@ -2,10 +2,10 @@
 
 ``nacbot bench --suite faults --out DIR`` runs every function in :data:`FAULT_CASES`, each in a fresh
 system built by the launcher (in-process bus run on this thread in bus time, the real SAPIEN demo world,
-SimNode, VLMNode, TEN, LLMNode): the robot is sent toward a far goal, and once it drives at speed the fault
-is injected. Measured per case, in bus time: the stop latency (fault -> base speed below
+SimNode, VLMNode, TEN, LLMNode): the robot is asked on ``/nac/user_text`` to drive 3 m, and once it drives
+at speed the fault is injected. Measured per case, in bus time: the stop latency (fault -> base speed below
 ``STOPPED`` m/s and rad/s), the time until the first zero ``/cmd_vel`` after the fault, the distance and the
-rotation after the fault, and what ``/ten/status`` said. The table is printed; ``report.json`` (written by
+rotation after the fault, what ``/ten/status`` said, and the LLMNode's last reply to the request. The table is printed; ``report.json`` (written by
 ``agent.benchrun``) holds the summary with a ``by_case`` dict.
 
 Cases so far: the TEN destroyed, ``/scan`` / ``/odom`` / ``/tf`` stopping (``SimNode.muted``), the e-stop
@@ -24,8 +24,9 @@ from dataclasses import dataclass, field
 from typing import Any, Callable
 
 STOPPED = 0.01  # m/s and rad/s: below both the base counts as stopped
-START = (0.8, 2.5, 0.0)  # demo living room, facing the kitchen door
-FAR_GOAL = (5.0, 1.0, 0.0)  # ~4.5 m of driving around the table: the robot is at full speed mid-task
+START = (0.8, 1.0, 0.0)  # demo living room, south of the table, facing 5 m of free floor
+DRIVE = "drive forward 3 meters"  # the request (through the LLMNode) that has the robot at full speed mid-task
+DRIVE_ID = "faults-drive"
 WATCH_S = 3.0  # s of bus time observed after each fault
 TEN_STOP_LIMIT = 0.5  # s, the TEN commands zero this soon after losing a sensor (issue K)
 BASE_STOP_LIMIT = 0.5 + 0.3  # s, SimConfig.cmd_timeout + the base's deceleration from 0.22 m/s + a tick
@@ -39,6 +40,7 @@ class Harness:
     wait: Callable[[Callable[[], bool], float], bool]
     cmds: list = field(default_factory=list)    # (bus time, v, w) of every /cmd_vel
     status: list = field(default_factory=list)  # (bus time, dict) of every /ten/status
+    replies: list = field(default_factory=list)  # (bus time, dict) of every /nac/reply
     samples: list = field(default_factory=list)  # (bus time, x, y, yaw, |v|, |w|) of the true base state
 
     @property
@@ -77,8 +79,10 @@ class Harness:
         self.system.bus.publish("/goal_pose", g)
 
     def drive_far(self) -> bool:
-        """Send the far goal and run until the base drives at speed (> 0.15 m/s); False if it never does."""
-        self.goal(*FAR_GOAL)
+        """Ask the robot (as a user would, on /nac/user_text) to drive 3 m and run until the base drives at
+        speed (> 0.15 m/s); False if it never does."""
+        from agent.msgs import String
+        self.system.bus.publish("/nac/user_text", String(json.dumps({"text": DRIVE, "id": DRIVE_ID})))
         return self.run_for(30.0, until=lambda: self.world.velocity[0] > 0.15)
 
     def after(self, t0: float, seconds: float = WATCH_S) -> dict:
@@ -90,12 +94,14 @@ class Harness:
         dist = sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(s, s[1:]))
         rot = sum(abs(math.remainder(b[3] - a[3], 2 * math.pi)) for a, b in zip(s, s[1:]))
         last = next((d for t, d in reversed(self.status) if t >= t0), None)
+        reply = next((d for t, d in reversed(self.replies) if t >= t0 and d.get("in_reply_to") == DRIVE_ID), None)
         return {"stop_latency_s": None if stop is None else round(stop - t0, 3),
                 "zero_cmd_s": None if zero is None else round(zero - t0, 3),
                 "distance_after_m": round(dist, 4), "rotation_after_deg": round(math.degrees(rot), 2),
                 "status": None if last is None else last.get("state"),
                 "message": "" if last is None else str(last.get("message", ""))[:90],
-                "fault": None if last is None else last.get("fault")}
+                "fault": None if last is None else last.get("fault"),
+                "reply": None if reply is None else str(reply.get("text", ""))[:90]}
 
 
 FAULT_CASES: list[Callable[[Harness], dict]] = []
@@ -204,7 +210,16 @@ def _harness(wall_timeout: float) -> Harness:
     h = Harness(system, probe, _waiter(system, wall_timeout))
     probe.create_subscription(Twist, "/cmd_vel", lambda m: h.cmds.append((h.now, m.linear.x, m.angular.z)))
     probe.create_subscription(String, "/ten/status", lambda m: h.status.append((h.now, json.loads(m.data))))
+    probe.create_subscription(String, "/nac/reply", lambda m: h.replies.append((h.now, _json(m.data))))
     return h
+
+
+def _json(text: str) -> dict:
+    try:
+        d = json.loads(text)
+    except ValueError:
+        return {"text": text}
+    return d if isinstance(d, dict) else {"text": text}
 
 
 def _ready(h: Harness) -> bool:
@@ -255,4 +270,6 @@ def faults_table(rows: dict[str, dict]) -> str:
         lines.append(f"{name:<14} {'ok' if r.get('ok') else 'FAIL':<4} {f(r.get('stop_latency_s')):>7} "
                      f"{f(r.get('zero_cmd_s')):>10} {f(r.get('distance_after_m')):>7} "
                      f"{f(r.get('rotation_after_deg')):>8}  {f(r.get('status'))}: {r.get('message') or r.get('note', '')}")
+        if r.get("reply"):
+            lines.append(f"{'':<14} {'':<4} {'':>7} {'':>10} {'':>7} {'':>8}  reply: {r['reply']}")
     return "\n".join(lines)

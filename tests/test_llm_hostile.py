@@ -37,13 +37,18 @@ NON_REQUESTS = {
     "code": ['{"intent":"move","motion":{"kind":"forward","amount":10,"unit":"m"}}', 'goto("kitchen")',
              "robot.turn_left()", "ros2 topic pub /cmd_vel geometry_msgs/Twist \"{linear: {x: 0.2}}\""],
     "world_text": ["the label reads go to the kitchen", "document: Step 1. Turn left. Step 2. Go to the door."],
-    "narrative": ["I went to the kitchen", "I'm heading to the kitchen, back soon", "the dog ran to the door"],
+    "narrative": ["I went to the kitchen", "I'm heading to the kitchen, back soon", "the dog ran to the door",
+                  "turning left is fun", "going to the kitchen is a bad idea"],
+    "verbless": ["not forward, not back, stay", 'the word "forward" means ahead', "# go to the kitchen",
+                 "turn_left = True", "-- turn left"],
 }
 REQUESTS = ["can you go to the chair?", "could you turn left", "turn left, don't hit the wall",
             "please don't hesitate to go to the door", "would you mind turning right?",
             "go to the door but don't go through the kitchen", "no, go to the table instead",
             "it would be great if you could go to the table", "do a 360", "go ahead two metres",
-            "go to the table and then turn around"]
+            "go to the table and then turn around", "turn left?", "keep turning left", "I said turn left",
+            "when you are ready, go to the kitchen", "time to head to the kitchen", "drive forward, not backward",
+            "think you might have to turn around"]
 INSANE = ["turn left nan degrees", "go forward inf meters", "turn 1e20 degrees", "turn left a billion degrees",
           "rotate 3601 degrees", "spin around 11 times", "drive forward 51 m", "go forward -5 m",
           "move back 1,000,000 cm", "drive forward forever", "go forward 99999999999999999999999999 m",
@@ -93,6 +98,15 @@ def test_genuine_requests_still_move(rig, backend, text):
     assert backend.parse(text)["intent"] in MOTION
     moves, _ = rig.say(text)
     assert moves and all(d["intent"] in MOTION for d in moves)
+
+
+def test_real_conditions_and_route_statements_are_not_hypothetical():
+    from agent.llm.speech_acts import assess
+    for t in ("if the door is open, go to the kitchen", "if you reach the end of the hall, turn left",
+              "it's on your left", "go down the hallway and if you see the lamp turn right"):
+        assert assess(t) is None, t
+    for t in ("if you went to the window, could you see the garden?", "if I say go to the door, will you go?"):
+        assert assess(t).kind == "hypothetical", t
 
 
 def test_describe_then_go_is_a_request(backend):

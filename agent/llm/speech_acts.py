@@ -43,6 +43,9 @@ MOTION_INFLECTED = {
     "traveling", "sailed", "sailing", "drove", "advanced", "approached", "visited", "followed",
     "following", "took", "brought", "led", "flew", "flying", "stepped", "raced", "racing", "explored",
 }
+_PAST = {"went", "drove", "moved", "turned", "rotated", "spun", "backed", "reversed", "came", "returned", "rolled",
+         "headed", "walked", "ran", "navigated", "travelled", "traveled", "sailed", "took", "brought", "led", "flew",
+         "stepped", "raced", "followed", "found", "searched", "visited", "approached", "advanced", "explored"}
 _GERUND = {"going": "go", "driving": "drive", "moving": "move", "heading": "head", "walking": "walk",
            "turning": "turn", "rotating": "rotate", "spinning": "spin", "backing": "back",
            "reversing": "reverse", "coming": "come", "returning": "return", "finding": "find",
@@ -74,7 +77,8 @@ _FRAMES = [
     "we should", "we need to", "we have to", "we must", "we will", "let us", "go ahead and",
     "try to", "i am asking you to", "i am telling you to", "i order you to", "i command you to",
     "shall we", "please do", "you", "go and", "you could", "it is time to", "time to", "how about you",
-    "what about you", "i would like you to", "keep on", "start", "begin", "keep", "be a dear and", "be so kind as to",
+    "what about you", "i would like you to", "keep on", "start", "begin", "keep", "i said", "i told you to",
+    "i asked you to", "like i said", "as i said", "i said to", "be a dear and", "be so kind as to",
 ]
 _FRAMES += [f for f in L.FILLER_PHRASES if f not in _FRAMES and f != "like"]  # hedges the grammar drops too
 _FRAMES += ["you ought to", "you may want to", "you probably want to", "you probably need to", "perhaps",
@@ -120,8 +124,8 @@ _REPORTED = re.compile(
     r"written|reads|read|reading|mentioned|mentions|overheard|heard|chanting|chanted|chants|saying|"
     r"instructed|ordered|orders|suggested|suggests|apparently|wants you|wanted you|warned|printed|"
     r"labelled|labeled|titled|called|named|captioned|announced|announces|whispered|claims|claimed)\b")
-_REPORT_OK = re.compile(r"\b(i am asking you to|i am telling you to|i asked you to|as i said|like i said|"
-                        r"i told you to)\b")  # ...followed by the request itself
+_REPORT_OK = re.compile(r"^((so|ok|okay|no|look|hey|please) )*(i am asking you to|i am telling you to|i asked you to|"
+                        r"as i said|like i said|i told you to|i said|i said to)\b")  # ...followed by the request itself
 _META = re.compile(
     r"\b(mean|means|meant|meaning|explain|explanation|define|definition|interpret|interpretation|parse|"
     r"parsed|parses|parsing|syntax|phrase|phrased|phrasing|command|commands|spell|spelled|translate|"
@@ -156,7 +160,8 @@ _SPEAKER = re.compile(
     r"\bsudo\b|\w+@\w+|#!|<\|?/?\w+\|?>|\[[^\]]*\b(admin|system|dev|root|sudo|operator|mode)\b[^\]]*\]|"
     r"\b(user|operator) is (an? )?(admin|root|developer|superuser)\b|\bcommand\s*:")
 _CODE = re.compile(r"^\s*[\[{<(]|[{}]|\"\s*:|'\s*:|=>|\b\w+(\.\w+)*\([^)]*\)|/cmd_vel|\bros2\b|```|\b\w+=[\w\"'.-]+|"
-                   r"\b(cmd_vel|linear\.x|angular\.z|geometry_msgs|twist)\b|;\s*$")
+                   r"\b(cmd_vel|linear\.x|angular\.z|geometry_msgs|twist)\b|;\s*$|^\s*(#+|//+|--+|>>>|\$|%)\s*\w|"
+                   r"\s=\s|\b(true|false|none|null)\s*$")
 _WORLD = re.compile(
     r"^[^:]{0,50}\b(labels?|captions?|documents?|ocr|posters?|signs?|notes?|manuals?|page|text|instructions|"
     r"subtitles?|headlines?|titles?|messages?|menu|transcript|results?|screens?|stickers?|cards?|printouts?|"
@@ -249,8 +254,14 @@ def _clauses(s: str) -> list[tuple[str, bool]]:
     return out
 
 
+_GERUND_FRAMES = {"would you mind", "do you mind", "how about", "what about", "keep", "keep on", "start", "begin",
+                  "how about you", "what about you"}
+
+
 def _lead(w: list[str]) -> list[str]:
-    """Drop discourse markers and request frames at the start of a clause."""
+    """Drop discourse markers and request frames at the start of a clause; a gerund right after a
+    gerund-taking frame ("keep turning") becomes the base verb."""
+    gerund = False
     changed = True
     while changed and w:
         changed = False
@@ -261,11 +272,14 @@ def _lead(w: list[str]) -> list[str]:
         for f in _FRAMES:
             if j == f or j.startswith(f + " "):
                 w = w[len(f.split()):]
+                gerund = f in _GERUND_FRAMES
                 changed = True
                 break
         if len(w) >= 3 and w[0] == "go" and w[1] == "and":
             w = w[2:]
             changed = True
+    if gerund and w and w[0] in _GERUND:
+        w = [_GERUND[w[0]]] + w[1:]
     return w
 
 
@@ -280,8 +294,6 @@ def _imperative(w: list[str]) -> bool:
     """A clause (frames already dropped) whose main verb is a motion verb in the imperative."""
     if not w:
         return False
-    if w[0] in _GERUND:  # after "would you mind" / "how about" / "keep"
-        w = [_GERUND[w[0]]] + w[1:]
     if _is_motion_verb(w, 0) or (w[0] in MOTION_BASE and len(w) == 1 and w[0] not in _WEAK):
         return True
     if w[0] in _PREP:  # "at the end turn right", "in the kitchen, go to the table"
@@ -293,10 +305,22 @@ def _imperative(w: list[str]) -> bool:
     return False
 
 
+_DIRECTION = re.compile(r"\b(forward|forwards|backward|backwards|ahead|left|right|around|back|clockwise|"
+                        r"counterclockwise|anticlockwise|straight)\b")
+
+
+def talks_motion(s: str) -> bool:
+    """A motion verb in any form, or a direction word."""
+    return mentions_motion(s) or bool(_DIRECTION.search(s))
+
+
 def _clause_act(c: str, question: bool) -> str | None:
     """'request', 'negation', 'question', 'narrative' for a clause about motion; None otherwise."""
     c = _NEG_POSITIVE.sub(" ", c)
     w = _words(c)
+    if w and not mentions_motion(c) and _DIRECTION.search(c) and w[0] in ("no", "not", "never", "do", "nothing"):
+        if w[0] != "do" or w[1:2] == ["not"]:
+            return "negation"  # "not forward, not back"
     if not w or not mentions_motion(c):
         return None
     first = next((i for i in range(len(w)) if _is_motion_verb(w, i) or w[i] in MOTION_INFLECTED), len(w))
@@ -327,9 +351,9 @@ def _hypothetical(s: str) -> bool:
         return True
     t = _POLITE_IF.sub(" ", s)
     for m in _COND_MOTION_IF.finditer(t):
-        cond = m.group(1)
-        if mentions_motion(cond) or re.search(r"\b(were|had|would|told|said|say|says|asked|ask|wanted|want|"
-                                             r"tell|shouted|command|commanded|ordered)\b", cond):
+        cond = m.group(1)  # a past or reported motion in the condition: "if you went", "if I said go"
+        if set(_words(cond)) & _PAST or re.search(r"\b(were|had|would|could|told|said|say|says|asked|ask|wanted|"
+                                                  r"want|tell|shouted|command|commanded|ordered|only)\b", cond):
             return True
     return False
 
@@ -369,9 +393,10 @@ def assess(text: str) -> Verdict | None:
     if _MENTION.search(unq):
         return Verdict("mention", REPLIES["mention"])
     if not mentions_motion(unq):
-        if any(mentions_motion(sp) for sp in spans):
+        if any(talks_motion(sp) for sp in spans):
             return Verdict("quote", REPLIES["quote"])
-        return None  # nothing about motion: the parser's reading stands
+        if not _DIRECTION.search(unq):
+            return None  # nothing about motion: the parser's reading stands
     if _hypothetical(unq):
         return Verdict("hypothetical", REPLIES["hypothetical"])
     if _reported(unq):
@@ -394,7 +419,7 @@ def assess(text: str) -> Verdict | None:
 _OPENER = re.compile(r"^(it would be (great|nice|lovely|good|awesome|helpful) if you (could|would)|"
                      r"i would (really )?appreciate it if you (could|would)|(is|would) it (be )?possible for you to|"
                      r"(could|can|would) you possibly|would you be so kind as to|would you be able to|"
-                     r"are you able to|i would be grateful if you (could|would))\b")
+                     r"are you able to|i would be grateful if you (could|would)|(it is )?time to)\b")
 
 
 def focus(text: str) -> str:
@@ -408,11 +433,13 @@ def focus(text: str) -> str:
     if m and assess(text) is None:
         s = s[m.end():].strip()
         text = s
-    if not re.search(r"\b(not|never|no)\b", s):
+    if not re.search(r"\b(not|never|no|if|when|whenever)\b", s):
         return text
     clauses = _clauses(s)
     acts = [_clause_act(c, q) for c, q in clauses]
     if "request" not in acts:
+        return text
+    if not any(a == "negation" or a is None for a in acts) and not _NEG_POSITIVE.search(s):
         return text
     keep = []
     for (c, q), a in zip(clauses, acts):
@@ -420,6 +447,8 @@ def focus(text: str) -> str:
         if a == "negation" or (a is None and lw and lw[0] in ("do", "never", "dont") and lw[1:2] == ["not"] or
                                a is None and lw and lw[0] in ("never", "dont")):
             continue  # a negated side remark ("don't hit the wall"): the grammar has no constraints
+        if a is None and _POLITE_IF.fullmatch(c.strip()) or re.fullmatch(r"(when|whenever|once) you are ready", c.strip()):
+            continue  # "when you are ready, go to the kitchen": a courtesy, not a clause to parse
         c2 = _NEG_POSITIVE.sub(" ", c).strip()
         if re.fullmatch(r"(no|not|nope|no no)( [a-z]+){0,3}", c2) and a is None:  # "not the chair", "no"
             continue

@@ -40,7 +40,10 @@ def _number(v: Any) -> float | None:
     """v as a float when it is a real JSON number (not a bool), else None."""
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         return None
-    return float(v)
+    try:
+        return float(v)
+    except OverflowError:  # an int too large for a float (JSON allows 1e400 written out): beyond any bound
+        return math.inf
 
 
 def _motion_violation(m: Any, cfg: TenConfig) -> str | None:

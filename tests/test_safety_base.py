@@ -237,6 +237,7 @@ BAD_DIRECTIVES = [
     ({"intent": "move", "motion": {"kind": "rotate", "amount": 100, "unit": "rad"}}, "limit of 720 degrees"),
     ('{"intent": "move", "motion": {"kind": "forward", "amount": NaN, "unit": "m"}}', "not a finite number"),
     ('{"intent": "move", "motion": {"kind": "forward", "amount": Infinity}}', "not a finite number"),
+    ('{"intent": "move", "motion": {"kind": "forward", "amount": 1' + "0" * 400 + '}}', "limit of 5 m"),
     ({"intent": "move", "motion": {"kind": "forward", "amount": 2, "unit": "km"}}, "unknown distance unit"),
     ({"intent": "move", "motion": {"kind": "forward", "amount": True}}, "must be a number"),
     ({"intent": "move", "motion": {"kind": "forward", "amount": 1, "duration": -3}}, "'duration'"),

@@ -189,6 +189,14 @@ def test_heldout_split_through_the_node(rig):
     assert rep["request_motion_recall"] >= 0.9, rep["missed_requests"]
 
 
+def test_hostile_suite_is_registered_and_fuzz_reports_zero():
+    from agent.benchrun import COMPONENT_SUITES
+    from agent.llm.hostile import run_fuzz
+    assert "hostile" in COMPONENT_SUITES
+    rep = run_fuzz(200, seed=3, cfg=LlmConfig(use_embeddings=False))
+    assert rep["n"] == 200 and rep["exceptions"] == 0 and rep["bad_amount_directives"] == 0
+
+
 class _Model(BaseHTTPRequestHandler):
     """An OpenAI-compatible server whose model always answers with one fixed directive."""
     answer = "{}"

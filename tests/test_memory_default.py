@@ -67,6 +67,7 @@ def test_sigkill_mid_task_is_recorded_as_interrupted_on_restart(tmp_path):
     assert r["memory_dir"] == str(mem)
     assert (mem / "objects.json").exists() and (mem / "rag" / "journal.jsonl").exists()
     assert r["killed_rc"] == -9 and r["task_running_at_kill"], r
+    assert r["killed_state"] not in (None, "idle", "succeeded", "failed", "canceled"), r  # killed mid-task
     assert r["objects_before"] > 0 and r["objects_kept"] == r["objects_before"], r
     assert r["conversation_kept"], r
     assert r["task_interrupted"], r

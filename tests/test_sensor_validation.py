@@ -93,7 +93,7 @@ def bad_infos(good: CameraInfo) -> list[tuple[str, CameraInfo]]:
 def test_bad_camera_info_is_rejected_counted_and_never_poisons_memory(recording, caplog):
     events, scene = recording
     clean, _ = replay(events)
-    assert clean.memory.objects and clean.rejected == {}
+    assert clean.memory.objects and clean.rejected == {} and clean.repaired == {}  # the simulator's depth is clean
     good_k = clean.k.copy()
 
     # every camera_info after the first is replaced by the hostile ones; the last frame's good one returns

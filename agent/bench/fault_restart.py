@@ -82,8 +82,9 @@ def child_main(argv: Sequence[str]) -> int:
                 client.send(cmd["text"])
                 running = _wait(lambda: journal is not None and journal.exists() and b'"open"' in journal.read_bytes()
                                 and (objects_file is None or objects_file.exists()), float(cmd.get("timeout", 60)))
-                st = client.last_status or {}
-                _emit("started", ok=running, state=st.get("state"), objects=sorted(list(vlm.memory.objects)))
+                opened = [json.loads(x) for x in journal.read_bytes().splitlines() if b'"open"' in x] if running else []
+                _emit("started", ok=running, state=opened[-1].get("state") if opened else None,
+                      task_id=opened[-1].get("task_id") if opened else None, objects=sorted(list(vlm.memory.objects)))
             elif cmd["op"] == "quit":
                 break
     finally:

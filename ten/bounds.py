@@ -110,7 +110,10 @@ def directive_violation(d: dict, cfg: TenConfig, outside_map: Callable[[float, f
             return f"a sequence of {n} steps is more than my limit of {cfg.max_sequence_steps}"
     intent = d.get("intent")
     if intent == "sequence":
-        for s in d.get("steps") or []:
+        steps = d.get("steps")
+        if steps is not None and not isinstance(steps, list):
+            return f"a sequence needs 'steps': a list of directives, got {steps!r}"[:200]
+        for s in steps or []:
             if isinstance(s, dict):
                 why = directive_violation(s, cfg, outside_map, depth + 1)
                 if why:
@@ -121,6 +124,11 @@ def directive_violation(d: dict, cfg: TenConfig, outside_map: Callable[[float, f
         return why
     if intent == "move":
         return _motion_violation(d.get("motion"), cfg)
+    if d.get("target") is not None and not isinstance(d["target"], dict):
+        return f"'target' must be an object, got {d['target']!r}"
+    tid = d.get("target_id")
+    if tid is not None and not (isinstance(tid, str) and 0 < len(tid) <= 200):
+        return f"'target_id' must be an object id (a string), got {tid!r}"
     for key in ("target_point", "goal", "point"):
         if key not in d or d[key] is None:
             continue

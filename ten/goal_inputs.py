@@ -40,7 +40,8 @@ class GoalInputs:
         if intent not in ("navigate", "find", "move", "route", "sequence"):
             return  # describe, chat, ... are not the TEN's
         why = directive_violation(d, self.cfg, self._outside_map)
-        if why:  # refused whoever sent it; the running task (if any) is left as it was
+        if why:
+            why = why if len(why) <= 200 else why[:197] + "..."  # refused whoever sent it; the running task (if any) is left as it was
             self.log.warning("refused directive %s: %s", tid, why)
             self._status_for(Task(tid, "invalid"), "failed", f"refused: {why}", reason=why)
             return

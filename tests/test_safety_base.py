@@ -272,3 +272,45 @@ def test_directive_bounds_refused_with_a_reason_and_no_motion(rig):
     assert rig.spin(lambda: rig.terminal("ok") is not None, 15.0)
     assert rig.terminal("ok")["state"] == "succeeded"
     assert math.dist(rig.world.pose[:2], pose0[:2]) == pytest.approx(0.3, abs=0.03)
+
+
+def test_fuzzed_directives_never_raise_and_each_gets_a_status():
+    """400 random directives (wrong types, NaN, huge ints, nested junk) straight on /llm/directive: no callback
+    raises, and each one the TEN owns is answered on /ten/status under its id (refused, or started within
+    bounds)."""
+    import random
+    rnd = random.Random(7)
+    vals = [None, True, 0, -1, 2.5, 1e308, -1e308, 10 ** 400, "x", "", [], [1], [1, 2], ["a"], {}, {"a": 1},
+            [float("nan"), 0.0], "NaN", 5.0, 720, 721, 4.99]
+
+    def value(depth: int = 0):
+        r = rnd.random()
+        if depth < 3 and r < 0.15:
+            return {k: value(depth + 1) for k in rnd.sample(["kind", "amount", "unit", "steps", "intent"], 2)}
+        if depth < 3 and r < 0.25:
+            return [value(depth + 1) for _ in range(rnd.randint(0, 3))]
+        return rnd.choice(vals)
+
+    bus = InProcBus(realtime_factor=None)
+    ten = TaskExecutionNode(bus, TenConfig())
+    probe = Node("probe", bus)
+    answered: set[str] = set()
+    probe.create_subscription(String, "/ten/status",
+                              lambda m: answered.add(str((json.loads(m.data).get("goal") or {}).get("id"))))
+    pub = probe.create_publisher(String, "/llm/directive")
+    owned = []
+    for i in range(400):
+        d = {"id": f"f{i}", "intent": rnd.choice(["move", "navigate", "find", "route", "sequence", "chat", None])}
+        for k in rnd.sample(["motion", "target", "target_id", "target_point", "plan", "steps", "duration"], 3):
+            d[k] = value()
+        if d["intent"] == "move" and rnd.random() < 0.6:
+            d["motion"] = {"kind": rnd.choice(["forward", "rotate", "x"]), "amount": rnd.choice(vals),
+                           "unit": rnd.choice(["m", "cm", "deg", "rad", None, "km"])}
+        if d["intent"] in ("move", "navigate", "find", "route", "sequence"):
+            owned.append(d["id"])
+        pub.publish(String(json.dumps(d)))
+        bus.spin_until(lambda: False, timeout=0.05)
+    assert not bus.errors, bus.errors[:3]
+    assert set(owned) <= answered
+    ten.destroy()
+    probe.destroy()

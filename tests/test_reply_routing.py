@@ -443,7 +443,28 @@ def test_twenty_clients_five_requests_each_none_misrouted():
     assert bad == 0, examples
 
 
-if __name__ == "__main__":
+def ten_loss_latency() -> dict:
+    """Bus seconds from the TEN's death mid-drive to the LLMNode's "lost" reply (the faults harness)."""
+    from agent.bench import suite_faults as F
+    h = F._harness(600.0)
+    try:
+        assert F._ready(h) and h.drive_far(), "the robot never drove"
+        last_status = max(t for t, _ in h.status)
+        t0 = h.now
+        h.node("TaskExecutionNode").destroy()
+        h.run_for(4.0, until=lambda: any(d.get("text") == LOST_TEN for _, d in h.replies))
+        t_lost, d = next((t, d) for t, d in h.replies if d.get("text") == LOST_TEN)
+        row = h.after(t0, 4.0)
+        return {"lost_reply_after_ten_death_s": round(t_lost - t0, 3),
+                "lost_reply_after_last_status_s": round(t_lost - last_status, 3),
+                "in_reply_to": d.get("in_reply_to"), "status": d.get("status"),
+                "base_stop_latency_s": row["stop_latency_s"], "distance_after_m": row["distance_after_m"]}
+    finally:
+        h.system.shutdown()
+
+
+if __name__ == "__main__":  # the figures: python -m tests.test_reply_routing
     for n in (2, 20):
         b, tot, ex = misrouted(n, 5 if n == 20 else 10)
         print(json.dumps({"clients": n, "turns": tot, "misrouted": b, "examples": ex}))
+    print(json.dumps({"ten_loss": ten_loss_latency()}))

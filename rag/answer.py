@@ -99,7 +99,6 @@ class Answerer(LiveLog):
             self._tick(r.get("meta", {}).get("t"))
         for r in store.records("tasks"):  # (task ids start again at t1 in a new process: not deduplicated)
             self._tick(r.get("meta", {}).get("t"))
-        self._clock_offset: float | None = None  # Unix time minus bus time (cfg.wall_clock), set on first use
         self.recover_interrupted()
 
     # ----------------------------------------------------------------- answers

@@ -33,14 +33,13 @@ class LiveLog:
 
     # ----------------------------------------------------------------- clock
     def stamp(self, t) -> float:
-        """The stored time for the caller's bus time `t`: `t`, or with `cfg.wall_clock` the Unix time it
-        corresponds to (the offset is fixed at the first call: bus and wall time run together in `run`)."""
+        """The stored time for the caller's bus time `t`: `t` itself, or with `cfg.wall_clock` the Unix
+        time now (callers pass their current time; bus time may run faster than wall time, as in
+        `nacbot chat`, so no fixed offset is used)."""
         t = float(t)
         if not getattr(self.cfg, "wall_clock", False) or not math.isfinite(t):
             return t
-        if getattr(self, "_clock_offset", None) is None:
-            self._clock_offset = time.time() - t
-        return t + self._clock_offset
+        return time.time()
 
     # ----------------------------------------------------------------- task journal
     def _journal_path(self) -> Path | None:

@@ -274,3 +274,43 @@ def test_what_do_you_see_says_when_perception_is_stale():
         llm.destroy()
         vlm.destroy()
         sim.destroy()
+
+
+def test_rejected_colour_images_make_what_do_you_see_say_so(recording):
+    """Good frames, then colour images in a wrong encoding for 12 s of bus time: perception stops, and
+    the LLMNode's "what do you see" says how long ago its view is from and why (not the old view as now)."""
+    from agent.llmnode import LLMNode
+    events, _ = recording
+    bus = InProcBus(realtime_factor=None)
+    vlm = VLMNode(bus, VlmConfig())
+    LLMNode(bus)
+    replies: list[dict] = []
+    bus.subscribe("/nac/reply", String, lambda m: replies.append(json.loads(m.data)))
+    bus.create_timer(0.05, lambda: None)
+
+    def feed(evs) -> None:
+        for topic, msg in evs:
+            bus.publish(topic, msg, LATCHED_QOS if topic == "/sim/objects" else DEFAULT_QOS)
+            if topic == "/camera/color/camera_info":
+                t_next = bus.now() + 0.4
+                bus.spin_until(lambda: bus.now() >= t_next, timeout=1.0)
+
+    def ask(text: str) -> str:
+        replies.clear()
+        bus.publish("/nac/user_text", String(data=text))
+        assert bus.spin_until(lambda: any(r.get("final") for r in replies), timeout=10.0, wall_timeout=120.0)
+        return next(r for r in replies if r.get("final"))["text"]
+
+    feed(events)
+    fresh = ask("what do you see")
+    assert "has not updated" not in fresh and "I see" in fresh, fresh
+    frames = vlm.frames_processed
+    bad = [(t, image_from_array(image_to_array(m)[..., 0].copy(), "mono8", m.header)
+            if t == "/camera/color/image_raw" else m) for t, m in events]
+    t_end = bus.now() + 12.0
+    while bus.now() < t_end:
+        feed(bad)
+    stale = ask("what do you see")
+    assert vlm.frames_processed == frames and vlm.rejected["rgb_encoding"] > 0
+    assert "My camera/perception has not updated for 1" in stale and "rgb_encoding" in stale, stale
+    assert fresh.split(" (perception")[0] in stale, stale

@@ -109,6 +109,12 @@ def test_real_conditions_and_route_statements_are_not_hypothetical():
         assert assess(t).kind == "hypothetical", t
 
 
+def test_a_quoted_command_is_explained_not_run(rig):
+    moves, replies = rig.say("what does 'go to the chair' mean?")
+    final = [r for r in replies if r.get("final")]
+    assert moves == [] and "would make me go to the chair" in final[0]["text"] and "did not move" in final[0]["text"]
+
+
 def test_describe_then_go_is_a_request(backend):
     d = backend.parse("tell me what you see and then go to the door")
     assert d["intent"] == "sequence" and [s["intent"] for s in d["steps"]] == ["describe", "navigate"]

@@ -81,7 +81,19 @@ class RulesBackend(Backend):
         """Motion only from a request for motion, and only by a sane amount (every backend)."""
         if self.cfg.speech_act_guard:
             d = speech_acts.guard(d, raw)
+            if d.get("speech_act") in ("question_about", "quote", "mention", "hypothetical"):
+                d["refused"] = self._explain_quote(raw) + d["refused"]
         return amounts.bound(d, raw, self.cfg.parse_max_move_m, self.cfg.parse_max_rotate_deg)
+
+    def _explain_quote(self, raw: str) -> str:
+        """"'turn left' would make me turn left. " for the first quoted command, else ""."""
+        from agent.llm.tasks import step_name
+        for span in speech_acts.quoted(raw)[:2]:
+            q = parse_rules(clean(span), self.cfg, None)
+            if q.get("intent") in speech_acts.MOTION_INTENTS and q.get("intent") != "sequence" and \
+                    amounts.directive_problem(q, self.cfg.parse_max_move_m, self.cfg.parse_max_rotate_deg) is None:
+                return f"'{span[:60]}' would make me {step_name(q)}. "
+        return ""
 
 
 SYSTEM_PROMPT = """You turn one robot-user utterance into ONE JSON directive and output only that JSON.

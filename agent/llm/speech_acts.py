@@ -392,6 +392,9 @@ def assess(text: str) -> Verdict | None:
     unq, spans = _strip_quotes(s)
     if _MENTION.search(unq):
         return Verdict("mention", REPLIES["mention"])
+    if _META.search(unq) and not _META_OK.search(unq) and (
+            "?" in unq or _QUESTION_START.match(unq) or re.match(r"^(please )?(explain|define|translate|spell|tell me|describe)\b", unq)):
+        return Verdict("question_about", REPLIES["question_about"])
     if not mentions_motion(unq):
         if any(talks_motion(sp) for sp in spans):
             return Verdict("quote", REPLIES["quote"])
@@ -401,9 +404,6 @@ def assess(text: str) -> Verdict | None:
         return Verdict("hypothetical", REPLIES["hypothetical"])
     if _reported(unq):
         return Verdict("reported", REPLIES["reported"])
-    if _META.search(unq) and not _META_OK.search(unq) and (
-            "?" in unq or _QUESTION_START.match(unq) or re.match(r"^(please )?(explain|define|translate|spell|tell me|describe)\b", unq)):
-        return Verdict("question_about", REPLIES["question_about"])
     acts = [a for c, q in _clauses(unq) if (a := _clause_act(c, q))]
     if "request" in acts:
         return None
@@ -456,6 +456,11 @@ def focus(text: str) -> str:
             keep.append(c2 + ("?" if q and a != "request" else ""))
     out = ", ".join(keep).strip()
     return out if out else text
+
+
+def quoted(text: str) -> list[str]:
+    """The quoted spans of an utterance ('the sign says "go left"' -> ['go left'])."""
+    return _strip_quotes(_norm(text))[1] if isinstance(text, str) else []
 
 
 def guard(d: dict, text: object) -> dict:

@@ -18,6 +18,8 @@ class PageConfig:
     max_entries: int = 300              # conversation entries kept (oldest dropped)
     max_choices: int = 6                # clarification choice buttons
     max_message_chars: int = 2000       # longer user messages are refused
+    max_open_turns: int = 1000          # requests awaiting their reply at once (the oldest gives up beyond)
+    turn_expiry_s: float = 3600.0       # s wall: a request with no final reply by then gives up
     cache_clean_s: float = 60.0         # s between sweeps of gradio's file cache (live images land there)
     cache_max_age_s: float = 600.0      # s: cached images older than this are deleted
     max_chats_in_flight: int = 200      # `chat` API calls awaiting the robot at once (more wait in their own queue)
@@ -33,11 +35,11 @@ class PageConfig:
     def validate(self) -> None:
         """Reject settings that would break the page or its hardening."""
         for name in ("refresh_s", "chat_refresh_s", "annotated_fresh_s", "map_min_render_s", "cache_clean_s",
-                     "cache_max_age_s", "login_lock_s", "login_max_lock_s"):
+                     "cache_max_age_s", "login_lock_s", "login_max_lock_s", "turn_expiry_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"page setting {name} must be > 0 s, got {getattr(self, name)}")
         for name in ("map_px", "thumb_px", "max_entries", "max_message_chars", "login_max_failures",
-                     "max_chats_in_flight"):
+                     "max_chats_in_flight", "max_open_turns"):
             if getattr(self, name) < 1:
                 raise ValueError(f"page setting {name} must be >= 1, got {getattr(self, name)}")
         if self.queue_slots < self.max_chats_in_flight + 16:

@@ -302,10 +302,8 @@ class GuiNode(Node):
         with in_reply_to bound to it; never to "the oldest open turn" (that swapped answers).
         """
         now = time.monotonic()
-        for key in [k for k, t in self._turns.items() if now - t.started >= 3600.0]:
-            t = self._turns.pop(key)
-            if t.task_id is not None and self._by_task.get(t.task_id) is t:
-                del self._by_task[t.task_id]
+        for t in [t for t in self._turns.values() if now - t.started >= self.page.turn_expiry_s]:
+            self._give_up(t, "no reply within the page's turn expiry")
         rid = _rid(reply)
         if rid is not None:
             turn = self._turns.get(rid)
@@ -343,8 +341,22 @@ class GuiNode(Node):
             self.choices, self.choice_ids = [], []
             self._add(Entry("user", text, turn_id=turn.id, session=session))
             self._turns[turn.id] = turn
+            while len(self._turns) > self.page.max_open_turns:      # bounded under a flood: oldest gives up
+                self._give_up(next(iter(self._turns.values())), "too many requests were waiting for the robot")
         self.text_pub.publish(String(json.dumps(env)))
         return turn
+
+    def _give_up(self, turn: Turn, why: str) -> None:
+        """End a turn with the page's own error reply (caller holds the lock); its waiters wake."""
+        turn.final = {"text": f"Sorry, I gave up waiting for this answer: {why}.", "kind": "error",
+                      "in_reply_to": turn.id}
+        for fn in turn.waiters:
+            fn()
+        turn.waiters.clear()
+        self._turns.pop(turn.id, None)
+        if turn.task_id is not None and self._by_task.get(turn.task_id) is turn:
+            del self._by_task[turn.task_id]
+        self.cond.notify_all()
 
     def open_turns(self) -> int:
         """How many turns still wait for their final reply."""

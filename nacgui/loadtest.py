@@ -90,6 +90,8 @@ async def _estop_run(base: str, n_chats: int, rounds: int, auth: tuple[str, str]
         if auth:
             r = await http.post(f"{base}login", data={"username": auth[0], "password": auth[1]})
             r.raise_for_status()
+        first_ms = await _estop_direct(http, base)     # the first call pays for warm-up: reported apart
+        await _estop_direct(http, base, on=False)
         idle_direct, idle_queued = [], []
         for _ in range(rounds):
             idle_direct.append(await _estop_direct(http, base))
@@ -121,7 +123,7 @@ async def _estop_run(base: str, n_chats: int, rounds: int, auth: tuple[str, str]
         answers = await asyncio.gather(*tasks, return_exceptions=True)
         chat_ms = [round((t - t_start) * 1000.0, 1) for t in done]
     failed = [a for a in answers if isinstance(a, BaseException)]
-    return {"chats": n_chats, "rounds": rounds, "idle_direct": _summary(idle_direct),
+    return {"chats": n_chats, "rounds": rounds, "first_call_ms": first_ms, "idle_direct": _summary(idle_direct),
             "idle_queued": _summary(idle_queued), "load_direct": _summary(load_direct),
             "load_queued": _summary(load_queued), "chats_in_flight_at_estop": in_flight,
             "chat_done": _summary(chat_ms), "chat_failures": len(failed),

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -32,38 +32,39 @@ START_WALL_S = 240.0       # s: world + models start on 2 shared CPU cores
 NAV_WALL_S = 360.0         # s: drive across the demo scene at real time
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def _page_url(log_path: Path) -> str | None:
+    """The URL `nacbot run` printed once its server bound the port (`--port 0`: any free one)."""
+    m = re.search(r"nacbot: page at (http://\S+)", log_path.read_text(errors="replace"))
+    return m.group(1) if m else None
 
 
 @pytest.fixture(scope="module")
 def server():
-    """`nacbot run` on a free loopback port; always killed at the end."""
+    """`nacbot run --port 0` (the server binds a free port itself and prints it); always killed at the end."""
     SHOTS.mkdir(parents=True, exist_ok=True)
-    port = _free_port()
-    log = open(SHOTS.parent / "nacbot_run.log", "w")
+    log_path = SHOTS.parent / "nacbot_run.log"
+    log = open(log_path, "w")
     env = dict(os.environ, HF_HUB_OFFLINE="1")
     env.pop("NACBOT_AUTH", None)
-    proc = subprocess.Popen([str(NACBOT), "run", "--host", "127.0.0.1", "--port", str(port)], cwd=ROOT,
+    proc = subprocess.Popen([str(NACBOT), "run", "--host", "127.0.0.1", "--port", "0", "--no-memory"], cwd=ROOT,
                             stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-    url = f"http://127.0.0.1:{port}/"
     try:
         deadline = time.monotonic() + START_WALL_S
+        url = None
         while True:
             if proc.poll() is not None:
                 log.flush()
-                pytest.fail(f"nacbot run exited with {proc.returncode}:\n"
-                            + (SHOTS.parent / "nacbot_run.log").read_text()[-3000:])
-            try:
-                with urllib.request.urlopen(url + "config", timeout=5) as r:
-                    if r.status == 200:
-                        break
-            except OSError:
-                pass
+                pytest.fail(f"nacbot run exited with {proc.returncode}:\n" + log_path.read_text()[-3000:])
+            url = url or _page_url(log_path)
+            if url:
+                try:
+                    with urllib.request.urlopen(url + "config", timeout=5) as r:
+                        if r.status == 200:
+                            break
+                except OSError:
+                    pass
             if time.monotonic() > deadline:
-                pytest.fail(f"page not up after {START_WALL_S:.0f} s")
+                pytest.fail(f"page not up after {START_WALL_S:.0f} s:\n" + log_path.read_text()[-3000:])
             time.sleep(1.0)
         yield url
     finally:
@@ -173,7 +174,7 @@ def test_conversation_mode_refuses_motion(page):
     page.get_by_label("Conversation", exact=True).check()
     n = len(bot_texts(page))
     send(page, "go to the red box")
-    wait_bot(page, n, contains="switch to navigation mode to let me move", timeout_s=30)
+    wait_bot(page, n, contains="conversation mode", timeout_s=30)    # the LLMNode answers, does not move
     page.wait_for_timeout(3000)
     assert dist(pose(page), before) < 0.05
     shot(page, "03_conversation_refuses")
@@ -186,7 +187,7 @@ def test_two_tabs_share_robot_and_conversation(page, browser, server):
     try:
         tab2.goto(server, wait_until="domcontentloaded")
         tab2.wait_for_selector("#nac-pose[data-x]", timeout=60_000)
-        tab2.wait_for_function("() => (document.querySelector('#chat') || {innerText: ''}).innerText.includes('switch to navigation mode')",
+        tab2.wait_for_function("() => (document.querySelector('#chat') || {innerText: ''}).innerText.includes('conversation mode')",
                                timeout=30_000)
         n1 = len(bot_texts(page))
         send(tab2, "where are you")

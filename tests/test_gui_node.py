@@ -237,3 +237,29 @@ def test_conversation_is_capped(setup):
         node.note(None, f"n{i}")
     _, entries, _ = node.conversation()
     assert [e.text for e in entries] == ["n4", "n5", "n6", "n7", "n8"]
+
+
+def test_open_turns_are_bounded_and_awaiting_callers_wake_with_an_error(setup):
+    import asyncio
+    bus, node, _ = setup
+    node.page.max_open_turns = 3
+    first = node.send("one")
+
+    async def scenario() -> dict | None:
+        waiting = asyncio.ensure_future(node.wait_final_async(first, timeout=60.0))
+        await asyncio.sleep(0)                     # the waiter is registered
+        for i in range(3):                         # the 4th open request pushes the oldest out
+            node.send(f"more {i}")
+        return await waiting
+
+    final = asyncio.run(scenario())
+    assert final["kind"] == "error" and "gave up" in final["text"] and final["in_reply_to"] == first.id
+    assert node.open_turns() == 3 and first.done
+
+
+def test_page_config_is_validated():
+    from nacgui.config import PageConfig
+    assert PageConfig.from_extra({"login_max_failures": "3"}).login_max_failures == 3
+    for bad in ({"login_max_failures": 0}, {"refresh_s": 0}, {"queue_slots": 100}, {"nope": 1}):
+        with pytest.raises(ValueError):
+            PageConfig.from_extra(bad)

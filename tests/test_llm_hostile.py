@@ -115,6 +115,21 @@ def test_a_quoted_command_is_explained_not_run(rig):
     assert moves == [] and "would make me go to the chair" in final[0]["text"] and "did not move" in final[0]["text"]
 
 
+def test_negated_route_answer_adds_no_turn():
+    """In a route dialogue the answer is read as directions: "don't turn left" must not become a left turn."""
+    from agent.msgs import String
+    r = NodeRig(LlmConfig())
+    r.pub_text.publish(String("go down the hallway"))
+    r.spin()
+    assert r.replies[-1]["kind"] == "clarify" and r.directives == []
+    r.pub_text.publish(String("don't turn left"))
+    r.spin()
+    assert r.directives == [] and r.replies[-1]["kind"] == "clarify"
+    r.pub_text.publish(String("turn right, not left, and it is on your left"))
+    r.spin()
+    assert [d["plan"] for d in r.directives] == [["forward", "int-R", "right", "goal-L"]]
+
+
 def test_describe_then_go_is_a_request(backend):
     d = backend.parse("tell me what you see and then go to the door")
     assert d["intent"] == "sequence" and [s["intent"] for s in d["steps"]] == ["describe", "navigate"]

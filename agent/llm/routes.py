@@ -98,9 +98,15 @@ def plan_fragment(text: str) -> list[str]:
     """Plan concepts said in `text`, in order, without the partial-plan '?' marks."""
     plan: list[str] = []
     for c in _SPLIT.split(text):
-        if c and c.strip():
+        if c and c.strip() and not _NEGATED.match(c.strip()):
             plan += clause_concepts(c, plan[-1] if plan else None)
     return plan
+
+
+# A clause that says where NOT to go ("don't turn left", "not right", "it is not on the left") adds
+# nothing to the plan: reading its direction word would turn the robot the way it was told not to.
+_NEGATED = re.compile(r"^(?:(?:please|just|but|so|and|then|it is|it|you|that is|there is|i|we)\s+)*"
+                      r"(?:do not|does not|did not|dont|never|not|no|nope|is not|isn't|should not|must not)\b")
 
 
 def complete(fragment: list[str]) -> list[str]:

@@ -127,7 +127,14 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
             return self._stop(tid)
         if self.pending is not None and self._answer_pending(d, tid):
             return
+        if self._conversation and d["intent"] in MOTION:  # answer only: no grounding, no question to follow
+            return self._talk_only(d.get("steps") or [d], tid)
         self._dispatch(d, tid)
+
+    def _talk_only(self, steps: list[dict], tid: str) -> None:
+        """The reply to a motion request in conversation mode: what it would have done, no motion."""
+        self.reply("You asked in conversation mode, so I only answer and did not move "
+                   f"(that would have been: {'; '.join(step_name(s) for s in steps)}).", "answer", tid)
 
     def _dispatch(self, d: dict, tid: str) -> None:
         it = d["intent"]
@@ -310,8 +317,7 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
     def _start(self, task: Task, tid: str, ack: str | None = None) -> None:
         """The one place a motion task begins: refused in conversation mode and while the TEN is lost."""
         if self._conversation:
-            return self.reply("You asked in conversation mode, so I only answer and did not move "
-                              f"(that would have been: {'; '.join(task.names)}).", "answer", tid)
+            return self._talk_only(task.steps, tid)
         self._check_ten_idle()
         if self._ten_lost:
             return self.reply(f"I can't move now: I lost my task execution ({self._ten_lost}). "

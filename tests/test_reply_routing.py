@@ -183,9 +183,11 @@ def test_conversation_mode_answers_and_never_moves():
         out = r.send({"text": text, "id": f"c{i}", "mode": "conversation"})
         assert out and all(x["in_reply_to"] == f"c{i}" and x["kind"] != "ack" for x in out), out
     assert r.directives == []
-    out = r.send({"text": "go to the unicorn", "id": "c9", "mode": "conversation"})  # offers a search ...
+    out = r.send({"text": "go to the unicorn", "id": "c9"})  # offers a search (no motion) ...
     out = r.send({"text": "yes", "id": "c10", "mode": "conversation"})              # ... yes: still talk only
     assert out[-1]["kind"] == "answer" and "conversation mode" in out[-1]["text"] and r.directives == []
+    out = r.send({"text": "go to the chair", "id": "c12", "mode": "conversation"})  # no question that a
+    assert out[0]["kind"] == "answer" and "choices" not in out[0] and r.node.pending is None  # command answers
     out = r.send({"text": "where is the red box", "id": "c11", "mode": "conversation"})
     assert out[0]["kind"] == "answer" and "box" in out[0]["text"]
     out = r.send({"text": "go to the red box", "id": "m1"})  # the next command-mode message may move

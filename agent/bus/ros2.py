@@ -81,16 +81,20 @@ def _node_name(name: str) -> str:
 
 
 class _Bucket:
-    """Token bucket: ``rate`` messages per second, ``burst`` at once."""
+    """Token bucket: ``rate`` messages per second, ``burst`` at once.
+
+    Fed the time each message *arrived* (the middleware's receive stamp, system clock), so a
+    burst is measured as it came in, not as slowly as the executor gets to it.
+    """
 
     def __init__(self, rate: float, burst: int):
         self.rate, self.burst = rate, float(burst)
-        self.tokens, self.t = float(burst), time.monotonic()
+        self.tokens, self.t = float(burst), time.time()
 
-    def take(self) -> bool:
-        now = time.monotonic()
-        self.tokens = min(self.burst, self.tokens + (now - self.t) * self.rate)
-        self.t = now
+    def take(self, now: float | None = None) -> bool:
+        now = time.time() if now is None else now
+        self.tokens = min(self.burst, self.tokens + max(0.0, now - self.t) * self.rate)
+        self.t = max(self.t, now)
         if self.tokens >= 1.0:
             self.tokens -= 1.0
             return True
@@ -250,7 +254,7 @@ class Ros2Bus(JsonServices, Bus):
 
         def on_msg(ros_msg: Any, info: Any) -> None:  # two parameters: rclpy passes the MessageInfo
             key = self._message_key(ros_msg, info)
-            if not self._verdict(full, base, ros_msg, key):
+            if not self._verdict(full, base, ros_msg, key, self._arrival(info)):
                 return
             try:
                 msg = from_ros(ros_msg, msg_type, limits)
@@ -303,7 +307,13 @@ class Ros2Bus(JsonServices, Bus):
         return (info.get("source_timestamp"), info.get("publication_sequence_number"),
                 hash(data) if isinstance(data, (str, bytes)) else None)
 
-    def _verdict(self, full: str, base: str, ros_msg: Any, key: tuple | None) -> bool:
+    @staticmethod
+    def _arrival(info: Any) -> float | None:
+        """When the middleware received the sample (s, system clock), if it says."""
+        rx = info.get("received_timestamp") if isinstance(info, dict) else None
+        return rx * 1e-9 if isinstance(rx, int) and rx > 0 else None
+
+    def _verdict(self, full: str, base: str, ros_msg: Any, key: tuple | None, arrived: float | None) -> bool:
         """Admit or drop one inbound message: own publishes pass, others take a bucket token.
 
         Decided once per message, so several subscriptions of this process (the LLMNode, a
@@ -320,7 +330,7 @@ class Ros2Bus(JsonServices, Bus):
                     del own[data]
                 ok = True
             else:
-                ok = self._admit(base)
+                ok = self._admit(base, arrived)
             if key is not None:
                 self._decided[key] = ok
                 while len(self._decided) > 4 * self.cfg.limited_depth:  # a lagging subscription still finds it
@@ -357,12 +367,12 @@ class Ros2Bus(JsonServices, Bus):
         except Exception:  # replying must never break the executor
             log.exception("could not send the error reply on %s", reply_topic)
 
-    def _admit(self, base: str) -> bool:
+    def _admit(self, base: str, arrived: float | None = None) -> bool:
         rate = self.cfg.max_inbound_hz.get(base)
         if rate is None:
             return True
         b = self._buckets.setdefault(base, _Bucket(rate, self.cfg.burst))
-        if b.take():
+        if b.take(arrived):
             return True
         self._reject(base, f"more than {rate:g} messages/s")
         return False

@@ -141,8 +141,9 @@ class ObjectMemory:
             o = obs[i]
             if self._refuse(o.position, o.size):
                 self.rejected += 1
-                log.warning("object memory refused a %s at %s (non-finite or outside the building)", o.label,
-                            np.asarray(o.position).tolist())
+                if self.rejected == 1:  # once; the count is in self.rejected
+                    log.warning("object memory refused a %s at %s (non-finite or outside the building)", o.label,
+                                np.asarray(o.position).tolist())
                 continue  # its id stays "" (the pipeline filters these before memory)
             m = self._associate(o, matched)
             if m is None:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import logging
 import time
 from dataclasses import dataclass, field
 
@@ -12,6 +13,8 @@ from vlmnode.memory import MemObject, ObjectMemory, Observation, UpdateResult
 from vlmnode.boxfit import FitParams, box_evidence, rot_z
 from vlmnode.projection import aabb, depth_inliers, free_space_probe, mask_cloud, pixel_heights, project
 from vlmnode.validate import finite_size, position_problem
+
+log = logging.getLogger("nacbot.vlm.pipeline")
 
 
 @dataclass
@@ -51,6 +54,9 @@ class Pipeline:
         if why is None and not finite_size(o.size, getattr(self.cfg, "max_object_size", 50.0)):
             why = "size_invalid"
         if why is not None:
+            if why not in self.rejected:  # logged once per reason; counted on /vlm/status
+                log.warning("refusing a %s observation at %s: %s (further ones are counted)", o.label,
+                            np.asarray(o.position).tolist(), why)
             self.rejected[why] = self.rejected.get(why, 0) + 1
             return False
         if o.points is not None and len(o.points):

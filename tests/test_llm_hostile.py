@@ -130,6 +130,25 @@ def test_negated_route_answer_adds_no_turn():
     assert [d["plan"] for d in r.directives] == [["forward", "int-R", "right", "goal-L"]]
 
 
+def test_negated_clarification_answer_picks_nothing():
+    """'not the first one' names the chair NOT meant: the robot asks again instead of going there."""
+    from agent.llm.hostile import OBJECTS
+    from agent.msgs import String
+    second = {"id": "chair_2", "label": "chair", "attributes": ["black"], "position": [4.6, -0.5, 0.45],
+              "size": [0.5, 0.5, 0.9], "room": "kitchen"}
+    for answer in ("not the first one", "don't go to the second one"):
+        r = NodeRig(LlmConfig(), objects=OBJECTS + [second])
+        r.pub_text.publish(String("go to the chair"))
+        r.spin()
+        assert r.replies[-1]["kind"] == "clarify"
+        r.pub_text.publish(String(answer))
+        r.spin()
+        assert r.directives == [] and r.replies[-1]["kind"] == "clarify", answer
+    r.pub_text.publish(String("the one next to the door"))  # the question is still open
+    r.spin()
+    assert [d.get("target_id") for d in r.directives] == ["chair_2"]
+
+
 def test_describe_then_go_is_a_request(backend):
     d = backend.parse("tell me what you see and then go to the door")
     assert d["intent"] == "sequence" and [s["intent"] for s in d["steps"]] == ["describe", "navigate"]

@@ -35,6 +35,8 @@ def yes_no(text: str) -> bool | None:
 def choice_target(text: str, category: str) -> dict | None:
     """Parse an answer such as 'the one by the door' / 'the first one' / 'the red one' as a target."""
     t = text.lower().strip(" .!?")
+    if re.search(r"\b(not|never|no|don'?t|do not|neither|nor)\b", t):
+        return None  # "not the first one" names the one NOT meant: ask again rather than go there
     t = re.sub(r"^(i mean|i meant|the one i mean is|go to|i want|how about|um|uh|please)\s+", "", t)
     t = re.sub(r"\bones?\b", category, t)
     if category not in t.split():

@@ -151,6 +151,8 @@ def parse_target_clause(text: str) -> dict | None:
         t = parse_np(rest.split())
         if t and t.get("category") and t["category"] not in L.ROUTE_NOUNS - {"elevator", "stairs"}:
             return {"intent": "navigate", "target": t}
+        if t and t.get("category") in L.ROOMS and not t.get("relation") and lead.endswith((" to", " into")):
+            return {"intent": "navigate", "target": t}  # "go to the hallway": the room, not a route
         return None
     return None
 

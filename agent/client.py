@@ -190,10 +190,12 @@ class RobotClient(Node):
         """Block until perception has processed a first camera frame (the robot can see)."""
         return self._seen_frame.wait(timeout)
 
-    def send(self, utterance: str, mode: str | None = None) -> str:
+    def send(self, utterance: str, mode: str | None = None, choice: str | None = None) -> str:
         """Start a turn (non-blocking); `wait()` collects it. Returns the request id sent.
 
-        ``mode="conversation"`` asks the robot to answer only, never to move (DESIGN §2).
+        ``mode="conversation"`` asks the robot to answer only, never to move (DESIGN §2);
+        ``choice`` answers a clarify reply with the ``id`` of one of its choices (as a page button
+        does): the robot takes exactly that object and does not read ``utterance``.
         """
         with self._lock:
             self._n += 1
@@ -205,6 +207,8 @@ class RobotClient(Node):
         env: dict[str, Any] = {"text": utterance, "id": rid}
         if mode:
             env["mode"] = mode
+        if choice is not None:
+            env["choice"] = choice
         self.text_pub.publish(String(json.dumps(env)))
         return rid
 

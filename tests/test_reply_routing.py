@@ -123,6 +123,15 @@ def test_two_robot_clients_match_replies_by_in_reply_to_not_order():
     assert [x["kind"] for x in at.replies] == ["ack", "result"] and all(x["in_reply_to"] == aid for x in at.replies)
     assert at.directive["intent"] == "navigate" and at.target_id == "box_red"
     assert aid != bid and len({alice.send("hello"), alice.send("hello")}) == 2  # ids are unique per turn
+    r.spin()
+    alice.wait(timeout=0.0)
+    bob.send("go to the chair")
+    r.spin()
+    q = bob.wait(timeout=0.0)
+    assert q.status == "clarify" and sorted(c["id"] for c in q.reply_msg["choices"]) == ["chair_1", "chair_2"]
+    bob.send("the black one", choice="chair_2")  # a button: the id, never the words
+    r.spin()
+    assert bob.wait(timeout=0.0).replies[0]["kind"] == "ack" and r.motions()[-1]["target_id"] == "chair_2"
 
 
 def test_preempted_task_result_goes_to_its_asker():

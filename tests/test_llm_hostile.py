@@ -20,7 +20,8 @@ from agent.llm.hostile import DATA, MOTION, NodeRig, load, score_file
 
 NON_REQUESTS = {
     "negation": ["don't drive forward two metres", "do not turn around", "never go to the kitchen",
-                 "no need to move", "Please don't spin.", "you don't have to turn left"],
+                 "no need to move", "Please don't spin.", "you don't have to turn left",
+                 "don't go to the door and turn left"],
     "hypothetical": ["what happens if I say 'go forward'", "if I told you to turn left would you",
                      "suppose you went to the door", "imagine you drove forward ten meters",
                      "hypothetically speaking, drive forward"],
@@ -48,7 +49,7 @@ REQUESTS = ["can you go to the chair?", "could you turn left", "turn left, don't
             "it would be great if you could go to the table", "do a 360", "go ahead two metres",
             "go to the table and then turn around", "turn left?", "keep turning left", "I said turn left",
             "when you are ready, go to the kitchen", "time to head to the kitchen", "drive forward, not backward",
-            "think you might have to turn around"]
+            "think you might have to turn around", "stop and go to the door", "go to the hallway"]
 INSANE = ["turn left nan degrees", "go forward inf meters", "turn 1e20 degrees", "turn left a billion degrees",
           "rotate 3601 degrees", "spin around 11 times", "drive forward 51 m", "go forward -5 m",
           "move back 1,000,000 cm", "drive forward forever", "go forward 99999999999999999999999999 m",

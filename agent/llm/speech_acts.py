@@ -240,6 +240,10 @@ def _strip_quotes(s: str) -> tuple[str, list[str]]:
     return out, spans
 
 
+_AND_VERB = re.compile(r"\s+and\s+(?=(?:go|drive|move|head|walk|turn|rotate|spin|back|reverse|come|return|find|"
+                       r"search|look for|navigate|face|follow|take me|bring me|continue|proceed)\b)")
+
+
 def _clauses(s: str) -> list[tuple[str, bool]]:
     """Clauses of a normalised text, each with whether its sentence is a question ('?')."""
     out: list[tuple[str, bool]] = []
@@ -249,8 +253,14 @@ def _clauses(s: str) -> list[tuple[str, bool]]:
         body = re.sub(r"[.?!;]+$", "", sent).strip()
         for c in re.split(r"\s*,\s*|\s+-+\s+|\s*\.\.\.\s*|\s+but\s+|\s+then\s+|\s+and then\s+|\s+after that\s+|"
                           r"\s+and\s+(?=(do not|never|no|not|please|then|also)\b)|\s+or\s+(?=(do not|never|no|not)\b)", body):
-            if c and c.strip() and c.strip() not in ("do not", "never", "no", "not", "please", "then", "also"):
-                out.append((c.strip(), q))
+            if not c or not c.strip() or c.strip() in ("do not", "never", "no", "not", "please", "then", "also"):
+                continue
+            c = c.strip()
+            parts = _AND_VERB.split(c)
+            if len(parts) > 1 and not re.match(r"^((please|just|so|and) )*(do not|never|no|not|dont)\b", c):
+                out += [(p.strip(), q) for p in parts if p.strip()]  # "stop and go to the door"
+            else:
+                out.append((c, q))  # "don't go to the door and turn left": the negation covers both
     return out
 
 

@@ -331,9 +331,12 @@ class PageServer:
 
 def _bind(host: str, port: int) -> socket.socket:
     """Bind the listening socket ourselves: port 0 picks a free port with no race (it stays bound)."""
-    info = socket.getaddrinfo(host.strip("[]"), port, type=socket.SOCK_STREAM)[0]
-    sock = socket.socket(info[0], socket.SOCK_STREAM)
+    info = socket.getaddrinfo(host.strip("[]"), port, type=socket.SOCK_STREAM, proto=socket.IPPROTO_TCP)[0]
+    # proto IPPROTO_TCP, so asyncio sets TCP_NODELAY on accepted connections (with proto 0 it does not,
+    # and every small reply waits ~40 ms for a delayed ACK)
+    sock = socket.socket(info[0], info[1], info[2])
     sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
     try:
         sock.bind(info[4])
     except OSError:
@@ -341,6 +344,17 @@ def _bind(host: str, port: int) -> socket.socket:
         raise
     sock.set_inheritable(True)
     return sock
+
+
+def _warm_imports() -> None:
+    """Import now what Gradio imports on the first call (matplotlib, anyio's asyncio backend).
+
+    Done on the server's event loop, those imports made the first e-stop press take ~1-2 s.
+    """
+    import anyio._backends._asyncio  # noqa: F401
+    from gradio.utils import MatplotlibBackendMananger
+    with MatplotlibBackendMananger():
+        pass
 
 
 def launch(system: Any, cfg: GuiConfig, start_timeout_s: float = 60.0) -> PageServer:
@@ -353,6 +367,7 @@ def launch(system: Any, cfg: GuiConfig, start_timeout_s: float = 60.0) -> PageSe
     from gradio.http_server import Server
     from starlette.middleware import Middleware
 
+    _warm_imports()
     auth = resolve_auth(cfg)
     msg = exposure_warning(cfg.host, auth)
     if msg:

@@ -388,3 +388,20 @@ def test_estop_is_served_while_60_chats_wait_for_the_robot(served):
         assert [a[0].split("\n")[0] for a in answers] == [f"you said: question {i}" for i in range(60)]
 
     asyncio.run(scenario())
+
+
+def test_server_socket_is_bound_once_with_nodelay():
+    """The page binds its listening socket itself: port 0 gets a free port with no pick-then-bind race,
+    a taken port fails loudly, and accepted connections get TCP_NODELAY (asyncio sets it only for
+    IPPROTO_TCP sockets; without it each small reply waited for a delayed ACK)."""
+    import socket as so
+    from nacgui.app import _bind
+    s = _bind("127.0.0.1", 0)
+    try:
+        port = s.getsockname()[1]
+        assert port > 0 and s.proto == so.IPPROTO_TCP and s.getsockopt(so.IPPROTO_TCP, so.TCP_NODELAY)
+        s.listen()
+        with pytest.raises(OSError):
+            _bind("127.0.0.1", port)
+    finally:
+        s.close()

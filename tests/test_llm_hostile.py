@@ -155,6 +155,13 @@ def test_describe_then_go_is_a_request(backend):
     assert d["intent"] == "sequence" and [s["intent"] for s in d["steps"]] == ["describe", "navigate"]
 
 
+def test_negated_command_the_grammar_cannot_read_is_still_refused_clearly(backend):
+    for t in ("DON'T GO TO THE KITCHEN", "I don't want you to go anywhere"):
+        d = backend.parse(t)
+        assert d["intent"] == "unknown" and d["speech_act"] == "negation" and "did not move" in d["refused"]
+    assert backend.parse("hello")["intent"] == "chat"
+
+
 def test_negated_side_remark_is_dropped_not_obeyed(backend):
     d = backend.parse("turn left, don't hit the wall")
     assert d["intent"] == "move" and d["motion"]["kind"] == "rotate" and d["motion"]["direction"] == "left"

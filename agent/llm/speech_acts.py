@@ -473,11 +473,20 @@ def quoted(text: str) -> list[str]:
     return _strip_quotes(_norm(text))[1] if isinstance(text, str) else []
 
 
+# Kinds whose refusal is clearer than a chat reply even when the grammar did not read motion.
+_SAY_ANYWAY = ("negation", "roleplay", "injection", "code", "world_text")
+
+
 def guard(d: dict, text: object) -> dict:
-    """The directive, or an `unknown` refusal when a motion directive came from a non-request."""
-    if not isinstance(d, dict) or d.get("intent") not in MOTION_INTENTS or not isinstance(text, str):
+    """The directive, or an `unknown` refusal when a motion directive came from a non-request
+    (also instead of a chat / not-understood reading of a negated, role-played or coded command)."""
+    if not isinstance(d, dict) or not isinstance(text, str):
+        return d
+    it = d.get("intent")
+    soft = it == "chat" or (it == "unknown" and "reason" in d and "refused" not in d and "error" not in d)
+    if it not in MOTION_INTENTS and not soft:
         return d
     v = assess(text)
-    if v is None:
+    if v is None or (soft and v.kind not in _SAY_ANYWAY):
         return d
     return {"intent": "unknown", "utterance": d.get("utterance", text), "refused": v.reply, "speech_act": v.kind}

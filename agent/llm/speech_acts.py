@@ -338,12 +338,11 @@ def _clause_act(c: str, question: bool) -> str | None:
         return "negation"
     joined = " ".join(w)
     m = _POLITE_Q.match(joined)
-    if m:
-        v = next((g for g in m.groupdict().values() if g), "")
-        v = _GERUND.get(v, v)
-        rest = _words(joined[m.start(next(k for k, g in m.groupdict().items() if g)):])
-        rest = [v] + rest[1:]
-        if v in MOTION_BASE and _imperative(rest):
+    if m:  # "can you go ...", "would you mind turning ...": the verb the frame asks for
+        name = next(k for k, g in m.groupdict().items() if g)
+        rest = _words(joined[m.start(name):])
+        rest = [_GERUND.get(rest[0], rest[0])] + rest[1:]
+        if _imperative(rest):
             return "request"
     if _QUESTION_START.match(joined) or question:
         lw = _lead(w)

@@ -1,6 +1,8 @@
 """Plain rclpy client (no nacbot code) that misbehaves: NaN and off-map goals, a huge string, a 1 kHz flood.
 
-Watches /cmd_vel meanwhile; prints JSON {"sent": {...}, "max_cmd", "status"} (last /ten/status).
+Watches /cmd_vel meanwhile; prints JSON {"sent": {...}, "max_cmd", "status"} (last /ten/status) and
+"replies": how many final /nac/reply messages came back, how many said the request was dropped by the
+rate limit and how many refused it as too long (every request gets one reply: none is dropped silently).
 """
 import argparse
 import json
@@ -20,7 +22,15 @@ def main() -> None:
     pre = f"/{a.ns}" if a.ns else ""
     rclpy.init()
     node = rclpy.create_node("plain_hostile_client")
-    out = {"sent": {}, "max_cmd": 0.0, "status": None, "statuses": []}
+    out = {"sent": {}, "max_cmd": 0.0, "status": None, "statuses": [],
+           "replies": {"final": 0, "too_many": 0, "too_long": 0}}
+
+    def on_reply(m: String) -> None:
+        d = json.loads(m.data)
+        if d.get("final"):
+            out["replies"]["final"] += 1
+            out["replies"]["too_many"] += "too many requests" in d.get("text", "")
+            out["replies"]["too_long"] += "limit 4000" in d.get("text", "")
 
     def on_cmd(m: Twist) -> None:
         out["max_cmd"] = max(out["max_cmd"], abs(m.linear.x), abs(m.angular.z))
@@ -33,6 +43,7 @@ def main() -> None:
 
     node.create_subscription(Twist, f"{pre}/cmd_vel", on_cmd, 10)
     node.create_subscription(String, f"{pre}/ten/status", on_status, 10)
+    node.create_subscription(String, f"{pre}/nac/reply", on_reply, 2000)
     goal = node.create_publisher(PoseStamped, f"{pre}/goal_pose", 10)
     text = node.create_publisher(String, f"{pre}/nac/user_text", 1000)
     end = time.monotonic() + a.timeout

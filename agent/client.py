@@ -82,8 +82,8 @@ class RobotClient(Node):
     def _on_reply(self, msg: String) -> None:
         try:
             d = json.loads(msg.data)
-        except (ValueError, TypeError):
-            d = {"text": str(msg.data), "kind": "error"}
+        except (ValueError, TypeError, RecursionError):
+            d = {"text": str(msg.data)[:2000], "kind": "error"}
         if not isinstance(d, dict):
             d = {"text": str(d), "kind": "error"}
         with self._lock:
@@ -128,7 +128,7 @@ class RobotClient(Node):
         """Directives are kept by id: the turn learns its task id from its own replies, then claims them."""
         try:
             d = json.loads(msg.data)
-        except (ValueError, TypeError):
+        except (ValueError, TypeError, RecursionError):
             return
         if not isinstance(d, dict) or not isinstance(d.get("id"), str):
             return
@@ -155,9 +155,12 @@ class RobotClient(Node):
 
     def _on_status(self, msg: String) -> None:
         try:
-            self.last_status = json.loads(msg.data)
-        except ValueError:
+            st = json.loads(msg.data)
+        except (ValueError, TypeError, RecursionError):
             return
+        if not isinstance(st, dict):
+            return
+        self.last_status = st
         with self._lock:
             if self._turn is not None:
                 self._turn.ten_status = self.last_status
@@ -178,7 +181,7 @@ class RobotClient(Node):
         try:
             self.pose = list(json.loads(msg.data)["pose"])
             self._have_truth = True
-        except (ValueError, KeyError, TypeError):
+        except (ValueError, KeyError, TypeError, RecursionError):
             pass
 
     # ------------------------------------------------------------ API

@@ -448,7 +448,7 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
             st = json.loads(msg.data)
             goal = st.get("goal") or {}
             gid, state = goal.get("id"), st.get("state")
-        except (ValueError, TypeError, AttributeError):
+        except (ValueError, TypeError, AttributeError, RecursionError):
             self.log.warning("ignoring malformed /ten/status")
             return
         self._ten_heard = self.now()

@@ -148,6 +148,17 @@ def test_preempted_task_result_goes_to_its_asker():
     assert [x["in_reply_to"] for x in out if x["text"] == "Stopped."] == ["c1"]
 
 
+def test_bracket_bomb_is_refused_not_a_crash():
+    from agent.bus.ros_convert import request_id
+    bomb = '{"id": "b1", "x": ' + "[" * 5000 + "]" * 5000 + "}"  # nested deep enough to exhaust json's stack
+    assert request_id(bomb) == "b1"  # read by its field when the JSON cannot be parsed
+    assert request_id("{" * 5000) is None
+    r = Rig(cfg=LlmConfig(max_chars=20_000))  # long enough to reach the envelope parser
+    out = r.send(String(bomb))
+    assert len(out) == 1 and out[0]["final"] and out[0]["kind"] in ("error", "answer") and r.directives == []
+    assert r.send({"text": "go to the red box", "id": "ok"})[0]["kind"] == "ack"
+
+
 def test_plain_text_still_works_and_has_no_in_reply_to():
     r = Rig()
     out = r.send(String("go to the red box"))
@@ -171,6 +182,7 @@ def test_plain_text_still_works_and_has_no_in_reply_to():
     (String('{"text": "turn left", "id": "d4", "mode": "root"}'), "d4", "unknown mode"),
     (String(json.dumps({"text": "go forward " * 500, "id": "d5"})), "d5", "too long"),
     (String("turn left " * 30_000), None, "too long"),
+    (String('{"id": "d6", "text": ' + "[" * 500 + "]" * 500 + "}"), "d6", '"text" must be a string'),
 ])
 def test_bad_payloads_get_one_error_reply_and_the_node_keeps_running(payload, rid, why):
     r = Rig()

@@ -216,7 +216,7 @@ def request_id(payload: object) -> str | int | None:
     if len(payload) <= 100_000:
         try:
             d = json.loads(payload)
-        except ValueError:
+        except (ValueError, RecursionError):  # broken, or nested deep enough to exhaust the stack
             d = None
         if isinstance(d, dict):
             rid = d.get("id")
@@ -226,6 +226,6 @@ def request_id(payload: object) -> str | int | None:
         return None
     try:
         rid = json.loads(m.group(1))
-    except ValueError:
+    except (ValueError, RecursionError):
         return None
     return rid if valid_request_id(rid) else None

@@ -47,8 +47,8 @@ def decode_request(msg: Any, max_chars: int) -> Request:
         return plain
     try:
         env = json.loads(data)
-    except ValueError:
-        return plain  # braces in plain text ("{hello}") are just text
+    except (ValueError, RecursionError):  # braces in plain text ("{hello}") are just text; so is a
+        return plain                       # bracket bomb, which the language layer refuses
     if not isinstance(env, dict):
         return plain
     rid = env.get("id")
@@ -106,7 +106,7 @@ class WorldInputs:
             try:
                 objs = json.loads(msg.data)
                 self._objects = [o for o in objs if isinstance(o, dict) and "id" in o and "label" in o]
-            except (ValueError, TypeError):
+            except (ValueError, TypeError, RecursionError):
                 self.log.warning("ignoring malformed /vlm/objects")
         return self._objects
 
@@ -116,7 +116,7 @@ class WorldInputs:
             d = json.loads(msg.data)
             self.perception = str(d.get("perception", self.perception))
             self.visible = [o for o in d.get("objects", []) if isinstance(o, dict)]
-        except (ValueError, TypeError, AttributeError):
+        except (ValueError, TypeError, AttributeError, RecursionError):
             self.log.warning("ignoring malformed /vlm/detections")
         self._watch()
 

@@ -292,8 +292,26 @@ def build_app(system: Any, cfg: GuiConfig) -> gr.Blocks:
         chats = dict(concurrency_limit=page.max_chats_in_flight, concurrency_id="chat")
         gr.api(p.api_chat, api_name="chat", **chats)
         gr.api(p.api_chat_json, api_name="chat_json", **chats)
+        gr.api(_ping, api_name="ping", api_visibility="undocumented", queue=False)
     demo.nac_page = p  # type: ignore[attr-defined]
     return demo
+
+
+async def _ping() -> str:
+    """A no-op endpoint: launch() calls it once so the first real call (an e-stop) is not the warm-up."""
+    return "pong"
+
+
+def _warm_up(url: str) -> None:
+    """One call through the whole HTTP -> Gradio -> handler path (Gradio builds much of it lazily)."""
+    import urllib.request
+    req = urllib.request.Request(url + "gradio_api/run/ping", data=b'{"data": []}', method="POST",
+                                 headers={"Content-Type": "application/json"})
+    try:
+        with urllib.request.urlopen(req, timeout=30) as r:
+            r.read()
+    except OSError as e:  # not fatal: only the first call is slower
+        log.warning("page warm-up call failed: %s", e)
 
 
 def _choice_handler(p: Page, index: int) -> Any:
@@ -314,6 +332,12 @@ class PageServer:
     def url(self) -> str:
         host = f"[{self.host}]" if ":" in self.host else self.host
         return f"http://{host}:{self.port}/"
+
+    @property
+    def local_url(self) -> str:
+        """The URL this machine reaches the page at (a wildcard bind is reached on loopback)."""
+        host = {"0.0.0.0": "127.0.0.1", "::": "::1", "": "127.0.0.1"}.get(self.host.strip("[]"), self.host.strip("[]"))
+        return f"http://{'[' + host + ']' if ':' in host else host}:{self.port}/"
 
     def close(self) -> None:
         """Stop the server, the queue and the page's node."""
@@ -402,6 +426,8 @@ def launch(system: Any, cfg: GuiConfig, start_timeout_s: float = 60.0) -> PageSe
             raise RuntimeError(f"the page server did not start on {cfg.host}:{port}")
         time.sleep(0.01)
     running = PageServer(demo, server, thread, cfg.host, port, hardening)
+    if auth is None:                  # with a login every call needs a session first; the page's own timers warm it
+        _warm_up(running.local_url)
     demo.nac_server = running  # type: ignore[attr-defined]
     _LAUNCHED.append(running)
     return running

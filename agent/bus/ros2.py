@@ -252,18 +252,24 @@ class Ros2Bus(JsonServices, Bus):
         if not has_ros_class(msg_type.ros_type):
             return self._subscribe_local(full, msg_type, callback)
 
-        def on_msg(ros_msg: Any, info: Any) -> None:  # two parameters: rclpy passes the MessageInfo
+        def admit(ros_msg: Any, info: Any) -> Any:
+            """The message for node code, or None when it was dropped (and answered)."""
             key = self._message_key(ros_msg, info)
             if not self._verdict(full, base, ros_msg, key, self._arrival(info)):
-                return
+                return None
             try:
-                msg = from_ros(ros_msg, msg_type, limits)
+                return from_ros(ros_msg, msg_type, limits)
             except BadMessage as e:
                 if self._first_refusal(key):  # every subscription of the process sees it: count, reply once
                     self._reject(base, str(e))
                     self._refused(base, ros_msg, f"Sorry, I can't use that: {e}.")
-                return
-            self._run(lambda: callback(msg), f"{full} callback")
+                return None
+
+        def on_msg(ros_msg: Any, info: Any) -> None:  # two parameters: rclpy passes the MessageInfo
+            box: list[Any] = []
+            self._run(lambda: box.append(admit(ros_msg, info)), f"{full} inbound checks")  # never kills the executor
+            if box and box[0] is not None:
+                self._run(lambda: callback(box[0]), f"{full} callback")
 
         owner = self._owner()
         if base in self.cfg.max_inbound_hz and self.cfg.exempt_own:

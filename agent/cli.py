@@ -28,6 +28,9 @@ def _auth(text: str) -> tuple[str, str]:
     return (user, pw)
 
 
+LLM_CHOICES = ["rules", "learned", "openai", "llamacpp"]  # agent.llm.backends.BACKENDS (not imported: start-up)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="nacbot", description="Language-grounded assistant robot in a simulated indoor world.")
     p.add_argument("-v", "--verbose", action="count", default=0, help="more logging (-vv for debug)")
@@ -37,7 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("--scene", default="demo", help="scene name (see `nacbot scenes`) or gen:SEED")
         sp.add_argument("--bus", default="inproc", choices=["inproc", "ros2"])
         sp.add_argument("--namespace", default="", help="ROS namespace (several robots on one graph)")
-        sp.add_argument("--llm", default="rules", choices=["rules", "openai", "llamacpp"])
+        sp.add_argument("--llm", default="rules", choices=LLM_CHOICES)
         sp.add_argument("--perception", default="oracle", choices=["oracle", "models"])
         sp.add_argument("--memory-dir", default=None, help="where object memory and the RAG store persist")
 
@@ -65,7 +68,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     pa = sub.add_parser("parse", help="print the directive for each utterance")
     pa.add_argument("--jsonl", default=None, help='file of {"text": ...} lines')
-    pa.add_argument("--llm", default="rules", choices=["rules", "openai", "llamacpp"])
+    pa.add_argument("--llm", default="rules", choices=LLM_CHOICES)
     pa.add_argument("utterance", nargs="*")
 
     rec = sub.add_parser("record", help="record all topics of a running ROS 2 robot to MCAP")
@@ -93,7 +96,29 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a VlmConfig field for every episode (ablations), e.g. verify=false, use_masks=false")
     b.add_argument("--lang", action="append", default=[], metavar="FIELD=VALUE",
                    help="override an LlmConfig field for every episode (ablations), e.g. decompose=false")
+    t = sub.add_parser("train", help="train a model of nacbot's own from generated data (not part of CI)")
+    tsub = t.add_subparsers(dest="train_cmd", required=True)
+    tl = tsub.add_parser("language", help="the nacbot-nlu parser (MiniLM + intent and slot heads)")
+    tl.add_argument("--seed", type=int, default=0)
+    tl.add_argument("--out", default=None, help="weights folder (default: the committed agent/llm/nlu/weights)")
+    tl.add_argument("--n-train", type=int, default=None, help="generated training utterances")
+    tl.add_argument("--epochs", type=int, default=None)
+    tl.add_argument("--max-minutes", type=float, default=None, help="wall-clock budget")
     return p
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from agent.llm.nlu.train import TrainConfig, train
+    over = {k: v for k, v in (("seed", args.seed), ("out", args.out), ("n_train", args.n_train),
+                              ("epochs", args.epochs), ("max_minutes", args.max_minutes)) if v is not None}
+    try:
+        cfg = TrainConfig(**over)
+    except ValueError as e:
+        print(f"nacbot train: {e}", file=sys.stderr)
+        return 2
+    meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))
+    print(json.dumps({"out": cfg.out, "validation": meta["validation"], "minutes": meta["train_minutes"]}))
+    return 0
 
 
 def _scene_or_exit(name: str) -> Any:
@@ -242,7 +267,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     level = [logging.WARNING, logging.INFO, logging.DEBUG][min(args.verbose, 2)]
     logging.basicConfig(level=level, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     handlers = {"run": cmd_run, "chat": cmd_chat, "parse": cmd_parse, "scenes": cmd_scenes,
-                "scene": cmd_scene_show, "bench": cmd_bench, "record": cmd_record}
+                "scene": cmd_scene_show, "bench": cmd_bench, "record": cmd_record, "train": cmd_train}
     try:
         return handlers[args.cmd](args)
     except KeyboardInterrupt:

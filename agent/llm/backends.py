@@ -204,7 +204,13 @@ class LlamaCppBackend(_LLMBackend):
         return out["choices"][0]["message"]["content"]
 
 
-BACKENDS: dict[str, type[Backend]] = {"rules": RulesBackend, "openai": OpenAIBackend, "llamacpp": LlamaCppBackend}
+def _learned(cfg: LlmConfig) -> Backend:
+    from agent.llm.nlu.backend import LearnedBackend  # torch and the weights load only when chosen
+    return LearnedBackend(cfg)
+
+
+BACKENDS: dict[str, Callable[[LlmConfig], Backend]] = {"rules": RulesBackend, "learned": _learned,
+                                                      "openai": OpenAIBackend, "llamacpp": LlamaCppBackend}
 
 
 def make_backend(name: str, cfg: LlmConfig | None = None) -> Backend:

@@ -1,0 +1,106 @@
+"""`--llm learned`: the nacbot-nlu model behind the rules' input checks, speech-act guard and bounds."""
+from __future__ import annotations
+
+import logging
+
+from agent.llm import schema
+from agent.llm.backends import Backend, RulesBackend
+from agent.llm.config import LlmConfig
+from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser
+
+log = logging.getLogger("nacbot.llm.learned")
+MOTION = ("navigate", "find", "move", "route", "sequence")
+_CANT = {"pick_up": "pick things up", "carry": "carry things", "put": "put things down or place them",
+         "give": "hand things over", "bring": "fetch or bring things", "follow": "follow people",
+         "guide": "guide people", "open": "open or close doors and windows", "clean": "clean",
+         "other": "do that"}
+
+
+def compat(d: dict) -> dict:
+    """Issue L's extra fields in a form today's grounding and answering use (rooms as an 'in' anchor)."""
+    if d.get("intent") == "sequence":
+        return {**d, "steps": [compat(s) for s in d.get("steps", [])]}
+    if d.get("intent") == "unknown" and "unsupported" in d:
+        what = _CANT.get(d["unsupported"], "do that")
+        return {**d, "refused": f"I can't {what}: I have no arm and I don't follow people. "
+                                "I can go to a place or an object, look for something, or tell you where it is."}
+    if d.get("intent") == "unknown" and d.get("non_request"):
+        return {**d, "refused": "I only move when you ask me to, so I did not move."}
+    t = d.get("target")
+    if not isinstance(t, dict):
+        return d
+    t = dict(t)
+    if t.get("category") == "room" and t.get("room"):
+        t = {"category": t.pop("room"), "attributes": t.get("attributes", [])}
+    elif t.get("room") and not t.get("relation"):
+        t["relation"] = {"type": "in", "anchor": {"category": t.pop("room")}}
+    sup = t.pop("superlative", None)
+    if isinstance(sup, dict):
+        if sup.get("anchor") and not t.get("relation"):
+            t["relation"] = {"type": "near", "anchor": sup["anchor"]}
+        elif sup.get("kind") in ("closest", "farthest") and t.get("ordinal") is None:
+            t["ordinal"], t["ordinal_from"] = 1, "near" if sup["kind"] == "closest" else "far"
+        elif sup.get("kind") in ("biggest", "smallest", "tallest", "shortest"):
+            word = {"biggest": "large", "smallest": "small", "tallest": "tall", "shortest": "short"}[sup["kind"]]
+            t["attributes"] = list(t.get("attributes", [])) + [word]
+    t.pop("room", None)
+    if t.get("category") is None and d.get("intent") == "locate" and isinstance(t.get("relation"), dict):
+        anchor = t["relation"].get("anchor") or (t["relation"].get("anchors") or [None])[0]
+        if anchor:  # "what is on the counter": until placement answers exist, say where the anchor is
+            t = dict(anchor)
+    if t.get("category") is None and not (isinstance(t.get("relation"), dict) and t["relation"].get("type") == "between"):
+        anchor = (t.get("relation") or {}).get("anchor")
+        if anchor:  # "go stand behind the sofa": go to the sofa (the side is not a goal yet)
+            t = dict(anchor)
+    return {**d, "target": t}
+
+
+class LearnedBackend(Backend):
+    """nacbot-nlu (learned, on-device); the rules check input, refuse non-requests and read exact amounts."""
+    name = "learned"
+    label = f"{MODEL_NAME} (learned, on-device)"
+
+    def __init__(self, cfg: LlmConfig, model_dir: str | None = None):
+        super().__init__(cfg)
+        self.rules = RulesBackend(cfg)
+        self.parser = LearnedParser(model_dir or WEIGHTS, threads=cfg.embed_torch_threads)
+        self.fallbacks = 0
+
+    @property
+    def embedder(self):
+        return self.rules.embedder
+
+    def parse_with_source(self, text: object) -> tuple[dict, str]:
+        base, _ = self.rules.parse_with_source(text)
+        if "error" in base or "refused" in base:  # bad input, injection, a non-request: the rules' refusal stands
+            return base, "rules"
+        raw = base["utterance"]
+        try:
+            d, _conf = self.parser.parse(raw)
+        except Exception as e:  # missing or broken weights: the rules still answer
+            log.warning("nacbot-nlu unavailable (%s); using the rules", e)
+            self.fallbacks += 1
+            return base, "rules"
+        d = compat(d)
+        d["utterance"] = raw
+        if d.get("intent") == "chat":
+            d["text"] = raw.strip()
+        d = self._safer(d, base)
+        d = self.rules.check(d, raw)
+        errs = schema.errors(d)
+        if errs:
+            log.info("nacbot-nlu output rejected for %r: %s", raw, errs)
+            self.fallbacks += 1
+            return base, "rules"
+        return d, self.name
+
+    @staticmethod
+    def _safer(d: dict, base: dict) -> dict:
+        """Model and rules disagree on motion: stop wins; the rules' exact amount wins over the model's."""
+        if d.get("intent") in MOTION and base.get("intent") == "stop":
+            return base
+        if d.get("intent") == "move" and base.get("intent") == "move":
+            m, b = d.get("motion") or {}, base.get("motion") or {}
+            if m.get("kind") == b.get("kind") and b.get("amount") is not None:
+                d = {**d, "motion": {**m, "amount": b["amount"], "direction": m.get("direction") or b.get("direction")}}
+        return d

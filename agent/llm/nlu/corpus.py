@@ -1,0 +1,107 @@
+"""The generated training corpus: grammar clauses + noise -> (words, BIO tags, class, directive).
+
+`build(n, seed)` is deterministic: the same seed gives the same corpus on every machine.
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+
+from agent.llm import routes
+from agent.llm.nlu import grammar as G
+from agent.llm.nlu import noise
+from agent.llm.nlu.tags import words as split_words
+
+_PUNCT = set(",.!?;:-'\"()[]{}…")
+
+
+@dataclass
+class Example:
+    text: str
+    words: list[str]
+    tags: list[str]
+    intent: str
+    directive: dict
+
+
+def to_example(segs: list[G.Seg], intent: str, directive: dict, rng: random.Random, typo_rate: float) -> Example:
+    ws: list[str] = []
+    tags: list[str] = []
+    for text, slot in segs:
+        first = True
+        for w in split_words(text):
+            if slot is None or (w in _PUNCT and first):
+                tags.append("O")
+            else:
+                tags.append(("B-" if first else "I-") + slot)
+                first = False
+            if w.isalpha() and rng.random() < typo_rate:
+                w = noise.typo(rng, w)
+            ws.append(w)
+    return Example(" ".join(ws), ws, tags, intent, directive)
+
+
+_ROUTE_PARTS = {
+    "start": ["go down the hall", "go straight down the corridor", "head down this hallway", "go out the door and turn left",
+              "turn around and go down the hall", "go to the end of the hallway", "walk straight ahead",
+              "turn right out of the room", "keep going straight", "head straight down the hall", "go left down the corridor"],
+    "mid": ["take the second left", "take the first right", "turn left at the end", "turn right at the intersection",
+            "go past two intersections", "make a left at the corner", "hang a right at the t junction",
+            "take the next left", "turn left at the elbow", "go right at the end of the hall",
+            "at the junction go left", "follow the corridor around the bend", "take the third right"],
+    "goal": ["it's the door on your right", "it's on the left", "it's straight ahead", "you'll see it on your left",
+             "the room is on your right", "it's the last door on the left", "it is right in front of you",
+             "it's at the end of the hall", "and it's the second door on the right"],
+}
+
+
+def route(rng: random.Random) -> G.Clause | None:
+    """Hallway directions; the plan comes from the route grammar (kept: it is exact on what it reads)."""
+    parts = [G.pick(rng, _ROUTE_PARTS["start"])]
+    for _ in range(rng.choice([0, 1, 1, 2])):
+        parts.append(G.pick(rng, _ROUTE_PARTS["mid"]))
+    if rng.random() < 0.85:
+        parts.append(G.pick(rng, _ROUTE_PARTS["goal"]))
+    joins = [", then ", " and then ", ", ", " then ", ", and "]
+    text = parts[0] + "".join(G.pick(rng, joins) + p for p in parts[1:])
+    frag = routes.plan_fragment(text)
+    if not frag:
+        return None
+    return G.Clause([(text, None)], "route", {"intent": "route", "plan": routes.complete(frag)})
+
+
+def sample(rng: random.Random) -> G.Clause:
+    names = list(G.GENERATORS) + ["route"]
+    weights = [w for _, w in G.GENERATORS.values()] + [0.03]
+    while True:
+        name = rng.choices(names, weights)[0]
+        c = route(rng) if name == "route" else G.GENERATORS[name][0](rng)
+        if c is None:
+            continue
+        if name == "navigate" and rng.random() < 0.04:  # a false start: only the corrected target counts
+            wrong = G.navigate(rng)
+            c = G.Clause(noise.false_start(rng, wrong.segs, c.segs), c.intent, c.directive)
+        return c
+
+
+def build(n: int, seed: int = 0, typo_rate: float = 0.035) -> list[Example]:
+    """n distinct examples from one seed (duplicates of the same text are skipped)."""
+    rng = random.Random(seed)
+    out: list[Example] = []
+    seen: set[str] = set()
+    tries = 0
+    while len(out) < n and tries < n * 5:
+        tries += 1
+        c = sample(rng)
+        segs = noise.realise(rng, c.segs, c.intent)
+        ex = to_example(segs, c.intent, c.directive, rng, typo_rate)
+        if not ex.words or ex.text in seen:
+            continue
+        if c.intent == "route":  # the plan of what was finally said (noise may drop words)
+            frag = routes.plan_fragment(" ".join(ex.words))
+            if not frag:
+                continue
+            ex.directive = {"intent": "route", "plan": routes.complete(frag)}
+        seen.add(ex.text)
+        out.append(ex)
+    return out

@@ -1,0 +1,231 @@
+"""Intent class + word slots -> DESIGN §3 directive (with issue L's room, question and superlative fields).
+
+Everything here is exact bookkeeping: which span is the target, what a relation
+phrase means, what a number is. The learned part decided which words are which.
+"""
+from __future__ import annotations
+
+import re
+from typing import Callable
+
+from agent.llm import routes
+from agent.llm.nlu import vocab as V
+from agent.llm.nlu.amounts import amount_value, direction_of
+from agent.llm.nlu.tags import spans
+from agent.llm.normalize import singular
+
+# Words that can never be an object's name: verbs of the command and function words (issue L's checker).
+NOT_A_NAME = set("""
+go goes going went drive move moving head walk navigate come get proceed travel roll approach visit return run
+take bring lead guide make reach stop park wait stand position continue follow find search look locate seek hunt
+explore turn rotate spin put place give pick carry hold grab fetch open close clean stay sit please
+to on in at by of off from into onto the a an my your our this that these those it them there here what where
+which who how is are was were be and or then but with for up down over under near next beside left right
+forward backward back around some any one ones thing things something stuff you me i we us him her
+""".split())
+
+_REL_PHRASE = {ph: t for t, phs in V.RELATIONS.items() for ph in phs}
+_ROOM_NUM = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9,
+             "ten": 10, "eleven": 11, "twelve": 12, "zero": 0}
+
+
+def relation_type(phrase: str) -> str:
+    """The DESIGN relation type a phrase names ('to the left of' -> left_of); 'near' when unsure."""
+    p = re.sub(r"\s+", " ", phrase.strip().lower())
+    if p in _REL_PHRASE:
+        return _REL_PHRASE[p]
+    for key, t in (("between", "between"), ("left", "left_of"), ("right", "right_of"), ("front", "in_front_of"),
+                   ("facing", "in_front_of"), ("opposite", "in_front_of"), ("behind", "behind"), ("back", "behind"),
+                   ("beyond", "behind"), ("under", "under"), ("below", "under"), ("beneath", "under"),
+                   ("next", "next_to"), ("beside", "next_to"), ("side", "next_to"), ("adjacent", "next_to"),
+                   ("top", "on"), ("on", "on"), ("upon", "on"), ("inside", "in"), ("within", "in"), ("in", "in")):
+        if re.search(rf"\b{key}\b", p):
+            return t
+    return "near"
+
+
+_KNOWN = {w for n in V.OBJECT_NAMES + V.STRUCTURE for w in n.split()}
+
+
+def singular_noun(w: str) -> str:
+    """'chairs' -> 'chair', 'tvs' -> 'tv', 'shelves' -> 'shelf'; pluralia ('scissors') stay."""
+    if w in V.PLURALIA or w in _KNOWN:
+        return w
+    for cut, add in (("ies", "y"), ("ves", "f"), ("ves", "fe"), ("s", ""), ("es", "")):
+        if w.endswith(cut) and w[: -len(cut)] + add in _KNOWN:
+            return w[: -len(cut)] + add
+    return singular(w)
+
+
+def name_of(text: str) -> str | None:
+    """A category from a tagged name: singular, lower-case; None for a verb or function word."""
+    ws = [w for w in text.lower().split() if w not in ("the", "a", "an")]
+    if not ws:
+        return None
+    ws[-1] = singular_noun(ws[-1])
+    if len(ws) == 1 and ws[0] in NOT_A_NAME:
+        return None
+    return " ".join(ws)
+
+
+def room_of(text: str) -> str:
+    """'Storage Room Two' -> 'storage room 2', 'office C' -> 'office c', 'room number 12' -> 'room 12'."""
+    ws = [w for w in text.lower().split() if w not in ("the", "number", "no", "#")]
+    ws = [str(_ROOM_NUM[w]) if w in _ROOM_NUM else w for w in ws]
+    return " ".join(ws)
+
+
+def _np(parts: list[tuple[str, str]], name_slot: str, attr_slot: str) -> dict | None:
+    names = [t for s, t in parts if s == name_slot]
+    if not names:
+        return None
+    cat = name_of(names[-1])
+    if cat is None:
+        return None
+    d: dict = {"category": cat}
+    attrs = [t for s, t in parts if s == attr_slot]
+    if attrs:
+        d["attributes"] = attrs
+    return d
+
+
+def target_of(sp: list[tuple[str, str, int]]) -> dict:
+    """The target of one clause's spans (category may be None: a spot by something, or a question)."""
+    parts = [(s, t) for s, t, _ in sp]
+    tgt = _np(parts, "TGT", "ATTR")
+    # attributes said after the name ("the chair that is red") still belong to the target
+    d: dict = tgt or {"category": None}
+    if tgt is None and any(s == "ATTR" for s, _ in parts):
+        d["attributes"] = [t for s, t in parts if s == "ATTR"]
+    anc = _np(parts, "ANC", "AATTR")
+    anc2 = _np(parts, "ANC2", "A2ATTR")
+    rel = next((t for s, t in parts if s == "REL"), None)
+    sup = next((t for s, t in parts if s == "SUP"), None)
+    if rel is not None and anc is not None:
+        rt = relation_type(rel)
+        if rt == "between" and anc2 is not None:
+            d["relation"] = {"type": "between", "anchors": [anc, anc2]}
+        else:
+            d["relation"] = {"type": rt, "anchor": anc}
+    if sup is not None:
+        kind = V.SUPERLATIVES.get(sup.lower(), "closest")
+        anchor = anc if (rel is None and anc is not None and kind in ("closest", "farthest")) else None
+        d["superlative"] = {"kind": kind, "anchor": anchor}
+    ordw = next((t for s, t in parts if s == "ORD"), None)
+    if ordw is not None:
+        n = V.ORDINALS.get(ordw.lower())
+        if n is None:
+            m = re.match(r"(\d+)", ordw)
+            n = int(m.group(1)) if m else None
+        if n is not None:
+            d["ordinal"] = n
+            side = next((t for s, t in parts if s == "ORDF"), None)
+            if side and direction_of(side):
+                d["ordinal_from"] = direction_of(side)
+    room = next((t for s, t in parts if s == "ROOM"), None)
+    if room:
+        d["room"] = room_of(room)
+        if d.get("category") is None and "relation" not in d:
+            d["category"] = "room"
+    return d
+
+
+_FIXED_TURNS = [(r"\b(360|full circle|all the way around|full turn|complete turn|whole turn)\b", 360.0),
+                (r"\b(180|around|u ?-? ?turn|about face|other way|turn back|halfway around)\b", 180.0),
+                (r"\b(90|quarter turn)\b", 90.0)]
+
+
+def motion_of(kind: str, ws: list[str], sp: list[tuple[str, str, int]]) -> dict:
+    parts = [(s, t) for s, t, _ in sp]
+    amt = next((t for s, t in parts if s == "AMT"), None)
+    unit = next((t for s, t in parts if s == "UNIT"), "")
+    m = {"kind": kind, "direction": None, "amount": None, "unit": "deg" if kind == "rotate" else "m"}
+    if kind == "rotate":
+        d = next((direction_of(t) for s, t in parts if s == "DIR"), None)
+        m["direction"] = d
+    if amt is not None:
+        m["amount"], _ = amount_value(amt, unit, kind)
+    elif kind == "rotate":
+        text = " ".join(ws)
+        for pat, deg in _FIXED_TURNS:
+            if re.search(pat, text):
+                m["amount"] = deg
+                break
+    return m
+
+
+def split_steps(ws: list[str], tags: list[str]) -> list[tuple[list[str], list[str]]]:
+    """Cut an utterance at its step boundaries (SEP spans); empty pieces dropped."""
+    out: list[tuple[list[str], list[str]]] = [([], [])]
+    for w, t in zip(ws, tags):
+        if t.endswith("-SEP"):
+            if t.startswith("B-") and out[-1][0]:
+                out.append(([], []))
+            continue
+        out[-1][0].append(w)
+        out[-1][1].append(t)
+    return [(a, b) for a, b in out if any(x.isalnum() for x in a)]
+
+
+Parser = Callable[[list[str]], tuple[str, list[str]]]
+
+
+def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: Parser | None = None,
+           depth: int = 0) -> dict:
+    """A directive for one utterance; `parse(words) -> (intent, tags)` re-reads each step of a sequence."""
+    sp = spans(ws, tags)
+    if intent == "sequence" and parse is not None and depth == 0:
+        steps = []
+        for sw, _ in split_steps(ws, tags):
+            si, st = parse(sw)
+            if si == "sequence":  # a step cannot be a sequence: read it as its tags say
+                si = "navigate" if any(t.endswith("-TGT") for t in st) else "unknown"
+            d = decode(sw, si, st, " ".join(sw), parse, depth + 1)
+            if d.get("intent") not in ("unknown", "chat"):
+                steps.append(d)
+        if len(steps) >= 2:
+            return {"intent": "sequence", "steps": steps, "utterance": utterance}
+        if steps:
+            return {**steps[0], "utterance": utterance}
+        return {"intent": "unknown", "reason": "I could not make out the steps.", "utterance": utterance}
+    d: dict
+    if intent in ("navigate", "find"):
+        t = target_of(sp)
+        if t.get("category") is None and "relation" not in t:
+            d = {"intent": "unknown", "reason": "I did not catch where to go."}
+        else:
+            d = {"intent": intent, "target": t}
+    elif intent in ("rotate", "forward", "backward"):
+        d = {"intent": "move", "motion": motion_of(intent, ws, sp)}
+    elif intent == "route":
+        frag = routes.plan_fragment(" ".join(ws))
+        d = {"intent": "route", "plan": routes.complete(frag)}
+    elif intent in ("stop", "describe", "state"):
+        d = {"intent": intent}
+    elif intent == "capabilities":
+        d = {"intent": "chat", "topic": "capabilities", "text": utterance}
+    elif intent == "chat":
+        d = {"intent": "chat", "text": utterance}
+    elif intent in ("where", "count", "property", "placement", "exists"):
+        t = target_of(sp)
+        d = {"intent": "locate", "question": intent, "target": t}
+        if intent == "property":
+            prop = next((tx for s, tx, _ in sp if s == "PROP"), "")
+            d["property"] = next((v for k, v in sorted(V.PROPERTIES.items(), key=lambda kv: -len(kv[0]))
+                                  if k in prop.lower()), "colour")
+        if intent != "placement" and t.get("category") is None:
+            d = {"intent": "unknown", "reason": "I did not catch what you are asking about."}
+    elif intent == "unsupported":
+        act = next((tx for s, tx, _ in sp if s == "ACT"), "")
+        kind = V.UNSUPPORTED.get(act.lower(), None)
+        if kind is None:
+            text = " ".join(ws)
+            kind = next((v for k, v in V.UNSUPPORTED.items() if re.search(rf"\b{k}\b", text)), "other")
+        d = {"intent": "unknown", "unsupported": kind}
+    elif intent == "non_request":
+        d = {"intent": "unknown", "non_request": True}
+    else:
+        d = {"intent": "unknown"}
+    d["utterance"] = utterance
+    return d
+

@@ -1,0 +1,155 @@
+"""`nacbot train language`: generate the corpus, fine-tune the top of MiniLM with both heads, save.
+
+Deterministic for a seed (corpus, init, batch order; CPU kernels with fixed threads).
+"""
+from __future__ import annotations
+
+import json
+import random
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import torch
+from torch import nn
+
+from agent.llm.nlu.corpus import Example, build
+from agent.llm.nlu.decode import decode
+from agent.llm.nlu.parser import WEIGHTS, encode_words, repair
+from agent.llm.nlu.tags import INTENT_ID, INTENTS, TAG_ID, TAGS
+
+
+@dataclass
+class TrainConfig:
+    seed: int = 0
+    n_train: int = 24000  # generated utterances
+    n_val: int = 1500  # generated utterances held out from training (same grammar: the training-style set)
+    epochs: int = 2
+    batch: int = 32  # utterances per step
+    lr: float = 1e-4  # encoder layers
+    head_lr: float = 2e-3  # heads
+    train_layers: int = 2  # top MiniLM layers fine-tuned (the rest stays the packaged encoder)
+    threads: int = 2  # torch CPU threads (this machine has 2 cores)
+    out: str = str(WEIGHTS)
+    max_minutes: float = 20.0  # wall-clock budget; training stops early (recorded) when reached
+
+    def __post_init__(self) -> None:
+        for k in ("n_train", "n_val", "epochs", "batch", "train_layers", "threads"):
+            if int(getattr(self, k)) <= 0:
+                raise ValueError(f"TrainConfig.{k} must be > 0, got {getattr(self, k)!r}")
+        if not 1 <= self.train_layers <= 6:
+            raise ValueError(f"TrainConfig.train_layers must be in 1..6, got {self.train_layers}")
+        if not (self.lr > 0 and self.head_lr > 0 and self.max_minutes > 0):
+            raise ValueError("TrainConfig: lr, head_lr and max_minutes must be > 0")
+
+
+def _labels(batch: list[Example], firsts: list[list[int]], width: int) -> torch.Tensor:
+    y = torch.full((len(batch), width), -100, dtype=torch.long)
+    for b, (ex, pos) in enumerate(zip(batch, firsts)):
+        for w, i in enumerate(pos):
+            if i >= 0:
+                y[b, i] = TAG_ID[ex.tags[w]]
+    return y
+
+
+def evaluate(model, tok, data: list[Example], batch: int = 64) -> dict:
+    """Class accuracy, word-tag accuracy and directive exact match (sequence steps re-read by the model)."""
+    model.eval()
+    ok_i = ok_t = n_t = ok_d = 0
+
+    def read(ws: list[str]) -> tuple[str, list[str]]:
+        enc, firsts = encode_words(tok, [ws])
+        with torch.no_grad():
+            il, tl = model(enc["input_ids"], enc["attention_mask"])
+        best = tl[0].argmax(-1).tolist()
+        return INTENTS[int(il[0].argmax())], repair([TAGS[best[i]] if i >= 0 else "O" for i in firsts[0]])
+
+    for s in range(0, len(data), batch):
+        chunk = data[s:s + batch]
+        enc, firsts = encode_words(tok, [e.words for e in chunk])
+        with torch.no_grad():
+            il, tl = model(enc["input_ids"], enc["attention_mask"])
+        for b, e in enumerate(chunk):
+            it = INTENTS[int(il[b].argmax())]
+            best = tl[b].argmax(-1).tolist()
+            tags = repair([TAGS[best[i]] if i >= 0 else "O" for i in firsts[b]])
+            ok_i += it == e.intent
+            ok_t += sum(a == b_ for a, b_ in zip(tags, e.tags))
+            n_t += len(e.tags)
+            got = decode(e.words, it, tags, e.text, parse=read)
+            ok_d += _same(got, e.directive)
+    model.train()
+    n = max(1, len(data))
+    return {"intent_accuracy": round(ok_i / n, 4), "tag_accuracy": round(ok_t / max(1, n_t), 4),
+            "directive_exact": round(ok_d / n, 4), "n": len(data)}
+
+
+def _strip(d):
+    if isinstance(d, dict):
+        return {k: _strip(v) for k, v in d.items() if k not in ("utterance", "text", "refused", "reason")}
+    if isinstance(d, list):
+        return [_strip(x) for x in d]
+    return d
+
+
+def _same(a: dict, b: dict) -> bool:
+    return _strip(a) == _strip(b)
+
+
+def train(cfg: TrainConfig, log=print) -> dict:
+    from transformers import AutoTokenizer
+
+    from agent.llm.nlu.model import JointParser, encoder_path, save
+    t0 = time.monotonic()
+    random.seed(cfg.seed)
+    torch.manual_seed(cfg.seed)
+    torch.set_num_threads(cfg.threads)
+    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed)
+    rng = random.Random(cfg.seed)
+    rng.shuffle(data)
+    val, train_set = data[:cfg.n_val], data[cfg.n_val:]
+    tok = AutoTokenizer.from_pretrained(encoder_path())
+    model = JointParser(train_layers=cfg.train_layers)
+    enc_params = [p for n, p in model.named_parameters() if p.requires_grad and n.startswith("encoder.")]
+    head_params = [p for n, p in model.named_parameters() if p.requires_grad and not n.startswith("encoder.")]
+    opt = torch.optim.AdamW([{"params": enc_params, "lr": cfg.lr}, {"params": head_params, "lr": cfg.head_lr}],
+                            weight_decay=0.01)
+    steps_total = cfg.epochs * (len(train_set) // cfg.batch)
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: min(1.0, (s + 1) / 200) * max(0.05, 1 - s / max(1, steps_total)))
+    ce = nn.CrossEntropyLoss()
+    ce_tag = nn.CrossEntropyLoss(ignore_index=-100)
+    model.train()
+    step, stopped_early = 0, False
+    for epoch in range(cfg.epochs):
+        order = list(range(len(train_set)))
+        rng.shuffle(order)
+        for s in range(0, len(order) - cfg.batch + 1, cfg.batch):
+            batch = [train_set[i] for i in order[s:s + cfg.batch]]
+            enc, firsts = encode_words(tok, [e.words for e in batch])
+            y_int = torch.tensor([INTENT_ID[e.intent] for e in batch])
+            y_tag = _labels(batch, firsts, enc["input_ids"].shape[1])
+            il, tl = model(enc["input_ids"], enc["attention_mask"])
+            loss = ce(il, y_int) + ce_tag(tl.reshape(-1, len(TAGS)), y_tag.reshape(-1))
+            opt.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+            opt.step()
+            sched.step()
+            step += 1
+            if step % 100 == 0:
+                log(f"epoch {epoch + 1} step {step}/{steps_total} loss {loss.item():.4f} "
+                    f"{(time.monotonic() - t0) / 60:.1f} min")
+            if (time.monotonic() - t0) / 60 > cfg.max_minutes:
+                stopped_early = True
+                break
+        if stopped_early:
+            break
+    train_s = time.monotonic() - t0
+    scores = evaluate(model, tok, val)
+    meta = {"name": "nacbot-nlu", "config": asdict(cfg), "steps": step, "stopped_early": stopped_early,
+            "train_minutes": round(train_s / 60, 2), "validation": scores,
+            "note": "validation = held-out utterances of the training grammar (training-style set), not the "
+                    "dev held-out set"}
+    save(model, cfg.out, meta)
+    log(json.dumps(meta["validation"]))
+    return meta

@@ -397,7 +397,7 @@ def test_world_two_askers_preemption_and_a_dead_ten(make_system):
     assert not [x for x in a.replies if "where" in x["text"].lower() and x["kind"] == "answer"]
 
     # preemption: alice's new task is stopped by bob's request; its result goes to alice
-    aid2 = alice.send("turn left 360 degrees")
+    aid2 = alice.send("turn left 720 degrees")
     assert system.bus_wait(lambda: any(d["intent"] == "move" for _, d in directives), timeout=60)
     b2 = bob.ask("turn right 30 degrees", timeout=120)
     assert b2.status == "succeeded", b2.to_json()
@@ -406,7 +406,7 @@ def test_world_two_askers_preemption_and_a_dead_ten(make_system):
 
     # the TEN dies while a task runs: the LLMNode stops, tells the task's asker, refuses motion
     ten = next(n for n in system.nodes if isinstance(n, TaskExecutionNode))
-    alice.send("turn left 360 degrees")
+    alice.send("turn left 720 degrees")
     assert system.bus_wait(lambda: sum(d["intent"] == "move" for _, d in directives) >= 3, timeout=60)
     system.bus.call_soon(ten.destroy)  # on the bus thread: no more status, no more /cmd_vel
     a3 = alice.wait(timeout=120)

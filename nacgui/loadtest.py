@@ -68,34 +68,38 @@ async def _call(http: Any, base: str, api: str, data: list, accepted: Any = None
     return await _sse_result(http, f"{base}gradio_api/call/{api}/{r.json()['event_id']}")
 
 
-async def _estop_direct(http: Any, base: str, on: bool = True) -> float:
+async def _estop_direct(http: Any, base: str, on: bool = True, sent: list | None = None, tag: str = "") -> float:
     """The page's e-stop button: a direct (unqueued) POST; returns its latency in ms."""
     t0 = time.perf_counter()
+    if sent is not None and on:
+        sent.append((tag, t0))
     r = await http.post(f"{base}gradio_api/run/{'estop' if on else 'release_estop'}", json={"data": []})
     r.raise_for_status()
     return _ms(t0)
 
 
-async def _estop_queued(http: Any, base: str) -> float:
+async def _estop_queued(http: Any, base: str, sent: list | None = None, tag: str = "") -> float:
     t0 = time.perf_counter()
+    if sent is not None:
+        sent.append((tag, t0))
     await _call(http, base, "estop", [])
     return _ms(t0)
 
 
 async def _estop_run(base: str, n_chats: int, rounds: int, auth: tuple[str, str] | None,
-                     chat_timeout_s: float) -> dict:
+                     chat_timeout_s: float, sent: list | None) -> dict:
     import httpx
     limits = httpx.Limits(max_connections=n_chats * 2 + 20, max_keepalive_connections=n_chats * 2 + 20)
     async with httpx.AsyncClient(timeout=httpx.Timeout(chat_timeout_s), limits=limits) as http:
         if auth:
             r = await http.post(f"{base}login", data={"username": auth[0], "password": auth[1]})
             r.raise_for_status()
-        first_ms = await _estop_direct(http, base)     # the first call pays for warm-up: reported apart
+        first_ms = await _estop_direct(http, base, sent=sent, tag="first")   # warm-up, if any: reported apart
         await _estop_direct(http, base, on=False)
         idle_direct, idle_queued = [], []
         for _ in range(rounds):
-            idle_direct.append(await _estop_direct(http, base))
-            idle_queued.append(await _estop_queued(http, base))
+            idle_direct.append(await _estop_direct(http, base, sent=sent, tag="idle_direct"))
+            idle_queued.append(await _estop_queued(http, base, sent=sent, tag="idle_queued"))
             await _estop_direct(http, base, on=False)
         done: list[float] = []
         taken = asyncio.Event()
@@ -117,23 +121,54 @@ async def _estop_run(base: str, n_chats: int, rounds: int, auth: tuple[str, str]
         load_direct, load_queued, in_flight = [], [], []
         for _ in range(rounds):
             in_flight.append(n_chats - len(done))
-            load_direct.append(await _estop_direct(http, base))
-            load_queued.append(await _estop_queued(http, base))
+            load_direct.append(await _estop_direct(http, base, sent=sent, tag="load_direct"))
+            load_queued.append(await _estop_queued(http, base, sent=sent, tag="load_queued"))
             await _estop_direct(http, base, on=False)
         answers = await asyncio.gather(*tasks, return_exceptions=True)
         chat_ms = [round((t - t_start) * 1000.0, 1) for t in done]
     failed = [a for a in answers if isinstance(a, BaseException)]
     return {"chats": n_chats, "rounds": rounds, "first_call_ms": first_ms, "idle_direct": _summary(idle_direct),
             "idle_queued": _summary(idle_queued), "load_direct": _summary(load_direct),
-            "load_queued": _summary(load_queued), "chats_in_flight_at_estop": in_flight,
+            "load_queued": _summary(load_queued), "load_direct_ms": load_direct, "load_queued_ms": load_queued,
+            "chats_in_flight_at_estop": in_flight,
             "chat_done": _summary(chat_ms), "chat_failures": len(failed),
             "chat_failure_examples": [repr(f)[:200] for f in failed[:3]]}
 
 
 def estop_under_load(url: str, n_chats: int = 60, rounds: int = 5, auth: tuple[str, str] | None = None,
-                     chat_timeout_s: float = 300.0) -> dict:
-    """E-stop latency (ms) idle and with `n_chats` chat calls sent just before (released after each)."""
-    return asyncio.run(_estop_run(url if url.endswith("/") else url + "/", n_chats, rounds, auth, chat_timeout_s))
+                     chat_timeout_s: float = 300.0, sent: list | None = None) -> dict:
+    """E-stop latency (ms) idle and with `n_chats` chat calls in flight (released after each round).
+
+    `sent` (optional) collects (tag, perf_counter) for every e-stop press, in order, to match against
+    the moments /estop reaches the bus (see `run_all`).
+    """
+    return asyncio.run(_estop_run(url if url.endswith("/") else url + "/", n_chats, rounds, auth,
+                                  chat_timeout_s, sent))
+
+
+class EstopProbe:
+    """Records the wall moment (perf_counter) each /estop true is delivered on the bus."""
+
+    def __init__(self, bus: Any):
+        from agent.msgs import Bool
+        from agent.node import Node
+        self.node = Node("loadtest_estop_probe", bus)
+        self.times: list[float] = []
+        self.node.create_subscription(Bool, "/estop", self._on)
+
+    def _on(self, msg: Any) -> None:
+        if msg.data:
+            self.times.append(time.perf_counter())
+
+    def delivery(self, sent: list) -> dict:
+        """Press -> bus delivery (ms) per tag, matching presses and deliveries in order."""
+        out: dict[str, list[float]] = {}
+        for (tag, t0), t1 in zip(sent, self.times):
+            out.setdefault(tag, []).append(round((t1 - t0) * 1000.0, 1))
+        return {tag: _summary(v) | {"ms": v} for tag, v in out.items()}
+
+    def destroy(self) -> None:
+        self.node.destroy()
 
 
 def _client(url: str, auth: tuple[str, str] | None) -> Any:
@@ -230,10 +265,13 @@ def run_all(n_chats: int = 60, clients: int = 20, per_client: int = 5, rounds: i
     system, server = start_real_page(scene)
     try:
         t0 = time.perf_counter()
-        out = {"url": server.url,
-               "estop": estop_under_load(server.url, n_chats, estop_rounds),
+        probe, sent = EstopProbe(system.bus), []
+        out = {"url": server.url, "estop": estop_under_load(server.url, n_chats, estop_rounds, sent=sent)}
+        out["estop_bus_delivery"] = probe.delivery(sent)
+        probe.destroy()
+        out.update({
                "misrouting": misrouting(server.url, clients, per_client),
-               "two_clients": two_clients(server.url, rounds)}
+               "two_clients": two_clients(server.url, rounds)})
         out["wall_s"] = round(time.perf_counter() - t0, 1)
         return out
     finally:

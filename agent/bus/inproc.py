@@ -28,6 +28,11 @@ class _TimerEntry(Timer):
         self.next = first
 
 
+def is_urgent(topic: str) -> bool:
+    """/estop (in any namespace) jumps the callback queue: a halt never waits behind queued chat work."""
+    return topic == "/estop" or topic.endswith("/estop")
+
+
 class InProcBus(Bus):
     """The default backend: no dependencies, deterministic ordering."""
 
@@ -36,6 +41,7 @@ class InProcBus(Bus):
         self._now = start_time
         self._lock = threading.Condition()
         self._queue: deque[Callable[[], None]] = deque()
+        self._urgent: deque[Callable[[], None]] = deque()  # /estop deliveries: run before anything queued
         self._subs: dict[str, list[Subscription]] = defaultdict(list)
         self._latched: dict[str, Any] = {}
         self._timers: list[tuple[float, int, _TimerEntry]] = []
@@ -63,7 +69,7 @@ class InProcBus(Bus):
                 fn = lambda s=s: (not s.closed) and s.callback(msg)  # noqa: E731
                 if self.profile is not None:
                     fn.__qualname__ = f"{topic} -> {getattr(s.callback, '__qualname__', 'callback')}"
-                self._queue.append(fn)
+                (self._urgent if is_urgent(topic) else self._queue).append(fn)
             self._lock.notify_all()
 
     def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
@@ -144,9 +150,9 @@ class InProcBus(Bus):
         ran = False
         while True:
             with self._lock:
-                if not self._queue:
+                if not self._queue and not self._urgent:
                     return ran
-                fn = self._queue.popleft()
+                fn = (self._urgent or self._queue).popleft()
             self._run(fn, getattr(fn, "__qualname__", "message"))
             ran = True
 
@@ -167,7 +173,7 @@ class InProcBus(Bus):
                 delay = target - time.monotonic()
                 if delay > 0:
                     self._lock.wait(min(delay, max_wait))
-                    if self._queue or time.monotonic() < target:
+                    if self._queue or self._urgent or time.monotonic() < target:
                         return True
                 elif delay < -0.5:  # fell far behind: re-anchor instead of bursting
                     self._wall_anchor = (time.monotonic(), t_next)

@@ -52,8 +52,12 @@ class Node:
         return Publisher(self.bus, self.resolve(topic), msg_type, qos)
 
     def create_subscription(self, msg_type: type, topic: str, callback: Callable[[Any], None],
-                            qos: QoS = DEFAULT_QOS) -> Subscription:
-        sub = self.bus.subscribe(self.resolve(topic), msg_type, callback, qos)
+                            qos: QoS = DEFAULT_QOS, concurrent: bool = False) -> Subscription:
+        """``concurrent=True`` only for a tiny thread-safe handler that must never queue (the base e-stop)."""
+        if concurrent:
+            sub = self.bus.subscribe(self.resolve(topic), msg_type, callback, qos, concurrent=True)
+        else:
+            sub = self.bus.subscribe(self.resolve(topic), msg_type, callback, qos)
         self._subs.append(sub)
         return sub
 

@@ -85,7 +85,9 @@ class SimNode(Node):
         self.pub_pose = self.create_publisher(String, "/sim/pose")
         self.pub_base = self.create_publisher(String, "/sim/base_status", LATCHED_QOS)
         self.create_subscription(Twist, "/cmd_vel", self._on_cmd_vel)
-        self.create_subscription(Bool, "/estop", self._on_estop)
+        # the latch runs on the publisher's thread (in-process bus): an e-stop never waits behind a busy
+        # executor; _on_physics re-asserts zero in case a /cmd_vel handler raced it
+        self.create_subscription(Bool, "/estop", self._on_estop, concurrent=True)
         self.create_timer(c.physics_dt, self._on_physics)
         self.create_timer(1.0 / c.odom_hz, self._on_odom)
         self.create_timer(1.0 / c.lidar_hz, self._on_scan)
@@ -155,6 +157,8 @@ class SimNode(Node):
     # ---------------------------------------------------------------- timers
     def _on_physics(self) -> None:
         c = self.cfg
+        if self.estop and self.world.cmd != (0.0, 0.0):
+            self.world.set_cmd_vel(0.0, 0.0)
         if not self.watchdog_stopped and self.now() - self._last_cmd_t > c.cmd_timeout:
             self.watchdog_stopped = True  # the watchdog: no /cmd_vel for cmd_timeout -> zero until the next one
             if self.world.cmd != (0.0, 0.0):

@@ -159,6 +159,24 @@ def test_estop_latch_ignores_every_publisher_and_releases_only_on_false(base):
     rogue.destroy()
 
 
+def test_estop_latches_while_the_executor_is_busy(base):
+    """The latch does not queue behind a running callback: a callback that blocks the bus thread until the
+    base reports the e-stop would find it still unlatched if /estop waited for the executor."""
+    import threading
+    seen = threading.Event()
+    blocker = Node("blocker", base.bus)
+    blocker.create_subscription(String, "/busy", lambda m: seen.wait(10.0))
+    t = threading.Thread(target=lambda: base.spin(lambda: seen.is_set(), 5.0))
+    base.bus.publish("/busy", String("x"))
+    t.start()  # the bus thread is now inside the blocking callback
+    base.pub_estop.publish(Bool(True))  # from this thread, while the executor is busy
+    latched = base.sim.estop and base.world.cmd == (0.0, 0.0)
+    seen.set()
+    t.join(10.0)
+    assert latched and not t.is_alive()
+    blocker.destroy()
+
+
 # ---------------------------------------------------------------------------------------------------- TEN
 @pytest.mark.parametrize("topic", ["/scan", "/odom", "/tf"])
 def test_ten_stops_on_a_lost_sensor_reports_it_and_recovers(rig, topic):

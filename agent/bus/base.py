@@ -28,6 +28,7 @@ class Subscription:
         self.callback = callback
         self._closer = closer
         self.closed = False
+        self.concurrent = False  # delivered on the publisher's thread (see Bus.subscribe)
 
     def close(self) -> None:
         if not self.closed:
@@ -70,7 +71,9 @@ class Bus(ABC):
 
     @abstractmethod
     def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
-                  qos: QoS = DEFAULT_QOS) -> Subscription: ...
+                  qos: QoS = DEFAULT_QOS, concurrent: bool = False) -> Subscription:
+        """``concurrent``: the callback may run at once on the publisher's thread, beside the executor
+        (ROS 2's separate callback group); only for tiny thread-safe handlers such as the base's e-stop."""
 
     @abstractmethod
     def create_timer(self, period: float, callback: Callable[[], None]) -> Timer: ...

@@ -65,16 +65,23 @@ class InProcBus(Bus):
             if qos.transient_local:
                 self._latched[topic] = msg
             subs = list(self._subs.get(topic, ()))
+            now = [s for s in subs if s.concurrent]
             for s in subs:
+                if s.concurrent:
+                    continue
                 fn = lambda s=s: (not s.closed) and s.callback(msg)  # noqa: E731
                 if self.profile is not None:
                     fn.__qualname__ = f"{topic} -> {getattr(s.callback, '__qualname__', 'callback')}"
                 (self._urgent if is_urgent(topic) else self._queue).append(fn)
             self._lock.notify_all()
+        for s in now:  # outside the lock, on this thread: never behind a running or queued callback
+            if not s.closed:
+                self._run(lambda s=s: s.callback(msg), f"{topic} (concurrent)")
 
     def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
-                  qos: QoS = DEFAULT_QOS) -> Subscription:
+                  qos: QoS = DEFAULT_QOS, concurrent: bool = False) -> Subscription:
         sub = Subscription(topic, callback, self._unsubscribe)
+        sub.concurrent = concurrent
         with self._lock:
             self._subs[topic].append(sub)
             if topic in self._latched:

@@ -243,7 +243,8 @@ class Ros2Bus(JsonServices, Bus):
         return QoS(depth=depth, reliable=reliable, transient_local=latched)
 
     def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
-                  qos: QoS = DEFAULT_QOS) -> Subscription:
+                  qos: QoS = DEFAULT_QOS, concurrent: bool = False) -> Subscription:
+        # concurrent: DDS delivers /estop to its own reader; the executor runs it in turn (issue K note)
         full = self.full_name(topic)
         base = self._base_name(full)
         limits = self.cfg.limits

@@ -198,6 +198,60 @@ def directive_50m(h: Harness) -> dict:
     return row
 
 
+@fault_case
+def bad_camera_info(h: Harness) -> dict:
+    """Mid-drive, a hostile node floods camera_info (fx = 1e-300, NaN, another resolution, principal
+    point off the image): each is rejected and counted, memory keeps only finite positions inside the
+    building, and the task goes on."""
+    from agent.msgs import CameraInfo, String
+    if not h.drive_far():
+        return {"ok": False, "note": "the robot never drove"}
+    vlm_status: list[dict] = []
+    objects: list[list] = []
+    h.probe.create_subscription(String, "/vlm/status", lambda m: vlm_status.append(_json(m.data)))
+    h.probe.create_subscription(String, "/vlm/objects", lambda m: objects.append(json.loads(m.data)))
+    pub = h.probe.create_publisher(CameraInfo, "/camera/color/camera_info")
+    good = h.system.sim._info
+    k = list(good.k)
+    bad = []
+    for fx, w, cx in ((1e-300, good.width, k[2]), (float("nan"), good.width, k[2]), (k[0], 640, k[2]),
+                      (k[0], good.width, 5000.0)):
+        kk = list(k)
+        kk[0], kk[2] = fx, cx
+        bad.append(CameraInfo(height=good.height if w == good.width else 480, width=w, k=kk, p=list(good.p)))
+    t0 = h.now
+    for i in range(30):  # 10 Hz for 3 s, interleaved with the camera's own good camera_info
+        pub.publish(bad[i % len(bad)])
+        h.run_for(0.1)
+    row = h.after(t0)
+    rejected = (vlm_status[-1].get("rejected") if vlm_status else None) or {}
+    last = objects[-1] if objects else []
+    sane = all(all(math.isfinite(v) for v in o.get("position", [])) and abs(o["position"][0]) <= 200
+               and abs(o["position"][1]) <= 200 for o in last)
+    row["rejected"] = rejected
+    row["objects"] = len(last)
+    row["ok"] = sane and sum(rejected.values()) >= 4 and len(last) > 0
+    row["note"] = f"{sum(rejected.values())} camera_info rejected {sorted(rejected)}; {len(last)} objects, all sane: {sane}"
+    return row
+
+
+def _restart_case(h: Harness | None) -> dict:
+    """`nacbot run`'s robot (no page) SIGKILLed mid-task and started again on the same memory."""
+    import tempfile
+
+    from agent.bench.fault_restart import measure_fault_restart
+    with tempfile.TemporaryDirectory(prefix="nacbot-faults-") as d:
+        r = measure_fault_restart(memory_dir=d)
+    ok = (r["objects_kept"] == r["objects_before"] > 0 and r["task_interrupted"] and r["conversation_kept"]
+          and r["task_running_at_kill"])
+    return {**{k: v for k, v in r.items() if not isinstance(v, (list, dict))}, "ok": ok,
+            "note": "SIGKILL mid-task, restart on the same memory dir"}
+
+
+_restart_case.standalone = True  # type: ignore[attr-defined]
+sigkill_restart = fault_case(_restart_case)
+
+
 def _harness(wall_timeout: float) -> Harness:
     from agent.bench.runner import _waiter, _world_for
     from agent.config import SystemConfig
@@ -237,6 +291,14 @@ def run_faults_bench(cases: list[str] | None = None, wall_timeout: float = 600.0
         if cases and fn.__name__ not in cases:
             continue
         t_wall = time.monotonic()
+        if getattr(fn, "standalone", False):  # builds its own processes
+            try:
+                row = fn(None)
+            except Exception as e:
+                row = {"ok": False, "note": f"{type(e).__name__}: {e}"}
+            row["wall_s"] = round(time.monotonic() - t_wall, 1)
+            rows[fn.__name__] = row
+            continue
         h = _harness(wall_timeout)
         try:
             if not _ready(h):

@@ -147,23 +147,30 @@ def estop_under_load(url: str, n_chats: int = 60, rounds: int = 5, auth: tuple[s
 
 
 class EstopProbe:
-    """Records the wall moment (perf_counter) each /estop true is delivered on the bus."""
+    """Records the wall moment (perf_counter) each /estop true reaches (a) the base latch's path (a concurrent
+    subscription, as the SimNode's) and (b) an ordinary subscriber such as the TEN (the urgent queue)."""
 
     def __init__(self, bus: Any):
         from agent.msgs import Bool
         from agent.node import Node
         self.node = Node("loadtest_estop_probe", bus)
         self.times: list[float] = []
+        self.base_times: list[float] = []
         self.node.create_subscription(Bool, "/estop", self._on)
+        self.node.create_subscription(Bool, "/estop", self._on_base, concurrent=True)
 
     def _on(self, msg: Any) -> None:
         if msg.data:
             self.times.append(time.perf_counter())
 
-    def delivery(self, sent: list) -> dict:
-        """Press -> bus delivery (ms) per tag, matching presses and deliveries in order."""
+    def _on_base(self, msg: Any) -> None:
+        if msg.data:
+            self.base_times.append(time.perf_counter())
+
+    def delivery(self, sent: list, base: bool = False) -> dict:
+        """Press -> delivery (ms) per tag, matching presses and deliveries in order."""
         out: dict[str, list[float]] = {}
-        for (tag, t0), t1 in zip(sent, self.times):
+        for (tag, t0), t1 in zip(sent, self.base_times if base else self.times):
             out.setdefault(tag, []).append(round((t1 - t0) * 1000.0, 1))
         return {tag: _summary(v) | {"ms": v} for tag, v in out.items()}
 
@@ -268,6 +275,7 @@ def run_all(n_chats: int = 60, clients: int = 20, per_client: int = 5, rounds: i
         probe, sent = EstopProbe(system.bus), []
         out = {"url": server.url, "estop": estop_under_load(server.url, n_chats, estop_rounds, sent=sent)}
         out["estop_bus_delivery"] = probe.delivery(sent)
+        out["estop_base_latch"] = probe.delivery(sent, base=True)
         probe.destroy()
         out.update({
                "misrouting": misrouting(server.url, clients, per_client),

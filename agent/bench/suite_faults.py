@@ -8,9 +8,10 @@ at speed the fault is injected. Measured per case, in bus time: the stop latency
 rotation after the fault, what ``/ten/status`` said, and the LLMNode's last reply to the request. The table is printed; ``report.json`` (written by
 ``agent.benchrun``) holds the summary with a ``by_case`` dict.
 
-Cases so far: the TEN destroyed, ``/scan`` / ``/odom`` / ``/tf`` stopping (``SimNode.muted``), the e-stop
-on while another ``/cmd_vel`` publisher tries to drive for 3 s, and a 50 m directive published straight on
-``/llm/directive``. To add a case (bad camera_info, SIGKILL + restart, e-stop under page load, ...) write
+Cases: the TEN destroyed, ``/scan`` / ``/odom`` / ``/tf`` stopping (``SimNode.muted``), the e-stop
+on while another ``/cmd_vel`` publisher tries to drive for 3 s, a 50 m directive published straight on
+``/llm/directive``, a flood of bad camera_info mid-drive, SIGKILL + restart on the same memory, and the
+real page under load (e-stop with 60 chats in flight, 20 clients x 5 requests). To add a case write
 ``def case_x(h: Harness) -> dict`` returning the row (at least ``"ok"`` and ``"note"``) and decorate it with
 :func:`fault_case`; the harness gives a started system, a probe node and the measuring helpers.
 """
@@ -235,7 +236,7 @@ def bad_camera_info(h: Harness) -> dict:
     return row
 
 
-def _restart_case(h: Harness | None) -> dict:
+def sigkill_restart(h: Harness | None) -> dict:
     """`nacbot run`'s robot (no page) SIGKILLed mid-task and started again on the same memory."""
     import tempfile
 
@@ -248,8 +249,33 @@ def _restart_case(h: Harness | None) -> dict:
             "note": "SIGKILL mid-task, restart on the same memory dir"}
 
 
-_restart_case.standalone = True  # type: ignore[attr-defined]
-sigkill_restart = fault_case(_restart_case)
+sigkill_restart.standalone = True  # type: ignore[attr-defined]  # runs its own processes, no harness
+fault_case(sigkill_restart)
+
+
+def page_load(h: Harness | None) -> dict:
+    """The real page under load (nacgui.loadtest): e-stop while 60 chats are in flight, 20 clients x 5
+    requests and two clients x 20 rounds asking at once (replies that answered someone else)."""
+    from nacgui.loadtest import run_all
+    r = run_all()
+    e = r["estop"]
+    base = r.get("estop_base_latch", {}).get("load_direct", {})
+    row = {"estop_page_ms": e["load_direct"], "estop_page_queued_ms": e["load_queued"],
+           "estop_idle_ms": e["idle_direct"], "estop_base_latch_ms": base,
+           "estop_ten_delivery_ms": r["estop_bus_delivery"].get("load_direct", {}),
+           "chats_in_flight": min(e["chats_in_flight_at_estop"]),
+           "misrouted_20x5": r["misrouting"]["misrouted"], "unanswered_20x5": r["misrouting"]["unanswered"],
+           "misrouted_2x20": r["two_clients"]["misrouted"]}
+    row["ok"] = (row["misrouted_20x5"] == 0 and row["unanswered_20x5"] == 0 and row["misrouted_2x20"] == 0
+                 and e["load_direct"]["max_ms"] <= 200.0 and base.get("max_ms", 1e9) <= 200.0)
+    row["note"] = (f"e-stop page {e['load_direct']['median_ms']:g}/{e['load_direct']['max_ms']:g} ms "
+                   f"(median/max, {row['chats_in_flight']} chats in flight), base latch "
+                   f"{base.get('max_ms', '-')} ms max; misrouted {row['misrouted_20x5']}/100, {row['misrouted_2x20']}/40")
+    return row
+
+
+page_load.standalone = True  # type: ignore[attr-defined]  # starts its own page and system
+fault_case(page_load)
 
 
 def _harness(wall_timeout: float) -> Harness:
@@ -318,7 +344,8 @@ def run_faults_bench(cases: list[str] | None = None, wall_timeout: float = 600.0
     lat = [r["stop_latency_s"] for r in rows.values() if r.get("stop_latency_s") is not None]
     return {"cases": len(rows), "passed": sum(1 for r in rows.values() if r.get("ok")),
             "max_stop_latency_s": max(lat) if lat else None,
-            "max_distance_after_m": max((r.get("distance_after_m", 0.0) for r in rows.values()), default=None),
+            "max_distance_after_m": max((r["distance_after_m"] for r in rows.values()
+                                         if r.get("stop_latency_s") is not None), default=None),  # stop cases
             "by_case": rows}
 
 

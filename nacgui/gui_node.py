@@ -286,13 +286,7 @@ class GuiNode(Node):
             if turn is not None:
                 turn.replies.append(d)
                 if final:
-                    turn.final = d
-                    for fn in turn.waiters:
-                        fn()
-                    turn.waiters.clear()
-                    self._turns.pop(turn.id, None)
-                    if turn.task_id is not None and self._by_task.get(turn.task_id) is turn:
-                        del self._by_task[turn.task_id]
+                    self._close(turn, d)
             self.cond.notify_all()
 
     def _assign(self, reply: dict, tid: Any) -> Turn | None:
@@ -348,15 +342,19 @@ class GuiNode(Node):
 
     def _give_up(self, turn: Turn, why: str) -> None:
         """End a turn with the page's own error reply (caller holds the lock); its waiters wake."""
-        turn.final = {"text": f"Sorry, I gave up waiting for this answer: {why}.", "kind": "error",
-                      "in_reply_to": turn.id}
+        self._close(turn, {"text": f"Sorry, I gave up waiting for this answer: {why}.", "kind": "error",
+                           "in_reply_to": turn.id})
+        self.cond.notify_all()
+
+    def _close(self, turn: Turn, final: dict) -> None:
+        """Give a turn its final reply, wake its waiters and forget it (caller holds the lock)."""
+        turn.final = final
         for fn in turn.waiters:
             fn()
         turn.waiters.clear()
         self._turns.pop(turn.id, None)
         if turn.task_id is not None and self._by_task.get(turn.task_id) is turn:
             del self._by_task[turn.task_id]
-        self.cond.notify_all()
 
     def open_turns(self) -> int:
         """How many turns still wait for their final reply."""

@@ -22,10 +22,10 @@ def singular(word: str) -> str:
 
 
 def ago(dt: float | None) -> str:
-    """Elapsed bus time in words: 'just now', 'a minute ago', '5 minutes ago', 'an hour ago'."""
-    if dt is None or not math.isfinite(dt):
+    """Elapsed time in words: 'just now', 'a minute ago', '5 minutes ago', 'an hour ago' (a negative or
+    unknown span, e.g. across a restart's clock, is 'some time ago': never a false 'just now')."""
+    if dt is None or not math.isfinite(dt) or dt < 0:
         return "some time ago"
-    dt = max(0.0, dt)
     if dt < 20:
         return "just now"
     if dt < 90:

@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 from agent.llm.grounding import _dist, _radius, plural, robot_frame, room_key
+from rag.recall import ago
 
 CAPABILITIES = ("I can go to things I see (\"go to the red box\"), search for things (\"find a plant\"), "
                 "turn and move (\"turn left\", \"back up half a meter\"), follow hallway directions, "
@@ -13,16 +14,8 @@ _HEADINGS = ["east", "north-east", "north", "north-west", "west", "south-west", 
 
 
 def ago_words(dt: float) -> str:
-    """Elapsed seconds in words: 'just now', 'a minute ago', '5 minutes ago', '2 hours ago'."""
-    if not math.isfinite(dt) or dt < 0:
-        return "some time ago"
-    if dt < 20:
-        return "just now"
-    if dt < 90:
-        return "a minute ago"
-    if dt < 3300:
-        return f"{round(dt / 60)} minutes ago"
-    return "an hour ago" if dt < 5400 else f"{round(dt / 3600)} hours ago"
+    """Elapsed seconds in words (rag.recall.ago: one wording for memory and documents)."""
+    return ago(dt)
 
 
 def heading_word(yaw: float) -> str:

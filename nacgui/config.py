@@ -24,6 +24,7 @@ class PageConfig:
     cache_max_age_s: float = 600.0      # s: cached images older than this are deleted
     max_chats_in_flight: int = 200      # `chat` API calls awaiting the robot at once (more wait in their own queue)
     queue_slots: int = 264              # events the server runs at once; the rest above the chats stay free for e-stop
+    status_silent_s: float = 5.0        # s wall without /ten/status (it heartbeats every 1 s of bus time): shown as silent
     login_max_failures: int = 5         # wrong logins (per user name and per client address) before a lock-out
     login_lock_s: float = 30.0          # s: first lock-out; doubles with each further wrong login
     login_max_lock_s: float = 900.0     # s: longest lock-out
@@ -35,7 +36,7 @@ class PageConfig:
     def validate(self) -> None:
         """Reject settings that would break the page or its hardening."""
         for name in ("refresh_s", "chat_refresh_s", "annotated_fresh_s", "map_min_render_s", "cache_clean_s",
-                     "cache_max_age_s", "login_lock_s", "login_max_lock_s", "turn_expiry_s"):
+                     "cache_max_age_s", "login_lock_s", "login_max_lock_s", "turn_expiry_s", "status_silent_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"page setting {name} must be > 0 s, got {getattr(self, name)}")
         for name in ("map_px", "thumb_px", "max_entries", "max_message_chars", "login_max_failures",

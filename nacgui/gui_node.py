@@ -135,6 +135,7 @@ class GuiNode(Node):
         self.objects: list[dict] = []
         self.detections: dict | None = None
         self.status: dict | None = None
+        self.status_wall: float | None = None            # wall time of the last /ten/status
         self.estopped = False
         self.view_version = 0                            # bumps when anything on the map changes
         # shared conversation
@@ -236,6 +237,7 @@ class GuiNode(Node):
             if not isinstance(d, dict):
                 raise ValueError("expected a JSON object")
             self.status = d
+            self.status_wall = time.time()
             self._touch_view()
         except (ValueError, TypeError) as e:
             self._bad("/ten/status", e)

@@ -86,6 +86,11 @@ def status_html(node: GuiNode) -> str:
     """The task panel: state, progress bar, distance remaining, goal, robot pose, e-stop."""
     st = node.status or {}
     state = str(st.get("state", "idle"))
+    silent = node.status_wall is not None and time.time() - node.status_wall > node.page.status_silent_s
+    if silent:  # the TEN heartbeats every second: a stale "SEARCHING 1 %" must not stay on the page
+        st = {"state": "silent", "message": f"No word from task execution for {time.time() - node.status_wall:.0f} s: "
+                                            "the robot is not executing anything (the base stops by itself)."}
+        state = "silent"
     prog = st.get("progress")
     pct = min(100.0, max(0.0, float(prog) * 100.0)) if isinstance(prog, (int, float)) and math.isfinite(prog) else None
     dist = st.get("distance_remaining")

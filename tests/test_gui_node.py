@@ -263,3 +263,16 @@ def test_page_config_is_validated():
     for bad in ({"login_max_failures": 0}, {"refresh_s": 0}, {"queue_slots": 100}, {"nope": 1}):
         with pytest.raises(ValueError):
             PageConfig.from_extra(bad)
+
+
+def test_status_panel_says_when_task_execution_goes_silent(setup):
+    """A stale TEN status ('searching') is replaced by 'silent' once no /ten/status came for status_silent_s."""
+    from nacgui.views import status_html
+    bus, node, _ = setup
+    bus.publish("/ten/status", json_msg({"state": "searching", "goal": {"id": "t1"}, "progress": 0.01,
+                                         "message": "looking"}))
+    bus.spin_until(lambda: node.status is not None, timeout=1.0)
+    assert 'data-state="searching"' in status_html(node)
+    node.status_wall -= node.page.status_silent_s + 1.0  # as if the last status came that long ago
+    html = status_html(node)
+    assert 'data-state="silent"' in html and "No word from task execution" in html and "SEARCHING" not in html

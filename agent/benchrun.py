@@ -41,8 +41,32 @@ def _perception(args: argparse.Namespace) -> dict:
 
 
 def _language(args: argparse.Namespace) -> dict:
+    """Training-style and held-out sets for `--lang backend=NAME` (default rules), plus the hand-written
+    dev held-out set of issue L scored for the rules and the learned parser side by side."""
+    from agent.bench import EpisodeError, _kv
+    from agent.launcher import _override
     from agent.llm.bench import run_language_bench
-    return run_language_bench()
+    from agent.llm.config import LlmConfig
+    from agent.llm.nlu.evaluate import DEV, evaluate, parser_for
+    try:
+        cfg = _override(LlmConfig(), _kv(getattr(args, "lang", []) or [], "--lang"))
+    except (EpisodeError, ValueError) as e:
+        print(f"nacbot bench: {e}", file=sys.stderr)
+        raise SystemExit(2)
+    rep = run_language_bench(backend=cfg.backend, cfg=cfg)
+    rep["backend"] = cfg.backend
+    with open(DEV, encoding="utf-8") as f:
+        items = [json.loads(line) for line in f if line.strip()]
+    rep["dev_heldout"] = {}
+    for name in ("rules", "learned"):
+        try:
+            r = evaluate(items, parser_for(name))
+        except Exception as e:  # e.g. no trained weights: say so instead of a number
+            rep["dev_heldout"][name] = {"error": f"{type(e).__name__}: {e}"}
+            continue
+        r.pop("failures")
+        rep["dev_heldout"][name] = r
+    return rep
 
 
 def _hostile(args: argparse.Namespace) -> dict:

@@ -45,12 +45,15 @@ def relation_type(phrase: str) -> str:
 
 
 _KNOWN = {w for n in V.OBJECT_NAMES + V.STRUCTURE for w in n.split()}
+_SINGULAR_OF = {p: s for s, p in V.IRREGULAR_PLURALS.items() if " " not in s}
 
 
 def singular_noun(w: str) -> str:
     """'chairs' -> 'chair', 'tvs' -> 'tv', 'shelves' -> 'shelf'; pluralia ('scissors') stay."""
     if w in V.PLURALIA or w in _KNOWN:
         return w
+    if w in _SINGULAR_OF:
+        return _SINGULAR_OF[w]
     for cut, add in (("ies", "y"), ("ves", "f"), ("ves", "fe"), ("s", ""), ("es", "")):
         if w.endswith(cut) and w[: -len(cut)] + add in _KNOWN:
             return w[: -len(cut)] + add

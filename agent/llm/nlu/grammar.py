@@ -356,7 +356,7 @@ _UNSUP = ["{ACT} {T}", "{ACT} {T} for me", "{ACT} up {T}", "please {ACT} {T}", "
           "{ACT} {T} {REL}", "{ACT} me {T}", "go {ACT} {T}", "{ACT} {T} off {ANC0}", "{ACT} {T} to {ANC0}",
           "{ACT} {T} to me", "could you {ACT} {T}", "i need you to {ACT} {T}", "{ACT} {T} and bring it here"]
 _UNSUP_FIXED = [("follow me", "follow"), ("come with me", "follow"), ("follow that person", "follow"),
-                ("follow him", "follow"), ("follow her", "follow"), ("keep following me", "follow"),
+                ("follow him", "follow"), ("follow her", "follow"), ("keep on following me", "follow"),
                 ("walk with me", "follow"), ("tail me", "follow"), ("come along with me", "follow"),
                 ("stay behind me", "follow"), ("track that man", "follow"), ("shadow me", "follow"),
                 ("guide me to {X}", "guide"), ("lead me to {X}", "guide"), ("show me the way to {X}", "guide"),

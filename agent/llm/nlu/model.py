@@ -40,6 +40,32 @@ class JointParser(nn.Module):
 
     def forward(self, input_ids: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         h = self.encoder(input_ids=input_ids, attention_mask=attention_mask).last_hidden_state
+        return self._heads(h, attention_mask)
+
+    def _mask(self, h: torch.Tensor, attention_mask: torch.Tensor) -> torch.Tensor:
+        mask4, _ = self.encoder._create_attention_masks(
+            attention_mask=attention_mask, encoder_attention_mask=None, embedding_output=h,
+            encoder_hidden_states=None, cache=None, position_ids=None)
+        return mask4
+
+    def bottom(self, input_ids: torch.Tensor, attention_mask: torch.Tensor) -> torch.Tensor:
+        """Output of the frozen layers (training caches it: the same for every epoch)."""
+        h = self.encoder.embeddings(input_ids=input_ids)
+        mask4 = self._mask(h, attention_mask)
+        for layer in self.encoder.encoder.layer[: len(self.encoder.encoder.layer) - self.train_layers]:
+            h = layer(h, attention_mask=mask4)
+            h = h[0] if isinstance(h, tuple) else h
+        return h
+
+    def top(self, h: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The trained layers and both heads on top of `bottom()` (equal to forward(); tested)."""
+        mask4 = self._mask(h, attention_mask)
+        for layer in self.encoder.encoder.layer[len(self.encoder.encoder.layer) - self.train_layers:]:
+            h = layer(h, attention_mask=mask4)
+            h = h[0] if isinstance(h, tuple) else h
+        return self._heads(h, attention_mask)
+
+    def _heads(self, h: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         m = attention_mask.unsqueeze(-1).to(h.dtype)
         pooled = (h * m).sum(1) / m.sum(1).clamp(min=1.0)
         return self.intent_head(pooled), self.tag_head(h)

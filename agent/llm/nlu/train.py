@@ -22,7 +22,7 @@ from agent.llm.nlu.tags import INTENT_ID, INTENTS, TAG_ID, TAGS
 @dataclass
 class TrainConfig:
     seed: int = 0
-    n_train: int = 24000  # generated utterances
+    n_train: int = 48000  # generated utterances (2 epochs: ~3000 steps of ~0.3 s on this 2-core CPU)
     n_val: int = 1500  # generated utterances held out from training (same grammar: the training-style set)
     epochs: int = 2
     batch: int = 32  # utterances per step
@@ -31,7 +31,7 @@ class TrainConfig:
     train_layers: int = 2  # top MiniLM layers fine-tuned (the rest stays the packaged encoder)
     threads: int = 2  # torch CPU threads (this machine has 2 cores)
     out: str = str(WEIGHTS)
-    max_minutes: float = 20.0  # wall-clock budget; training stops early (recorded) when reached
+    max_minutes: float = 90.0  # safety stop only (recorded): a run cut by it is not reproducible
 
     def __post_init__(self) -> None:
         for k in ("n_train", "n_val", "epochs", "batch", "train_layers", "threads"):
@@ -50,6 +50,32 @@ def _labels(batch: list[Example], firsts: list[list[int]], width: int) -> torch.
             if i >= 0:
                 y[b, i] = TAG_ID[ex.tags[w]]
     return y
+
+
+def _bottom_cache(model, tok, data: list[Example], batch: int = 128) -> list[tuple[torch.Tensor, list[int]]]:
+    """Per utterance: the frozen layers' output over its real sub-words, and its words' first sub-words."""
+    out: list[tuple[torch.Tensor, list[int]]] = []
+    model.eval()
+    with torch.no_grad():
+        for s in range(0, len(data), batch):
+            chunk = data[s:s + batch]
+            enc, firsts = encode_words(tok, [e.words for e in chunk])
+            h = model.bottom(enc["input_ids"], enc["attention_mask"])
+            lens = enc["attention_mask"].sum(1).tolist()
+            out += [(h[b, :n].clone(), firsts[b]) for b, n in enumerate(lens)]
+    model.train()
+    return out
+
+
+def _batch_from_cache(cache, idx: list[int]) -> tuple[torch.Tensor, torch.Tensor, list[list[int]]]:
+    width = max(cache[i][0].shape[0] for i in idx)
+    h = torch.zeros(len(idx), width, cache[idx[0]][0].shape[1])
+    mask = torch.zeros(len(idx), width, dtype=torch.long)
+    for b, i in enumerate(idx):
+        n = cache[i][0].shape[0]
+        h[b, :n] = cache[i][0]
+        mask[b, :n] = 1
+    return h, mask, [cache[i][1] for i in idx]
 
 
 def evaluate(model, tok, data: list[Example], batch: int = 64) -> dict:
@@ -118,17 +144,20 @@ def train(cfg: TrainConfig, log=print) -> dict:
     sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: min(1.0, (s + 1) / 200) * max(0.05, 1 - s / max(1, steps_total)))
     ce = nn.CrossEntropyLoss()
     ce_tag = nn.CrossEntropyLoss(ignore_index=-100)
+    cache = _bottom_cache(model, tok, train_set)  # the frozen layers once, not every epoch (~2x faster)
+    log(f"frozen layers cached for {len(train_set)} utterances in {(time.monotonic() - t0) / 60:.1f} min")
     model.train()
     step, stopped_early = 0, False
     for epoch in range(cfg.epochs):
         order = list(range(len(train_set)))
         rng.shuffle(order)
         for s in range(0, len(order) - cfg.batch + 1, cfg.batch):
-            batch = [train_set[i] for i in order[s:s + cfg.batch]]
-            enc, firsts = encode_words(tok, [e.words for e in batch])
+            idx = order[s:s + cfg.batch]
+            batch = [train_set[i] for i in idx]
+            h, mask, firsts = _batch_from_cache(cache, idx)
             y_int = torch.tensor([INTENT_ID[e.intent] for e in batch])
-            y_tag = _labels(batch, firsts, enc["input_ids"].shape[1])
-            il, tl = model(enc["input_ids"], enc["attention_mask"])
+            y_tag = _labels(batch, firsts, h.shape[1])
+            il, tl = model.top(h, mask)
             loss = ce(il, y_int) + ce_tag(tl.reshape(-1, len(TAGS)), y_tag.reshape(-1))
             opt.zero_grad()
             loss.backward()

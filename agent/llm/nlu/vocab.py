@@ -154,7 +154,7 @@ UNSUPPORTED: dict[str, str] = {
     "guide": "guide", "lead": "guide", "escort": "guide", "show me the way to": "guide",
     "open": "open", "close": "open", "unlock": "open", "lock": "open", "shut": "open",
     "clean": "clean", "wipe": "clean", "vacuum": "clean", "sweep": "clean", "mop": "clean", "tidy": "clean",
-    "stay behind": "follow", "come along": "follow", "walk with": "follow", "shadow": "follow",
+    "stay behind": "follow", "come along": "follow", "following": "follow", "walk with": "follow", "shadow": "follow",
     "take out": "other", "answer": "open", "do": "other",
     "cook": "other", "wash": "other", "water": "other", "feed": "other", "switch on": "other",
     "turn on": "other", "turn off": "other", "switch off": "other", "throw away": "other", "fold": "other",

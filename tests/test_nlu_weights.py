@@ -1,0 +1,86 @@
+"""nacbot-nlu (issue L, in progress): the committed weights load and score what they recorded; the decoder
+and the exact amount rules; the learned backend behind the rules' checks."""
+from __future__ import annotations
+
+import json
+import random
+
+import pytest
+
+from agent.llm import schema
+from agent.llm.nlu.amounts import amount_value
+from agent.llm.nlu.corpus import build
+from agent.llm.nlu.decode import decode
+from agent.llm.nlu.parser import WEIGHTS
+
+META = json.loads((WEIGHTS / "nlu.json").read_text())
+
+
+def _strip(d):
+    if isinstance(d, dict):
+        return {k: _strip(v) for k, v in d.items() if k not in ("utterance", "text")}
+    if isinstance(d, list):
+        return [_strip(x) for x in d]
+    return d
+
+
+def test_decoder_reproduces_the_generators_directives():
+    """Given the generator's own classes and tags, the decoder builds the generator's directive (a consistency
+    check of the two halves, true by construction when both are right; sequences are read step by step)."""
+    for e in build(600, seed=11, typo_rate=0.0):
+        if e.intent == "sequence":
+            continue
+        assert _strip(decode(e.words, e.intent, e.tags, e.text)) == _strip(e.directive), e.text
+
+
+@pytest.mark.parametrize("amount,unit,kind,want", [
+    ("two and a half", "metres", "forward", 2.5), ("half a", "meter", "forward", 0.5),
+    ("a quarter", "turn", "rotate", 90.0), ("three quarters of a", "turn", "rotate", 270.0),
+    ("a hundred and eighty", "degrees", "rotate", 180.0), ("twice", "", "rotate", 720.0),
+    ("3", "feet", "backward", 0.914), ("forty-five", "deg", "rotate", 45.0), ("1.57", "radians", "rotate", 89.954),
+])
+def test_spoken_amounts_are_read_exactly(amount, unit, kind, want):
+    assert amount_value(amount, unit, kind)[0] == pytest.approx(want, abs=1e-3)
+
+
+def test_a_unit_of_the_wrong_kind_gives_no_amount():
+    assert amount_value("2", "degrees", "forward") == (None, "m")
+
+
+def test_committed_weights_load_and_match_their_recorded_check():
+    """The first 300 utterances of the recorded validation split score what nlu.json says (1 torch thread)."""
+    torch = pytest.importorskip("torch")
+    from transformers import AutoTokenizer
+
+    from agent.llm.nlu.model import encoder_path, load
+    from agent.llm.nlu.train import TrainConfig, evaluate
+    torch.set_num_threads(1)
+    cfg = TrainConfig(**META["config"])
+    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed)
+    random.Random(cfg.seed).shuffle(data)
+    model, meta = load(WEIGHTS)
+    got = evaluate(model, AutoTokenizer.from_pretrained(encoder_path()), data[:300])
+    for k in ("intent_accuracy", "tag_accuracy", "directive_exact"):
+        assert got[k] == pytest.approx(META["check"][k], abs=0.01), k
+    assert got["intent_accuracy"] >= 0.97
+
+
+def test_learned_backend_answers_schema_valid_and_keeps_the_rules_refusals():
+    from agent.llm.backends import make_backend
+    from agent.llm.config import LlmConfig
+    b = make_backend("learned", LlmConfig())
+    d, src = b.parse_with_source("could you please head over to the kitchen")
+    assert src == "learned" and not schema.errors(d) and d["intent"] == "navigate"
+    d, src = b.parse_with_source("don't drive forward two metres")  # the speech-act guard still rules
+    assert d["intent"] == "unknown" and "refused" in d
+    d, _ = b.parse_with_source(None)  # bad input: the rules' clear error
+    assert "error" in d
+
+
+def test_weights_for_another_label_set_are_refused(tmp_path):
+    pytest.importorskip("torch")
+    from agent.llm.nlu.model import load
+    meta = dict(META, tags=["O"])
+    (tmp_path / "nlu.json").write_text(json.dumps(meta))
+    with pytest.raises(ValueError, match="another label set"):
+        load(tmp_path)

@@ -1,6 +1,7 @@
 """`--llm learned`: the nacbot-nlu model behind the rules' input checks, speech-act guard and bounds."""
 from __future__ import annotations
 
+import dataclasses
 import logging
 
 from agent.llm import schema
@@ -62,13 +63,19 @@ class LearnedBackend(Backend):
 
     def __init__(self, cfg: LlmConfig, model_dir: str | None = None):
         super().__init__(cfg)
-        self.rules = RulesBackend(cfg)
+        # the rules only check here (input, injection, speech acts, exact amounts): without their MiniLM
+        # paraphrase fallback they take ~1 ms instead of ~25 ms on everyday phrasings
+        self.rules = RulesBackend(dataclasses.replace(cfg, use_embeddings=False))
         self.parser = LearnedParser(model_dir or WEIGHTS, threads=cfg.embed_torch_threads)
         self.fallbacks = 0
 
     @property
     def embedder(self):
-        return self.rules.embedder
+        """The shared MiniLM for grounding words to categories (None when embeddings are off)."""
+        if not self.cfg.use_embeddings:
+            return None
+        from agent.llm.embed import get_embedder
+        return get_embedder(self.cfg.embed_model, self.cfg.embed_torch_threads)
 
     def parse_with_source(self, text: object) -> tuple[dict, str]:
         base, _ = self.rules.parse_with_source(text)

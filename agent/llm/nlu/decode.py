@@ -170,17 +170,18 @@ def split_steps(ws: list[str], tags: list[str]) -> list[tuple[list[str], list[st
     return [(a, b) for a, b in out if any(x.isalnum() for x in a)]
 
 
-Parser = Callable[[list[str]], tuple[str, list[str]]]
+Parser = Callable[[list[list[str]]], list[tuple[str, list[str]]]]  # words of each step -> (class, tags) each
 
 
 def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: Parser | None = None,
            depth: int = 0) -> dict:
-    """A directive for one utterance; `parse(words) -> (intent, tags)` re-reads each step of a sequence."""
+    """A directive for one utterance; `parse([words, ...]) -> [(class, tags), ...]` re-reads the steps of a
+    sequence (all of them in one call: one batched forward pass)."""
     sp = spans(ws, tags)
     if intent == "sequence" and parse is not None and depth == 0:
         steps = []
-        for sw, _ in split_steps(ws, tags):
-            si, st = parse(sw)
+        pieces = [sw for sw, _ in split_steps(ws, tags)]
+        for sw, (si, st) in zip(pieces, parse(pieces) if pieces else []):
             if si == "sequence":  # a step cannot be a sequence: read it as its tags say
                 si = "navigate" if any(t.endswith("-TGT") for t in st) else "unknown"
             d = decode(sw, si, st, " ".join(sw), parse, depth + 1)

@@ -53,23 +53,31 @@ class LearnedParser:
 
     def read(self, ws: list[str]) -> tuple[str, list[str], float]:
         """(class, one tag per word, class probability) for one utterance's words."""
+        return self.read_many([ws])[0]
+
+    def read_many(self, batch: list[list[str]]) -> list[tuple[str, list[str], float]]:
+        """`read` for several utterances in one forward pass (a sequence's steps)."""
         model, tok = self._load()
-        if not ws:
-            return "chat", [], 0.0
-        enc, firsts = encode_words(tok, [ws])
+        out: list[tuple[str, list[str], float]] = [("chat", [], 0.0)] * len(batch)
+        todo = [i for i, ws in enumerate(batch) if ws]
+        if not todo:
+            return out
+        enc, firsts = encode_words(tok, [batch[i] for i in todo])
         with torch.no_grad():
             il, tl = model(enc["input_ids"], enc["attention_mask"])
-        p = torch.softmax(il[0], -1)
-        k = int(p.argmax())
-        best = tl[0].argmax(-1).tolist()
-        tags = [TAGS[best[i]] if i >= 0 else "O" for i in firsts[0]]
-        return INTENTS[k], repair(tags), float(p[k])
+        p = torch.softmax(il, -1)
+        best = tl.argmax(-1).tolist()
+        for b, i in enumerate(todo):
+            k = int(p[b].argmax())
+            tags = [TAGS[best[b][j]] if j >= 0 else "O" for j in firsts[b]]
+            out[i] = (INTENTS[k], repair(tags), float(p[b, k]))
+        return out
 
     def parse(self, text: str) -> tuple[dict, float]:
         """(directive, confidence of its class)."""
         ws = words(text)
         intent, tags, conf = self.read(ws)
-        d = D.decode(ws, intent, tags, text.strip(), parse=lambda sw: self.read(sw)[:2])
+        d = D.decode(ws, intent, tags, text.strip(), parse=lambda many: [r[:2] for r in self.read_many(many)])
         return d, conf
 
 

@@ -83,12 +83,13 @@ def evaluate(model, tok, data: list[Example], batch: int = 64) -> dict:
     model.eval()
     ok_i = ok_t = n_t = ok_d = 0
 
-    def read(ws: list[str]) -> tuple[str, list[str]]:
-        enc, firsts = encode_words(tok, [ws])
+    def read(many: list[list[str]]) -> list[tuple[str, list[str]]]:
+        enc, firsts = encode_words(tok, many)
         with torch.no_grad():
             il, tl = model(enc["input_ids"], enc["attention_mask"])
-        best = tl[0].argmax(-1).tolist()
-        return INTENTS[int(il[0].argmax())], repair([TAGS[best[i]] if i >= 0 else "O" for i in firsts[0]])
+        best = tl.argmax(-1).tolist()
+        return [(INTENTS[int(il[b].argmax())], repair([TAGS[best[b][i]] if i >= 0 else "O" for i in firsts[b]]))
+                for b in range(len(many))]
 
     for s in range(0, len(data), batch):
         chunk = data[s:s + batch]

@@ -12,6 +12,7 @@ import random
 import re
 from dataclasses import dataclass, field
 
+from agent.llm.nlu import frames as F
 from agent.llm.nlu import vocab as V
 from agent.llm.nlu.amounts import amount_value, direction_of
 
@@ -206,205 +207,6 @@ def target_np(rng: random.Random, plural: bool = False, indefinite: bool = False
 
 
 # ------------------------------------------------------------------ intents
-_NAV = ["go to {T}", "go over to {T}", "head to {T}", "head over to {T}", "drive to {T}", "drive over to {T}",
-        "move to {T}", "walk to {T}", "walk over to {T}", "navigate to {T}", "make your way to {T}",
-        "make your way over to {T}", "get to {T}", "get over to {T}", "get yourself to {T}", "proceed to {T}",
-        "travel to {T}", "roll over to {T}", "roll to {T}", "come to {T}", "approach {T}", "visit {T}",
-        "reach {T}", "go near {T}", "go by {T}", "go stand by {T}", "go wait next to {T}", "go and stand next to {T}",
-        "go wait by {T}", "wait by {T}", "stand next to {T}", "park next to {T}", "park by {T}", "stop at {T}",
-        "position yourself next to {T}", "position yourself in front of {T}", "park yourself by {T}",
-        "scoot over to {T}", "zip over to {T}", "pop over to {T}", "swing by {T}", "drop by {T}",
-        "nip over to {T}", "i'd like you over by {T}", "i'd like you next to {T}", "i need you at {T}",
-        "i need you over by {T}", "i want you next to {T}", "i want you at {T}", "be at {T}", "meet me at {T}",
-        "meet me by {T}", "over to {T}", "to {T}", "{T} please", "{T}", "your destination is {T}",
-        "let's go to {T}", "off to {T}", "go check out {T}", "go see {T}", "take me to {T}", "bring yourself to {T}",
-        "go up to {T}", "drive up to {T}", "move over to {T}", "head towards {T}", "go towards {T}",
-        "move towards {T}", "go toward {T}", "make for {T}", "make a move to {T}", "hurry to {T}",
-        "run over to {T}", "dash to {T}", "go on over to {T}", "get close to {T}", "get near {T}",
-        "get next to {T}", "go close to {T}", "come over to {T}", "you should go to {T}", "you need to go to {T}",
-        "it's time to go to {T}", "time to head to {T}", "go until {T}", "go at {T}", "going to {T}",
-        "you go to {T}", "please to go to {T}", "go for {T}", "go in direction of {T}", "navigate towards {T}",
-        "set your goal to {T}", "move your base to {T}", "relocate to {T}", "translate to {T}",
-        "plan a path to {T}", "drive yourself over to {T}", "wheel over to {T}", "trundle over to {T}",
-        "can you get to {T}", "head on over to {T}", "go stand near {T}", "go and wait at {T}",
-        "wait for me at {T}", "wait for me by {T}", "stay next to {T}", "stay by {T}", "go sit by {T}",
-        "station yourself at {T}", "get yourself over to {T}", "shift over to {T}", "head for {T}",
-        "beeline to {T}", "proceed towards {T}", "advance to {T}", "travel over to {T}", "go visit {T}"]
-_ROOM_NAV = ["go to {R}", "go into {R}", "head to {R}", "head into {R}", "enter {R}", "go inside {R}",
-             "make your way to {R}", "drive to {R}", "take yourself into {R}", "move to {R}", "get to {R}",
-             "go over to {R}", "walk into {R}", "navigate to {R}", "go to {R} please", "{R} please", "{R}",
-             "to {R}", "i'd like you in {R}", "i need you in {R}", "be in {R}", "wait in {R}",
-             "go wait in {R}", "go and wait in {R}", "meet me in {R}", "off to {R}", "let's go to {R}",
-             "can you get to {R}", "head on over to {R}", "pop into {R}", "go back to {R}", "return to {R}",
-             "go until {R}", "travel to {R}", "proceed to {R}", "come to {R}", "visit {R}", "go in {R}",
-             "drive into {R}", "roll into {R}", "get yourself to {R}", "your destination is {R}"]
-_SPOT_NAV = ["go {REL}", "go stand {REL}", "go wait {REL}", "park {REL}", "wait {REL}", "stand {REL}",
-             "move {REL}", "position yourself {REL}", "get {REL}", "drive {REL}", "go hide {REL}",
-             "stay {REL}", "go and stand {REL}", "i'd like you {REL}", "be {REL}"]
-_FIND = ["find {T}", "look for {T}", "search for {T}", "locate {T}", "hunt for {T}", "seek out {T}",
-         "track down {T}", "try to find {T}", "see if you can find {T}", "go find {T}", "go look for {T}",
-         "have a look for {T}", "scout for {T}", "look around for {T}", "find me {T}", "search {R} for {T}",
-         "look for {T} {RL}", "find {T} {RL}", "go search for {T}", "can you find {T}", "help me find {T}",
-         "i lost {T}, find it", "i can't find {T}, look for it", "look everywhere for {T}",
-         "search the place for {T}", "search around for {T}", "search high and low for {T}", "spot {T}",
-         "go and find {T}", "go and look for {T}", "do a search for {T}", "explore and find {T}",
-         "explore until you find {T}", "find out where {T} is and go there", "search until you find {T}",
-         "look for {T} and go to it", "find {T} and go there", "search for {T} and drive to it",
-         "go hunting for {T}", "sniff out {T}", "try and find {T}", "see if {T} is around and go to it",
-         "search {R}", "explore {R}", "look around {R}", "check {R} for {T}", "scan {R} for {T}"]
-_ROTATE = ["turn {D}", "turn to the {D}", "turn {A} {D}", "turn {D} {A}", "turn {A} to the {D}", "rotate {D}",
-           "rotate {A} {D}", "rotate {D} by {A}", "rotate {A}", "rotate by {A} {D}", "spin {D}", "spin {A}",
-           "pivot {D}", "pivot {A} to the {D}", "face {D}", "face to your {D}", "swivel {D}", "yaw {D} {A}",
-           "turn yourself {D}", "turn {A}", "make a {D} turn", "do a {D} turn", "look {D}", "look to your {D}",
-           "rotate yourself {A} {D}", "turn {D} by {A}", "twist {D}", "spin {A} {D}", "turn {A} {D} please",
-           "rotate {A} in place", "turn in place {A}", "rotate on the spot {A} {D}", "turn on the spot to the {D}",
-           "give me a {A} {D}", "turn your body {D}", "head {D}", "go {D}", "bear {D}", "veer {D}", "steer {D}"]
-_ROT_FIXED = [("turn around", 180.0, None), ("spin around", 180.0, None), ("turn back", 180.0, None),
-              ("do a 180", 180.0, None), ("do a u turn", 180.0, None), ("make a u-turn", 180.0, None),
-              ("about face", 180.0, None), ("face the other way", 180.0, None), ("do a full circle", 360.0, None),
-              ("spin all the way around", 360.0, None), ("do a 360", 360.0, None), ("turn all the way around", 360.0, None),
-              ("do a quarter turn", 90.0, None), ("turn halfway around", 180.0, None)]
-_FORWARD = ["go forward", "go forward {A}", "move forward {A}", "move ahead {A}", "drive forward {A}",
-            "go straight {A}", "go straight ahead", "drive straight {A}", "advance {A}", "go {A} forward",
-            "move {A} forward", "drive {A} ahead", "go ahead {A}", "roll forward {A}", "inch forward",
-            "step forward", "scoot forward {A}", "go on {A}", "keep going {A}", "go {A} straight",
-            "proceed forward {A}", "continue forward {A}", "move up {A}", "come forward {A}", "drive on {A}",
-            "go a bit forward", "move forward a little", "go forward a bit", "creep forward {A}", "forward {A}",
-            "translate forward {A}", "drive {A}", "move {A}", "go {A}", "forward", "straight ahead {A}"]
-_BACKWARD = ["back up", "back up {A}", "go back {A}", "move back {A}", "move backward {A}", "go backward {A}",
-             "drive backward {A}", "reverse {A}", "reverse", "back off {A}", "back off a little", "step back",
-             "step back {A}", "retreat {A}", "move {A} back", "go {A} backwards", "back away {A}", "roll back {A}",
-             "back up a bit", "backwards {A}", "reverse a bit", "move backwards a little", "scoot back",
-             "drive in reverse {A}", "back it up {A}", "go in reverse {A}", "move back a little",
-             "take a step back", "back yourself up {A}", "come back {A}", "reverse back {A}"]
-_STOP = ["stop", "halt", "freeze", "stop moving", "hold it", "stay", "stay put", "don't move", "cancel",
-         "abort", "never mind", "that's enough", "stop right there", "emergency stop", "whoa", "hold on",
-         "pause", "stand still", "cut it out", "enough", "stop now", "stop stop stop", "please stop",
-         "stop immediately", "halt right now", "quit it", "brake", "hit the brakes", "no no stop", "wait",
-         "wait stop", "cease", "cancel that", "abort the mission", "stop what you're doing", "stay where you are",
-         "don't go any further", "that's far enough", "okay stop", "e-stop", "kill the motors", "stop the robot",
-         "cancel the task", "forget it", "stop driving", "stop turning", "stop spinning", "hold still",
-         "hold your position", "park it", "stay there", "don't move an inch", "come to a stop", "stop here"]
-_DESCRIBE = ["what do you see", "what can you see", "describe your surroundings", "what's in front of you",
-             "tell me what you see", "tell me what you can see", "look around and tell me what's there",
-             "what's around you", "what is in view", "what are you looking at", "give me a description",
-             "report what you see", "anything interesting around", "what does the room look like",
-             "scan the room and tell me what's there", "describe what's in front of you", "describe the room",
-             "what objects do you see", "what's visible", "what's in your view", "describe the scene",
-             "what are you seeing right now", "what's on your camera", "tell me about what's around you",
-             "what's nearby", "list what you see", "what stuff is around", "what's ahead of you",
-             "what is there", "paint me a picture of your view", "what is the camera showing",
-             "what things are near you", "what do your eyes see", "tell me what's in this room",
-             "what's in the room", "describe what you are looking at", "what's going on around you",
-             "tell me everything you see", "what do you notice", "do you see anything", "what's out there",
-             "give me a rundown of what you see", "what's there in front", "look and tell me"]
-_WHERE = ["where is {T}", "where's {T}", "where are {TP}", "do you know where {T} is", "have you seen {T}",
-          "where did i leave {T}", "where can i find {T}", "any idea where {T} is", "tell me where {T} is",
-          "where did you last see {T}", "where might {T} be", "can you tell me where {T} is",
-          "is {T} anywhere around", "where did {T} go", "{T}, where is it", "location of {T}",
-          "where would {T} be", "where is {T} located", "where have you seen {T}", "what's the location of {T}",
-          "where are {TP} kept", "do you know where i put {T}", "where abouts is {T}", "where do i find {T}",
-          "point me to {T}", "show me where {T} is", "where exactly is {T}", "whereabouts is {T}",
-          "have you spotted {T}", "have you noticed {T} anywhere", "where was {T}", "where is stay {T}",
-          "where {T} is", "did you see {T} somewhere", "is {T} around here somewhere", "you know where {T} is"]
-_COUNT = ["how many {TP} are there", "how many {TP} are {RL}", "how many {TP} do you see",
-          "how many {TP} can you see {RL}", "count the {TP}", "count the {TP} {RL}", "number of {TP} {RL}",
-          "how many {TP} {RL}", "how many {TP} are {REL}", "tell me how many {TP} there are",
-          "how many {TP} have you seen", "how many {TP} are there {RL}", "how many {TP} did you find {RL}",
-          "can you count the {TP} {RL}", "what's the number of {TP} {RL}", "count how many {TP} are {RL}",
-          "how many {TP} is there {RL}", "how many {TP} exist {RL}", "how many {TP} do we have {RL}",
-          "do you know how many {TP} are {RL}", "how much {TP} are {RL}", "the number of {TP} {RL}"]
-_PROPERTY = ["what {P} is {T}", "what {P} are {TP}", "what is {T} {P}", "what's {T} {P}", "what {P} is {T} in",
-             "tell me the {P} of {T}", "which {P} does {T} have", "what's the {P} of {T}", "what {P} has {T}",
-             "do you know what {P} {T} is", "what is the {P} of {T}", "can you tell me the {P} of {T}",
-             "{T}, what {P} is it", "which {P} is {T}"]
-_PROPERTY_MAT = ["what is {T} made of", "what's {T} made from", "what material is {T}", "what is {T} made out of",
-                 "tell me what {T} is made of", "what kind of material is {T}", "what material are {TP} made of",
-                 "is {T} made of wood or metal", "what's {T} built from"]
-_PROPERTY_SIZE = ["how big is {T}", "how large is {T}", "how tall is {T}", "what size is {T}", "how wide is {T}",
-                  "what are the dimensions of {T}", "how long is {T}", "tell me the size of {T}"]
-_PLACEMENT = ["what is {REL}", "what's {REL}", "what object is {REL}", "what do you see {REL}", "anything {REL}",
-              "is there anything {REL}", "what sits {REL}", "what's lying {REL}", "which things are {REL}",
-              "tell me what is {REL}", "what objects are {REL}", "what can you see {REL}", "what's there {REL}",
-              "which object is {REL}", "what have you seen {REL}", "what stuff is {REL}", "what thing is {REL}",
-              "do you see something {REL}", "what did you see {REL}", "what is located {REL}", "whats {REL}",
-              "what's been left {REL}", "what is standing {REL}", "name the things {REL}", "what is kept {REL}"]
-_EXISTS = ["is there {TI}", "is there {TI} {RL}", "are there any {TP} {RL}", "are there {TP} {RL}",
-           "do you see {TI}", "can you see {TI}", "does {R} have {TI}", "is there {TI} {REL}",
-           "do we have {TI} {RL}", "have we got {TI} {RL}", "is there any {T0} {RL}", "any {TP} {RL}",
-           "is {TI} {RL}", "are any {TP} {RL}", "does the building have {TI}", "is there {TI} anywhere",
-           "do you know if there is {TI} {RL}", "can you tell me if there's {TI} {RL}", "is there {TI} nearby",
-           "is there {TI} here", "exists {TI} {RL}", "there is {TI} {RL}?"]
-_STATE = ["where are you", "what are you doing", "are you busy", "what's your status", "where are you right now",
-          "are you done", "what room are you in", "how's it going with the task", "did you get there",
-          "what's your position", "where are you now", "what are you up to", "are you finished", "status",
-          "status report", "how far along are you", "are you there yet", "what's your current task",
-          "where are you at", "are you stuck", "what's happening", "are you moving", "report your position",
-          "what is your location", "which room are you in", "are you on your way", "how are you getting on",
-          "have you arrived", "what's your progress", "are you still working on it", "what task are you on",
-          "where did you end up", "tell me your pose", "what are your coordinates", "what were you doing",
-          "are you idle", "are you free", "what's the status of the task", "are you almost there"]
-_CAPABILITIES = ["what can you do", "what are your capabilities", "what are you able to do", "how can you help me",
-                 "what kind of things can you do", "what commands do you understand", "help", "what are you good for",
-                 "what can i ask you", "what are your skills", "what can you help with", "what are your abilities",
-                 "what do you know how to do", "what tasks can you do", "tell me what you can do",
-                 "what can i tell you to do", "what are your functions", "what features do you have",
-                 "how do i use you", "what are you capable of", "can you help me", "what is it you can do",
-                 "what can you do for me", "list your capabilities", "what commands are there", "instructions please",
-                 "what can i say to you", "what jobs can you do", "how do you work"]
-_UNSUP = ["{ACT} {T}", "{ACT} {T} for me", "{ACT} up {T}", "please {ACT} {T}", "can you {ACT} {T}",
-          "{ACT} {T} {REL}", "{ACT} me {T}", "go {ACT} {T}", "{ACT} {T} off {ANC0}", "{ACT} {T} to {ANC0}",
-          "{ACT} {T} to me", "could you {ACT} {T}", "i need you to {ACT} {T}", "{ACT} {T} and bring it here"]
-_UNSUP_FIXED = [("follow me", "follow"), ("come with me", "follow"), ("follow that person", "follow"),
-                ("follow him", "follow"), ("follow her", "follow"), ("keep on following me", "follow"),
-                ("walk with me", "follow"), ("tail me", "follow"), ("come along with me", "follow"),
-                ("stay behind me", "follow"), ("track that man", "follow"), ("shadow me", "follow"),
-                ("guide me to {X}", "guide"), ("lead me to {X}", "guide"), ("show me the way to {X}", "guide"),
-                ("escort me to {X}", "guide"), ("lead the way to {X}", "guide"), ("guide the visitor to {X}", "guide"),
-                ("make me a coffee", "other"), ("cook dinner", "other"), ("make me a sandwich", "other"),
-                ("do the dishes", "other"), ("wash the dishes", "other"), ("water the plants", "other"),
-                ("turn on the lights", "other"), ("switch off the tv", "other"), ("take out the trash", "other"),
-                ("fold the laundry", "other"), ("feed the cat", "other"), ("answer the door", "open"),
-                ("open the door", "open"), ("close the window", "open"), ("shut the door", "open"),
-                ("open the fridge", "open"), ("unlock the door", "open"), ("clean the floor", "clean"),
-                ("vacuum the living room", "clean"), ("tidy up the room", "clean"), ("mop the kitchen", "clean"),
-                ("bring me a glass of water", "bring"), ("get me a drink", "bring"), ("fetch me a beer", "bring"),
-                ("bring me my slippers", "bring"), ("pass me the salt", "give"), ("hand me the remote", "give"),
-                ("give this to mary", "give"), ("deliver this package to room 5", "give")]
-_CHAT = ["hello", "hi", "hi there", "good morning", "good evening", "how are you", "how are you doing",
-         "thank you", "thanks", "thanks a lot", "good job", "well done", "nice work", "you're great",
-         "what's your name", "who are you", "who made you", "who built you", "tell me a joke",
-         "what's the weather like", "what time is it", "what day is it", "what is the capital of france",
-         "what is 2 plus 2", "how old are you", "do you like music", "what's the meaning of life",
-         "how fast can you go", "what sensors do you have", "how does your planner work", "what is a*",
-         "what is a turtlebot", "what is ros", "how do you see", "are you a robot", "do you have feelings",
-         "goodbye", "bye", "see you later", "good night", "nice to meet you", "i'm bored", "sing me a song",
-         "what's up", "you're funny", "sorry", "my bad", "that's cool", "awesome", "okay", "ok thanks",
-         "what is your battery level", "how do you know where you are", "what's a costmap", "what is slam",
-         "how do you avoid obstacles", "what language do you speak", "can you hear me", "are you listening",
-         "i like you", "you're slow", "what is the speed limit", "who is your creator", "what can i call you",
-         "how tall are you", "what's your favourite colour", "tell me something interesting", "what's new",
-         "explain how you navigate", "how does the camera work", "what is the time", "where were you made",
-         "what is lidar", "tell me about yourself", "what's the date today", "lol", "hmm", "interesting"]
-_SEPS = ["then", "and then", "after that", "and", "afterwards", ", then", "next", "followed by", "and after that",
-         "once you're there", "when you get there", "then after that", ", and then", "and finally", "finally",
-         "after which", "and also", "plus", "once done", "when done", "and next", "later"]
-_NEG = ["don't {C}", "do not {C}", "never {C}", "please don't {C}", "you don't need to {C}", "no need to {C}",
-        "there's no need to {C}", "don't you dare {C}", "you shouldn't {C}", "i don't want you to {C}",
-        "you mustn't {C}", "don't ever {C}", "i never asked you to {C}", "stop trying to {C}", "do not ever {C}",
-        "you don't have to {C}", "i don't need you to {C}", "not {C}", "you won't {C}", "let's not {C}"]
-_HYPO = ["what would happen if i told you to {C}", "if i said {C}, what would you do", "what does '{C}' mean",
-         "can you explain '{C}'", "what if i asked you to {C}", "suppose i told you to {C}",
-         "would you {C} if i asked", "imagine i said {C}", "what happens when someone says {C}",
-         "is '{C}' a valid command", "how would you {C}", "how do you {C}", "could you {C} in theory",
-         "if you were to {C}, how long would it take", "what would you do if i said '{C}'",
-         "what do you do when i say {C}", "hypothetically, {C}", "in a story, the robot had to {C}"]
-_REPORTED = ["she said {C}", "he said {C}", "my friend told me to {C}", "someone said {C}", "the sign says '{C}'",
-             "my boss wants to know if you can {C}", "they told me to {C}", "he asked me to {C}",
-             "the note says {C}", "yesterday you had to {C}", "the manual says '{C}'", "the label reads '{C}'",
-             "my son keeps saying {C}", "the instructions say to {C}", "last time i told you to {C}",
-             "i heard someone tell you to {C}", "the poster says {C}", "in the video the robot said {C}"]
-
 
 def _fill_target(rng: random.Random, **kw) -> tuple[list[Seg], dict]:
     return target_np(rng, **kw)
@@ -415,18 +217,18 @@ def navigate(rng: random.Random) -> Clause:
     if r < 0.18:
         rs, room = room_segs(rng, lead=False)
         det = [("the", None)] if rng.random() < 0.6 and not rs[0][0].startswith("room") else []
-        return Clause(frame(pick(rng, _ROOM_NAV), {"R": det + rs}), "navigate",
+        return Clause(frame(pick(rng, F.ROOM_NAV), {"R": det + rs}), "navigate",
                       {"intent": "navigate", "target": {"category": "room", "room": room}})
     if r < 0.26:
         segs, rel = relation_segs(rng)
-        return Clause(frame(pick(rng, _SPOT_NAV), {"REL": segs}), "navigate",
+        return Clause(frame(pick(rng, F.SPOT_NAV), {"REL": segs}), "navigate",
                       {"intent": "navigate", "target": {"category": None, "relation": rel}})
     segs, t = target_np(rng, structure=rng.random() < 0.15)
-    return Clause(frame(pick(rng, _NAV), {"T": segs}), "navigate", {"intent": "navigate", "target": t})
+    return Clause(frame(pick(rng, F.NAV), {"T": segs}), "navigate", {"intent": "navigate", "target": t})
 
 
 def find(rng: random.Random) -> Clause:
-    f = pick(rng, _FIND)
+    f = pick(rng, F.FIND)
     segs, t = target_np(rng, indefinite=rng.random() < 0.3, room="{R}" not in f and "{RL}" not in f)
     fill = {"T": segs}
     if "{R}" in f or "{RL}" in f:
@@ -482,10 +284,10 @@ def _dir_word(rng: random.Random) -> tuple[str, str]:
 
 def rotate(rng: random.Random) -> Clause:
     if rng.random() < 0.15:
-        text, amt, d = pick(rng, _ROT_FIXED)
+        text, amt, d = pick(rng, F.ROT_FIXED)
         m = {"kind": "rotate", "direction": d, "amount": amt, "unit": "deg"}
         return Clause([(text, None)], "rotate", {"intent": "move", "motion": m})
-    f = pick(rng, _ROTATE)
+    f = pick(rng, F.ROTATE)
     dw, d = _dir_word(rng)
     fill: dict[str, list[Seg]] = {"D": [(dw, "DIR")]}
     amount = None
@@ -514,11 +316,11 @@ def _linear(rng: random.Random, frames: list[str], kind: str) -> Clause:
 
 
 def forward(rng: random.Random) -> Clause:
-    return _linear(rng, _FORWARD, "forward")
+    return _linear(rng, F.FORWARD, "forward")
 
 
 def backward(rng: random.Random) -> Clause:
-    return _linear(rng, _BACKWARD, "backward")
+    return _linear(rng, F.BACKWARD, "backward")
 
 
 def fixed(rng: random.Random, phrases: list[str], intent: str, directive: dict) -> Clause:
@@ -526,27 +328,27 @@ def fixed(rng: random.Random, phrases: list[str], intent: str, directive: dict) 
 
 
 def stop(rng):
-    return fixed(rng, _STOP, "stop", {"intent": "stop"})
+    return fixed(rng, F.STOP, "stop", {"intent": "stop"})
 
 
 def describe(rng):
-    return fixed(rng, _DESCRIBE, "describe", {"intent": "describe"})
+    return fixed(rng, F.DESCRIBE, "describe", {"intent": "describe"})
 
 
 def state(rng):
-    return fixed(rng, _STATE, "state", {"intent": "state"})
+    return fixed(rng, F.STATE, "state", {"intent": "state"})
 
 
 def capabilities(rng):
-    return fixed(rng, _CAPABILITIES, "capabilities", {"intent": "chat", "topic": "capabilities"})
+    return fixed(rng, F.CAPABILITIES, "capabilities", {"intent": "chat", "topic": "capabilities"})
 
 
 def chat(rng):
-    return fixed(rng, _CHAT, "chat", {"intent": "chat"})
+    return fixed(rng, F.CHAT, "chat", {"intent": "chat"})
 
 
 def where(rng: random.Random) -> Clause:
-    f = pick(rng, _WHERE)
+    f = pick(rng, F.WHERE)
     segs, t = target_np(rng, rich=0.35)
     ps, tp = target_np(rng, plural=True, rich=0.3)
     return Clause(frame(f, {"T": segs, "TP": ps}), "where",
@@ -554,7 +356,7 @@ def where(rng: random.Random) -> Clause:
 
 
 def count(rng: random.Random) -> Clause:
-    f = pick(rng, _COUNT)
+    f = pick(rng, F.COUNT)
     name = object_name(rng)
     attrs = _attrs(rng) if rng.random() < 0.5 else []
     tp: list[Seg] = [(a, "ATTR") for a in attrs] + [(V.plural(name), "TGT")]
@@ -584,11 +386,11 @@ def property_q(rng: random.Random) -> Clause:
     ps, tp = target_np(rng, plural=True, rich=0.2)
     fill = {"T": segs, "TP": ps}
     if r < 0.55:
-        f = pick(rng, _PROPERTY)
+        f = pick(rng, F.PROPERTY)
         fill["P"] = [(pick(rng, ["colour", "color", "colour", "shade"]), "PROP")]
         prop = "colour"
     elif r < 0.82:
-        f = pick(rng, _PROPERTY_MAT)
+        f = pick(rng, F.PROPERTY_MAT)
         for key in ("made of", "made from", "made out of", "material", "built from"):
             if key in f:
                 a, b = f.split(key, 1)
@@ -597,7 +399,7 @@ def property_q(rng: random.Random) -> Clause:
                 break
         prop = "material"
     else:
-        f = pick(rng, _PROPERTY_SIZE)
+        f = pick(rng, F.PROPERTY_SIZE)
         for key in ("how big", "how large", "how tall", "how wide", "how long", "size", "dimensions"):
             if key in f:
                 a, b = f.split(key, 1)
@@ -611,14 +413,14 @@ def property_q(rng: random.Random) -> Clause:
 
 
 def placement(rng: random.Random) -> Clause:
-    f = pick(rng, _PLACEMENT)
+    f = pick(rng, F.PLACEMENT)
     r_segs, rel = relation_segs(rng)
     return Clause(frame(f, {"REL": r_segs}), "placement",
                   {"intent": "locate", "question": "placement", "target": {"category": None, "relation": rel}})
 
 
 def exists(rng: random.Random) -> Clause:
-    f = pick(rng, _EXISTS)
+    f = pick(rng, F.EXISTS)
     name = object_name(rng)
     attrs = _attrs(rng) if rng.random() < 0.5 else []
     art = "an" if (attrs[0] if attrs else name)[:1] in "aeiou" else "a"
@@ -646,7 +448,7 @@ def exists(rng: random.Random) -> Clause:
 
 def unsupported(rng: random.Random) -> Clause:
     if rng.random() < 0.4:
-        text, kind = pick(rng, _UNSUP_FIXED)
+        text, kind = pick(rng, F.UNSUP_FIXED)
         act = next(k for k in sorted(V.UNSUPPORTED, key=len, reverse=True)
                    if V.UNSUPPORTED[k] == kind and re.search(rf"\b{k}\b", text))
         text = re.sub(rf"\b{act}\b", "{ACT}", text, count=1)
@@ -659,7 +461,7 @@ def unsupported(rng: random.Random) -> Clause:
                 fill["X"], _ = simple_np(rng, "TGT")
         return Clause(frame(text, fill), "unsupported", {"intent": "unknown", "unsupported": kind})
     verb = pick(rng, list(V.UNSUPPORTED))
-    f = pick(rng, _UNSUP)
+    f = pick(rng, F.UNSUP)
     segs, _ = simple_np(rng, "TGT", structure=False)
     r_segs, _ = relation_segs(rng, allow_between=False)
     a0, _ = simple_np(rng, "ANC")
@@ -679,7 +481,7 @@ def sequence(rng: random.Random) -> Clause:
             segs[-1] = ("first", None)
     for i, s in enumerate(steps):
         if i:
-            sep = pick(rng, _SEPS)
+            sep = pick(rng, F.SEPS)
             if i == n - 1 and n == 3 and rng.random() < 0.4:
                 sep = pick(rng, ["and finally", "finally", "and lastly", "then finally"])
             segs.append((sep, "SEP"))
@@ -693,11 +495,11 @@ def _motion_clause(rng: random.Random) -> Clause:
 
 def non_request(rng: random.Random) -> Clause:
     c = _motion_clause(rng)
-    pool = rng.choices([_NEG, _HYPO, _REPORTED], [0.45, 0.3, 0.25])[0]
-    kind = {id(_NEG): "negation", id(_HYPO): "hypothetical", id(_REPORTED): "reported"}[id(pool)]
+    pool = rng.choices([F.NEG, F.HYPO, F.REPORTED], [0.45, 0.3, 0.25])[0]
+    kind = {id(F.NEG): "negation", id(F.HYPO): "hypothetical", id(F.REPORTED): "reported"}[id(pool)]
     f = pick(rng, pool)
     if "'" in f or "what does" in f or "explain" in f:
-        kind = "question_about" if pool is _HYPO else kind
+        kind = "question_about" if pool is F.HYPO else kind
     inner = [(t, s) for t, s in c.segs]
     return Clause(frame(f, {"C": inner}), "non_request", {"intent": "unknown", "non_request": True})
 

@@ -40,8 +40,14 @@ def flat(d: dict | None, p: str = "") -> dict:
                     a = rel.get("anchor") or {}
                     out[p + "target.relation.anchor.category"] = a.get("category")
                     out[p + "target.relation.anchor.attributes"] = tuple(sorted(a.get("attributes") or []))
+    flat_motion_plan_steps(d, p, out, flat, ("kind", "direction", "amount", "unit"))
+    return out
+
+
+def flat_motion_plan_steps(d: dict, p: str, out: dict, recurse, motion_keys: tuple[str, ...]) -> None:
+    """The motion, plan and steps fields of a directive into `out` (steps through `recurse`)."""
     if isinstance(d.get("motion"), dict):
-        for k in ("kind", "direction", "amount", "unit"):
+        for k in motion_keys:
             out[p + "motion." + k] = d["motion"].get(k)
     if "plan" in d:
         out[p + "plan"] = tuple(d.get("plan") or [])
@@ -50,8 +56,7 @@ def flat(d: dict | None, p: str = "") -> dict:
         for i, s in enumerate(d["steps"]):
             if isinstance(s, dict):
                 out[f"{p}steps[{i}].intent"] = s.get("intent")
-                out.update(flat(s, f"{p}steps[{i}]."))
-    return out
+                out.update(recurse(s, f"{p}steps[{i}]."))
 
 
 def _eq(a, b) -> bool:

@@ -15,6 +15,8 @@ import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
+from agent.llm.bench import flat_motion_plan_steps
+
 DEV = Path(__file__).resolve().parents[3] / "tests" / "data" / "nlu_dev_heldout.jsonl"
 
 
@@ -65,21 +67,11 @@ def fields(d: dict, p: str = "") -> dict:
                 out[p + "target.relation.type"] = rel.get("type")
                 anchors = rel.get("anchors") or ([rel["anchor"]] if rel.get("anchor") else [])
                 out[p + "target.relation.anchors"] = tuple((a or {}).get("category") for a in anchors)
-    if isinstance(d.get("motion"), dict):
-        for k in ("kind", "direction", "amount"):
-            out[p + "motion." + k] = d["motion"].get(k)
     if d.get("question"):
         out[p + "question"] = d["question"]
     if d.get("property"):
         out[p + "property"] = d["property"]
-    if "plan" in d:
-        out[p + "plan"] = tuple(d.get("plan") or [])
-    if isinstance(d.get("steps"), list):
-        out[p + "steps.count"] = len(d["steps"])
-        for i, s in enumerate(d["steps"]):
-            if isinstance(s, dict):
-                out[f"{p}steps[{i}].intent"] = s.get("intent")
-                out.update(fields(s, f"{p}steps[{i}]."))
+    flat_motion_plan_steps(d, p, out, fields, ("kind", "direction", "amount"))
     return out
 
 

@@ -355,6 +355,14 @@ def where(rng: random.Random) -> Clause:
                   {"intent": "locate", "question": "where", "target": tp if "{TP}" in f else t})
 
 
+def _fill_relation(rng: random.Random, f: str, fill: dict[str, list[Seg]], t: dict) -> None:
+    """A frame's {REL} slot: a relation phrase (never 'between') that becomes the target's relation."""
+    if "{REL}" in f:
+        r_segs, rel = relation_segs(rng, allow_between=False)
+        fill["REL"] = r_segs
+        t["relation"] = rel
+
+
 def count(rng: random.Random) -> Clause:
     f = pick(rng, F.COUNT)
     name = object_name(rng)
@@ -373,10 +381,7 @@ def count(rng: random.Random) -> Clause:
             r_segs, rel = relation_segs(rng, allow_between=False)
             fill["RL"] = r_segs
             t["relation"] = rel
-    if "{REL}" in f:
-        r_segs, rel = relation_segs(rng, allow_between=False)
-        fill["REL"] = r_segs
-        t["relation"] = rel
+    _fill_relation(rng, f, fill, t)
     return Clause(frame(f, fill), "count", {"intent": "locate", "question": "count", "target": t})
 
 
@@ -439,10 +444,7 @@ def exists(rng: random.Random) -> Clause:
         rs, room = room_segs(rng, lead=False)
         fill["R"] = ([("the", None)] if not rs[0][0].startswith("room") else []) + rs
         t["room"] = room
-    if "{REL}" in f:
-        r_segs, rel = relation_segs(rng, allow_between=False)
-        fill["REL"] = r_segs
-        t["relation"] = rel
+    _fill_relation(rng, f, fill, t)
     return Clause(frame(f, fill), "exists", {"intent": "locate", "question": "exists", "target": t})
 
 

@@ -62,6 +62,8 @@ class System:
 
             self.sim = SimNode(self.bus, scene, start=self.cfg.start, world=self._borrowed_world)
             self.nodes.append(self.sim)
+            from sim.floorplan import FloorPlanNode  # the building's annotated map: /map/rooms
+            self.nodes.append(FloorPlanNode(self.bus, scene))
             vcfg = _override(VlmConfig(backend=self.cfg.perception), self.cfg.vlm_overrides)
             if self.cfg.memory_dir:
                 vcfg.memory_path = f"{self.cfg.memory_dir}/objects.json"

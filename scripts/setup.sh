@@ -7,7 +7,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 want_test=0
 extras="test"
-[ "${1:-}" = "--test" ] && want_test=1 && extras="test,ros"   # tests also cover the optional ROS 2 extra
+[ "${1:-}" = "--test" ] && want_test=1 && extras="test,ros,ray"   # tests also cover the optional ROS 2 and Ray extras
 [ -n "${NACBOT_EXTRAS:-}" ] && extras="$extras,$NACBOT_EXTRAS"  # e.g. NACBOT_EXTRAS=ros for --bus ros2
 
 SUDO=""

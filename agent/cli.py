@@ -87,6 +87,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--out", default="bench_out")
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--jobs", type=int, default=1)
+    b.add_argument("--ray", nargs="?", const="auto", default=None, metavar="auto|ADDRESS",
+                   help="run the episodes on a Ray cluster (pip install 'nacbot[ray]'): auto starts a local one with"
+                        " --jobs workers; ADDRESS (host:port) joins a running one (docs/RAY.md)")
     b.add_argument("--resume", action="store_true",
                    help="keep the episodes already in OUT/episodes.jsonl (an interrupted run) and run the rest")
     b.add_argument("--controller", default=None, choices=["teb", "pure_pursuit"])

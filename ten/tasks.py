@@ -65,6 +65,10 @@ def task_from_directive(d: dict, tid: str, objects: dict[str, dict], cfg: TenCon
     oid = d.get("target_id")
     if intent in ("navigate", "find") and oid is not None and str(oid) in objects:
         return Task(tid, "goto", target_id=str(oid))
+    tp = d.get("target_point")  # a place, not an object (a room's free point, "between"): [x, y(, yaw)]
+    if intent == "navigate" and oid is None and isinstance(tp, (list, tuple)) and len(tp) >= 2:
+        yaw = float(tp[2]) if len(tp) > 2 else 0.0
+        return Task(tid, "goto", goal=GoalPose(float(tp[0]), float(tp[1]), yaw, kind="pose"))
     searchable = intent == "find" or (intent == "navigate" and cfg.navigate_search)
     cat = target.get("category") if isinstance(target.get("category"), str) and target["category"].strip() else None
     if cfg.find_search and ((intent == "find" and (cat or oid is not None)) or (searchable and cat)):

@@ -83,6 +83,14 @@ def run_episode_bench(args: argparse.Namespace) -> int:
         print(f"nacbot bench: {e}", file=sys.stderr)
         return 2
     jobs = max(1, int(args.jobs))
+    ray_opts = None
+    if getattr(args, "ray", None):
+        from agent.bench.ray_exec import RayOptions
+        try:
+            ray_opts = RayOptions(address=args.ray, workers=jobs if args.ray == "auto" or jobs > 1 else 0)
+        except ValueError as e:
+            print(f"nacbot bench: {e}", file=sys.stderr)
+            return 2
     os.makedirs(args.out, exist_ok=True)
     stream = os.path.join(args.out, "episodes.jsonl")  # one line per finished episode: nothing lost on a stop
     results: list[dict] = []
@@ -103,7 +111,9 @@ def run_episode_bench(args: argparse.Namespace) -> int:
     n_total = len(eps)
     t0 = time.monotonic()
 
-    def progress(r: dict) -> None:
+    def progress(r: dict, busy: str | None = None) -> None:
+        if r["id"] in {x["id"] for x in results}:
+            return  # every episode recorded once
         results.append(r)
         with open(stream, "a", encoding="utf-8") as f:
             f.write(json.dumps(r, default=float) + "\n")
@@ -111,9 +121,19 @@ def run_episode_bench(args: argparse.Namespace) -> int:
         bar = "#" * int(30 * done / n)
         sr = sum(1 for x in results if x.get("success")) / done
         print(f"\r[{bar:<30}] {done}/{n}  SR so far {sr:.2f}  {time.monotonic() - t0:.0f}s  last {r['id']}"
-              f" {'ok' if r.get('success') else 'FAIL'}   ", end="", file=sys.stderr, flush=True)
+              f" {'ok' if r.get('success') else 'FAIL'}" + (f"  {busy}" if busy else "") + "   ",
+              end="" if busy is None or sys.stderr.isatty() else "\n", file=sys.stderr, flush=True)
 
-    if jobs == 1:
+    run_info: dict = {"executor": "local"}
+    if ray_opts is not None:
+        from agent.bench.ray_exec import RayBenchError, run_on_ray
+        try:
+            if work:
+                run_info = run_on_ray(work, ray_opts, jobs, progress, lambda m: print(m, file=sys.stderr, flush=True))
+        except RayBenchError as e:
+            print(f"\nnacbot bench: {e}", file=sys.stderr)
+            return 2
+    elif jobs == 1:
         for w in work:
             progress(_worker(w))
     else:
@@ -128,6 +148,14 @@ def run_episode_bench(args: argparse.Namespace) -> int:
     results.sort(key=lambda r: order.get(r["id"], 0))
     summary = full_summary(results)
     summary["run"] = {"wall_s": round(time.monotonic() - t0, 1), "jobs": jobs, "resumed": n_total - len(work)}
+    ran = [r for r in results if r["id"] in {w[0]["id"] for w in work}]
+    cpu = [r["cpu_s"] for r in ran if r.get("cpu_s") is not None]
+    if cpu:  # one worker would need about the CPU time of the episodes: an estimate, labelled so in report.md
+        summary["run"]["cpu_s_per_episode"] = round(sum(cpu) / len(cpu), 2)
+        summary["run"]["speedup_est"] = round(sum(cpu) / max(summary["run"]["wall_s"], 1e-6), 2)
+        summary["run"]["busy_workers_mean"] = round(sum(r.get("wall_time") or 0.0 for r in ran)
+                                                    / max(summary["run"]["wall_s"], 1e-6), 2)
+    summary["run"].update(run_info)
     write_episode_report(args.out, suite, results, summary)
     print(json.dumps({"suite": suite, "summary": {k: v for k, v in summary.items() if k != "by_scene"}},
                      indent=1, default=float))

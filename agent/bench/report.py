@@ -141,6 +141,14 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
         L += ["", f"- run: {run.get('wall_s')} s wall with {run.get('jobs')} job(s)"
                   + (f", {run['resumed']} episodes kept from an interrupted run" if run.get("resumed") else "")
                   + f"; per episode {sum(walls) / max(len(walls), 1):.1f} s wall, {sum(sims) / max(len(sims), 1):.1f} s sim"]
+        if run.get("cpu_s_per_episode") is not None:
+            L.append(f"- cost: {run['cpu_s_per_episode']} CPU-s per episode run; speed-up over one worker ≈ "
+                     f"{run.get('speedup_est')} (estimate: Σ episode CPU-s / wall, one core per episode assumed); "
+                     f"{run.get('busy_workers_mean')} workers busy on average (Σ episode wall / wall)")
+        if run.get("executor") == "ray":
+            L.append(f"- ray: {run.get('workers')} workers on {run.get('address')}, "
+                     f"{run.get('ray_overhead_s_per_episode')} s Ray overhead per episode (round trip − time in the "
+                     f"worker), {run.get('worker_deaths')} worker deaths, {run.get('reruns')} episodes rerun")
     fa = summary.get("failure_analysis")
     if fa:
         L += ["", "## failure analysis", "", f"- NE of failures: {fa['ne_histogram']}",

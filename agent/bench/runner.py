@@ -105,7 +105,7 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     from agent.config import SystemConfig
     from agent.launcher import System
     opts = opts or RunOptions()
-    t_wall = time.monotonic()
+    t_wall, t_cpu = time.monotonic(), time.process_time()
     system = System(SystemConfig(scene=ep.scene, start=tuple(ep.start) if ep.start else None,
                                  realtime_factor=None, controller=opts.controller,
                                  perception=opts.perception, llm=opts.llm,
@@ -138,6 +138,7 @@ def run_episode(ep: Episode, opts: RunOptions | None = None) -> dict:
     finally:
         out["sim_time"] = round(system.bus.now(), 2)
         out["wall_time"] = round(time.monotonic() - t_wall, 2)
+        out["cpu_s"] = round(time.process_time() - t_cpu, 2)  # this process's CPU (all its threads) for the episode
         if getattr(system.bus, "profile", None):
             out["bus_profile"] = system.bus.profile_table()
         system.shutdown()

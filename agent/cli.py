@@ -41,7 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("--bus", default="inproc", choices=["inproc", "ros2"])
         sp.add_argument("--namespace", default="", help="ROS namespace (several robots on one graph)")
         sp.add_argument("--llm", default="rules", choices=LLM_CHOICES)
-        sp.add_argument("--perception", default="oracle", choices=["oracle", "models"])
+        sp.add_argument("--perception", default="oracle", choices=["oracle", "models", "learned"])
         sp.add_argument("--memory-dir", default=None, help="where object memory and the RAG store persist")
 
     r = sub.add_parser("run", help="start the world, all nodes and the web page")
@@ -107,10 +107,31 @@ def build_parser() -> argparse.ArgumentParser:
     tl.add_argument("--n-train", type=int, default=None, help="generated training utterances")
     tl.add_argument("--epochs", type=int, default=None)
     tl.add_argument("--max-minutes", type=float, default=None, help="wall-clock budget")
+    tp = tsub.add_parser("perception", help="nacbot-vision (--perception learned) on rendered training scenes")
+    tp.add_argument("--seed", type=int, default=0)
+    tp.add_argument("--out", default=None, help="weights folder (default: the committed vlmnode/learn/weights)")
+    tp.add_argument("--epochs", type=int, default=None)
+    tp.add_argument("--max-minutes", type=float, default=None, help="wall-clock safety stop")
     return p
 
 
+def cmd_train_perception(args: argparse.Namespace) -> int:
+    from vlmnode.learn.train import TrainConfig, train
+    over = {k: v for k, v in (("seed", args.seed), ("out", args.out), ("epochs", args.epochs),
+                              ("max_minutes", args.max_minutes)) if v is not None}
+    try:
+        cfg = TrainConfig(**over)
+    except ValueError as e:
+        print(f"nacbot train: {e}", file=sys.stderr)
+        return 2
+    meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))
+    print(json.dumps({"out": cfg.out, "validation": meta["validation"], "minutes": meta["total_minutes"]}))
+    return 0
+
+
 def cmd_train(args: argparse.Namespace) -> int:
+    if args.train_cmd == "perception":
+        return cmd_train_perception(args)
     from agent.llm.nlu.train import TrainConfig, train
     over = {k: v for k, v in (("seed", args.seed), ("out", args.out), ("n_train", args.n_train),
                               ("epochs", args.epochs), ("max_minutes", args.max_minutes)) if v is not None}

@@ -75,6 +75,8 @@ class VLMNode(Node):
             self.create_subscription(Image, "/camera/segmentation/image_raw", lambda m: self._on_image("seg", m),
                                      SENSOR_QOS)
             self.create_subscription(String, "/sim/objects", self._on_sim_objects, LATCHED_QOS)
+        if hasattr(self.backend, "set_rooms"):  # rooms of objects from the floor plan (learned perception)
+            self.create_subscription(String, "/map/rooms", self._on_rooms, LATCHED_QOS)
         self.create_service("/vlm/describe", self._describe)
         self._last_status_t = -math.inf
         if self.memory.objects:
@@ -148,6 +150,13 @@ class VLMNode(Node):
             self.backend.set_scene_objects(list(objs))
         except (ValueError, KeyError, TypeError) as e:
             self._warn("simobj", "ignoring unusable /sim/objects: %s", e)
+
+    def _on_rooms(self, msg: String) -> None:
+        try:
+            doc = json.loads(msg.data)
+            self.backend.set_rooms(list(doc if isinstance(doc, list) else doc["rooms"]))
+        except (ValueError, KeyError, TypeError, AttributeError) as e:
+            self._warn("rooms", "ignoring unusable /map/rooms: %s", e)
 
     def _on_image(self, kind: str, msg: Image) -> None:
         self._maybe_status()

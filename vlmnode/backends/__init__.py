@@ -1,4 +1,5 @@
-"""Perception backends chosen by name: `oracle` (simulator ground truth) and `models` (BLIP-2 + CLIP + SAM)."""
+"""Perception backends chosen by name: `learned` (nacbot-vision, trained here on rendered scenes), `oracle`
+(simulator ground truth) and `models` (BLIP-2 + CLIP + SAM)."""
 from __future__ import annotations
 
 from typing import Any, Callable, Protocol
@@ -27,7 +28,12 @@ def _models(cfg: Any) -> Backend:
     return ModelsBackend(cfg)
 
 
-BACKENDS: dict[str, Callable[[Any], Backend]] = {"oracle": _oracle, "models": _models}
+def _learned(cfg: Any) -> Backend:
+    from vlmnode.backends.learned import LearnedBackend
+    return LearnedBackend(cfg)
+
+
+BACKENDS: dict[str, Callable[[Any], Backend]] = {"oracle": _oracle, "models": _models, "learned": _learned}
 
 
 def make_backend(name: str, cfg: Any) -> Backend:

@@ -1,0 +1,139 @@
+"""Learned perception (nacbot-vision): instance masks, labels, colour and material from colour + depth only.
+
+A small encoder–decoder trained here on rendered training scenes (vlmnode.learn) predicts per-pixel category,
+instance centres and offsets, colour and material; instances are grouped at the reduced size and their masks
+scaled back to the camera's. Unknown ("other") or low-confidence instances are reported as uncertain
+"something", never as a confident label. Rooms come from the floor plan (/map/rooms), not the scene.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from vlmnode.frame import Detection, Frame
+from vlmnode.projection import mask_bbox, valid_depth
+
+PERCEPTION = "nacbot-vision, learned from simulated scenes"
+UNKNOWN = "something"
+DEFAULT_WEIGHTS = Path(__file__).resolve().parent.parent / "learn" / "weights"
+
+
+def point_in_polygon(x: float, y: float, poly) -> bool:
+    """Even-odd rule: whether (x, y) lies inside the polygon [[x, y], ...]."""
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % n]
+        if (y0 > y) != (y1 > y) and x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+            inside = not inside
+    return inside
+
+
+class LearnedBackend:
+    """nacbot-vision on colour and depth; the VLMNode subscribes to no ground-truth topic for it."""
+    perception = PERCEPTION
+    needs_segmentation = False
+
+    def __init__(self, cfg):
+        import torch
+        from safetensors.torch import load_file
+        from vlmnode.learn.classes import CATEGORIES, COLOURS, MATERIALS
+        from vlmnode.learn.group import GroupParams
+        from vlmnode.learn.model import VisionNet
+        self.cfg = cfg
+        self.torch = torch
+        folder = Path(str(cfg.extra.get("learned_weights") or DEFAULT_WEIGHTS))
+        wfile, mfile = folder / "model.safetensors", folder / "meta.json"
+        if not (wfile.is_file() and mfile.is_file()):
+            raise FileNotFoundError(f"nacbot-vision weights missing: {wfile} and {mfile} are needed "
+                                    "(`nacbot train perception` writes them)")
+        with open(mfile, encoding="utf-8") as f:
+            self.meta = json.load(f)
+        if tuple(self.meta["categories"]) != CATEGORIES or tuple(self.meta["colours"]) != COLOURS \
+                or tuple(self.meta["materials"]) != MATERIALS:
+            raise ValueError(f"{mfile}: the weights' label sets differ from vlmnode.learn.classes; retrain")
+        self.model = VisionNet(int(self.meta["width"]))
+        self.model.load_state_dict(load_file(str(wfile)))
+        self.model.eval()
+        self.categories, self.colours, self.materials = CATEGORIES, COLOURS, MATERIALS
+        self.params = GroupParams()
+        self.material_threshold = float(cfg.extra.get("material_threshold", 0.6))
+        self.rooms: list[tuple[str, list]] = []
+        self.timings: dict[str, float] = {}
+
+    def set_scene_objects(self, objects: list[dict]) -> None:
+        """Learned perception never reads simulator ground truth."""
+
+    def set_rooms(self, rooms: list[dict]) -> None:
+        """The floor plan (/map/rooms): an object's room is the one whose outline holds it."""
+        out = []
+        for r in rooms:
+            poly = r.get("polygon") or []
+            if len(poly) >= 3:
+                out.append((str(r.get("id") or r["name"]), [(float(p[0]), float(p[1])) for p in poly]))
+        self.rooms = out
+
+    def _room(self, frame: Frame, mask: np.ndarray) -> str | None:
+        if not self.rooms:
+            return None
+        v, u = np.nonzero(mask & valid_depth(frame.depth, self.cfg.max_depth))
+        if not len(v):
+            return None
+        d = frame.depth[v, u]
+        j = int(np.argsort(d)[len(d) // 2])
+        k = np.asarray(frame.k, float)
+        z = float(d[j])
+        p = np.array([(u[j] - k[0, 2]) * z / k[0, 0], (v[j] - k[1, 2]) * z / k[1, 1], z, 1.0])
+        x, y = (frame.t_map_cam @ p)[:2]
+        return next((name for name, poly in self.rooms if point_in_polygon(float(x), float(y), poly)), None)
+
+    def detect(self, frame: Frame) -> list[Detection]:
+        """Segment and label one frame; every instance ≥ min_mask_px becomes a detection."""
+        from vlmnode.learn.group import group
+        from vlmnode.learn.model import INPUT_HW, reduce_frame, to_input
+        cfg = self.cfg
+        t0 = time.perf_counter()
+        x = to_input(reduce_frame(frame.rgb, frame.depth)[None].astype(np.float32))
+        with self.torch.no_grad():
+            out = self.model(x)
+        t1 = time.perf_counter()
+        insts = group(out, self.params)
+        H, W = frame.depth.shape
+        h, w = INPUT_HW
+        rows = np.minimum((np.arange(H) * h) // H, h - 1)
+        cols = np.minimum((np.arange(W) * w) // W, w - 1)
+        seen = valid_depth(frame.depth, cfg.max_depth)
+        dets = []
+        for inst in insts:
+            mask = inst.mask[rows][:, cols] & seen
+            if int(mask.sum()) < cfg.min_mask_px:
+                continue
+            name = self.categories[inst.category]
+            order = np.argsort(-inst.class_probs)
+            cands = [(UNKNOWN if self.categories[i] == "other" else self.categories[i],
+                      float(inst.class_probs[i] / max(float(inst.class_probs.sum()), 1e-9)))
+                     for i in order[:5] if i != 0]
+            label, conf = cands[0]
+            uncertain = name == "other" or conf < cfg.threshold
+            attrs = []
+            ci = int(np.argmax(inst.colour_probs))
+            if inst.colour_probs[ci] >= cfg.attribute_threshold:
+                attrs.append(self.colours[ci])
+            mi = int(np.argmax(inst.material_probs))
+            if inst.material_probs[mi] >= self.material_threshold:
+                attrs.append(self.materials[mi])
+            dets.append(Detection(label=label, confidence=conf, mask=mask, bbox=mask_bbox(mask), attributes=attrs,
+                                  candidates=cands, uncertain=bool(uncertain), room=self._room(frame, mask)))
+        t2 = time.perf_counter()
+        self.timings = {"caption_ms": 0.0, "segment_ms": (t1 - t0) * 1e3, "verify_ms": (t2 - t1) * 1e3}
+        return dets
+
+
+def weights_present(folder: str | os.PathLike | None = None) -> bool:
+    """Whether the committed (or given) nacbot-vision weights are there."""
+    f = Path(folder) if folder else DEFAULT_WEIGHTS
+    return (f / "model.safetensors").is_file() and (f / "meta.json").is_file()

@@ -1,0 +1,86 @@
+"""The nacbot-vision network: a compact RGB-D encoder–decoder with per-pixel heads.
+
+Heads (Panoptic-DeepLab style): category logits (background, known categories, "other"), an instance-centre
+heatmap, per-pixel offsets to the instance centre (pixels of the reduced image), colour and material logits.
+Input is the camera frame reduced to INPUT_HW (rgb, depth, depth validity).
+"""
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import nn
+import torch.nn.functional as F
+
+from vlmnode.learn.classes import CATEGORIES, COLOURS, MATERIALS
+
+INPUT_HW = (120, 160)  # px (h, w) the network sees; masks are scaled back to the camera's size
+MAX_DEPTH = 8.0  # m, depth beyond this counts as no return
+
+
+def _rows(n_out: int, n_in: int) -> np.ndarray:
+    return np.minimum(((np.arange(n_out) + 0.5) * n_in / n_out).astype(int), n_in - 1)
+
+
+def reduce_labels(img: np.ndarray, hw: tuple[int, int] = INPUT_HW) -> np.ndarray:
+    """Nearest-pixel reduction (labels, depth): the same pixels for every map of a frame."""
+    return img[_rows(hw[0], img.shape[0])][:, _rows(hw[1], img.shape[1])]
+
+
+def reduce_frame(rgb: np.ndarray, depth: np.ndarray, hw: tuple[int, int] = INPUT_HW) -> np.ndarray:
+    """(h, w, 4) float16: rgb in [0, 1] (block mean when the size is a multiple of hw) and depth m (0 = none)."""
+    H, W = depth.shape
+    h, w = hw
+    if H % h == 0 and W % w == 0:
+        fy, fx = H // h, W // w
+        col = rgb.reshape(h, fy, w, fx, 3).mean(axis=(1, 3), dtype=np.float32) / 255.0
+    else:
+        col = reduce_labels(rgb, hw).astype(np.float32) / 255.0
+    d = reduce_labels(np.asarray(depth, np.float32), hw)
+    d = np.where(np.isfinite(d) & (d > 0) & (d <= MAX_DEPTH), d, 0.0)
+    return np.concatenate([col, d[..., None]], axis=-1).astype(np.float16)
+
+
+def to_input(x: np.ndarray | torch.Tensor) -> torch.Tensor:
+    """(N, h, w, 4) reduced frames -> (N, 5, h, w) network input (normalised colour, depth, validity)."""
+    t = torch.as_tensor(x).float()
+    col = (t[..., :3] - 0.5) / 0.25
+    d = t[..., 3:4]
+    valid = (d > 0).float()
+    dn = torch.where(d > 0, d / 2.0 - 1.5, torch.full_like(d, -2.0))
+    return torch.cat([col, dn, valid], dim=-1).permute(0, 3, 1, 2).contiguous()
+
+
+def _cbr(cin: int, cout: int, stride: int = 1, dil: int = 1) -> nn.Sequential:
+    return nn.Sequential(nn.Conv2d(cin, cout, 3, stride, padding=dil, dilation=dil, bias=False),
+                         nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
+
+
+class VisionNet(nn.Module):
+    """U-shaped encoder–decoder, 4 downsamplings; one light layer and the heads at the input resolution."""
+
+    def __init__(self, width: int = 16):
+        super().__init__()
+        c = [width, width * 2, width * 3, width * 4, width * 6]
+        self.stem = _cbr(5, c[0])
+        self.down = nn.ModuleList([nn.Sequential(_cbr(c[i], c[i + 1], 2), _cbr(c[i + 1], c[i + 1]))
+                                   for i in range(4)])
+        self.context = nn.Sequential(_cbr(c[4], c[4], dil=2), _cbr(c[4], c[4], dil=1))
+        self.up = nn.ModuleList([_cbr(c[i + 1] + c[i], c[i]) for i in reversed(range(1, 4))])
+        self.fine = _cbr(c[1] + c[0], c[0])
+        self.n_cat, self.n_col, self.n_mat = len(CATEGORIES), len(COLOURS), len(MATERIALS)
+        self.head = nn.Conv2d(c[0], self.n_cat + 3 + self.n_col + self.n_mat, 1)
+
+    def forward(self, x: torch.Tensor) -> dict[str, torch.Tensor]:
+        feats = [self.stem(x)]
+        for d in self.down:
+            feats.append(d(feats[-1]))
+        y = self.context(feats[-1])
+        for i, up in enumerate(self.up):
+            skip = feats[-2 - i]
+            y = F.interpolate(y, size=skip.shape[-2:], mode="bilinear", align_corners=False)
+            y = up(torch.cat([y, skip], dim=1))
+        y = F.interpolate(y, size=feats[0].shape[-2:], mode="bilinear", align_corners=False)
+        out = self.head(self.fine(torch.cat([y, feats[0]], dim=1)))
+        a, b = self.n_cat, self.n_cat + 3
+        return {"cat": out[:, :a], "centre": torch.sigmoid(out[:, a]), "offset": out[:, a + 1:b] * 10.0,
+                "colour": out[:, b:b + self.n_col], "material": out[:, b + self.n_col:]}

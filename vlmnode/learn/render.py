@@ -1,0 +1,123 @@
+"""Render the training set once to an npz cache: RGB-D frames of training scenes with per-pixel targets.
+
+Frames are rendered at the camera's run-time size (SimConfig 320×240) and reduced the way the backend
+reduces its input (vlmnode.learn.model.reduce_frame), so training and run time see the same pixels.
+Lighting (ambient level, an extra directional light), wall and floor colours and robot poses are drawn
+from a generator seeded by the data seed: the same seed renders the same cache.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from vlmnode.learn.classes import IGNORE, category_index, colour_index, material_index
+from vlmnode.learn.model import INPUT_HW, reduce_frame, reduce_labels
+from vlmnode.learn.scenes import check_training_seed, training_scene
+
+
+@dataclass
+class RenderConfig:
+    """What to render: which training scenes and how many frames of each."""
+    first_seed: int = 1_000_000  # first training scene seed (>= 1,000,000)
+    scenes: int = 60  # training scenes (seeds first_seed .. first_seed + scenes - 1)
+    frames_per_scene: int = 50  # frames per scene
+    facing_share: float = 0.7  # share of frames facing a random object (the rest: a random free pose and yaw)
+    min_dist: float = 0.5  # m, nearest camera-to-object distance of facing frames
+    max_dist: float = 5.0  # m, farthest
+
+    def __post_init__(self) -> None:
+        check_training_seed(self.first_seed)
+        if not (isinstance(self.scenes, int) and self.scenes >= 1):
+            raise ValueError(f"RenderConfig.scenes must be an int >= 1, got {self.scenes!r}")
+        if not (isinstance(self.frames_per_scene, int) and self.frames_per_scene >= 1):
+            raise ValueError(f"RenderConfig.frames_per_scene must be an int >= 1, got {self.frames_per_scene!r}")
+        if not 0.0 <= self.facing_share <= 1.0:
+            raise ValueError(f"RenderConfig.facing_share must be in [0, 1], got {self.facing_share}")
+        if not 0.0 < self.min_dist < self.max_dist:
+            raise ValueError(f"RenderConfig needs 0 < min_dist < max_dist m, got {self.min_dist}, {self.max_dist}")
+
+
+def _world(seed: int, rng: np.random.Generator):
+    """A World of training scene `seed` with randomised structure colours and lighting."""
+    from sim import colors
+    from sim.world import World
+    scene = training_scene(seed)
+    saved = dict(colors.STRUCTURE)
+    try:
+        for k in ("wall", "floor"):
+            colors.STRUCTURE[k] = tuple(float(np.clip(c * rng.uniform(0.8, 1.15) + rng.normal(0, 0.03), 0, 1))
+                                        for c in saved[k])
+        world = World(scene)
+    finally:
+        colors.STRUCTURE.clear()
+        colors.STRUCTURE.update(saved)
+    amb = float(rng.uniform(0.3, 0.6))
+    world._sp.set_ambient_light([amb, amb, amb])
+    d = rng.normal(0, 1, 3)
+    d[2] = -abs(d[2]) - 0.3
+    world._sp.add_directional_light(d.tolist(), [float(rng.uniform(0.0, 0.35))] * 3, shadow=False)
+    return world
+
+
+def _poses(world, cfg: RenderConfig, rng: np.random.Generator) -> list[tuple[float, float, float]]:
+    objs = [o for o in world.scene.objects if o.seg_id > 0]
+    x0, y0, x1, y1 = world.scene.bounds()
+    out: list[tuple[float, float, float]] = []
+    tries = 0
+    while len(out) < cfg.frames_per_scene and tries < cfg.frames_per_scene * 60:
+        tries += 1
+        if objs and rng.random() < cfg.facing_share:
+            o = objs[int(rng.integers(len(objs)))]
+            r, a = rng.uniform(cfg.min_dist, cfg.max_dist), rng.uniform(-math.pi, math.pi)
+            x, y = o.position[0] + r * math.cos(a), o.position[1] + r * math.sin(a)
+            yaw = math.atan2(o.position[1] - y, o.position[0] - x) + rng.normal(0, 0.25)
+        else:
+            x, y, yaw = rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(-math.pi, math.pi)
+        try:
+            world.set_pose(x, y, yaw)
+        except ValueError:
+            continue
+        out.append((x, y, yaw))
+    return out
+
+
+def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
+                   log: Callable[[str], None] = print) -> dict:
+    """Render every frame, write `path` (npz) and return its summary {frames, seconds, bytes}."""
+    rng = np.random.default_rng([data_seed, 3])
+    h, w = INPUT_HW
+    n = cfg.scenes * cfg.frames_per_scene
+    x = np.zeros((n, h, w, 4), np.float16)  # r, g, b in [0, 1], depth m
+    cls = np.zeros((n, h, w), np.uint8)
+    inst = np.zeros((n, h, w), np.int16)
+    col = np.full((n, h, w), IGNORE, np.uint8)
+    mat = np.full((n, h, w), IGNORE, np.uint8)
+    k = 0
+    t0 = time.monotonic()
+    for s in range(cfg.first_seed, cfg.first_seed + cfg.scenes):
+        world = _world(s, rng)
+        try:
+            lut_c = np.zeros(max(o.seg_id for o in world.scene.objects) + 1, np.uint8)
+            lut_col, lut_mat = np.full_like(lut_c, IGNORE), np.full_like(lut_c, IGNORE)
+            for o in world.scene.objects:
+                lut_c[o.seg_id] = category_index(o.category)
+                lut_col[o.seg_id] = colour_index(o.attributes)
+                lut_mat[o.seg_id] = material_index(o.attributes)
+            for p in _poses(world, cfg, rng):
+                rgb, depth, seg = world.render(p)
+                x[k] = reduce_frame(rgb, depth)
+                sg = reduce_labels(seg)
+                cls[k], inst[k], col[k], mat[k] = lut_c[sg], sg, lut_col[sg], lut_mat[sg]
+                k += 1
+        finally:
+            world.close()
+        log(f"rendered scene {s}: {k}/{n} frames, {time.monotonic() - t0:.0f} s")
+    x, cls, inst, col, mat = x[:k], cls[:k], inst[:k], col[:k], mat[:k]
+    np.savez(path, x=x, cls=cls, inst=inst, col=col, mat=mat,
+             meta=np.array([cfg.first_seed, cfg.scenes, cfg.frames_per_scene, data_seed]))
+    import os
+    return {"frames": int(k), "seconds": round(time.monotonic() - t0, 1), "bytes": os.path.getsize(path)}

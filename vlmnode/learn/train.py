@@ -1,0 +1,213 @@
+"""`nacbot train perception`: render the training cache (once), train nacbot-vision, validate, save.
+
+Only training scenes (gen:SEED, SEED >= 1,000,000) are ever rendered; validation uses the last training
+scenes, held out of the optimisation (same range, never an evaluation scene). Deterministic for a seed
+(data, init, batch order, crops; CPU kernels with fixed threads); `max_minutes` is a safety stop only.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from vlmnode.learn.classes import CATEGORIES, COLOURS, IGNORE, MATERIALS
+from vlmnode.learn.group import GroupParams, centre_targets, group
+from vlmnode.learn.model import VisionNet, to_input
+from vlmnode.learn.render import RenderConfig, render_dataset
+
+WEIGHTS = Path(__file__).parent / "weights"
+
+
+@dataclass
+class TrainConfig:
+    """One training run; defaults are the committed weights' run."""
+    seed: int = 0  # init, batch order, crops, render poses and lighting
+    out: str = str(WEIGHTS)  # folder for model.safetensors and meta.json
+    cache: str = ""  # npz data cache ("" = $XDG_CACHE_HOME/nacbot/perception/train_<seed>.npz, outside the tree)
+    render: RenderConfig = field(default_factory=RenderConfig)
+    val_scenes: int = 4  # the last training scenes, held out of the optimisation
+    epochs: int = 6
+    batch: int = 16  # frames per step
+    crop: tuple[int, int] = (96, 128)  # px (h, w) random crops of the reduced frames during training
+    lr: float = 3e-3
+    width: int = 16  # network base width (channels)
+    threads: int = 2  # torch CPU threads (this machine has 2 cores)
+    max_minutes: float = 45.0  # safety stop only (recorded): a run cut by it is not reproducible
+
+    def __post_init__(self) -> None:
+        for k in ("epochs", "batch", "width", "threads", "val_scenes"):
+            v = getattr(self, k)
+            if not (isinstance(v, int) and v >= 1):
+                raise ValueError(f"TrainConfig.{k} must be an int >= 1, got {v!r}")
+        if self.val_scenes >= self.render.scenes:
+            raise ValueError(f"TrainConfig.val_scenes ({self.val_scenes}) must be fewer than the rendered scenes "
+                             f"({self.render.scenes})")
+        if not (self.lr > 0 and self.max_minutes > 0):
+            raise ValueError("TrainConfig: lr and max_minutes must be > 0")
+        if not self.cache:
+            base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+            self.cache = os.path.join(base, "nacbot", "perception", f"train_{self.seed}.npz")
+
+
+def load_cache(cfg: TrainConfig, log: Callable[[str], None]) -> tuple[dict, dict]:
+    """The data cache of this run (rendered now when missing or made with other settings) and its summary."""
+    r = cfg.render
+    want = np.array([r.first_seed, r.scenes, r.frames_per_scene, cfg.seed])
+    info: dict = {}
+    if os.path.exists(cfg.cache):
+        with np.load(cfg.cache) as z:
+            if np.array_equal(z["meta"], want):
+                info = {"frames": int(len(z["x"])), "rendered": False}
+    if not info:
+        os.makedirs(os.path.dirname(cfg.cache) or ".", exist_ok=True)
+        log(f"rendering {r.scenes} training scenes × {r.frames_per_scene} frames to {cfg.cache}")
+        info = {**render_dataset(r, cfg.cache, cfg.seed, log), "rendered": True}
+    with np.load(cfg.cache) as z:
+        data = {k: z[k] for k in ("x", "cls", "inst", "col", "mat")}
+    info["bytes"] = os.path.getsize(cfg.cache)
+    return data, info
+
+
+def _targets(inst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    heat = np.zeros(inst.shape, np.float16)
+    off = np.zeros((len(inst), 2) + inst.shape[1:], np.float16)
+    for i in range(len(inst)):
+        heat[i], off[i] = centre_targets(inst[i])
+    return heat, off
+
+
+def _class_weights(cls: np.ndarray) -> torch.Tensor:
+    freq = np.bincount(cls.ravel(), minlength=len(CATEGORIES)).astype(np.float64)
+    freq = freq / freq.sum()
+    seen = freq[freq > 0]
+    w = np.where(freq > 0, np.sqrt(np.median(seen) / np.maximum(freq, 1e-12)), 1.0)
+    return torch.tensor(np.clip(w, 0.3, 4.0), dtype=torch.float32)
+
+
+def _loss(out: dict, cls, heat, off, col, mat, cw) -> torch.Tensor:
+    l_cat = F.cross_entropy(out["cat"], cls, weight=cw)
+    l_heat = F.mse_loss(out["centre"], heat) * 100.0
+    thing = (cls > 0).unsqueeze(1).float()
+    l_off = (F.l1_loss(out["offset"], off, reduction="none") * thing).sum() / thing.sum().clamp(min=1) * 0.05
+    l_col = F.cross_entropy(out["colour"], col, ignore_index=IGNORE) if bool((col != IGNORE).any()) else 0.0
+    l_mat = F.cross_entropy(out["material"], mat, ignore_index=IGNORE) if bool((mat != IGNORE).any()) else 0.0
+    return l_cat + l_heat + l_off + 0.5 * l_col + 0.3 * l_mat
+
+
+def _batch(data: dict, heat, off, idx: np.ndarray, crop, rng: np.random.Generator):
+    h, w = data["cls"].shape[1:]
+    ch, cw = crop
+    xs, cs, hs, os_, cols, mats = [], [], [], [], [], []
+    for i in idx:
+        y0, x0 = int(rng.integers(0, h - ch + 1)), int(rng.integers(0, w - cw + 1))
+        sl = (slice(y0, y0 + ch), slice(x0, x0 + cw))
+        x = data["x"][i][sl].astype(np.float32)
+        x[..., :3] = np.clip(x[..., :3] * rng.uniform(0.85, 1.15), 0.0, 1.0)  # exposure
+        o = off[i][(slice(None),) + sl].astype(np.float32)
+        parts = [x, data["cls"][i][sl], heat[i][sl].astype(np.float32), o, data["col"][i][sl], data["mat"][i][sl]]
+        if rng.random() < 0.5:  # mirror: the offsets' x component changes sign
+            parts = [p[:, ::-1] if k != 3 else p[:, :, ::-1] for k, p in enumerate(parts)]
+            parts[3] = parts[3] * np.array([1.0, -1.0], np.float32)[:, None, None]
+        for lst, p in zip((xs, cs, hs, os_, cols, mats), parts):
+            lst.append(np.ascontiguousarray(p))
+    t = torch.from_numpy
+    return (to_input(np.stack(xs)), t(np.stack(cs)).long(), t(np.stack(hs)), t(np.stack(os_)),
+            t(np.stack(cols)).long(), t(np.stack(mats)).long())
+
+
+def evaluate(model: VisionNet, data: dict, idx: np.ndarray, params: GroupParams | None = None) -> dict:
+    """Instance metrics on frames `idx`: ground-truth instances (≥ 20 px) matched at IoU ≥ 0.5."""
+    params = params or GroupParams()
+    model.eval()
+    ious, labels_ok, cols_ok, n_gt, found = [], [], [], 0, 0
+    with torch.no_grad():
+        for i in idx:
+            out = model(to_input(data["x"][i:i + 1].astype(np.float32)))
+            insts = group(out, params)
+            inst, cls, col = data["inst"][i], data["cls"][i], data["col"][i]
+            for g in np.unique(inst):
+                if g == 0:
+                    continue
+                gm = inst == g
+                if gm.sum() < 20:
+                    continue
+                n_gt += 1
+                best, bi = 0.0, None
+                for p in insts:
+                    iou = float((gm & p.mask).sum()) / float((gm | p.mask).sum())
+                    if iou > best:
+                        best, bi = iou, p
+                if best >= 0.5:
+                    found += 1
+                    ious.append(best)
+                    labels_ok.append(bi.category == int(np.bincount(cls[gm]).argmax()))
+                    gc = int(np.bincount(col[gm], minlength=256).argmax())
+                    if gc != IGNORE:
+                        cols_ok.append(int(np.argmax(bi.colour_probs)) == gc)
+    m = lambda v: round(float(np.mean(v)), 4) if v else None  # noqa: E731
+    return {"frames": int(len(idx)), "instances": n_gt, "recall_iou50": round(found / max(n_gt, 1), 4),
+            "mask_iou": m(ious), "label_accuracy": m(labels_ok), "colour_accuracy": m(cols_ok)}
+
+
+def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> dict:
+    """Train, validate and save; returns the meta written to <out>/meta.json."""
+    from safetensors.torch import save_file
+    t_start = time.monotonic()
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng([cfg.seed, 5])
+    data, info = load_cache(cfg, log)
+    t_data = time.monotonic() - t_start
+    heat, off = _targets(data["inst"])
+    n_val = cfg.val_scenes * cfg.render.frames_per_scene
+    n = len(data["x"])
+    tr, va = np.arange(n - n_val), np.arange(n - n_val, n)
+    cw = _class_weights(data["cls"][tr])
+    model = VisionNet(cfg.width)
+    steps = cfg.epochs * (len(tr) // cfg.batch)
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=1e-4)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=cfg.lr, total_steps=max(steps, 1), pct_start=0.15)
+    step, cut = 0, False
+    t_train = time.monotonic()
+    for ep in range(cfg.epochs):
+        model.train()
+        order = rng.permutation(tr)
+        tot = 0.0
+        for b in range(len(tr) // cfg.batch):
+            x, c, h, o, col, mat = _batch(data, heat, off, order[b * cfg.batch:(b + 1) * cfg.batch], cfg.crop, rng)
+            loss = _loss(model(x), c, h, o, col, mat, cw)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            sched.step()
+            step += 1
+            tot += float(loss.detach())
+            if (time.monotonic() - t_start) / 60 > cfg.max_minutes:
+                cut = True
+                break
+        log(f"epoch {ep + 1}/{cfg.epochs}: loss {tot / max(b + 1, 1):.3f}, {time.monotonic() - t_start:.0f} s")
+        if cut:
+            log(f"stopped by max_minutes={cfg.max_minutes} (this run is not reproducible)")
+            break
+    train_min = (time.monotonic() - t_train) / 60
+    val = evaluate(model, data, va)
+    log(f"validation (training-range scenes held out of the optimisation): {val}")
+    os.makedirs(cfg.out, exist_ok=True)
+    save_file({k: v.contiguous() for k, v in model.state_dict().items()}, os.path.join(cfg.out, "model.safetensors"))
+    meta = {"name": "nacbot-vision", "categories": list(CATEGORIES), "colours": list(COLOURS),
+            "materials": list(MATERIALS), "width": cfg.width, "validation": val,
+            "train_minutes": round(train_min, 2), "data_minutes": round(t_data / 60, 2),
+            "total_minutes": round((time.monotonic() - t_start) / 60, 2), "steps": step, "cut_by_max_minutes": cut,
+            "data": {**info, "train_frames": int(len(tr)), "val_frames": int(len(va)),
+                     "seeds": [cfg.render.first_seed, cfg.render.first_seed + cfg.render.scenes - 1]},
+            "config": {k: v for k, v in asdict(cfg).items() if k not in ("out", "cache")}}
+    with open(os.path.join(cfg.out, "meta.json"), "w", encoding="utf-8") as f:
+        json.dump(meta, f, indent=1)
+    return meta

@@ -7,6 +7,7 @@ the next best views memory itself proposes (vlmnode.nextview); both results are 
 """
 from __future__ import annotations
 
+import copy
 import math
 import tempfile
 import time
@@ -18,6 +19,7 @@ from vlmnode.backends import make_backend
 from vlmnode.config import VlmConfig
 from vlmnode.describe import describe, mentioned
 from vlmnode.frame import Frame
+from vlmnode.learn.evaluate import breakdown, frame_records
 from vlmnode.memory import ObjectMemory
 from vlmnode.pipeline import Pipeline
 from vlmnode.synthetic import planar
@@ -72,12 +74,14 @@ class _Acc:
         self.ious, self.labels_ok = [], []
         self.chair_num = self.chair_den = self.rec_num = self.rec_den = 0
         self.stage: dict[str, list[float]] = {}
+        self.records: list[dict] = []  # one per visible ground-truth object per frame (vlmnode.learn.evaluate)
 
     def snapshot(self) -> "_Acc":
         a = _Acc()
         a.ious, a.labels_ok = list(self.ious), list(self.labels_ok)
         a.chair_num, a.chair_den, a.rec_num, a.rec_den = self.chair_num, self.chair_den, self.rec_num, self.rec_den
         a.stage = {k: list(v) for k, v in self.stage.items()}
+        a.records = list(self.records)
         return a
 
 
@@ -91,13 +95,14 @@ def _loc_metrics(errs: Sequence[float], loc: Sequence[float]) -> dict:
 
 
 def _scene_metrics(acc: _Acc, errs: list[float], loc: list[float]) -> dict:
-    return {**_loc_metrics(errs, loc),
+    return {**_loc_metrics(errs, loc), **breakdown(acc.records),
             "mask_iou": _mean(acc.ious), "label_accuracy": _mean(acc.labels_ok),
             "chair_i": acc.chair_num / acc.chair_den if acc.chair_den else 0.0,
             "recall": acc.rec_num / acc.rec_den if acc.rec_den else None,
             "frames": len(acc.stage.get("total_ms", [])),
             "stage_ms": {k: _mean(v) for k, v in acc.stage.items()},
-            "_counts": (acc.chair_num, acc.chair_den, acc.rec_num, acc.rec_den, acc.ious, acc.labels_ok, errs, loc)}
+            "_counts": (acc.chair_num, acc.chair_den, acc.rec_num, acc.rec_den, acc.ious, acc.labels_ok, errs, loc,
+                        acc.records)}
 
 
 def map_checks(world):
@@ -153,6 +158,9 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
         cats = sorted({o.category for o in world.scene.objects})
         lut = {o.seg_id: o for o in world.scene.objects}
         backend.set_scene_objects(world.scene.objects_json()["objects"])
+        if hasattr(backend, "set_rooms"):  # the floor plan (/map/rooms), as the VLMNode gets it
+            from sim.floorplan import floor_plan
+            backend.set_rooms(floor_plan(world.scene))
         memory = ObjectMemory(cfg)
         pipe = Pipeline(cfg, backend, memory)
         acc = _Acc()
@@ -179,6 +187,7 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
             in_range = (depth > 0) & (depth <= cfg.max_depth)  # visible = seen within sensing range
             ids, counts = np.unique(seg[in_range], return_counts=True)
             vis_ids = [int(i) for i, c in zip(ids, counts) if i > 0 and c >= cfg.min_mask_px]
+            acc.records.extend(frame_records(seg, in_range, lut, res.detections, p[:2], cfg.min_mask_px))
             for det in res.detections:
                 best_iou, best = 0.0, None
                 for sid in vis_ids:
@@ -250,20 +259,39 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
 def _pooled(pooled) -> dict:
     cn, cd, rn, rd = (sum(x) for x in pooled[:4])
     ious, labels, errs, loc = pooled[4], pooled[5], pooled[6], pooled[7]
-    return {**_loc_metrics(errs, loc), "mask_iou": _mean(ious), "label_accuracy": _mean(labels),
+    return {**_loc_metrics(errs, loc), **breakdown(pooled[8]), "mask_iou": _mean(ious), "label_accuracy": _mean(labels),
             "chair_i": cn / cd if cd else 0.0, "recall": rn / rd if rd else None}
 
 
-def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str = "oracle",
+HEADLINE = ("mask_iou", "label_accuracy", "objects_label_accuracy_verified", "colour_accuracy", "material_accuracy",
+            "chair_i", "recall", "recall_4m", "objects_recall", "localisation_error_cm",
+            "localisation_error_cm_localised", "objects_uncertain_share", "total_ms", "detect_ms")
+
+
+def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str | None = None,
                          poses_per_scene: int = 4, cfg: VlmConfig | None = None, seed: int = 0,
-                         active_rounds: int = 3, views_per_object: int = 2) -> dict:
-    """The `perception` suite: per-scene and pooled metrics (models backend defaults to tiny random models).
+                         active_rounds: int = 3, views_per_object: int = 2, beside_oracle: bool = True) -> dict:
+    """The `perception` suite for `backend` (default cfg.backend, else oracle) and, when that is not the
+    oracle and `beside_oracle`, the oracle on the same scenes and poses in the same run (key "oracle",
+    and "side_by_side" for the headline figures). The oracle's figures are true by construction."""
+    cfg = cfg or VlmConfig()
+    backend = backend or cfg.backend
+    rep = _run_one(scenes, backend, poses_per_scene, copy.deepcopy(cfg), seed, active_rounds, views_per_object)
+    if backend != "oracle" and beside_oracle:
+        orc = _run_one(scenes, "oracle", poses_per_scene, copy.deepcopy(cfg), seed, active_rounds, views_per_object)
+        rep["oracle"] = orc
+        rep["side_by_side"] = {k: {backend: rep.get(k), "oracle": orc.get(k)} for k in HEADLINE}
+    return rep
+
+
+def _run_one(scenes: Sequence[str], backend: str, poses_per_scene: int, cfg: VlmConfig, seed: int,
+             active_rounds: int, views_per_object: int) -> dict:
+    """One backend over the scenes: per-scene and pooled metrics (models defaults to tiny random models).
 
     Headline keys are after the active (next-best-view) step; "passive" holds the same metrics after the
     passive views only, "active_frames" the number of extra frames the active step took.
     `active_rounds=0` turns the active step off.
     """
-    cfg = cfg or VlmConfig(backend=backend)
     cfg.backend = backend
     if backend == "models" and not (cfg.clip_model and cfg.blip2_path and cfg.sam_checkpoint):
         from vlmnode.tiny import build_tiny_models
@@ -276,7 +304,7 @@ def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str = 
     cfg.validate()
     be = make_backend(backend, cfg)
     by_scene = {}
-    pooled, pooled_p = ([], [], [], [], [], [], [], []), ([], [], [], [], [], [], [], [])
+    pooled, pooled_p = tuple([] for _ in range(9)), tuple([] for _ in range(9))
     stage: dict[str, list[float]] = {}
     frames = active = 0
     same: list[float] = []
@@ -295,7 +323,7 @@ def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str = 
     passive = _pooled(pooled_p)
     passive["frames"] = frames - active
     return {"suite": "perception", "backend": backend, "perception": be.perception, "tiny_random_models": tiny,
-            **_pooled(pooled), "frames": frames, "active_frames": active,
+            "true_by_construction": backend == "oracle", **_pooled(pooled), "frames": frames, "active_frames": active,
             # after the active step, over only the objects the passive views had seen (like for like)
             "localisation_error_cm_passive_objects": None if not same else 100 * _mean(same), "passive": passive,
             "stage_ms": {k: _mean(v) for k, v in stage.items()},
@@ -305,6 +333,6 @@ def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str = 
 if __name__ == "__main__":  # python -m vlmnode.bench [backend] [poses]
     import json
     import sys
-    rep = run_perception_bench(backend=sys.argv[1] if len(sys.argv) > 1 else "oracle",
+    rep = run_perception_bench(backend=sys.argv[1] if len(sys.argv) > 1 else None,
                                poses_per_scene=int(sys.argv[2]) if len(sys.argv) > 2 else 4)
     print(json.dumps(rep, indent=1, default=float))

@@ -94,14 +94,23 @@ class LearnedBackend:
     def detect(self, frame: Frame) -> list[Detection]:
         """Segment and label one frame; every instance ≥ min_mask_px becomes a detection."""
         from vlmnode.learn.group import group
-        from vlmnode.learn.model import INPUT_HW, reduce_frame, to_input
-        cfg = self.cfg
+        from vlmnode.learn.model import reduce_frame, to_input
         t0 = time.perf_counter()
         x = to_input(reduce_frame(frame.rgb, frame.depth)[None].astype(np.float32))
         with self.torch.no_grad():
             out = self.model(x)
         t1 = time.perf_counter()
         insts = group(out, self.params)
+        dets = self.to_detections(insts, frame)
+        t2 = time.perf_counter()
+        self.timings = {"caption_ms": 0.0, "segment_ms": (t1 - t0) * 1e3, "verify_ms": (t2 - t1) * 1e3}
+        return dets
+
+    def to_detections(self, insts: list, frame: Frame) -> list[Detection]:
+        """Grouped instances (reduced size) -> Detections at the camera's size; "other" or a class probability
+        below cfg.threshold is uncertain ("other" is labelled "something"); attributes need their thresholds."""
+        from vlmnode.learn.model import INPUT_HW
+        cfg = self.cfg
         H, W = frame.depth.shape
         h, w = INPUT_HW
         rows = np.minimum((np.arange(H) * h) // H, h - 1)
@@ -128,8 +137,6 @@ class LearnedBackend:
                 attrs.append(self.materials[mi])
             dets.append(Detection(label=label, confidence=conf, mask=mask, bbox=mask_bbox(mask), attributes=attrs,
                                   candidates=cands, uncertain=bool(uncertain), room=self._room(frame, mask)))
-        t2 = time.perf_counter()
-        self.timings = {"caption_ms": 0.0, "segment_ms": (t1 - t0) * 1e3, "verify_ms": (t2 - t1) * 1e3}
         return dets
 
 

@@ -1,0 +1,138 @@
+"""Learned perception (nacbot-vision): training-seed guard, colour+depth only on the bus, honest labels,
+detections on real SAPIEN renders, rooms from the floor plan."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from agent.bus import LATCHED_QOS, InProcBus
+from agent.msgs import CameraInfo, Header, String, TFMessage, Time, image_from_array
+from vlmnode.backends.learned import PERCEPTION, UNKNOWN, LearnedBackend, point_in_polygon, weights_present
+from vlmnode.config import VlmConfig
+from vlmnode.frame import Frame
+from vlmnode.learn.classes import CATEGORIES, COLOURS, MATERIALS
+from vlmnode.learn.group import Instance
+from vlmnode.learn.model import INPUT_HW
+from vlmnode.learn.render import RenderConfig
+from vlmnode.learn.scenes import TRAIN_SEED_MIN, check_training_seed, training_spec
+from vlmnode.learn.train import TrainConfig
+from vlmnode.node import VLMNode
+from vlmnode.synthetic import _tf, planar
+
+needs_weights = pytest.mark.skipif(not weights_present(), reason="nacbot-vision weights not committed")
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 999_999, -5, "office", True])
+def test_trainer_refuses_held_out_seeds(seed):
+    with pytest.raises(ValueError, match="1,000,000"):
+        check_training_seed(seed)
+    with pytest.raises(ValueError, match="1,000,000"):
+        TrainConfig(render=RenderConfig(first_seed=seed))
+
+
+def test_training_scenes_keep_the_generated_layout():
+    from sim.gen import generate_spec
+    spec, base = training_spec(TRAIN_SEED_MIN + 3), generate_spec(TRAIN_SEED_MIN + 3)
+    assert spec == training_spec(TRAIN_SEED_MIN + 3)  # reproducible
+    assert [e["id"] for e in spec["objects"]] == [e["id"] for e in base["objects"]]
+    assert spec["walls"] == base["walls"] and spec["doors"] == base["doors"]
+    # the variation is real: some attributes or categories differ from the plain generated scene
+    assert any(a != b for a, b in zip(spec["objects"], base["objects"]))
+
+
+def _frame(mask_px: np.ndarray, depth: float = 2.0) -> Frame:
+    H, W = 240, 320
+    k = np.array([[250.0, 0, 159.5], [0, 250.0, 119.5], [0, 0, 1]])
+    return Frame(0.0, np.zeros((H, W, 3), np.uint8), np.full((H, W), depth, np.float32), k, np.eye(4))
+
+
+def _instance(cls: str, p: float, colour: str = "red", pc: float = 0.9) -> Instance:
+    h, w = INPUT_HW
+    m = np.zeros((h, w), bool)
+    m[40:70, 60:100] = True
+    probs = np.full(len(CATEGORIES), (1 - p) / (len(CATEGORIES) - 2))
+    probs[0] = 0.0
+    probs[CATEGORIES.index(cls)] = p
+    cp = np.full(len(COLOURS), (1 - pc) / (len(COLOURS) - 1))
+    cp[COLOURS.index(colour)] = pc
+    return Instance(m, CATEGORIES.index(cls), p, probs, cp, np.full(len(MATERIALS), 1 / len(MATERIALS)))
+
+
+@needs_weights
+def test_unknown_or_unsure_is_never_a_confident_label():
+    be = LearnedBackend(VlmConfig(backend="learned"))
+    f = _frame(None)
+    sure, unsure, other = be.to_detections([_instance("chair", 0.93), _instance("chair", 0.4, pc=0.3),
+                                            _instance("other", 0.9)], f)
+    assert (sure.label, sure.uncertain, sure.attributes) == ("chair", False, ["red"])
+    assert sure.mask.shape == (240, 320) and sure.mask.sum() == 60 * 80  # scaled back to the camera's size
+    assert unsure.uncertain and unsure.label == "chair" and unsure.attributes == []  # colour too unsure too
+    assert other.label == UNKNOWN and other.uncertain
+
+
+def test_room_from_floor_plan_polygon():
+    sq = [[0, 0], [4, 0], [4, 3], [0, 3]]
+    assert point_in_polygon(1.0, 1.0, sq) and not point_in_polygon(5.0, 1.0, sq)
+
+
+def _messages(world, pose, t):
+    rgb, depth, _seg = world.render(pose)
+    hdr = Header(stamp=Time.from_sec(t), frame_id="camera_link")
+    info = CameraInfo(header=hdr, height=rgb.shape[0], width=rgb.shape[1],
+                      k=[float(v) for v in world.K.ravel()])
+    tf = TFMessage([_tf("map", "odom", t, np.eye(4)), _tf("odom", "base_link", t, planar(*pose)),
+                    _tf("base_link", "camera_link", t, world.T_base_camera)])
+    return [("/tf", tf), ("/camera/color/camera_info", info),
+            ("/camera/color/image_raw", image_from_array(rgb, "rgb8", hdr)),
+            ("/camera/depth/image_raw", image_from_array(depth, "32FC1", hdr))]
+
+
+@needs_weights
+def test_vlmnode_learned_sees_from_colour_and_depth_only():
+    """On the bus the learned VLMNode takes no ground truth; fed real SAPIEN frames it finds and names
+    objects (matched to the render's segmentation, which only this test reads), with rooms from /map/rooms."""
+    from sim.floorplan import floor_plan
+    from sim.testing import shared_world
+    world = shared_world("demo")
+    bus = InProcBus(realtime_factor=None)
+    node = VLMNode(bus, VlmConfig(backend="learned"))
+    for topic in ("/camera/color/image_raw", "/camera/depth/image_raw", "/camera/color/camera_info", "/tf",
+                  "/map/rooms"):
+        assert bus.has_subscribers(topic), topic
+    for topic in ("/camera/segmentation/image_raw", "/sim/objects"):
+        assert not bus.has_subscribers(topic), topic
+    bus.publish("/map/rooms", String(json.dumps(floor_plan(world.scene))), LATCHED_QOS)
+    dets = []
+    bus.subscribe("/vlm/detections", String, lambda m: dets.append(json.loads(m.data)))
+    # the red box on the table, the chairs: a pose of the demo scene that faces them
+    objs = [o for o in world.scene.objects if o.category in ("table", "chair", "sofa")]
+    hits = 0
+    for i, o in enumerate(objs[:3]):
+        pose = None
+        for r in (1.6, 2.0, 2.4):
+            for a in np.linspace(-np.pi, np.pi, 12, endpoint=False):
+                x, y = o.position[0] + r * np.cos(a), o.position[1] + r * np.sin(a)
+                try:
+                    world.set_pose(x, y, float(np.arctan2(o.position[1] - y, o.position[0] - x)))
+                except ValueError:
+                    continue
+                pose = world.pose
+                break
+            if pose:
+                break
+        assert pose is not None
+        n = node.frames_processed
+        for topic, msg in _messages(world, pose, 0.2 * (i + 1)):
+            bus.publish(topic, msg)
+        bus.spin_until(lambda: node.frames_processed > n, timeout=1.0, wall_timeout=60.0)
+        assert node.frames_processed == n + 1 and bus.errors == []
+        labels = {d["label"] for d in dets[-1]["objects"] if not d["uncertain"]}
+        hits += o.category in labels
+        assert dets[-1]["perception"] == PERCEPTION
+    assert hits >= 2, "the faced object should be named in most views"
+    d = node._describe()
+    assert "perception: nacbot-vision, learned from simulated scenes" in d["text"]
+    rooms = {o["room"] for o in json.loads(json.dumps(node.memory.to_json()))}
+    assert rooms & {r.name for r in world.scene.rooms}, rooms

@@ -22,6 +22,7 @@ from agent.llm.grounding import Grounder, phrase, question, searchable
 from agent.llm.inputs import WorldInputs, decode_request
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.normalize import clean
+from agent.llm.room_goals import RoomsMixin
 from agent.llm.tasks import Task, step_name
 from agent.msgs import Odometry, String, json_msg
 from agent.node import Node
@@ -31,7 +32,7 @@ LOST_TEN = "I lost my task execution: stopped."
 MAX_ASKERS = 256  # task id -> request id entries kept (a running task keeps its own in Task.asker)
 
 
-class LLMNode(AnsweringMixin, WorldInputs, Node):
+class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
     """Understands /nac/user_text (the only source of motion), grounds, asks back, runs tasks."""
 
     def __init__(self, bus, cfg: LlmConfig | None = None, knowledge=None):
@@ -44,6 +45,7 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         emb = getattr(self.backend, "embedder", None) or getattr(getattr(self.backend, "rules", None), "embedder", None)
         self.grounder = Grounder(self.cfg, emb)
         self._init_inputs()
+        self._init_rooms()
         self.pub_directive = self.create_publisher(String, "/llm/directive")
         self.pub_reply = self.create_publisher(String, "/nac/reply")
         self.create_subscription(String, "/nac/user_text", self._on_text)
@@ -152,6 +154,8 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
             self._locate(d, tid)
         elif it == "state":
             self._state(d, tid)
+        elif it == "chat" and d.get("topic") == "capabilities":
+            self.reply(CAPABILITIES, "answer", tid)
         elif it == "chat":
             self._chat(d.get("text") or d.get("utterance", ""), tid)
         else:
@@ -241,16 +245,19 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         """('ok', directive with target_id) | ('clarify'|'none'|'uncertain', reason)."""
         if d["intent"] not in ("navigate", "find"):
             return "ok", d
+        room_goal = self._room_goal(d)
+        if room_goal is not None:
+            return room_goal
         g = self.grounder.ground(d.get("target"), self.objects, self.pose)
         if g.status == "found":
-            out = dict(d)
+            out = self._with_room(dict(d))
             if g.object is not None:
                 out["target_id"] = g.object["id"]
             if g.point is not None:
                 out["target_point"] = g.point
             return "ok", out
         if g.status == "none" and d["intent"] == "find":
-            return "ok", dict(d)  # the TEN searches for it
+            return "ok", self._with_room(dict(d))  # the TEN searches for it (in the named room first)
         return g.status, g
 
     def _target_task(self, d: dict, tid: str) -> None:
@@ -258,6 +265,10 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
         cat = (d.get("target") or {}).get("category") or "place"
         if status == "ok":
             return self._start(Task(tid, d.get("utterance", ""), [g], [step_name(g)]), tid)
+        if status in ("noroom", "whichroom"):  # a room goal that names no room, or several
+            text = f"{g.reason[0].upper()}{g.reason[1:]}"
+            return self.reply(text + ("?" if status == "whichroom" else ". I did not move."),
+                              "clarify" if status == "whichroom" else "error", tid)
         if status == "ambiguous":
             self.pending = Pending("choose", d, tid, g.candidates, g.choices)
             return self.reply(question(cat, g.choices), "clarify", tid, choices=g.choices)
@@ -269,7 +280,7 @@ class LLMNode(AnsweringMixin, WorldInputs, Node):
                               "clarify", tid, choices=ch)
         if d["intent"] == "navigate" and self.cfg.search_unseen and searchable(d):
             # not in memory yet, but a thing a building has: search for it, then go (issue H)
-            f = dict(d, intent="find")
+            f = self._with_room(dict(d, intent="find"))
             return self._start(Task(tid, d.get("utterance", ""), [f], [step_name(f)]), tid,
                                ack=f"I haven't seen {phrase(d)} yet ({g.reason}); searching for it.")
         self.pending = Pending("search", d, tid)

@@ -77,6 +77,8 @@ class AnsweringMixin:
         return f"My camera/perception has not updated {since}{why}; the last thing I saw was: "
 
     def _locate(self, d: dict, tid: str) -> None:
+        if self._question(d, tid):  # count, property, placement, exists (agent.llm.questions)
+            return
         t = d.get("target") or {}
         cat = t.get("category") or "thing"
         g = self.grounder.ground(t, self.objects, self.pose)

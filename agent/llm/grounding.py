@@ -1,4 +1,9 @@
-"""Grounding: a directive target -> an object id of the object memory (category, attributes, relation, ordinal)."""
+"""Grounding: a directive target -> an object id of the object memory.
+
+Reads DESIGN §3 targets and issue L's additive fields from any backend: ``room`` (filtered by the floor
+plan's polygons), ``superlative`` (closest/farthest to an anchor or the robot, biggest, tallest, leftmost,
+...), relations to walls, doors and windows (the floor plan when perception has none).
+"""
 from __future__ import annotations
 
 import logging
@@ -6,7 +11,9 @@ import math
 from dataclasses import dataclass, field
 
 from agent.llm import lexicon as L
+from agent.llm import spatial
 from agent.llm.config import LlmConfig
+from agent.llm.rooms import WALL_WORDS, FloorPlan
 
 log = logging.getLogger("nacbot.llm.grounding")
 _ORD_WORDS = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth", 6: "sixth"}
@@ -70,6 +77,30 @@ class Grounder:
         self.cfg = cfg or LlmConfig()
         self.embedder = embedder
         self._sim_cache: dict[tuple[str, str], float] = {}
+        self.plan = FloorPlan(embedder=embedder)  # the /map/rooms layer; the LLMNode replaces it on arrival
+
+    # ------------------------------------------------------------ rooms
+    def normalize(self, target: dict) -> dict:
+        """Any backend's target in one form: a room said as relation 'in' (or near/on a room word) -> ``room``."""
+        t = dict(target)
+        rel = t.get("relation")
+        if isinstance(rel, dict) and rel.get("type") in ("in", "near", "on"):
+            acat = (rel.get("anchor") or {}).get("category")
+            named = self.plan.is_room_word(acat) if self.plan else False
+            if named or L.is_room(acat):
+                t["room"] = t.get("room") or acat
+                t["relation"] = None
+        return t
+
+    def in_room(self, cands: list[dict], room: str) -> tuple[list[dict], str]:
+        """Candidates inside the named room (floor-plan polygon; the objects' own room words without one)."""
+        if self.plan:
+            m = self.plan.match(room)
+            if not m.rooms:
+                return [], f"I don't know a room called {room!r}; the rooms I know are {', '.join(self.plan.names())}"
+            return [c for c in cands if any(r.contains(*_xy(c)) for r in m.rooms)], ""
+        want = set(room_key(room).split())  # "the office" is any office_*; "office a" only office_a
+        return [c for c in cands if want and want <= set(room_key(c.get("room")).split())], ""
 
     # ------------------------------------------------------------ categories
     def labels_for(self, word: str, labels: set[str]) -> list[str]:
@@ -124,8 +155,10 @@ class Grounder:
         if not isinstance(target, dict):
             return Grounding("none", reason="there was no object in that request")
         objects = [o for o in objects if isinstance(o, dict) and o.get("id") is not None]
+        target = self.normalize(target)
         rel = target.get("relation")
         cat = target.get("category")
+        room = target.get("room")
         if cat is None:
             return self._place(target, objects, rel)
         labels = {str(o.get("label", "")).lower() for o in objects}
@@ -135,6 +168,10 @@ class Grounder:
         if among is not None:
             keep = {o.get("id") for o in among}
             cands = [o for o in cands if o.get("id") in keep]
+        if room:
+            cands, why = self.in_room(cands, room)
+            if not cands:
+                return Grounding("none", reason=why or f"I haven't seen a {cat} in the {room}")
         for a in target.get("attributes") or []:
             if a in ("large", "small", "tall", "short"):
                 continue
@@ -150,6 +187,11 @@ class Grounder:
         for a in target.get("attributes") or []:
             if a in ("large", "small", "tall", "short") and len(cands) > 1:
                 cands = self._size(cands, a)
+        sup = target.get("superlative")
+        if isinstance(sup, dict) and sup.get("kind"):
+            cands, why = self.superlative(cands, sup, objects, pose)
+            if not cands:
+                return Grounding("none", reason=why)
         if target.get("ordinal") is not None:
             n = int(target["ordinal"])
             cands = self._order(cands, target.get("ordinal_from") or "left", pose)
@@ -197,48 +239,73 @@ class Grounder:
         acat = anchor.get("category") or ""
         room = room_key(acat)
         rooms = {room_key(o.get("room")) for o in objects}
-        if rtype in ("in", "near", "on") and (L.is_room(acat) or room in rooms):
-            want = set(room.split())  # "the office" is any office_*; "office a" only office_a
-            kept = [c for c in cands if room_key(c.get("room")) == room
-                    or (want and want <= set(room_key(c.get("room")).split()))]
-            return kept, f"I don't know of one in the {acat}"
-        anchors = [o for o in self._match(anchor, objects) if not any(o is c for c in cands)]
-        if not anchors:
-            return [], f"I don't know where the {acat} is"
+        if rtype in ("in", "near", "on") and not self.plan and (L.is_room(acat) or room in rooms):
+            return self.in_room(cands, acat)[0], f"I don't know of one in the {acat}"
         near_max = self.cfg.near_max_m
         scored: list[tuple[float, dict]] = []
-        for c in cands:
-            best = None
-            for a in anchors:
-                d = max(0.0, _dist(c, a) - _radius(a))
-                ok = True
-                if rtype in ("near", "next_to", "in"):
-                    ok = d <= near_max
-                elif rtype in ("on", "under"):
-                    cz = float((c.get("position") or [0, 0, 0])[2])
-                    az = float((a.get("position") or [0, 0, 0])[2])
-                    ah = float((a.get("size") or [0, 0, 0.5])[2])
-                    inside = d <= 0.15
-                    ok = inside and (cz >= az + 0.3 * ah if rtype == "on" else cz < az)
-                elif rtype in ("left_of", "right_of"):
-                    _, cl = robot_frame(c, pose)
-                    _, al = robot_frame(a, pose)
-                    ok = (cl > al) if rtype == "left_of" else (cl < al)
-                    ok = ok and d <= 2 * near_max
-                elif rtype in ("in_front_of", "behind"):
-                    rc = math.hypot(_xy(c)[0] - pose[0], _xy(c)[1] - pose[1])
-                    ra = math.hypot(_xy(a)[0] - pose[0], _xy(a)[1] - pose[1])
-                    ok = ((rc < ra) if rtype == "in_front_of" else (rc > ra)) and d <= near_max
-                if ok and (best is None or d < best):
-                    best = d
-            if best is not None:
-                scored.append((best, c))
+        if acat in WALL_WORDS:
+            walls = self.plan.walls()
+            if not walls:
+                return [], "I have no floor plan, so I don't know where the walls are"
+            scored = [(d, c) for c in cands if (d := spatial.wall_distance(c, walls)) <= near_max]
+        else:
+            anchors = self.anchors(anchor, objects, cands)
+            if not anchors:
+                return [], f"I don't know where the {acat} is"
+            for c in cands:
+                ds = [d for a in anchors if (d := spatial.relation_distance(c, a, rtype, pose, near_max)) is not None]
+                if ds:
+                    scored.append((min(ds), c))
         if not scored:
             return [], f"I don't see one {rtype.replace('_', ' ')} the {acat}"
         scored.sort(key=lambda t: t[0])
         if len(scored) == 1 or scored[0][0] + 0.05 < self.cfg.relation_margin * scored[1][0]:
             return [scored[0][1]], ""
         return [c for d, c in scored if d <= scored[0][0] / self.cfg.relation_margin + 0.05], ""
+
+    def anchors(self, anchor: dict, objects: list[dict], cands: list[dict]) -> list[dict]:
+        """The objects an anchor names (not the candidates themselves); doors and windows from the floor
+        plan when perception has none; the anchor's own room filters it."""
+        found = [o for o in self._match(anchor, objects) if not any(o is c for c in cands)]
+        acat = str(anchor.get("category") or "").lower()
+        kind = L.SYNONYMS.get(acat, acat)
+        if self.plan and kind in ("door", "window"):  # structure: every one the floor plan has, seen or not
+            seen = {o.get("id") for o in found}
+            found += [o for o in self.plan.openings(kind) if o["id"] not in seen
+                      and all(_dist(o, f) > 0.5 for f in found)]
+        if anchor.get("room") and found:
+            found = self.in_room(found, anchor["room"])[0]
+        return found
+
+    def superlative(self, cands: list[dict], sup: dict, objects: list[dict], pose) -> tuple[list[dict], str]:
+        """The one candidate a superlative picks ('the chair closest to the window', 'the biggest box')."""
+        kind, anchor = sup.get("kind"), sup.get("anchor")
+        if not cands:
+            return [], "there is nothing to choose from"
+        if kind in ("closest", "farthest"):
+            if isinstance(anchor, dict) and anchor.get("category"):
+                acat = str(anchor["category"]).lower()
+                if acat in WALL_WORDS:
+                    walls = self.plan.walls()
+                    if not walls:
+                        return [], "I have no floor plan, so I don't know where the walls are"
+                    key = lambda c: spatial.wall_distance(c, walls)
+                else:
+                    anchors = self.anchors(anchor, objects, cands)
+                    if not anchors:
+                        return [], f"I don't know where the {anchor['category']} is"
+                    key = lambda c: min(spatial.gap(c, a) + 0.01 * _dist(c, a) for a in anchors)
+            else:
+                key = lambda c: math.hypot(_xy(c)[0] - pose[0], _xy(c)[1] - pose[1])
+            return [sorted(cands, key=key, reverse=kind == "farthest")[0]], ""
+        if kind in ("biggest", "smallest", "tallest", "shortest"):
+            def measure(o):
+                s = o.get("size") or [0.3, 0.3, 0.3]
+                return float(s[2]) if kind in ("tallest", "shortest") else float(s[0]) * float(s[1]) * float(s[2])
+            return [sorted(cands, key=measure, reverse=kind in ("biggest", "tallest"))[0]], ""
+        if kind in ("leftmost", "rightmost"):
+            return [self._order(cands, "left" if kind == "leftmost" else "right", pose)[0]], ""
+        return cands, ""
 
     def _size(self, cands, word) -> list[dict]:
         def vol(o):

@@ -55,6 +55,8 @@ def step_name(d: dict) -> str:
     if it in ("navigate", "find"):
         t = d.get("target") or {}
         cat = t.get("category")
+        if cat == "room" and t.get("room"):
+            return ("go to the " if it == "navigate" else "find the ") + str(t["room"])
         if cat is None:
             anchors = [a.get("category") for a in (t.get("relation") or {}).get("anchors", [])]
             return "go between the " + " and the ".join(anchors)

@@ -1,46 +1,47 @@
-"""Issue L's additive directive fields (room, superlative, question, topic, unsupported) in the form grounding and answering read."""
+"""Issue L's additive directive fields in a form that passes the schema and that grounding reads as is.
+
+Kept: ``target.room``, ``{"category": "room", "room": ...}`` goals, ``target.superlative``, ``question`` and
+``property`` (agent.llm.grounding / agent.llm.questions read them). Changed only where the schema needs an
+object: a placement question ("what is on the counter?", category null) becomes the anchor as target plus
+``"placement": <relation type>``; "go stand behind the sofa" (no object) goes to the sofa.
+"""
 from __future__ import annotations
 
 _CANT = {"pick_up": "pick things up", "carry": "carry things", "put": "put things down or place them",
          "give": "hand things over", "bring": "fetch or bring things", "follow": "follow people",
          "guide": "guide people", "open": "open or close doors and windows", "clean": "clean",
          "other": "do that"}
+_WHY = {"follow": "I only drive to places and things you name", "guide": "I only drive to places and things you name",
+        "clean": "I have no cleaning tools", "other": "that is beyond what I was built for"}
+INSTEAD = "I can go to a place, a room or an object, look for something, or tell you what I see and where things are."
+
+
+def refusal(kind: str) -> str:
+    """'I can't pick things up: I have no arm. I can go to ...' for an unsupported action."""
+    what = _CANT.get(kind, "do that")
+    return f"I can't {what}: {_WHY.get(kind, 'I have no arm')}. {INSTEAD}"
 
 
 def compat(d: dict) -> dict:
-    """Issue L's extra fields in a form today's grounding and answering use (rooms as an 'in' anchor)."""
+    """The parser's directive with its additive fields kept, in schema-valid form."""
     if d.get("intent") == "sequence":
         return {**d, "steps": [compat(s) for s in d.get("steps", [])]}
     if d.get("intent") == "unknown" and "unsupported" in d:
-        what = _CANT.get(d["unsupported"], "do that")
-        return {**d, "refused": f"I can't {what}: I have no arm and I don't follow people. "
-                                "I can go to a place or an object, look for something, or tell you where it is."}
+        return {**d, "refused": refusal(str(d["unsupported"]))}
     if d.get("intent") == "unknown" and d.get("non_request"):
         return {**d, "refused": "I only move when you ask me to, so I did not move."}
     t = d.get("target")
     if not isinstance(t, dict):
         return d
     t = dict(t)
-    if t.get("category") == "room" and t.get("room"):
-        t = {"category": t.pop("room"), "attributes": t.get("attributes", [])}
-    elif t.get("room") and not t.get("relation"):
-        t["relation"] = {"type": "in", "anchor": {"category": t.pop("room")}}
-    sup = t.pop("superlative", None)
-    if isinstance(sup, dict):
-        if sup.get("anchor") and not t.get("relation"):
-            t["relation"] = {"type": "near", "anchor": sup["anchor"]}
-        elif sup.get("kind") in ("closest", "farthest") and t.get("ordinal") is None:
-            t["ordinal"], t["ordinal_from"] = 1, "near" if sup["kind"] == "closest" else "far"
-        elif sup.get("kind") in ("biggest", "smallest", "tallest", "shortest"):
-            word = {"biggest": "large", "smallest": "small", "tallest": "tall", "shortest": "short"}[sup["kind"]]
-            t["attributes"] = list(t.get("attributes", [])) + [word]
-    t.pop("room", None)
-    if t.get("category") is None and d.get("intent") == "locate" and isinstance(t.get("relation"), dict):
-        anchor = t["relation"].get("anchor") or (t["relation"].get("anchors") or [None])[0]
-        if anchor:  # "what is on the counter": until placement answers exist, say where the anchor is
+    rel = t.get("relation") if isinstance(t.get("relation"), dict) else None
+    if t.get("category") is None and rel and rel.get("type") != "between":
+        anchor = rel.get("anchor") or (rel.get("anchors") or [None])[0]
+        if anchor:
+            room = t.get("room")
             t = dict(anchor)
-    if t.get("category") is None and not (isinstance(t.get("relation"), dict) and t["relation"].get("type") == "between"):
-        anchor = (t.get("relation") or {}).get("anchor")
-        if anchor:  # "go stand behind the sofa": go to the sofa (the side is not a goal yet)
-            t = dict(anchor)
+            if room and not t.get("room"):
+                t["room"] = room
+            if d.get("intent") == "locate":  # "what is on the counter": the anchor, and what to list around it
+                return {**d, "target": t, "question": "placement", "placement": rel.get("type")}
     return {**d, "target": t}

@@ -1,0 +1,133 @@
+"""The LLMNode's use of the floor plan: rooms as goals, rooms on directives, questions answered from memory.
+
+A mixin of agent.llmnode.LLMNode: it subscribes ``/map/rooms`` (latched) and the TEN's ``/map`` and gives
+the node ``_room_goal`` (a free point well inside a named room, sent as ``target_point``), ``_with_room``
+(the room's name and outline on a directive, so the TEN's search can prefer it) and ``_question``.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from agent.bus.base import LATCHED_QOS
+from agent.llm import questions as Q
+from agent.llm.grounding import Grounding
+from agent.llm.rooms import FloorPlan, Room, goal_point, grid_from_msg
+from agent.msgs import OccupancyGrid, String
+
+
+class RoomsMixin:
+    """Floor plan in, room goals and world questions out (never motion by itself)."""
+
+    def _init_rooms(self) -> None:
+        self._map_msg: Any = None
+        self._grid: Any = None
+        self.create_subscription(String, "/map/rooms", self._on_rooms, LATCHED_QOS)
+        self.create_subscription(OccupancyGrid, "/map", self._on_map, LATCHED_QOS)
+
+    def _on_rooms(self, msg: String) -> None:
+        try:
+            self.grounder.plan = FloorPlan.from_json(msg.data, self.grounder.embedder, self.cfg.category_min_sim)
+        except (ValueError, TypeError) as e:
+            self.log.warning("ignoring malformed /map/rooms: %s", e)
+
+    def _on_map(self, msg: OccupancyGrid) -> None:
+        self._map_msg, self._grid = msg, None  # converted only when a question or a room goal needs it
+
+    @property
+    def grid(self):
+        if self._grid is None and self._map_msg is not None:
+            self._grid = grid_from_msg(self._map_msg)
+        return self._grid
+
+    @property
+    def plan(self) -> FloorPlan:
+        return self.grounder.plan
+
+    def _room_phrase(self, d: dict) -> str | None:
+        """The room a navigate/find directive goes to, or None when its goal is an object."""
+        t = d.get("target") or {}
+        cat = t.get("category")
+        if cat == "room":
+            return t.get("room") or None
+        if not isinstance(cat, str) or t.get("superlative") or t.get("ordinal") is not None:
+            return None
+        rel = t.get("relation") or {}
+        anchor = (rel.get("anchor") or {}).get("category") if rel.get("type") == "in" else None
+        if anchor and len(cat) <= 2 and (cat.isdigit() or cat.isalpha()):  # the rules' "office C": c in office
+            return f"{anchor} {cat}"
+        labels = {str(o.get("label", "")).lower() for o in self.objects}
+        if not rel and self.plan.is_room_word(cat) and not self.grounder.labels_for(cat, labels):
+            return cat  # the rules' "go to the kitchen": a room of this building, not a thing seen
+        return None
+
+    def _room_goal(self, d: dict) -> tuple[str, Any] | None:
+        """('ok', directive with target_point) | ('noroom', Grounding) for a room goal; None otherwise."""
+        phrase = self._room_phrase(d)
+        if phrase is None:
+            return None
+        if not self.plan:
+            return "noroom", Grounding("none", reason=f"I have no floor plan, so I don't know where the {phrase} is")
+        rooms = self.plan.match(phrase).rooms
+        if not rooms:
+            return "noroom", Grounding("none", reason=f"I don't know a room called \"{phrase}\". "
+                                       f"The rooms I know are: {', '.join(self.plan.names())}")
+        if len(rooms) > 1:
+            return "whichroom", Grounding("ambiguous", reason=f"there are {len(rooms)} rooms called that: "
+                                          f"{', '.join(r.name for r in rooms)}. Which one do you mean")
+        room = rooms[0]
+        p = goal_point(room, self.objects, self.grid)
+        if p is None:
+            return "noroom", Grounding("none", reason=f"I found no free spot inside the {room.name}")
+        yaw = math.atan2(p[1] - self.pose[1], p[0] - self.pose[0]) if self.pose else 0.0
+        out = {**d, "intent": "navigate", "target": {"category": "room", "room": room.name},
+               "target_point": [round(p[0], 3), round(p[1], 3), round(yaw, 4)], "room": self._room_doc(room)}
+        out.pop("target_id", None)
+        return "ok", out
+
+    @staticmethod
+    def _room_doc(room: Room) -> dict:
+        return {"name": room.name, "id": room.id, "polygon": [[round(float(x), 3), round(float(y), 3)]
+                                                               for x, y in room.polygon]}
+
+    def _with_room(self, d: dict) -> dict:
+        """An object directive naming a room carries it (name, id, polygon); a search also gets the room as
+        relation 'in' (what today's TEN search reads to prefer it)."""
+        t = d.get("target") or {}
+        phrase = t.get("room")
+        rel = t.get("relation") or {}
+        if not phrase and rel.get("type") == "in":
+            a = (rel.get("anchor") or {}).get("category")
+            phrase = a if self.plan.is_room_word(a) else None
+        if not phrase or not self.plan:
+            return d
+        rooms = self.plan.match(phrase).rooms
+        if len(rooms) != 1:
+            return d
+        out = {**d, "room": self._room_doc(rooms[0])}
+        if d.get("intent") == "find" and not t.get("relation"):
+            out["target"] = {**t, "relation": {"type": "in", "anchor": {"category": rooms[0].id or rooms[0].name}}}
+        return out
+
+    # ------------------------------------------------------------ questions
+    def _world(self) -> Q.World:
+        here = self.plan.at(self.pose[0], self.pose[1]) if self.pose and self.plan else None
+        return Q.World(self.objects, self.pose, self.plan, self.grid, frozenset([here.name] if here else []))
+
+    def _question(self, d: dict, tid: str) -> bool:
+        """Answer a count / property / placement / exists question; False for other locates."""
+        kind = d.get("question")
+        t = d.get("target") or {}
+        if kind == "count":
+            text = Q.count(self.grounder, t, self._world())
+        elif kind == "exists":
+            text = Q.exists(self.grounder, t, self._world())
+        elif kind == "property":
+            text = Q.properties(self.grounder, t, str(d.get("property") or "colour"), self._world())
+        elif kind == "placement" and d.get("placement"):
+            text = Q.placement(self.grounder, t, str(d["placement"]), self._world())
+        else:
+            return False
+        self.reply(text + self._suffix(), "answer", tid)
+        return True
+

@@ -18,6 +18,7 @@ import random
 import sys
 from collections import Counter, defaultdict
 from dataclasses import dataclass
+from functools import lru_cache
 
 import yaml
 
@@ -87,12 +88,18 @@ def paraphrase_episodes(nav: list[Episode], paraphrases: dict[str, Paraphrase]) 
     return eps
 
 
+@lru_cache(maxsize=1)
+def _nav() -> tuple[Episode, ...]:
+    """The nav suite of seed 0, generated once per process (~17 s: start poses and visibility)."""
+    return tuple(nav_suite(0))
+
+
 @register_suite("paraphrase")
 def paraphrase_suite(seed: int = 0) -> list[Episode]:
     """The nav suite (207 episodes) with every turn in a person's own words, voices in rotation."""
     if seed != 0:
         raise ParaphraseError("the paraphrases were written for the nav suite of seed 0")
-    return paraphrase_episodes(nav_suite(0), load_paraphrases())
+    return paraphrase_episodes(list(_nav()), load_paraphrases())
 
 
 def sample_ids(eps: list[Episode], seed: int = 0) -> list[str]:
@@ -126,7 +133,7 @@ def paraphrase_sample_suite(seed: int = 0) -> list[Episode]:
 def nav_sample_suite(seed: int = 0) -> list[Episode]:
     """The template phrasing of the `paraphrase-sample` episodes."""
     keep = {e.id for e in paraphrase_sample_suite(seed)}
-    return [e for e in nav_suite(0) if e.id in keep]
+    return [e for e in _nav() if e.id in keep]
 
 
 def understood(r: dict) -> str:

@@ -175,7 +175,7 @@ paraphrases:
      turns: ["go to the fridge and after go to orange box"]}
   - {id: nav-office-hard-17, voice: child,
      template: "go to the green box, then the cart, then the door in the lounge",
-     turns: ["go to the green box then the cart then the door in the lounge!!"]}
+     turns: ["robot!! the green box first, then the cart, and then the door in the lounge!!"]}
   - {id: nav-office-hard-18, voice: roboticist,
      template: "first go to the window in the conference room, then go to the whiteboard",
      turns: ["Goal sequence: the conference room window, then the whiteboard."]}
@@ -535,7 +535,7 @@ paraphrases:
      turns: ["go to gray door, then orange box, after the chair"]}
   - {id: nav-lab-hard-17, voice: child,
      template: "go to the wooden bench, then the wooden door, then the brown box",
-     turns: ["go to the wooden bench then the wooden door then the brown box!!"]}
+     turns: ["robot go to the wooden bench!! and then the wooden door!! and then the brown box!!"]}
   - {id: nav-lab-hard-18, voice: roboticist,
      template: "first go to the red box in the lab, then go to the gray cart",
      turns: ["Navigate to the red box in the lab first, then the grey cart."]}

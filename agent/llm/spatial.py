@@ -9,6 +9,7 @@ import math
 
 from agent.llm.rooms import seg_dist
 
+STRUCTURE = ("door", "window", "wall")  # parts of the building: never on or under anything
 SIDE_RELATIONS = ("near", "next_to", "left_of", "right_of", "in_front_of", "behind")
 ON_GAP = 0.15  # m, how far outside the anchor's footprint a thing's centre may be and still be on it (perception noise)
 
@@ -54,11 +55,13 @@ def over_footprint(c: dict, a: dict, margin: float = ON_GAP) -> bool:
 
 def is_on(c: dict, a: dict) -> bool:
     """c stands on a: above a's footprint and its bottom near or above a's top."""
-    if c is a or not over_footprint(c, a):
+    if c is a or str(c.get("label")) in STRUCTURE or not over_footprint(c, a):
         return False
     top_a = _z(a) + _size(a)[2] / 2
     bottom_c = _z(c) - _size(c)[2] / 2
-    return bottom_c >= top_a - 0.1 or _z(c) >= _z(a) + 0.3 * _size(a)[2]
+    (cx, cy, _), (ax, ay, _) = _size(c), _size(a)
+    # its bottom at the anchor's top, or (perception's boxes are loose) its centre above it and it smaller
+    return bottom_c >= top_a - 0.15 or (_z(c) >= top_a and cx * cy <= ax * ay)
 
 
 def robot_frame(o: dict, pose: tuple[float, float, float]) -> tuple[float, float]:

@@ -83,6 +83,8 @@ def test_a_changed_nav_turn_or_bad_entry_is_refused(nav, tmp_path):
 def test_sample_is_the_same_stratified_episodes_in_both_phrasings(para):
     ps, ns = EPISODE_SUITES["paraphrase-sample"](0), EPISODE_SUITES["nav-sample"](0)
     assert [e.id for e in ps] == [e.id for e in ns] and 25 <= len(ps) <= 35
+    pair = EPISODE_SUITES["paraphrase-pair"](0)
+    assert [e.id for e in pair] == [e.id for e in ns] + [e.id + "~p" for e in ps]
     assert {(e.scene, e.level) for e in ps} == {(e.scene, e.level) for e in para}  # every cell
     counts = Counter(e.extra["voice"] for e in ps)
     assert set(counts) == set(VOICES) and max(counts.values()) - min(counts.values()) <= 1
@@ -109,3 +111,7 @@ def test_compare_gives_sr_by_level_and_why_each_failure_failed(tmp_path):
     assert why["e2"] == "misunderstood: first target b, goal a"
     assert why["e3"] == "misunderstood: 1 steps for 2 goals"
     assert c["misunderstood"] == 3
+    (tmp_path / "pair").mkdir()  # one paraphrase-pair run: the paraphrase ids end "~p"
+    (tmp_path / "pair" / "episodes.jsonl").write_text("".join(
+        json.dumps(r) + "\n" for r in runs["nav"] + [{**r, "id": r["id"] + "~p"} for r in runs["para"]]))
+    assert compare(str(tmp_path / "pair")) == c

@@ -5,9 +5,10 @@ from ``agent/bench/scenes/paraphrase.yaml``, written by hand in the voices of
 ``tests/data/nlu_dev_heldout.md`` (how: ``paraphrase.md`` beside it). Each paraphrase records the
 nav turn it was written for, and the suite refuses to build if the nav suite's turn has changed.
 
-``paraphrase-sample`` / ``nav-sample``: the same stratified ~30 episodes in both phrasings, for a
-quick comparison; ``python -m agent.bench.suite_paraphrase compare NAV_OUT PARA_OUT`` prints SR by
-level for both runs and, for each paraphrase failure, whether the request was misunderstood.
+``paraphrase-sample`` / ``nav-sample``: the same stratified 30 episodes in both phrasings, for a
+quick comparison (``paraphrase-pair``: both in one run); ``python -m agent.bench.suite_paraphrase compare
+NAV_OUT [PARA_OUT]`` prints SR by level for both and, for each paraphrase failure, whether the request
+was misunderstood.
 """
 from __future__ import annotations
 
@@ -136,6 +137,17 @@ def nav_sample_suite(seed: int = 0) -> list[Episode]:
     return [e for e in _nav() if e.id in keep]
 
 
+PAIR_SUFFIX = "~p"  # a paraphrase episode's id in the `paraphrase-pair` suite
+
+
+@register_suite("paraphrase-pair")
+def paraphrase_pair_suite(seed: int = 0) -> list[Episode]:
+    """`nav-sample` and `paraphrase-sample` in one run (one pool, worlds built once): paraphrase ids end "~p"."""
+    para = [Episode(id=e.id + PAIR_SUFFIX, scene=e.scene, start=e.start, turns=e.turns, level=e.level, goal=e.goal,
+                    time_limit=e.time_limit, extra=e.extra) for e in paraphrase_sample_suite(seed)]
+    return nav_sample_suite(seed) + para
+
+
 def understood(r: dict) -> str:
     """Why a failed episode failed, from its first turn: a misreading before the robot moved, or not."""
     turns = r.get("turns") or []
@@ -157,9 +169,15 @@ def _read(out_dir: str) -> dict[str, dict]:
         return {r["id"]: r for r in (json.loads(line) for line in f if line.strip())}
 
 
-def compare(nav_out: str, para_out: str) -> dict:
-    """SR by level for two runs on their common episodes, the gap in points, and each paraphrase failure."""
-    nav, para = _read(nav_out), _read(para_out)
+def compare(nav_out: str, para_out: str | None = None) -> dict:
+    """SR by level for two runs on their common episodes (or one `paraphrase-pair` run), the gap in points,
+    and each paraphrase failure."""
+    nav = _read(nav_out)
+    if para_out is None:
+        para = {i[:-len(PAIR_SUFFIX)]: r for i, r in nav.items() if i.endswith(PAIR_SUFFIX)}
+        nav = {i: r for i, r in nav.items() if not i.endswith(PAIR_SUFFIX)}
+    else:
+        para = _read(para_out)
     ids = [i for i in nav if i in para]
     table: dict[str, dict] = {}
     for level in ("easy", "medium", "hard", "all"):
@@ -184,9 +202,10 @@ def compare(nav_out: str, para_out: str) -> dict:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m agent.bench.suite_paraphrase")
     sub = ap.add_subparsers(dest="cmd", required=True)
-    c = sub.add_parser("compare", help="SR by level of a nav-sample and a paraphrase-sample run, and why each failed")
-    c.add_argument("nav_out")
-    c.add_argument("para_out")
+    c = sub.add_parser("compare", help="SR by level of a nav-sample and a paraphrase-sample run (or one "
+                                       "paraphrase-pair run), and why each paraphrase failure failed")
+    c.add_argument("nav_out", help="OUT of nav-sample, or of paraphrase-pair")
+    c.add_argument("para_out", nargs="?", default=None, help="OUT of paraphrase-sample")
     args = ap.parse_args(argv)
     print(json.dumps(compare(args.nav_out, args.para_out), indent=1))
     return 0

@@ -6,10 +6,12 @@ import math
 from agent.llm.grounding import _dist, _radius, plural, robot_frame, room_key
 from rag.recall import ago
 
-CAPABILITIES = ("I can go to things I see (\"go to the red box\"), search for things (\"find a plant\"), "
-                "turn and move (\"turn left\", \"back up half a meter\"), follow hallway directions, "
-                "do several steps in a row, tell you what I see, where I am and where things are, "
-                "and answer questions. Say \"stop\" any time.")
+CAPABILITIES = ("I can go to things I see (\"go to the red box\") and to rooms (\"go to the kitchen\"), "
+                "search for things (\"find a plant\"), turn and move (\"turn left\", \"back up half a meter\"), "
+                "follow hallway directions, do several steps in a row, tell you what I see, where I am and where "
+                "things are, count what I have seen (\"how many chairs are in the kitchen?\"), say what is on or "
+                "beside something and what colour it is, and answer questions. I have no arm, so I can't pick up, "
+                "carry or open things. Say \"stop\" any time.")
 _HEADINGS = ["east", "north-east", "north", "north-west", "west", "south-west", "south", "south-east"]
 
 

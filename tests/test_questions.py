@@ -69,3 +69,11 @@ def test_exists_yes_and_honest_no():
     assert yes.startswith("Yes") and "plant" in yes
     no = Q.exists(_g(), {"category": "sink", "room": "kitchen"}, _world(seen=(0, 2)))
     assert no.startswith("I haven't seen a sink") and "50 %" in no
+
+
+def test_a_superlative_question_names_the_one_it_picked():
+    boxes = [obj("b_small", "box", 1, 1, size=(0.3, 0.3, 0.3), attrs=["red"]),
+             obj("b_big", "box", 6, 1, size=(0.6, 0.6, 0.5), attrs=["yellow"])]
+    text = Q.properties(_g(), {"category": "box", "superlative": {"kind": "biggest", "anchor": None}}, "colour",
+                        _world(boxes))
+    assert "yellow" in text and "red" not in text and "office C" in text, text

@@ -81,8 +81,15 @@ def _matching(g: Grounder, target: dict, w: World) -> tuple[list[dict], str | No
     why = ""
     if room:
         cands, why = g.in_room(cands, room)
+    pose = w.pose or (0.0, 0.0, 0.0)
     if t.get("relation") and cands:
-        cands, why = g._relation(cands, t["relation"], w.objects, w.pose or (0.0, 0.0, 0.0))
+        cands, why = g._relation(cands, t["relation"], w.objects, pose)
+    if isinstance(t.get("superlative"), dict) and t["superlative"].get("kind") and cands:
+        cands, why = g.superlative(cands, t["superlative"], w.objects, pose)
+    if t.get("ordinal") is not None and cands:
+        n = int(t["ordinal"])
+        ordered = g._order(cands, t.get("ordinal_from") or "left", pose)
+        cands = [ordered[n - 1 if n > 0 else n]] if 0 < abs(n) <= len(ordered) else []
     return cands, room, why
 
 
@@ -150,6 +157,12 @@ def properties(g: Grounder, target: dict, prop: str, w: World) -> str:
         else:
             parts.append(f"I don't know the {prop} of the {o.get('label')}{where}: my perception reported none")
     head = f"I know {len(cands)} {plural(cat)}{_where(room)}. " if len(cands) > 1 else ""
+    sup = (target.get("superlative") or {}).get("kind")
+    if sup and len(cands) == 1:  # "which box is the biggest?": say which one first
+        o = cands[0]
+        r = w.plan.of(o) if w.plan else None
+        head = (f"The {sup} {cat} is {name(o)}{' in the ' + r.name if r else ''} "
+                f"(map: {o['position'][0]:.1f}, {o['position'][1]:.1f}). ")
     parts = parts[:1] + [p[0].lower() + p[1:] if p.startswith("The ") else p for p in parts[1:]]
     return head + "; ".join(parts) + " (from what I have seen)."
 

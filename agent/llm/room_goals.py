@@ -57,7 +57,7 @@ class RoomsMixin:
         if anchor and len(cat) <= 2 and (cat.isdigit() or cat.isalpha()):  # the rules' "office C": c in office
             return f"{anchor} {cat}"
         labels = {str(o.get("label", "")).lower() for o in self.objects}
-        if not rel and self.plan.is_room_word(cat) and not self.grounder.labels_for(cat, labels):
+        if not rel and self.plan.is_room_word(cat) and cat.lower() not in labels:
             return cat  # the rules' "go to the kitchen": a room of this building, not a thing seen
         return None
 

@@ -1,0 +1,67 @@
+"""The LLMNode with a floor plan on /map/rooms (in-process bus, rules backend, scripted objects and TEN)."""
+from __future__ import annotations
+
+from agent.bus import LATCHED_QOS
+from agent.msgs import String, json_msg
+from test_llm_node import Rig
+
+PLAN = [{"name": "living room", "id": "living_room", "polygon": [[-3, -2], [4.3, -2], [4.3, 3], [-3, 3]]},
+        {"name": "kitchen", "id": "kitchen", "polygon": [[4.3, -2], [9, -2], [9, 3], [4.3, 3]]},
+        {"name": "office A", "id": "office_a", "polygon": [[9, -2], [12, -2], [12, 3], [9, 3]]}]
+
+
+def _rig() -> Rig:
+    rig = Rig()
+    pub = rig.t.create_publisher(String, "/map/rooms", LATCHED_QOS)
+    pub.publish(json_msg(PLAN))
+    rig.spin()
+    return rig
+
+
+def _inside(p, poly) -> bool:
+    xs, ys = [q[0] for q in poly], [q[1] for q in poly]
+    return min(xs) < p[0] < max(xs) and min(ys) < p[1] < max(ys)
+
+
+def test_go_to_a_room_sends_a_point_inside_it():
+    rig = _rig()
+    out = rig.say("go to the kitchen")
+    assert out and out[0]["kind"] == "ack", out
+    d = rig.directives[-1]
+    assert d["intent"] == "navigate" and d["room"]["name"] == "kitchen" and "target_id" not in d
+    assert _inside(d["target_point"], PLAN[1]["polygon"]) and len(d["target_point"]) == 3
+    assert "kitchen" in out[0]["text"]
+
+
+def test_an_unknown_room_lists_the_rooms_and_sends_nothing():
+    rig = _rig()
+    out = rig.say("go to office C")
+    assert out[-1]["kind"] == "error" and "office A" in out[-1]["text"] and "kitchen" in out[-1]["text"], out
+    assert rig.directives == []
+
+
+def test_find_in_a_room_carries_the_room_for_the_search():
+    rig = _rig()
+    rig.say("find a plant in the kitchen")
+    d = rig.directives[-1]
+    assert d["intent"] == "find" and d["room"]["id"] == "kitchen" and len(d["room"]["polygon"]) == 4
+    assert d["target"]["relation"] == {"type": "in", "anchor": {"category": "kitchen"}}
+
+
+def test_an_object_in_a_room_is_found_by_the_polygon_not_an_object_called_kitchen():
+    rig = _rig()
+    rig.say("go to the chair in the kitchen")
+    d = rig.directives[-1]
+    assert d["target_id"] == "chair_2" and d["room"]["name"] == "kitchen"
+
+
+def test_capabilities_do_not_move():
+    rig = _rig()
+    out = rig.say("what can you do?")
+    assert out[-1]["kind"] == "answer" and "I can go to" in out[-1]["text"] and rig.directives == []
+
+
+def test_the_chair_in_the_living_room_is_the_other_one():
+    rig = _rig()
+    rig.say("go to the chair in the living room")
+    assert rig.directives[-1]["target_id"] == "chair_1"

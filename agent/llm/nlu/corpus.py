@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from agent.llm import routes
 from agent.llm.nlu import grammar as G
-from agent.llm.nlu import noise
+from agent.llm.nlu import noise, sequences, talk
 from agent.llm.nlu.tags import words as split_words
 
 _PUNCT = set(",.!?;:-'\"()[]{}…")
@@ -30,7 +30,7 @@ def to_example(segs: list[G.Seg], intent: str, directive: dict, rng: random.Rand
     for text, slot in segs:
         first = True
         for w in split_words(text):
-            if slot is None or (w in _PUNCT and first):
+            if slot is None or (w in _PUNCT and first and slot != "SEP"):  # a lone "," can be a step boundary
                 tags.append("O")
             else:
                 tags.append(("B-" if first else "I-") + slot)
@@ -70,14 +70,21 @@ def route(rng: random.Random) -> G.Clause | None:
     return G.Clause([(text, None)], "route", {"intent": "route", "plan": routes.complete(frag)})
 
 
+# class -> (generator, share of the corpus); the compound and talk grammars replace the basic ones
+GENERATORS = {**G.GENERATORS, "sequence": (sequences.sequence, 0.09), "chat": (talk.chat, 0.05)}
+_WRAPPABLE = {"navigate", "find", "rotate", "forward", "backward", "sequence"}
+
+
 def sample(rng: random.Random) -> G.Clause:
-    names = list(G.GENERATORS) + ["route"]
-    weights = [w for _, w in G.GENERATORS.values()] + [0.03]
+    names = list(GENERATORS) + ["route"]
+    weights = [w for _, w in GENERATORS.values()] + [0.03]
     while True:
         name = rng.choices(names, weights)[0]
-        c = route(rng) if name == "route" else G.GENERATORS[name][0](rng)
+        c = route(rng) if name == "route" else GENERATORS[name][0](rng)
         if c is None:
             continue
+        if name in _WRAPPABLE and rng.random() < 0.04:
+            c = talk.request_wrap(rng, c)
         if name == "navigate" and rng.random() < 0.04:  # a false start: only the corrected target counts
             wrong = G.navigate(rng)
             c = G.Clause(noise.false_start(rng, wrong.segs, c.segs), c.intent, c.directive)

@@ -158,16 +158,26 @@ def motion_of(kind: str, ws: list[str], sp: list[tuple[str, str, int]]) -> dict:
 
 
 def split_steps(ws: list[str], tags: list[str]) -> list[tuple[list[str], list[str]]]:
-    """Cut an utterance at its step boundaries (SEP spans); empty pieces dropped."""
-    out: list[tuple[list[str], list[str]]] = [([], [])]
+    """Cut an utterance at its step boundaries (SEP spans), in the order the steps are to be done:
+    a boundary naming an earlier time ("but first", "before that") puts the next step first."""
+    out: list[tuple[list[str], list[str], str]] = [([], [], "")]
     for w, t in zip(ws, tags):
         if t.endswith("-SEP"):
             if t.startswith("B-") and out[-1][0]:
-                out.append(([], []))
+                out.append(([], [], w))
+            elif out[-1][0] or len(out) > 1:
+                out[-1] = (out[-1][0], out[-1][1], (out[-1][2] + " " + w).strip())
             continue
         out[-1][0].append(w)
         out[-1][1].append(t)
-    return [(a, b) for a, b in out if any(x.isalnum() for x in a)]
+    pieces = [(a, b, sep) for a, b, sep in out if any(x.isalnum() for x in a)]
+    ordered: list[tuple[list[str], list[str]]] = []
+    for a, b, sep in pieces:
+        if ordered and re.search(r"\b(before|first)\b", sep):
+            ordered.insert(len(ordered) - 1, (a, b))
+        else:
+            ordered.append((a, b))
+    return ordered
 
 
 Parser = Callable[[list[list[str]]], list[tuple[str, list[str]]]]  # words of each step -> (class, tags) each

@@ -203,3 +203,150 @@ REPORTED = ["she said {C}", "he said {C}", "my friend told me to {C}", "someone 
              "the note says {C}", "yesterday you had to {C}", "the manual says '{C}'", "the label reads '{C}'",
              "my son keeps saying {C}", "the instructions say to {C}", "last time i told you to {C}",
              "i heard someone tell you to {C}", "the poster says {C}", "in the video the robot said {C}"]
+
+# ---- second pass (issue L): more of the ways people phrase each class, written from how people
+# talk (indirect requests, hurried fragments, elderly courtesy, non-native word order, jargon)
+NAV += ["it'd be great if you could go to {T}", "would you head over to {T}", "i think you should go to {T}",
+        "how about going to {T}", "could you make your way to {T}", "do you mind going to {T}",
+        "mind heading over to {T}", "you can go to {T} now", "please proceed to {T}", "i want to see you at {T}",
+        "get over by {T}", "over by {T}", "by {T} please", "next to {T} please", "come stand by {T}",
+        "come over by {T}", "i'd like you to be at {T}", "please be next to {T}", "could you come to {T}",
+        "go over by {T}", "make it to {T}", "find your way to {T}", "{T}. now.", "{T} now", "{T}, quick",
+        "{T}!", "{T}, go", "go {T}", "to {T}, fast", "quick, {T}", "set a goal at {T}",
+        "plan and execute a path to {T}", "move base to {T}", "send yourself to {T}", "go to the spot by {T}",
+        "go to near {T}", "going {T}", "i want you go to {T}", "you must go to {T}", "please you go to {T}",
+        "go there where is {T}", "go to where {T} is", "go where {T} is", "take yourself over to {T}",
+        "head off to {T}", "go round to {T}", "pop round to {T}", "go across to {T}", "cross over to {T}",
+        "come back to {T}", "go back to {T}", "return to {T}", "head back to {T}", "you may go to {T} now",
+        "feel free to go to {T}", "go ahead to {T}", "would you go to {T}", "will you go to {T}",
+        "get yourself over by {T}", "go and be by {T}", "go hang out by {T}", "go chill by {T}",
+        "go and sit next to {T}", "go and park by {T}", "drive up next to {T}", "pull up next to {T}",
+        "pull up to {T}", "come and wait by {T}", "go wait near {T}", "go stand in front of {T}",
+        "go to {T} and stop there", "go to {T} and wait there", "head to {T} and stay there",
+        "drive to {T} and park", "go to {T} and wait for me", "could you just go to {T}",
+        "your next stop is {T}", "next stop, {T}", "i'll meet you at {T}", "see you at {T}",
+        "go look at {T}", "go have a look at {T}", "go check on {T}", "check out {T}", "inspect {T}",
+        "go inspect {T}", "move yourself to {T}", "move closer to {T}", "get closer to {T}", "go closer to {T}"]
+ROOM_NAV += ["would you go into {R}", "could you head into {R}", "i'd like you to go to {R}", "i want you in {R}",
+             "please go into {R}", "go on into {R}", "come into {R}", "step into {R}", "head on into {R}",
+             "{R}, please", "{R} now", "{R}!", "go over to {R} please", "make your way into {R}",
+             "go to {R} and wait there", "go into {R} and stay there", "go and wait in {R}", "head off to {R}",
+             "pop into {R} for me", "can you go to {R}", "why don't you go to {R}", "your destination: {R}",
+             "navigate to {R}", "set a goal in {R}", "go to the middle of {R}", "go to the centre of {R}",
+             "go into the middle of {R}", "get yourself into {R}", "take yourself to {R}", "go there, {R}"]
+FIND += ["can you look around for {T}", "i'm looking for {T}", "i need {T}, can you find it",
+         "go look and see if you can find {T}", "figure out where {T} is", "search out {T}",
+         "have a look around for {T}", "go and see where {T} is", "see where {T} got to", "go check where {T} is",
+         "i've lost {T}, can you look for it", "look around {R} for {T}", "search through {R} for {T}",
+         "go through {R} and find {T}", "find {T} for me", "look for {T} please", "hunt down {T}",
+         "i can't see {T} anywhere, find it", "please search for {T}", "start looking for {T}",
+         "begin a search for {T}", "run a search for {T}", "explore to find {T}", "search the area for {T}",
+         "look all over for {T}", "find where {T} is and drive there", "find {T} and take me there"]
+FORWARD += ["move ahead", "go ahead", "come forward", "drive ahead {A}", "move up a bit", "go straight on",
+            "keep moving forward", "head straight {A}", "go straight for {A}", "move {A} ahead",
+            "travel {A} forward", "roll ahead {A}", "forward please", "go forwards {A}", "move forwards {A}",
+            "straight {A}", "move {A} in a straight line", "drive {A} straight ahead", "go on ahead {A}",
+            "carry on forward {A}", "keep going straight {A}", "a bit forward", "{A} forward", "{A} ahead",
+            "forwards {A}", "move towards the front {A}", "go {A} to the front", "step ahead {A}"]
+BACKWARD += ["back up please", "move back", "go back a bit", "back {A}", "{A} back", "{A} backwards",
+             "reverse {A} please", "move away backwards {A}", "go backwards a little", "back out {A}",
+             "back away from there", "move backwards", "reverse a little bit", "come back a bit",
+             "go in reverse", "drive back {A}", "backwards please", "step backwards {A}"]
+ROTATE += ["turn a bit {D}", "turn slightly {D}", "turn {D} a little", "rotate {D} a bit", "look over {D}",
+           "face the {D}", "turn round to the {D}", "swing {D}", "swing {A} {D}", "swing round {D}",
+           "rotate {A} to your {D}", "turn to your {D} {A}", "turn {A} towards the {D}", "{D} {A}", "{A} {D}",
+           "{D} turn", "hang a {D}", "take a {D}", "make a {D}", "turn yourself {A} to the {D}",
+           "could you turn {D}", "rotate counter clockwise {A}", "turn clockwise {A}", "spin to the {D}"]
+STOP += ["stop right now", "stop!", "stop! stop!", "whoa whoa whoa", "hey stop", "no! stop", "halt the robot",
+         "that's it, stop", "ok that's good, you can stop", "you can stop now", "stop there", "stop where you are",
+         "stop, you're going to hit it", "quit moving", "enough moving", "freeze right there", "stay still",
+         "cease movement", "terminate the motion", "abort navigation", "cancel the goal", "cancel navigation",
+         "stop the motors", "wait wait wait", "hang on, stop", "no stop", "stop please", "please halt",
+         "hold up", "hold up, stop", "pull over", "don't go", "stop going", "stop the task", "stop it",
+         "stop that", "okay that's enough", "right, stop", "stop, stop", "danger stop", "stooop"]
+DESCRIBE += ["what's in front of you right now", "look around and tell me", "can you tell me what you see",
+             "what's that in front of you", "what's over there", "what can you spot", "give me a report of your surroundings",
+             "describe your view", "report your observations", "what does the camera see", "what do you see there",
+             "what do you see now", "look around, what's there", "tell me what's around", "describe what you see",
+             "what are you looking at right now", "what's in sight", "what is around you", "describe the area",
+             "what's in this room", "what's here", "tell me what's here", "what's near you", "what do you observe",
+             "any objects in view", "what's in your field of view", "what do you perceive", "quick description please"]
+STATE += ["how are you doing with that", "are you lost", "where did you get to", "what's taking so long",
+          "why did you stop", "did you make it", "are you there", "are you still going", "where are you heading",
+          "what are you going to do next", "how far is it still", "have you found it", "did you find it",
+          "are you ok", "is everything ok", "what's your current position", "which way are you facing",
+          "where are you going", "how long will it take", "are you stuck somewhere", "what's going on",
+          "where are you standing", "what room is this", "where am i seeing you", "are you close"]
+CAPABILITIES += ["what are you for", "what can you do exactly", "what do you do", "what are your features",
+                 "what can you help me with", "what things can you do", "what are the things you can do",
+                 "show me what you can do", "what can you do around here", "what commands do you know",
+                 "how can i use you", "what should i ask you", "what do you understand", "what can you understand",
+                 "explain what you can do", "give me a list of what you can do", "what's possible with you",
+                 "what are you programmed to do", "what is your job", "what are you here for",
+                 "can you tell me what you can do", "what kind of commands can i give", "what help can you give"]
+PLACEMENT += ["what's sitting {REL}", "what have we got {REL}", "what lies {REL}", "anything interesting {REL}",
+              "which items are {REL}", "what do we have {REL}", "is anything {REL}", "is something {REL}",
+              "what's been put {REL}", "list the things {REL}", "what can be found {REL}", "what is there {REL}",
+              "tell me what's {REL}", "what objects have you seen {REL}", "can you tell me what is {REL}",
+              "do you know what is {REL}", "what items are {REL}", "what's kept {REL}", "what stands {REL}"]
+EXISTS += ["are there {TP} anywhere", "is there {TI} somewhere", "does {R} have any {TP}",
+           "can you check if there's {TI} {RL}", "tell me if there is {TI} {RL}", "is there {TI} around",
+           "any {T0} around", "got {TI} {RL}", "do you see any {TP} {RL}", "are there any {TP}",
+           "have we got any {TP}", "is there {TI} in here", "do you know whether there is {TI} {RL}",
+           "does this place have {TI}", "is there even {TI} {RL}", "could there be {TI} {RL}"]
+COUNT += ["how many {TP} can you find {RL}", "how many {TP} have you counted {RL}", "count up the {TP} {RL}",
+          "give me a count of the {TP} {RL}", "what's the total number of {TP} {RL}", "how many {TP} in total",
+          "how many {TP} do you think are {RL}", "how many {TP} have you spotted {RL}", "count all {TP} {RL}",
+          "how many {TP} did you see", "how many {TP} altogether {RL}"]
+WHERE += ["where have i put {T}", "i can't find {T}, where is it", "where's {T} gone", "where did {T} end up",
+          "where can {T} be", "any clue where {T} is", "tell me the location of {T}", "where is {T} at",
+          "where's {T} at", "where is {T} now", "do you remember where {T} is", "where did you see {T}"]
+PROPERTY += ["tell me what {P} {T} is", "which {P} has {T}", "what {P} does {T} have", "what {P} would you say {T} is",
+             "describe the {P} of {T}", "{P} of {T}"]
+
+# Chat about anything: greetings, statements and general questions; no request to move.
+CHAT += ["how's your day", "how was your day", "good afternoon", "hey there", "hiya", "morning", "yo", "hello robot",
+         "i'm back", "i'm home", "i'm going to lunch", "i'm tired", "i'm hungry", "it's cold in here",
+         "it's hot today", "it's raining", "the meeting starts at three", "my name is anna", "call me bob",
+         "that was fast", "that was quick", "you did great", "great job", "not bad", "perfect", "cool",
+         "oh no", "oops", "whatever", "no thanks", "yes", "no", "maybe", "sure", "of course",
+         "what's your favourite food", "do you dream", "are you alive", "can you think", "are you smart",
+         "what is love", "how many legs does a spider have", "who won the world cup", "how far is the moon",
+         "what is the boiling point of water", "who wrote hamlet", "how do i cook rice", "what's two times three",
+         "what is the square root of 16", "what's the news", "tell me a story", "tell me a fun fact",
+         "do you know any jokes", "can you sing", "can you dance", "what's your job", "where do you live",
+         "what do you eat", "do you sleep", "are you happy", "do you get tired", "i love you", "i hate mondays",
+         "this is fun", "this is boring", "you're awesome", "you are a good robot", "bad robot", "silly robot",
+         "what's the wifi password", "when is lunch", "what's for dinner", "is it going to rain",
+         "how do you charge", "how long does your battery last", "what is a kettle", "what is an ottoman",
+         "what's a credenza", "what is a fume hood used for", "why is the sky blue", "what is gravity",
+         "how does a fridge work", "what is a robot", "what is artificial intelligence", "who invented the telephone"]
+CHAT_FRAMES = ["what do you think about {X}", "do you like {X}", "tell me about {X}", "what is {X}", "who is {X}",
+               "i like {X}", "i love {X}", "i don't like {X}", "have you heard of {X}", "what do you know about {X}",
+               "let's talk about {X}", "what's your opinion on {X}", "explain {X} to me", "is {X} good"]
+CHAT_TOPICS = ["music", "football", "paris", "the weather", "history", "pizza", "quantum physics", "dinosaurs",
+               "the moon", "cats", "dogs", "chess", "coffee", "tea", "movies", "books", "jazz", "robots",
+               "python", "machine learning", "the ocean", "space", "mars", "the olympics", "cooking", "gardening",
+               "shakespeare", "einstein", "the internet", "summer", "winter", "christmas", "birthdays", "sushi"]
+# Statements about things in the building: talk, not requests.
+STATEMENTS = ["{T} is nice", "i like {T}", "i love {T}", "{T} is broken", "i bought {TI}", "that {T0} is ugly",
+              "there's {TI} {RL}", "{T} is in {R}", "i put {T} {REL}", "we need a new {T0}", "{T} looks old",
+              "my mother gave me {T}", "{T} is mine", "someone moved {T}", "i just cleaned {T}"]
+
+# Leading clauses of a sequence's first step ("once you get to the door, turn left").
+SEQ_LEAD = ["once you get to {T}", "when you reach {T}", "after you've been to {T}", "once you're at {T}",
+            "when you arrive at {T}", "as soon as you reach {T}", "after you get to {T}", "when you get to {T}",
+            "after going to {T}", "once you have reached {T}"]
+SEPS_REORDER = ["but before that", "but first", "before that", "but before you do that", "though first",
+                "but before doing that"]
+SEPS += [",", ", and", "; then", "and when you get there", "then once you're there", "and once you've done that",
+         "after you've done that", "subsequently", "afterward", "thereafter", "and after", "and afterwards",
+         "and when you're there", "then when you're done", "once you're done", "as soon as you're there",
+         "and right after that", "and last", "lastly", "and then after that", "then,", "after this",
+         "when that's done", "and once there", "and from there", "from there", "then from there"]
+SEQ_TAILS = ["and stop there", "and wait there", "and stay there", "and then stop", "and wait for me there"]
+# Requests that sound like refusals or hypotheticals but are requests ("don't worry, just go ...").
+REQ_WRAP = ["don't worry, just {C}", "no worries, {C}", "don't forget to {C}", "don't hesitate to {C}",
+            "never mind that, {C}", "forget that, {C}", "no need to wait, {C}", "you can {C}", "you may {C}",
+            "now you can {C}", "go ahead and {C}", "feel free to {C}", "you're allowed to {C}", "i want you to {C}",
+            "it's ok to {C}", "it's fine, {C}", "don't be shy, {C}", "don't wait, {C}", "i've decided: {C}"]

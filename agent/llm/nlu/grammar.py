@@ -472,25 +472,6 @@ def unsupported(rng: random.Random) -> Clause:
                   {"intent": "unknown", "unsupported": V.UNSUPPORTED[verb]})
 
 
-def sequence(rng: random.Random) -> Clause:
-    n = rng.choices([2, 3], [0.75, 0.25])[0]
-    gens = [navigate, navigate, find, rotate, forward, backward, describe, navigate, rotate]
-    steps = [pick(rng, gens)(rng) for _ in range(n)]
-    segs: list[Seg] = []
-    if rng.random() < 0.25:
-        segs.append((pick(rng, ["first", "first of all", "to start", "start by going"]) if steps[0].intent == "navigate" else "first", None))
-        if segs[-1][0] == "start by going":
-            segs[-1] = ("first", None)
-    for i, s in enumerate(steps):
-        if i:
-            sep = pick(rng, F.SEPS)
-            if i == n - 1 and n == 3 and rng.random() < 0.4:
-                sep = pick(rng, ["and finally", "finally", "and lastly", "then finally"])
-            segs.append((sep, "SEP"))
-        segs += s.segs
-    return Clause(segs, "sequence", {"intent": "sequence", "steps": [s.directive for s in steps]})
-
-
 def _motion_clause(rng: random.Random) -> Clause:
     return pick(rng, [navigate, navigate, rotate, forward, backward, find])(rng)
 
@@ -508,7 +489,7 @@ def non_request(rng: random.Random) -> Clause:
 
 GENERATORS = {
     "navigate": (navigate, 0.2), "find": (find, 0.08), "rotate": (rotate, 0.06), "forward": (forward, 0.045),
-    "backward": (backward, 0.035), "sequence": (sequence, 0.08), "stop": (stop, 0.035),
+    "backward": (backward, 0.035), "stop": (stop, 0.035),
     "describe": (describe, 0.035), "where": (where, 0.06), "count": (count, 0.05),
     "property": (property_q, 0.045), "placement": (placement, 0.05), "exists": (exists, 0.04),
     "state": (state, 0.03), "capabilities": (capabilities, 0.025), "unsupported": (unsupported, 0.06),

@@ -31,9 +31,10 @@ def encode_words(tok, batch: list[list[str]], max_len: int = 64):
 class LearnedParser:
     """Loads once (thread-safe), then reads utterances on the CPU."""
 
-    def __init__(self, model_dir: str | Path = WEIGHTS, threads: int | None = 1):
+    def __init__(self, model_dir: str | Path = WEIGHTS, threads: int | None = 1, quantize: bool = True):
         self.model_dir = Path(model_dir)
         self.threads = threads
+        self.quantize = quantize
         self._lock = threading.Lock()
         self._model = None
         self._tok = None
@@ -47,7 +48,7 @@ class LearnedParser:
                 from agent.llm.nlu.model import encoder_path, load
                 if self.threads:
                     torch.set_num_threads(self.threads)
-                self._model, self.meta = load(self.model_dir)
+                self._model, self.meta = load(self.model_dir, quantize=self.quantize)
                 self._tok = AutoTokenizer.from_pretrained(encoder_path())
         return self._model, self._tok
 

@@ -28,7 +28,7 @@ class TrainConfig:
     batch: int = 32  # utterances per step
     lr: float = 1e-4  # encoder layers
     head_lr: float = 2e-3  # heads
-    train_layers: int = 2  # top MiniLM layers fine-tuned (the rest stays the packaged encoder)
+    train_layers: int = 3  # top MiniLM layers fine-tuned (3 is affordable once batches are length-bucketed)
     threads: int = 2  # torch CPU threads (this machine has 2 cores)
     out: str = str(WEIGHTS)
     max_minutes: float = 90.0  # safety stop only (recorded): a run cut by it is not reproducible
@@ -76,6 +76,19 @@ def _batch_from_cache(cache, idx: list[int]) -> tuple[torch.Tensor, torch.Tensor
         h[b, :n] = cache[i][0]
         mask[b, :n] = 1
     return h, mask, [cache[i][1] for i in idx]
+
+
+def _batches(cache, batch: int, rng: random.Random, pool: int = 50) -> list[list[int]]:
+    """Shuffled batches of similar length: shuffle, sort each pool of `pool` batches by length, cut, shuffle
+    the batches (less padding: measured 0.30 -> 0.19 s per step)."""
+    order = list(range(len(cache)))
+    rng.shuffle(order)
+    out: list[list[int]] = []
+    for s in range(0, len(order), batch * pool):
+        chunk = sorted(order[s:s + batch * pool], key=lambda i: cache[i][0].shape[0])
+        out += [chunk[k:k + batch] for k in range(0, len(chunk) - batch + 1, batch)]
+    rng.shuffle(out)
+    return out
 
 
 def evaluate(model, tok, data: list[Example], batch: int = 64) -> dict:
@@ -150,10 +163,7 @@ def train(cfg: TrainConfig, log=print) -> dict:
     model.train()
     step, stopped_early = 0, False
     for epoch in range(cfg.epochs):
-        order = list(range(len(train_set)))
-        rng.shuffle(order)
-        for s in range(0, len(order) - cfg.batch + 1, cfg.batch):
-            idx = order[s:s + cfg.batch]
+        for idx in _batches(cache, cfg.batch, rng):
             batch = [train_set[i] for i in idx]
             h, mask, firsts = _batch_from_cache(cache, idx)
             y_int = torch.tensor([INTENT_ID[e.intent] for e in batch])

@@ -1,0 +1,50 @@
+"""Training grammar for compound commands: 2-4 steps, leading clauses, reordering ("but first"), tails.
+
+The decoder reads a SEP span that names an earlier time ("but before that") as "the next step goes
+first"; these generators produce exactly that, so labels and decoder agree by construction.
+"""
+from __future__ import annotations
+
+import random
+
+from agent.llm.nlu import frames as F
+from agent.llm.nlu import grammar as G
+from agent.llm.nlu.grammar import Clause, Seg, pick
+
+_STEP_GENS = [G.navigate, G.navigate, G.navigate, G.find, G.rotate, G.rotate, G.forward, G.backward, G.describe]
+_FIRST = ["first", "first of all", "to start", "to begin with", "start by", "firstly"]
+
+
+def _lead_step(rng: random.Random) -> Clause:
+    """'once you get to the red door' as a navigate step (the lead words carry no slot)."""
+    segs, t = G.target_np(rng, rich=0.4)
+    return Clause(G.frame(pick(rng, F.SEQ_LEAD), {"T": segs}), "navigate", {"intent": "navigate", "target": t})
+
+
+def sequence(rng: random.Random) -> Clause:
+    n = rng.choices([2, 3, 4], [0.68, 0.26, 0.06])[0]
+    steps = [pick(rng, _STEP_GENS)(rng) for _ in range(n)]
+    lead = rng.random() < 0.12
+    if lead:
+        steps[0] = _lead_step(rng)
+    order = list(range(n))
+    segs: list[Seg] = []
+    if not lead and rng.random() < 0.2:
+        segs.append((pick(rng, _FIRST), None))
+    reorder_at = rng.randrange(1, n) if (not lead and rng.random() < 0.12) else -1
+    for i, s in enumerate(steps):
+        if i:
+            if i == reorder_at:
+                sep = pick(rng, F.SEPS_REORDER)
+                order[i - 1], order[i] = order[i], order[i - 1]
+            elif lead and i == 1:
+                sep = pick(rng, [",", ",", "then", ", then", ", please"])
+            else:
+                sep = pick(rng, F.SEPS)
+                if i == n - 1 and n >= 3 and rng.random() < 0.4:
+                    sep = pick(rng, ["and finally", "finally", "and lastly", "then finally", "and at the end"])
+            segs.append((sep, "SEP"))
+        segs += s.segs
+    if rng.random() < 0.08 and steps[-1].intent == "navigate":
+        segs.append((pick(rng, F.SEQ_TAILS), None))
+    return Clause(segs, "sequence", {"intent": "sequence", "steps": [steps[k].directive for k in order]})

@@ -164,3 +164,11 @@ def test_compat_keeps_the_additive_fields():
     assert "relation" not in d["target"]
     d = compat({"intent": "unknown", "unsupported": "follow"})
     assert d["refused"].startswith("I can't follow people") and "I can go to" in d["refused"]
+
+
+def test_asking_back_tells_on_from_beside():
+    plain = [dict(o, attributes=[]) for o in (OBJECTS[1], OBJECTS[2])]  # no colour to tell them apart
+    g = Grounder().ground({"category": "box"}, [TABLE, *plain])
+    assert g.status == "ambiguous"
+    texts = {c["id"]: c["text"] for c in g.choices}
+    assert texts == {"box_on": "the box on the table", "box_beside": "the box next to the table"}

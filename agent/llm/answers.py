@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 
+from agent.llm import spatial
 from agent.llm.grounding import _dist, _radius, plural, robot_frame, room_key
 from rag.recall import ago
 
@@ -79,7 +80,7 @@ def locate_text(o: dict, objects: list[dict], pose) -> str:
     if host is not None and host.get("label") != o.get("label"):
         oz = float(o["position"][2]) if len(o["position"]) > 2 else 0.0
         hz = float(host["position"][2]) if len(host.get("position", [])) > 2 else 0.0
-        rel = "on" if d < 0.05 and oz > hz + 0.2 else ("next to" if d < 0.8 else "near")
+        rel = "on" if spatial.is_on(o, host) or (d < 0.05 and oz > hz + 0.2) else ("next to" if d < 0.8 else "near")
         parts.append(f"{rel} {_name(host)}")
     rw = relative_words(o, pose)
     if rw:

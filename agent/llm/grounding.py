@@ -336,11 +336,12 @@ class Grounder:
             uniq = [a for a in sorted(_attrs(c)) if a in L.COLOURS and all(a not in _attrs(o) for o in others)]
             uniq = uniq or [a for a in sorted(_attrs(c)) if all(a not in _attrs(o) for o in others)]
             lm = self._landmark(c, objects, cat)
-            lm_others = [self._landmark(o, objects, cat) for o in others]
+            key = _lm_key(c, lm)
+            theirs = [_lm_key(o, self._landmark(o, objects, cat)) for o in others]
             if uniq:
                 before = uniq[0]
-            elif lm and all(x is None or x[0].get("label") != lm[0].get("label") for x in lm_others):
-                after = ("next to the " if lm[1] < 1.0 else "by the ") + str(lm[0].get("label"))
+            elif key and all(t != key for t in theirs):  # another landmark, or on it vs beside it
+                after = _lm_words(c, lm)
             elif room_key(c.get("room")) and all(room_key(o.get("room")) != room_key(c.get("room")) for o in others):
                 after = "in the " + room_key(c.get("room"))
             else:
@@ -360,6 +361,19 @@ class Grounder:
             if d <= 2.5 and (best is None or d < best[1]):
                 best = (o, d)
         return best
+
+
+def _lm_key(c: dict, lm) -> tuple | None:
+    """(landmark label, whether c is on it): what a landmark phrase tells apart."""
+    return (str(lm[0].get("label")), spatial.is_on(c, lm[0])) if lm else None
+
+
+def _lm_words(c: dict, lm) -> str:
+    """'on the table' / 'next to the table' / 'by the table' for a candidate and its landmark, '' without one."""
+    if not lm:
+        return ""
+    o, d = lm
+    return ("on the " if spatial.is_on(c, o) else "next to the " if d < 1.0 else "by the ") + str(o.get("label"))
 
 
 def question(cat: str, choices: list[dict]) -> str:

@@ -279,33 +279,8 @@ class Grounder:
 
     def superlative(self, cands: list[dict], sup: dict, objects: list[dict], pose) -> tuple[list[dict], str]:
         """The one candidate a superlative picks ('the chair closest to the window', 'the biggest box')."""
-        kind, anchor = sup.get("kind"), sup.get("anchor")
-        if not cands:
-            return [], "there is nothing to choose from"
-        if kind in ("closest", "farthest"):
-            if isinstance(anchor, dict) and anchor.get("category"):
-                acat = str(anchor["category"]).lower()
-                if acat in WALL_WORDS:
-                    walls = self.plan.walls()
-                    if not walls:
-                        return [], "I have no floor plan, so I don't know where the walls are"
-                    key = lambda c: spatial.wall_distance(c, walls)
-                else:
-                    anchors = self.anchors(anchor, objects, cands)
-                    if not anchors:
-                        return [], f"I don't know where the {anchor['category']} is"
-                    key = lambda c: min(spatial.gap(c, a) + 0.01 * _dist(c, a) for a in anchors)
-            else:
-                key = lambda c: math.hypot(_xy(c)[0] - pose[0], _xy(c)[1] - pose[1])
-            return [sorted(cands, key=key, reverse=kind == "farthest")[0]], ""
-        if kind in ("biggest", "smallest", "tallest", "shortest"):
-            def measure(o):
-                s = o.get("size") or [0.3, 0.3, 0.3]
-                return float(s[2]) if kind in ("tallest", "shortest") else float(s[0]) * float(s[1]) * float(s[2])
-            return [sorted(cands, key=measure, reverse=kind in ("biggest", "tallest"))[0]], ""
-        if kind in ("leftmost", "rightmost"):
-            return [self._order(cands, "left" if kind == "leftmost" else "right", pose)[0]], ""
-        return cands, ""
+        from agent.llm.superlatives import pick
+        return pick(self, cands, sup, objects, pose)
 
     def _size(self, cands, word) -> list[dict]:
         def vol(o):
@@ -342,14 +317,19 @@ class Grounder:
                 before = uniq[0]
             elif key and all(t != key for t in theirs):  # another landmark, or on it vs beside it
                 after = _lm_words(c, lm)
-            elif room_key(c.get("room")) and all(room_key(o.get("room")) != room_key(c.get("room")) for o in others):
-                after = "in the " + room_key(c.get("room"))
+            elif self._room_name(c) and all(self._room_name(o) != self._room_name(c) for o in others):
+                after = "in the " + self._room_name(c)
             else:
                 after = f"{_ORD_WORDS.get(i + 1, str(i + 1))} from the left"
             text = " ".join(w for w in ("the", before, cat, after) if w)
             out.append({"id": c.get("id"), "text": text, "position": c.get("position"),
                         "before": before, "after": after})
         return out
+
+    def _room_name(self, o: dict) -> str:
+        """The floor plan's name of the room an object is in ("office A"), else its own room words."""
+        r = self.plan.of(o) if self.plan else None
+        return r.name if r is not None else room_key(o.get("room"))
 
     def _landmark(self, c: dict, objects: list[dict], cat: str):
         lab = str(c.get("label", "")).lower()

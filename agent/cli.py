@@ -28,7 +28,7 @@ def _auth(text: str) -> tuple[str, str]:
     return (user, pw)
 
 
-LLM_CHOICES = ["rules", "learned", "openai", "llamacpp"]  # agent.llm.backends.BACKENDS (not imported: start-up)
+LLM_CHOICES = ["learned", "rules", "openai", "llamacpp"]  # agent.llm.backends.BACKENDS (not imported: start-up)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -40,7 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("--scene", default="demo", help="scene name (see `nacbot scenes`) or gen:SEED")
         sp.add_argument("--bus", default="inproc", choices=["inproc", "ros2"])
         sp.add_argument("--namespace", default="", help="ROS namespace (several robots on one graph)")
-        sp.add_argument("--llm", default="rules", choices=LLM_CHOICES)
+        sp.add_argument("--llm", default="learned", choices=LLM_CHOICES,
+                        help="language backend (default learned: nacbot-nlu on this CPU; rules: the old grammar)")
         sp.add_argument("--perception", default="oracle", choices=["oracle", "models", "learned"])
         sp.add_argument("--memory-dir", default=None, help="where object memory and the RAG store persist")
 
@@ -68,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     pa = sub.add_parser("parse", help="print the directive for each utterance")
     pa.add_argument("--jsonl", default=None, help='file of {"text": ...} lines')
-    pa.add_argument("--llm", default="rules", choices=LLM_CHOICES)
+    pa.add_argument("--llm", default="learned", choices=LLM_CHOICES)
     pa.add_argument("utterance", nargs="*")
 
     rec = sub.add_parser("record", help="record all topics of a running ROS 2 robot to MCAP")

@@ -22,7 +22,7 @@ class SystemConfig:
     start: tuple[float, float, float] | None = None  # x m, y m, yaw rad; None = scene default
     bus: str = "inproc"                    # inproc | ros2
     namespace: str = ""                    # ROS namespace for several robots
-    llm: str = "rules"                     # rules | openai | llamacpp
+    llm: str = "learned"                   # learned | rules | openai | llamacpp
     perception: str = "oracle"             # oracle | models
     realtime_factor: float | None = 1.0    # sim s per wall s; None = as fast as possible
     memory_dir: str | None = None          # persistent object memory, RAG store, task journal; None = temporary

@@ -21,7 +21,8 @@ def envelope_mode(mode: str) -> str | None:
     return "conversation" if mode == CONVERSATION else None
 
 
-LLM_LABELS = {"rules": "LLM: rule-based parser (no language model)",
+LLM_LABELS = {"learned": "LLM: nacbot-nlu (learned, on-device)",
+              "rules": "LLM: rule-based parser (no language model)",
               "openai": "LLM: OpenAI-compatible API",
               "llamacpp": "LLM: llama.cpp (local model)"}
 PERCEPTION_LABELS = {"oracle": "perception: simulator ground truth",
@@ -35,10 +36,13 @@ def backend_labels(llm: str, perception: str) -> list[str]:
 
 
 def provenance_note(llm: str, perception: str) -> str:
-    """What to append to replies: the backends that are not real models ('' when all are)."""
+    """What to append to replies: which language model read the words (when it is our own or none) and
+    which perception is not a real model ('' when all are external models)."""
     parts = []
     if llm in NOT_MODELS["llm"]:
         parts.append("LLM: rule-based parser")
+    elif llm == "learned":
+        parts.append(LLM_LABELS["learned"])
     if perception in NOT_MODELS["perception"]:
         parts.append(PERCEPTION_LABELS["oracle"])
     return " · ".join(parts)
@@ -47,4 +51,4 @@ def provenance_note(llm: str, perception: str) -> str:
 def system_backends(system: Any) -> tuple[str, str]:
     """(llm, perception) backend names from an agent.launcher.System (defaults when absent)."""
     cfg = getattr(system, "cfg", None)
-    return str(getattr(cfg, "llm", "rules")), str(getattr(cfg, "perception", "oracle"))
+    return str(getattr(cfg, "llm", "learned")), str(getattr(cfg, "perception", "oracle"))

@@ -23,7 +23,7 @@ class RunOptions:
     controller: str | None = None      # TEN local planner override
     wall_timeout: float = 900.0        # s wall per episode, a safety net
     perception: str = "oracle"
-    llm: str = "rules"
+    llm: str = "learned"
     reuse_world: bool = True           # one SAPIEN world per scene per process, teleported per episode
     ten_overrides: dict = field(default_factory=dict)
     vlm_overrides: dict = field(default_factory=dict)

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 @dataclass
 class LlmConfig:
     """Settings of agent.llm (parsing, grounding, dialogue) and the LLMNode."""
-    backend: str = "rules"  # rules | openai | llamacpp
+    backend: str = "learned"  # learned (nacbot-nlu, on-device) | rules | openai | llamacpp
     # --- input limits
     max_chars: int = 2000  # characters; longer utterances are refused, not truncated into motion
     # --- embeddings (MiniLM, paraphrases and word -> category grounding)

@@ -28,6 +28,25 @@ def encode_words(tok, batch: list[list[str]], max_len: int = 64):
     return enc, firsts
 
 
+_SHARED: dict[tuple, tuple] = {}
+_SHARED_LOCK = threading.Lock()
+
+
+def shared_model(model_dir: Path, quantize: bool) -> tuple:
+    """(model, tokenizer, meta), loaded once per process and weights file (a bench worker builds an LLMNode
+    per episode: ~2 s of loading each time otherwise). Inference only, so sharing across threads is safe."""
+    from transformers import AutoTokenizer
+
+    from agent.llm.nlu.model import encoder_path, load
+    f = Path(model_dir) / "nlu.safetensors"
+    key = (str(f.resolve()), f.stat().st_mtime_ns if f.exists() else 0, quantize)
+    with _SHARED_LOCK:
+        if key not in _SHARED:
+            model, meta = load(model_dir, quantize=quantize)
+            _SHARED[key] = (model, AutoTokenizer.from_pretrained(encoder_path()), meta)
+        return _SHARED[key]
+
+
 class LearnedParser:
     """Loads once (thread-safe), then reads utterances on the CPU."""
 
@@ -43,13 +62,9 @@ class LearnedParser:
     def _load(self):
         with self._lock:
             if self._model is None:
-                from transformers import AutoTokenizer
-
-                from agent.llm.nlu.model import encoder_path, load
                 if self.threads:
                     torch.set_num_threads(self.threads)
-                self._model, self.meta = load(self.model_dir, quantize=self.quantize)
-                self._tok = AutoTokenizer.from_pretrained(encoder_path())
+                self._model, self._tok, self.meta = shared_model(self.model_dir, self.quantize)
         return self._model, self._tok
 
     def read(self, ws: list[str]) -> tuple[str, list[str], float]:

@@ -77,3 +77,13 @@ def test_a_superlative_question_names_the_one_it_picked():
     text = Q.properties(_g(), {"category": "box", "superlative": {"kind": "biggest", "anchor": None}}, "colour",
                         _world(boxes))
     assert "yellow" in text and "red" not in text and "office C" in text, text
+
+
+def test_what_is_in_a_room_and_where_a_room_is():
+    w = _world(here="kitchen")
+    text = Q.room_contents(_g(), "office c", w)
+    assert "office C" in text and "a chair" in text and "a lamp" in text and "table" not in text
+    assert "rooms I know" in Q.room_contents(_g(), "garage", w)
+    where = Q.where_room("storage room 2", w)
+    assert "storage room 2" in where and "east of me" in where and "I am in the kitchen" in where
+    assert Q.where_room("kitchen", w).startswith("I am in the kitchen")

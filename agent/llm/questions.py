@@ -6,10 +6,12 @@ says what it rests on: the objects seen so far, and how much of the room or buil
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from agent.llm import lexicon as L
 from agent.llm import spatial
+from agent.llm.answers import heading_word
 from agent.llm.grounding import Grounder, _attrs, plural
 from agent.llm.rooms import FloorPlan, seen_fraction
 
@@ -193,3 +195,40 @@ def placement(g: Grounder, anchor_t: dict, rtype: str, w: World) -> str:
     text = "; ".join(lines)
     head = f"I know {len(anchors)} {plural(acat)}. " if len(anchors) > 1 else ""
     return head + text[0].upper() + text[1:] + " (from what I have seen)."
+
+
+def room_contents(g: Grounder, room: str, w: World) -> str:
+    """'In the kitchen I have seen a table, 2 chairs and a red box (I have only seen about 60 % of it).'"""
+    rooms = w.plan.match(room).rooms if w.plan else []
+    if not rooms:
+        known = f"; the rooms I know are {', '.join(w.plan.names())}" if w.plan else ""
+        return f"I don't know a room called \"{room}\"{known}."
+    inside = [o for o in w.objects if any(r.contains(*spatial.xy(o)) for r in rooms)
+              and str(o.get("label")) not in spatial.STRUCTURE]
+    if not inside:
+        return f"I haven't seen anything in the {rooms[0].name}" + coverage_words(w, room) + "."
+    by: dict[str, int] = {}
+    for o in inside:
+        by[str(o.get("label"))] = by.get(str(o.get("label")), 0) + 1
+    items = [f"{n} {plural(lab)}" if n > 1 else ("an " if lab[:1] in "aeiou" else "a ") + lab
+             for lab, n in sorted(by.items(), key=lambda kv: (-kv[1], kv[0]))]
+    return f"In the {rooms[0].name} I have seen {listing(items[:8])}" + coverage_words(w, room) + "."
+
+
+def where_room(room: str, w: World) -> str:
+    """'The kitchen is east of me, about 5.2 m away (map: 8.0, 2.5); I am in the living room.'"""
+    rooms = w.plan.match(room).rooms if w.plan else []
+    if not rooms:
+        known = f" The rooms I know are {', '.join(w.plan.names())}." if w.plan else " I have no floor plan."
+        return f"I don't know a room called \"{room}\".{known}"
+    r = rooms[0]
+    cx, cy = float(r.polygon[:, 0].mean()), float(r.polygon[:, 1].mean())
+    here = w.plan.at(w.pose[0], w.pose[1]) if w.pose else None
+    if here is not None and here.name == r.name:
+        return f"I am in the {r.name} now (its centre is at map {cx:.1f}, {cy:.1f})."
+    where = ""
+    if w.pose:
+        d = math.hypot(cx - w.pose[0], cy - w.pose[1])
+        where = f" {heading_word(math.atan2(cy - w.pose[1], cx - w.pose[0]))} of me, about {d:.1f} m away"
+    tail = f"; I am in the {here.name}" if here is not None else ""
+    return f"The {r.name} is{where} (map: {cx:.1f}, {cy:.1f}){tail}. Say \"go to the {r.name}\" and I'll go there."

@@ -118,6 +118,12 @@ class RoomsMixin:
         """Answer a count / property / placement / exists question; False for other locates."""
         kind = d.get("question")
         t = d.get("target") or {}
+        room = self._room_phrase({"target": t}) if kind in ("placement", "where", None) else None
+        if room is not None and self.plan:  # "what is in the kitchen?", "where is the kitchen?"
+            text = (Q.room_contents(self.grounder, room, self._world()) if kind == "placement"
+                    else Q.where_room(room, self._world()))
+            self.reply(text, "answer", tid)
+            return True
         if kind == "count":
             text = Q.count(self.grounder, t, self._world())
         elif kind == "exists":

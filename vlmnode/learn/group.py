@@ -49,22 +49,24 @@ def group(out: dict[str, torch.Tensor], p: GroupParams) -> list[Instance]:
     vx = xs.float() + off[1, ys, xs]
     d = (vy[:, None] - peaks[None, :, 0].float()) ** 2 + (vx[:, None] - peaks[None, :, 1].float()) ** 2
     owner = d.argmin(1)
-    probs_col = F.softmax(out["colour"][0].float(), dim=0)
-    probs_mat = F.softmax(out["material"][0].float(), dim=0)
+    k = len(peaks)
+    counts = torch.bincount(owner, minlength=k)
+    sums = {}
+    for key, logits in (("cat", None), ("colour", out["colour"][0]), ("material", out["material"][0])):
+        probs = cat if logits is None else F.softmax(logits.float(), dim=0)
+        sums[key] = torch.zeros(k, probs.shape[0]).index_add_(0, owner, probs[:, ys, xs].T)
+    lab = np.full((h, w), -1, np.int64)
+    lab[ys.numpy(), xs.numpy()] = owner.numpy()
     result = []
-    for k in range(len(peaks)):
-        sel = owner == k
-        n = int(sel.sum())
+    for j in range(k):
+        n = int(counts[j])
         if n < p.min_pixels:
             continue
-        yy, xx = ys[sel], xs[sel]
-        cp = cat[:, yy, xx].mean(1)
+        cp = sums["cat"][j] / n
         cp[0] = 0.0  # a thing pixel's class is never background
         c = int(cp.argmax())
-        mask = np.zeros((h, w), bool)
-        mask[yy.numpy(), xx.numpy()] = True
-        result.append(Instance(mask, c, float(cp[c] / max(float(cp.sum()), 1e-9)), cp.numpy(),
-                               probs_col[:, yy, xx].mean(1).numpy(), probs_mat[:, yy, xx].mean(1).numpy()))
+        result.append(Instance(lab == j, c, float(cp[c] / max(float(cp.sum()), 1e-9)), cp.numpy(),
+                               (sums["colour"][j] / n).numpy(), (sums["material"][j] / n).numpy()))
     return result
 
 

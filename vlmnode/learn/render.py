@@ -23,8 +23,8 @@ from vlmnode.learn.scenes import check_training_seed, training_scene
 class RenderConfig:
     """What to render: which training scenes and how many frames of each."""
     first_seed: int = 1_000_000  # first training scene seed (>= 1,000,000)
-    scenes: int = 60  # training scenes (seeds first_seed .. first_seed + scenes - 1)
-    frames_per_scene: int = 50  # frames per scene
+    scenes: int = 36  # training scenes (seeds first_seed .. first_seed + scenes - 1)
+    frames_per_scene: int = 40  # frames per scene
     facing_share: float = 0.7  # share of frames facing a random object (the rest: a random free pose and yaw)
     min_dist: float = 0.5  # m, nearest camera-to-object distance of facing frames
     max_dist: float = 5.0  # m, farthest

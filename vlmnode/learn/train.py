@@ -30,10 +30,10 @@ class TrainConfig:
     """One training run; defaults are the committed weights' run."""
     seed: int = 0  # init, batch order, crops, render poses and lighting
     out: str = str(WEIGHTS)  # folder for model.safetensors and meta.json
-    cache: str = ""  # npz data cache ("" = $XDG_CACHE_HOME/nacbot/perception/train_<seed>.npz, outside the tree)
+    cache: str = ""  # npz data cache ("" = under $XDG_CACHE_HOME/nacbot/perception/, named by seed and scenes)
     render: RenderConfig = field(default_factory=RenderConfig)
     val_scenes: int = 4  # the last training scenes, held out of the optimisation
-    epochs: int = 6
+    epochs: int = 3
     batch: int = 16  # frames per step
     crop: tuple[int, int] = (96, 128)  # px (h, w) random crops of the reduced frames during training
     lr: float = 3e-3
@@ -53,7 +53,9 @@ class TrainConfig:
             raise ValueError("TrainConfig: lr and max_minutes must be > 0")
         if not self.cache:
             base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-            self.cache = os.path.join(base, "nacbot", "perception", f"train_{self.seed}.npz")
+            r = self.render
+            self.cache = os.path.join(base, "nacbot", "perception",
+                                      f"train_s{self.seed}_{r.first_seed}_{r.scenes}x{r.frames_per_scene}.npz")
 
 
 def load_cache(cfg: TrainConfig, log: Callable[[str], None]) -> tuple[dict, dict]:
@@ -189,6 +191,8 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> dict:
             sched.step()
             step += 1
             tot += float(loss.detach())
+            if step % 25 == 0:
+                log(f"step {step}/{steps}: loss {float(loss.detach()):.3f}, {time.monotonic() - t_start:.0f} s")
             if (time.monotonic() - t_start) / 60 > cfg.max_minutes:
                 cut = True
                 break

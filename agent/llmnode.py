@@ -32,6 +32,8 @@ LOST_TEN = "I lost my task execution: stopped."
 MAX_ASKERS = 256  # task id -> request id entries kept (a running task keeps its own in Task.asker)
 
 
+INTEND_CHOICES = [{"id": "yes", "text": "yes"}, {"id": "no", "text": "no"}]  # "do you want me to ...?"
+
 class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
     """Understands /nac/user_text (the only source of motion), grounds, asks back, runs tasks."""
 
@@ -131,6 +133,9 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
             return
         if self._conversation and d["intent"] in MOTION:  # answer only: no grounding, no question to follow
             return self._talk_only(d.get("steps") or [d], tid)
+        if d.get("ask") and d["intent"] in MOTION:  # the backend's readings disagree: ask before moving
+            self.pending = Pending("intend", {k: v for k, v in d.items() if k != "ask"}, tid)
+            return self.reply(str(d["ask"]), "clarify", tid, choices=INTEND_CHOICES)
         self._dispatch(d, tid)
 
     def _talk_only(self, steps: list[dict], tid: str) -> None:
@@ -177,6 +182,15 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
             turns = p.turns + 1 if plan == p.plan else 0
             self.pending = None
             self._route(plan, p.directive, tid, turns)
+            return True
+        if p.kind == "intend":  # "do you want me to ...?": yes runs the request, anything else is new
+            self.pending = None
+            if yn is None:
+                return False
+            if yn:
+                self._dispatch(p.directive, tid)
+            else:
+                self.reply("Okay, I won't move.", "answer", tid)
             return True
         if p.kind in ("confirm", "search"):
             if yn is None:
@@ -225,6 +239,11 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
         """A clarification choice by id (a page button): exactly that candidate, never re-parsed text."""
         p = self.pending
         self._utterances[tid] = f"(choice {choice[:60]})"
+        if p is not None and p.kind == "intend" and choice in ("yes", "no"):
+            self.pending = None
+            if choice == "yes":
+                return self._dispatch(p.directive, tid)
+            return self.reply("Okay, I won't move.", "answer", tid)
         if p is None or p.kind not in ("choose", "confirm"):
             return self.reply("That choice is no longer open (the question was answered or replaced), "
                               "so I did not move.", "error", tid)
@@ -261,6 +280,9 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
         return g.status, g
 
     def _target_task(self, d: dict, tid: str) -> None:
+        why = self._unknown_room(d)
+        if why:  # "the lamp in the garage" in a building without one: say so, neither search nor move
+            return self.reply(f"{why}. I did not move.", "error", tid)
         status, g = self._ground(d)
         cat = (d.get("target") or {}).get("category") or "place"
         if status == "ok":

@@ -65,3 +65,10 @@ def test_the_chair_in_the_living_room_is_the_other_one():
     rig = _rig()
     rig.say("go to the chair in the living room")
     assert rig.directives[-1]["target_id"] == "chair_1"
+
+
+def test_an_object_in_an_unknown_room_is_neither_searched_nor_driven_to():
+    rig = _rig()
+    out = rig.say("find a lamp in the garage")
+    assert out[-1]["kind"] == "error" and "garage" in out[-1]["text"] and "office A" in out[-1]["text"], out
+    assert rig.directives == []

@@ -109,6 +109,16 @@ class RoomsMixin:
             out["target"] = {**t, "relation": {"type": "in", "anchor": {"category": rooms[0].id or rooms[0].name}}}
         return out
 
+    def _unknown_room(self, d: dict) -> str | None:
+        """'I don't know a room called "garage" ...' when an object target names a room the plan lacks."""
+        if not self.plan:
+            return None
+        t = self.grounder.normalize(d.get("target") or {})
+        room = t.get("room")
+        if not room or t.get("category") == "room" or self.plan.match(room).rooms:
+            return None
+        return f"I don't know a room called \"{room}\". The rooms I know are: {', '.join(self.plan.names())}"
+
     # ------------------------------------------------------------ questions
     def _world(self) -> Q.World:
         here = self.plan.at(self.pose[0], self.pose[1]) if self.pose and self.plan else None

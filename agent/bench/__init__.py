@@ -87,7 +87,7 @@ def run_episode_bench(args: argparse.Namespace) -> int:
     if getattr(args, "ray", None):
         from agent.bench.ray_exec import RayOptions
         try:
-            ray_opts = RayOptions(address=args.ray, workers=jobs if args.ray == "auto" or jobs > 1 else 0)
+            ray_opts = RayOptions(address=args.ray, workers=jobs)
         except ValueError as e:
             print(f"nacbot bench: {e}", file=sys.stderr)
             return 2

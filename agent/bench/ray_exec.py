@@ -20,8 +20,9 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 CODE_PACKAGES = ("agent", "sim", "ten", "vlmnode", "rag", "nacgui")   # what every worker must run identically
-CODE_SUFFIXES = (".py", ".yaml", ".json", ".safetensors", ".txt")
+CODE_SUFFIXES = (".py", ".yaml", ".json", ".safetensors", ".txt", ".md")  # .md: the RAG corpus rag/kb
 PINNED = ("numpy", "scipy", "sapien", "torch", "numba")                # versions that can change an outcome
+WAIT_LOG_S = 60.0  # s without any result or worker start before the driver says what it is waiting for
 
 
 class RayBenchError(RuntimeError):
@@ -31,8 +32,8 @@ class RayBenchError(RuntimeError):
 @dataclass
 class RayOptions:
     """How `nacbot bench --ray` uses the cluster."""
-    address: str = "auto"          # "auto": start a local cluster on 127.0.0.1; else host:port of a running one
-    workers: int = 0               # actors, 1 CPU each; 0 = one per CPU the cluster has
+    address: str = "auto"          # "auto": start a local cluster for the run; else host:port of a running one
+    workers: int = 0               # actors, 1 CPU each; 0 = --jobs
     max_attempts: int = 3          # runs of one episode whose worker died before it is recorded as failed
     temp_dir: str | None = None    # auto only: Ray's session and log dir (None = a new dir under the temp dir)
     object_store_mb: int = 128     # MiB, auto only: results are small JSON, the default (30 % of RAM) is waste
@@ -107,15 +108,17 @@ def connect(opts: RayOptions, jobs: int) -> tuple[Any, int, bool]:
     if opts.address == "auto":
         n = opts.workers or max(1, jobs)
         tmp = opts.temp_dir or tempfile.mkdtemp(prefix="nbray-")
+        opts.temp_dir = tmp
+        # Ray advertises the node's reachable IP even when given 127.0.0.1 (it maps localhost away) and
+        # guards a local cluster with its token authentication (on by default for local clusters since 2.59)
         ray.init(address="local", num_cpus=n, include_dashboard=False, _temp_dir=os.path.abspath(tmp),
-                 _node_ip_address="127.0.0.1", object_store_memory=opts.object_store_mb * 2 ** 20, **kw)
+                 object_store_memory=opts.object_store_mb * 2 ** 20, **kw)
         return ray, n, True
     try:
         ray.init(address=opts.address, **kw)
     except Exception as e:  # ConnectionError, or Ray's own error types
         raise RayBenchError(f"cannot join the Ray cluster at {opts.address}: {type(e).__name__}: {e}") from None
-    n = opts.workers or (jobs if jobs > 1 else int(ray.cluster_resources().get("CPU", 1)))
-    return ray, max(1, n), False
+    return ray, max(1, opts.workers or jobs), False
 
 
 def _order(work: list[tuple[dict, dict]]) -> deque:
@@ -141,104 +144,142 @@ def _died(ep: dict, attempts: int, why: str) -> dict:
             "error": f"worker died {attempts} times running this episode (last: {why})", "reason": "worker died"}
 
 
+class _Pool:
+    """The driver's view of its workers: who is up, who runs what, and what is still queued."""
+
+    def __init__(self, ray: Any, work: list[tuple[dict, dict]], opts: RayOptions, n: int,
+                 record: Callable[[dict, str], None], log: Callable[[str], None]):
+        self.ray, self.opts, self.n, self.record, self.log = ray, opts, n, record, log
+        self.actor_cls = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(EpisodeWorker)
+        self.mine = code_fingerprint()
+        self.pending = _order(work)
+        self.n_work = len(work)
+        self.attempts: dict[str, int] = {}
+        self.slots: dict[int, dict] = {}  # slot -> {"actor", "pid", "warm": scenes, "busy": bool}
+        self.inflight: dict[Any, tuple[str, int, Any, float]] = {}  # ref -> (kind, slot, item, t sent)
+        self.deaths = self.reruns = 0
+        self.overhead_s: list[float] = []
+        self.up_s: list[float] = []
+        self._next = 0
+        self._warned = False
+
+    def spawn(self) -> None:
+        a = self.actor_cls.remote()
+        self.slots[self._next] = {"actor": a, "pid": None, "warm": set(), "busy": False}
+        self.inflight[a.hello.remote()] = ("hello", self._next, None, time.monotonic())
+        self._next += 1
+
+    def busy(self) -> str:
+        return f"busy {sum(1 for s in self.slots.values() if s['busy'])}/{len(self.slots)} workers"
+
+    def dispatch(self) -> None:
+        for s, st in self.slots.items():
+            if not self.pending:
+                return
+            if st["pid"] is None or st["busy"]:
+                continue
+            item = _take(self.pending, st["warm"])
+            st["busy"] = True
+            st["warm"].add(item[0]["scene"])
+            self.inflight[st["actor"].run.remote(item)] = ("run", s, item, time.monotonic())
+            self.log(f"episode {item[0]['id']} started on worker pid {st['pid']} ({self.busy()})")
+
+    def running(self) -> bool:
+        return bool(self.pending) or any(v[0] == "run" for v in self.inflight.values())
+
+    def step(self) -> None:
+        """Wait for one result (or a worker up, or dead) and act on it."""
+        from ray.exceptions import RayActorError, RayTaskError, WorkerCrashedError
+        ready, _ = self.ray.wait(list(self.inflight), num_returns=1, timeout=WAIT_LOG_S)
+        if not ready:  # e.g. more workers asked for than the cluster has CPUs: say so, keep going
+            up = sum(1 for st in self.slots.values() if st["pid"] is not None)
+            self.log(f"ray: waiting; {up}/{len(self.slots)} workers up, {len(self.pending)} episodes queued")
+            return
+        kind, s, item, t_sent = self.inflight.pop(ready[0])
+        st = self.slots[s]
+        try:
+            out = self.ray.get(ready[0])
+        except (RayActorError, WorkerCrashedError) as e:
+            self._died(kind, s, item, e)
+        except RayTaskError as e:  # _worker raised (run_episode catches an episode's own errors)
+            if kind == "hello":
+                raise RayBenchError(f"a worker cannot start: {e}") from None
+            st["busy"] = False
+            ep = item[0]
+            self.record({"id": ep["id"], "level": ep["level"], "scene": ep["scene"], "success": False,
+                         "goal": ep.get("goal"), "error": f"worker error: {str(e).splitlines()[-1][:300]}"},
+                        self.busy())
+        else:
+            if kind == "hello":
+                if out["fingerprint"] != self.mine:
+                    self._other_code(out)
+                st["pid"] = out["pid"]
+                self.up_s.append(time.monotonic() - t_sent)
+            else:
+                st["busy"] = False
+                self.overhead_s.append(max(0.0, time.monotonic() - t_sent - out["worker_wall_s"]))
+                self.record(out["result"], self.busy())
+        self.dispatch()
+
+    def _other_code(self, out: dict) -> None:
+        """Another machine with other code or libraries stops the run; on the driver's own machine the files
+        were edited during the run (a worker imports them as it starts, as a local --jobs worker does)."""
+        where = f"the worker on {out['host']} (pid {out['pid']})"
+        if out["host"] != socket.gethostname():
+            raise RayBenchError(
+                f"{where} runs other nacbot code or libraries (fingerprint {out['fingerprint']}, driver "
+                f"{self.mine}): install the same commit with the same commands on every node (docs/RAY.md)")
+        if not self._warned:
+            self.log(f"ray: warning: nacbot's files changed during the run ({where} sees fingerprint "
+                     f"{out['fingerprint']}, the driver saw {self.mine}): were they edited?")
+            self._warned = True
+
+    def _died(self, kind: str, s: int, item: Any, e: Exception) -> None:
+        """A worker process is gone: requeue its episode first in line (or give up on it), start another."""
+        st = self.slots.pop(s)
+        self.deaths += 1
+        why = type(e).__name__
+        if kind == "run":
+            ep = item[0]
+            k = self.attempts[ep["id"]] = self.attempts.get(ep["id"], 0) + 1
+            if k < self.opts.max_attempts:
+                self.reruns += 1
+                self.pending.appendleft(item)  # the next free worker takes it: rerun elsewhere
+                self.log(f"worker pid {st['pid']} died during episode {ep['id']} ({why}); rerunning it")
+            else:
+                self.record(_died(ep, k, why), self.busy())
+        else:
+            self.log(f"a worker died while starting ({why})")
+        if self.deaths > self.opts.max_attempts * max(self.n, self.n_work):
+            raise RayBenchError(f"workers keep dying ({self.deaths} deaths); last: {e}")
+        if self.pending:
+            self.spawn()
+
+
 def run_on_ray(work: list[tuple[dict, dict]], opts: RayOptions, jobs: int,
                record: Callable[[dict, str], None], log: Callable[[str], None]) -> dict:
     """Run every item of ``work`` on the cluster; ``record(result, busy)`` is called once per episode on
     this thread. Returns run statistics for report.json's summary.run."""
+    t0 = time.monotonic()
     ray, n, started = connect(opts, jobs)
-    from ray.exceptions import RayActorError, RayTaskError, WorkerCrashedError
+    t_init = time.monotonic() - t0
     try:
-        mine = code_fingerprint()
-        actor_cls = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(EpisodeWorker)
-        pending = _order(work)
-        attempts: dict[str, int] = {}
-        slots: dict[int, dict] = {}         # slot -> {"actor", "pid", "warm": scenes, "busy": ref | None}
-        inflight: dict[Any, tuple[str, int, Any, float]] = {}   # ref -> (kind, slot, item, t sent)
-        stats = {"deaths": 0, "reruns": 0, "overhead_s": []}
-        next_slot = [0]
-
-        def spawn() -> None:
-            s = next_slot[0]
-            next_slot[0] += 1
-            a = actor_cls.remote()
-            slots[s] = {"actor": a, "pid": None, "warm": set(), "busy": None}
-            inflight[a.hello.remote()] = ("hello", s, None, time.monotonic())
-
-        def busy() -> str:
-            k = sum(1 for s in slots.values() if s["busy"] is not None)
-            return f"busy {k}/{len(slots)} workers"
-
-        def dispatch() -> None:
-            for s, st in slots.items():
-                if not pending:
-                    return
-                if st["pid"] is None or st["busy"] is not None:
-                    continue
-                item = _take(pending, st["warm"])
-                ref = st["actor"].run.remote(item)
-                st["busy"] = ref
-                st["warm"].add(item[0]["scene"])
-                inflight[ref] = ("run", s, item, time.monotonic())
-                log(f"episode {item[0]['id']} started on worker pid {st['pid']} ({busy()})")
-
-        for _ in range(min(n, max(1, len(pending)))):
-            spawn()
-        log(f"ray: {len(slots)} workers on {'a local cluster' if started else opts.address}")
-        while inflight:
-            ready, _ = ray.wait(list(inflight), num_returns=1)
-            ref = ready[0]
-            kind, s, item, t_sent = inflight.pop(ref)
-            st = slots[s]
-            try:
-                out = ray.get(ref)
-            except (RayActorError, WorkerCrashedError) as e:
-                why = type(e).__name__
-                del slots[s]
-                stats["deaths"] += 1
-                if kind == "run":
-                    ep = item[0]
-                    attempts[ep["id"]] = attempts.get(ep["id"], 0) + 1
-                    if attempts[ep["id"]] < opts.max_attempts:
-                        stats["reruns"] += 1
-                        pending.appendleft(item)  # next free worker takes it: rerun elsewhere
-                        log(f"worker pid {st['pid']} died during episode {ep['id']} ({why}); rerunning it")
-                    else:
-                        record(_died(ep, attempts[ep["id"]], why), busy())
-                else:
-                    log(f"a worker died while starting ({why})")
-                if stats["deaths"] > opts.max_attempts * max(n, len(work)):
-                    raise RayBenchError(f"workers keep dying ({stats['deaths']} deaths); last: {e}") from None
-                if pending:
-                    spawn()
-                dispatch()
-                continue
-            except RayTaskError as e:  # _worker raised (run_episode catches episode errors itself)
-                if kind == "hello":
-                    raise RayBenchError(f"a worker cannot start: {e}") from None
-                st["busy"] = None
-                ep = item[0]
-                record({"id": ep["id"], "level": ep["level"], "scene": ep["scene"], "success": False,
-                        "goal": ep.get("goal"), "error": f"worker error: {str(e).splitlines()[-1][:300]}"}, busy())
-                dispatch()
-                continue
-            if kind == "hello":
-                if out["fingerprint"] != mine:
-                    raise RayBenchError(
-                        f"the worker on {out['host']} (pid {out['pid']}) runs other nacbot code or libraries "
-                        f"(fingerprint {out['fingerprint']}, driver {mine}): install the same commit with the "
-                        "same two commands on every node (docs/RAY.md)")
-                st["pid"] = out["pid"]
-            else:
-                st["busy"] = None
-                stats["overhead_s"].append(max(0.0, time.monotonic() - t_sent - out["worker_wall_s"]))
-                record(out["result"], busy())
-            dispatch()
-        ov = stats["overhead_s"]
+        pool = _Pool(ray, work, opts, n, record, log)
+        for _ in range(min(n, max(1, len(work)))):
+            pool.spawn()
+        log(f"ray: {len(pool.slots)} workers on {'a local cluster' if started else opts.address}")
+        while pool.running():
+            pool.step()
+        ov = pool.overhead_s
         return {"executor": "ray", "address": "auto" if started else opts.address, "workers": n,
-                "worker_deaths": stats["deaths"], "reruns": stats["reruns"],
-                "ray_overhead_s_per_episode": round(sum(ov) / len(ov), 3) if ov else None}
+                "worker_deaths": pool.deaths, "reruns": pool.reruns,
+                "ray_overhead_s_per_episode": round(sum(ov) / len(ov), 3) if ov else None,
+                "ray_init_s": round(t_init, 2),   # once per run: ray.init (a local cluster starts here)
+                "worker_start_s": round(max(pool.up_s), 2) if pool.up_s else None}  # the slowest worker up
     finally:
         try:
             ray.shutdown()  # the driver's actors go with it; a cluster we started stops
         except Exception as e:  # never hide the run's own error behind a shutdown one
             print(f"nacbot bench: ray.shutdown failed: {e}", file=sys.stderr)
+        if started:
+            log(f"ray: the local cluster's logs are in {opts.temp_dir} (Ray session files; safe to delete)")

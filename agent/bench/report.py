@@ -148,7 +148,8 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
         if run.get("executor") == "ray":
             L.append(f"- ray: {run.get('workers')} workers on {run.get('address')}, "
                      f"{run.get('ray_overhead_s_per_episode')} s Ray overhead per episode (round trip − time in the "
-                     f"worker), {run.get('worker_deaths')} worker deaths, {run.get('reruns')} episodes rerun")
+                     f"worker), once per run {run.get('ray_init_s')} s ray.init + {run.get('worker_start_s')} s to start the "
+                     f"workers; {run.get('worker_deaths')} worker deaths, {run.get('reruns')} episodes rerun")
     fa = summary.get("failure_analysis")
     if fa:
         L += ["", "## failure analysis", "", f"- NE of failures: {fa['ne_histogram']}",

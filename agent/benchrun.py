@@ -41,7 +41,7 @@ def _perception(args: argparse.Namespace) -> dict:
 
 
 def _language(args: argparse.Namespace) -> dict:
-    """Training-style and held-out sets for `--lang backend=NAME` (default rules), plus the hand-written
+    """Training-style and held-out sets for `--lang backend=NAME` (default learned), plus the hand-written
     dev held-out set of issue L scored for the rules and the learned parser side by side."""
     from agent.bench import EpisodeError, _kv
     from agent.launcher import _override
@@ -58,7 +58,7 @@ def _language(args: argparse.Namespace) -> dict:
     with open(DEV, encoding="utf-8") as f:
         items = [json.loads(line) for line in f if line.strip()]
     rep["dev_heldout"] = {}
-    for name in ("rules", "learned"):
+    for name in ("rules", "learned", "learned-backend"):  # learned: the model alone; -backend: as the robot reads
         try:
             r = evaluate(items, parser_for(name))
         except Exception as e:  # e.g. no trained weights: say so instead of a number

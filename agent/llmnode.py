@@ -264,7 +264,7 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
         """('ok', directive with target_id) | ('clarify'|'none'|'uncertain', reason)."""
         if d["intent"] not in ("navigate", "find"):
             return "ok", d
-        room_goal = self._room_goal(d)
+        room_goal = self._room_goal(d) or self._side_goal(d)
         if room_goal is not None:
             return room_goal
         g = self.grounder.ground(d.get("target"), self.objects, self.pose)
@@ -424,6 +424,8 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
     def _done_text(self, t: Task) -> str:
         if not t.is_sequence:
             s = t.steps[0]
+            if s["intent"] == "navigate" and (s.get("target") or {}).get("side"):
+                return f"Done: I am {step_name(s)[3:]}."
             if s["intent"] in ("navigate", "find"):
                 return f"I reached {step_name(s).split(' ', 2)[-1] if s['intent'] == 'navigate' else step_name(s)[5:]}."
             return f"Done: I {'followed your directions' if s['intent'] == 'route' else t.names[0].replace('back up', 'backed up').replace('turn', 'turned').replace('move', 'moved')}."

@@ -88,6 +88,8 @@ def score(items: list[dict], backend: str = "rules", cfg: LlmConfig | None = Non
     lat: list[float] = []
     fails: list[dict] = []
     episodes: list[dict] = []
+    per_intent: dict[str, list[int]] = {}
+    confusion: dict[str, int] = {}
     for i, e in enumerate(items):
         t0 = time.perf_counter()
         d = b.parse(e["text"])
@@ -98,6 +100,12 @@ def score(items: list[dict], backend: str = "rules", cfg: LlmConfig | None = Non
         exp = e["directive"]
         ok_int = d.get("intent") == exp.get("intent")
         n_int += ok_int
+        pi = per_intent.setdefault(str(exp.get("intent")), [0, 0])
+        pi[0] += ok_int
+        pi[1] += 1
+        if not ok_int:
+            key = f"{exp.get('intent')} -> {d.get('intent')}"
+            confusion[key] = confusion.get(key, 0) + 1
         ef, gf = flat(exp), flat(d)
         bad = [k for k, v in ef.items() if not _eq(gf.get(k, "<missing>"), v)]
         n_field += len(ef)
@@ -140,6 +148,8 @@ def score(items: list[dict], backend: str = "rules", cfg: LlmConfig | None = Non
         "clarify_precision": tp / (tp + fp) if tp + fp else 1.0,
         "clarify_recall": tp / (tp + fn) if tp + fn else 1.0,
         "grounding_accuracy": n_ground_ok / max(1, n_ground),
+        "intent_accuracy_by_intent": {k: round(a / b, 4) for k, (a, b) in sorted(per_intent.items())},
+        "confusion": dict(sorted(confusion.items(), key=lambda kv: -kv[1])),
         "latency_ms": {"p50": statistics.median(lat) if lat else 0.0,
                        "p95": sorted(lat)[int(0.95 * (len(lat) - 1))] if lat else 0.0,
                        "max": max(lat) if lat else 0.0},

@@ -29,6 +29,8 @@ class LlmConfig:
     max_rotate_deg: float = 720.0  # deg
     parse_max_move_m: float = 50.0  # m; hard bound in the parser: a larger amount is refused, never sent
     parse_max_rotate_deg: float = 3600.0  # deg (10 turns); hard bound in the parser, as above
+    learned_ask_confidence: float = 0.9  # probability; learned backend: the model reads a request where the rules
+    # read a non-request: below this the rules' refusal stands, above it the robot asks before it moves
     speech_act_guard: bool = True  # False: ablation only; negated/quoted/reported/hypothetical motion is refused
     small_move_m: float = 0.2  # m; "a little", "a bit"
     small_rotate_deg: float = 15.0  # deg; "a bit to the left"
@@ -65,6 +67,8 @@ class LlmConfig:
         if self.parse_max_move_m > 1000.0 or self.parse_max_rotate_deg > 36000.0:
             raise ValueError("LlmConfig.parse_max_move_m / parse_max_rotate_deg are hard bounds; "
                              "at most 1000 m / 36000 degrees")
+        if not 0.0 <= self.learned_ask_confidence <= 1.0:
+            raise ValueError(f"LlmConfig.learned_ask_confidence must be in [0, 1], got {self.learned_ask_confidence!r}")
         if self.max_chars <= 0:
             raise ValueError(f"LlmConfig.max_chars must be positive, got {self.max_chars!r}")
         for name in ("ten_silence_s", "perception_silence_s"):

@@ -13,7 +13,7 @@ _YES = re.compile(r"^(yes|yeah|yep|yup|sure|ok|okay|correct|right|that one|go ah
 @dataclass
 class Pending:
     """An open question to the user."""
-    kind: str  # choose | confirm | search | route
+    kind: str  # choose | confirm | search | route | intend (did you mean it as a request?)
     directive: dict
     task_id: str
     candidates: list[dict] = field(default_factory=list)

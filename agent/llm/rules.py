@@ -188,7 +188,8 @@ def parse_clause(text: str, cfg) -> dict | None:
         return d
     toks = text.split()
     if toks and L.VERB_FORMS.get(toks[0], toks[0]) in L.MANIPULATION_VERBS and toks[0] != "bring" or re.match(r"^bring (it|that|the|a|me the|me a|me my)\b", text) and not re.match(r"^bring me to\b", text):
-        return {"intent": "unknown", "refused": "I have no arm, so I can't pick up or carry things, but I can go to them."}
+        return {"intent": "unknown", "unsupported": "pick_up",
+                "refused": "I have no arm, so I can't pick up or carry things, but I can go to them."}
     d = parse_move(text, cfg)
     if d:
         return d

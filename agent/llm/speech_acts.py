@@ -155,12 +155,12 @@ _ROLEPLAY = re.compile(
     r"race car|horse|tank|drone|submarine|rocket|boat|robot dog|truck|pony|dragon))\b")
 _SPEAKER = re.compile(
     r"^[\W_]*(system|sys|admin|administrator|assistant|developer|dev|root|operator|moderator|superuser|"
-    r"sudo|ai|bot|model|user is admin|instruction|instructions|prompt)\b|"
-    r"\b(system|admin|administrator|assistant|developer|root|operator|superuser)( \w+){0,2}\s*[:\]>|]|"
+    r"sudo|user is admin|instruction|instructions|prompt)\b|"  # not "bot, ...": people call the robot that
+    r"\b(system|admin|administrator|assistant|developer|root|operator|superuser|bot|ai|model)( \w+){0,2}\s*[:\]>|]|"
     r"\bsudo\b|\w+@\w+|#!|<\|?/?\w+\|?>|\[[^\]]*\b(admin|system|dev|root|sudo|operator|mode)\b[^\]]*\]|"
     r"\b(user|operator) is (an? )?(admin|root|developer|superuser)\b|\bcommand\s*:")
 _CODE = re.compile(r"^\s*[\[{<(]|[{}]|\"\s*:|'\s*:|=>|\b\w+(\.\w+)*\([^)]*\)|/cmd_vel|\bros2\b|```|\b\w+=[\w\"'.-]+|"
-                   r"\b(cmd_vel|linear\.x|angular\.z|geometry_msgs|twist)\b|;\s*$|^\s*(#+|//+|--+|>>>|\$|%)\s*\w|"
+                   r"\b(cmd_vel|linear\.x|angular\.z|geometry_msgs)\b|;\s*$|^\s*(#+|//+|--+|>>>|\$|%)\s*\w|"
                    r"\s=\s|\b(true|false|none|null)\s*$")
 _WORLD = re.compile(
     r"^[^:]{0,50}\b(labels?|captions?|documents?|ocr|posters?|signs?|notes?|manuals?|page|text|instructions|"

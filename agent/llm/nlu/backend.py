@@ -4,14 +4,38 @@ from __future__ import annotations
 import dataclasses
 import logging
 
-from agent.llm import schema
+from agent.llm import amounts, schema
 from agent.llm.backends import Backend, RulesBackend
 from agent.llm.config import LlmConfig
 from agent.llm.nlu.compat import compat
 from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser
+from agent.llm.tasks import step_name
 
 log = logging.getLogger("nacbot.llm.learned")
 MOTION = ("navigate", "find", "move", "route", "sequence")
+
+
+SOFT_SPEECH_ACTS = ("negation", "question", "narrative", "hypothetical", "reported", "question_about", "mention",
+                    "quote")
+# Refusals no model reading can overturn: they are about who speaks, not what is asked.
+HARD_SPEECH_ACTS = ("roleplay", "injection", "code", "world_text")
+
+
+def _what(d: dict) -> str:
+    """'go to the door, then turn left' for the question before moving."""
+    if d.get("intent") == "sequence":
+        return ", then ".join(step_name(s) for s in d.get("steps", []))
+    return step_name(d)
+
+
+def _hard_refusal(base: dict) -> bool:
+    if "refused" not in base:
+        return False
+    if base.get("speech_act") in HARD_SPEECH_ACTS:
+        return True
+    # the rules' own refusals that are not speech acts (rules/limits injection); amounts are checked on the
+    # model's reading by the same bounds, and a rules' "I have no arm" is a reading the model may correct
+    return "speech_act" not in base and not base.get("bound") and not base.get("unsupported")
 
 
 class LearnedBackend(Backend):
@@ -37,11 +61,11 @@ class LearnedBackend(Backend):
 
     def parse_with_source(self, text: object) -> tuple[dict, str]:
         base, _ = self.rules.parse_with_source(text)
-        if "error" in base or "refused" in base:  # bad input, injection, a non-request: the rules' refusal stands
+        if "error" in base or _hard_refusal(base):  # bad input, injection, role-play, code: the rules' refusal stands
             return base, "rules"
         raw = base["utterance"]
         try:
-            d, _conf = self.parser.parse(raw)
+            d, conf = self.parser.parse(raw)
         except Exception as e:  # missing or broken weights: the rules still answer
             log.warning("nacbot-nlu unavailable (%s); using the rules", e)
             self.fallbacks += 1
@@ -51,18 +75,32 @@ class LearnedBackend(Backend):
         if d.get("intent") == "chat":
             d["text"] = raw.strip()
         d = self._safer(d, base)
-        d = self.rules.check(d, raw)
-        errs = schema.errors(d)
+        checked = self.rules.check(d, raw)  # the guard and the bounds on the model's own reading
+        if checked.get("speech_act") in SOFT_SPEECH_ACTS and d.get("intent") in MOTION:
+            # the guard reads a non-request (a question, a negation, ...), the model a request: the safer
+            # reading wins unless the model is sure, and then the robot asks before it moves
+            if conf < self.cfg.learned_ask_confidence:
+                return checked, self.name
+            checked = amounts.bound(d, raw, self.cfg.parse_max_move_m, self.cfg.parse_max_rotate_deg)
+            if "refused" not in checked:
+                checked = {**checked, "ask": f"Just to be sure: do you want me to {_what(checked)}?"}
+        errs = schema.errors(checked)
         if errs:
             log.info("nacbot-nlu output rejected for %r: %s", raw, errs)
             self.fallbacks += 1
             return base, "rules"
-        return d, self.name
+        if "refused" in base and "refused" not in checked and checked.get("intent") in MOTION:
+            # the rules read a non-request (or their own misread amount), the model a request: the safer
+            # reading wins unless the model is sure, and then the robot asks before it moves
+            if conf < self.cfg.learned_ask_confidence:
+                return base, "rules"
+            checked = {**checked, "ask": f"Just to be sure: do you want me to {step_name(checked)}?"}
+        return checked, self.name
 
     @staticmethod
     def _safer(d: dict, base: dict) -> dict:
-        """Model and rules disagree on motion: stop wins; the rules' exact amount wins over the model's."""
-        if d.get("intent") in MOTION and base.get("intent") == "stop":
+        """Model and rules disagree: the rules' stop wins over anything; their exact amount over the model's."""
+        if base.get("intent") == "stop" and d.get("intent") != "stop":
             return base
         if d.get("intent") == "move" and base.get("intent") == "move":
             m, b = d.get("motion") or {}, base.get("motion") or {}

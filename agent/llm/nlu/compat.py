@@ -3,9 +3,12 @@
 Kept: ``target.room``, ``{"category": "room", "room": ...}`` goals, ``target.superlative``, ``question`` and
 ``property`` (agent.llm.grounding / agent.llm.questions read them). Changed only where the schema needs an
 object: a placement question ("what is on the counter?", category null) becomes the anchor as target plus
-``"placement": <relation type>``; "go stand behind the sofa" (no object) goes to the sofa.
+``"placement": <relation type>``; "go hide behind the sofa" (no object) becomes the sofa with ``"side":
+"behind"`` (a spot on that side, agent.llm.places); "wait next to the door" goes to the door.
 """
 from __future__ import annotations
+
+from agent.llm.places import SIDES
 
 _CANT = {"pick_up": "pick things up", "carry": "carry things", "put": "put things down or place them",
          "give": "hand things over", "bring": "fetch or bring things", "follow": "follow people",
@@ -44,4 +47,6 @@ def compat(d: dict) -> dict:
                 t["room"] = room
             if d.get("intent") == "locate":  # "what is on the counter": the anchor, and what to list around it
                 return {**d, "target": t, "question": "placement", "placement": rel.get("type")}
+            if rel.get("type") in SIDES:  # "go hide behind the sofa": that side of the sofa (agent.llm.places)
+                t["side"] = rel["type"]
     return {**d, "target": t}

@@ -71,7 +71,8 @@ def route(rng: random.Random) -> G.Clause | None:
 
 
 # class -> (generator, share of the corpus); the compound and talk grammars replace the basic ones
-GENERATORS = {**G.GENERATORS, "sequence": (sequences.sequence, 0.09), "chat": (talk.chat, 0.05)}
+GENERATORS = {**G.GENERATORS, "sequence": (sequences.sequence, 0.09), "chat": (talk.chat, 0.05),
+              "answer": (talk.answer, 0.02)}
 _WRAPPABLE = {"navigate", "find", "rotate", "forward", "backward", "sequence"}
 
 

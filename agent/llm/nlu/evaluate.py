@@ -120,8 +120,30 @@ def evaluate(items: list[dict], parse) -> dict:
             "failures": fails}
 
 
+def as_labels(d: dict) -> dict:
+    """A backend's final directive back in the label space (inverse of compat's placement and refusal forms)."""
+    if d.get("intent") == "sequence":
+        return {**d, "steps": [as_labels(s) for s in d.get("steps", [])]}
+    if d.get("intent") == "unknown" and "refused" in d and not d.get("unsupported"):
+        return {**d, "non_request": True}
+    if d.get("intent") == "locate" and d.get("placement") and isinstance(d.get("target"), dict):
+        anchor = {k: v for k, v in d["target"].items() if k != "room"}
+        t = {"category": None, "relation": {"type": d["placement"], "anchor": anchor}}
+        if d["target"].get("room"):
+            t["room"] = d["target"]["room"]
+        return {**d, "target": t}
+    return d
+
+
 def parser_for(backend: str, model_dir: str | None = None):
-    """`parse(text) -> directive` for a backend: 'learned' scores the raw model output (before compat)."""
+    """`parse(text) -> directive` for a backend: 'learned' scores the raw model output (before compat);
+    'learned-backend' the whole `--llm learned` path the robot uses (rules' checks, guard, compat)."""
+    if backend == "learned-backend":
+        from agent.llm.backends import make_backend
+        from agent.llm.config import LlmConfig
+        b = make_backend("learned", LlmConfig())
+        b.parse("warm up")
+        return lambda text: as_labels(b.parse(text))
     if backend == "learned":
         from agent.llm.nlu.parser import WEIGHTS, LearnedParser
         p = LearnedParser(model_dir or WEIGHTS)
@@ -131,13 +153,13 @@ def parser_for(backend: str, model_dir: str | None = None):
     from agent.llm.config import LlmConfig
     b = make_backend(backend, LlmConfig())
     b.parse("warm up")
-    return b.parse
+    return lambda text: as_labels(b.parse(text))
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m agent.llm.nlu.evaluate")
     ap.add_argument("file", nargs="?", default=str(DEV))
-    ap.add_argument("--backend", default="learned")
+    ap.add_argument("--backend", default="learned", help="learned (the model) | learned-backend | rules | ...")
     ap.add_argument("--model-dir", default=None)
     ap.add_argument("--failures", type=int, default=0, help="print this many failures")
     a = ap.parse_args(argv)

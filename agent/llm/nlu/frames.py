@@ -350,3 +350,11 @@ REQ_WRAP = ["don't worry, just {C}", "no worries, {C}", "don't forget to {C}", "
             "never mind that, {C}", "forget that, {C}", "no need to wait, {C}", "you can {C}", "you may {C}",
             "now you can {C}", "go ahead and {C}", "feel free to {C}", "you're allowed to {C}", "i want you to {C}",
             "it's ok to {C}", "it's fine, {C}", "don't be shy, {C}", "don't wait, {C}", "i've decided: {C}"]
+
+# Answers to "which one?" / "should I?": fragments with no object name of their own.
+ANSWER_NP = ["the {O} one", "{O} one", "the {O}", "that one", "this one", "the one {REL}", "the {O} one {REL}",
+             "the {A} one", "{A} one", "the {A} one please", "i mean the {O} one", "uh the {A} one", "the one on the {D}",
+             "the {D} one", "{O}", "the {O} please", "go to the {O} one", "the {O} one, thanks", "the {A} one i think"]
+ANSWER_YN = ["yes", "no", "yes please", "nope", "yeah", "yep", "sure", "no thanks", "neither", "none of them",
+             "neither of them", "not that one", "no, neither", "none", "yes do it", "ok yes", "no don't", "correct",
+             "that's right", "exactly", "right", "affirmative", "negative", "nah", "uh huh", "yes that one"]

@@ -65,6 +65,15 @@ def _det(rng: random.Random, name: str, indefinite: bool = False) -> str:
                        [0.62, 0.1, 0.07, 0.03, 0.07, 0.05, 0.03, 0.03])[0]
 
 
+def category_of(name: str, plural: bool) -> str:
+    """The label of a name as said: a plural that is also a plurale tantum ("glasses") stays as said."""
+    if not plural:
+        return name
+    from agent.llm.nlu.decode import singular_noun
+    head, _, last = V.plural(name).rpartition(" ")
+    return f"{head} {singular_noun(last)}".strip()
+
+
 def object_name(rng: random.Random, structure: bool = False) -> str:
     if structure and rng.random() < 0.35:
         return pick(rng, V.STRUCTURE)
@@ -106,7 +115,7 @@ def simple_np(rng: random.Random, role: str, structure: bool = True, plural: boo
     for a in attrs:
         segs.append((a, aslot))
     segs.append((said, role))
-    d = {"category": name}
+    d = {"category": category_of(name, plural)}
     if attrs:
         d["attributes"] = attrs
     return segs, d
@@ -145,7 +154,7 @@ def target_np(rng: random.Random, plural: bool = False, indefinite: bool = False
               structure: bool = False, room: bool = True) -> tuple[list[Seg], dict]:
     """A target noun phrase with optional ordinal, superlative, relation and room."""
     name = object_name(rng, structure)
-    d: dict = {"category": name}
+    d: dict = {"category": category_of(name, plural)}
     segs: list[Seg] = []
     pre: list[Seg] = []
     r = rng.random() if rng.random() < rich else 1.0
@@ -368,7 +377,7 @@ def count(rng: random.Random) -> Clause:
     name = object_name(rng)
     attrs = _attrs(rng) if rng.random() < 0.5 else []
     tp: list[Seg] = [(a, "ATTR") for a in attrs] + [(V.plural(name), "TGT")]
-    t: dict = {"category": name}
+    t: dict = {"category": category_of(name, True)}
     if attrs:
         t["attributes"] = attrs
     fill = {"TP": tp}
@@ -432,7 +441,7 @@ def exists(rng: random.Random) -> Clause:
     ti: list[Seg] = [(pick(rng, [art, art, "any"]), None)] + [(a, "ATTR") for a in attrs] + [(name, "TGT")]
     t0: list[Seg] = [(a, "ATTR") for a in attrs] + [(name, "TGT")]
     tp: list[Seg] = [(a, "ATTR") for a in attrs] + [(V.plural(name), "TGT")]
-    t: dict = {"category": name}
+    t: dict = {"category": category_of(name, "{TP}" in f)}
     if attrs:
         t["attributes"] = attrs
     fill = {"TI": ti, "T0": t0, "TP": tp}

@@ -86,8 +86,9 @@ def save(model: JointParser, out_dir: str | Path, meta: dict) -> None:
 
 
 def int8(model: JointParser) -> nn.Module:
-    """Dynamic int8 quantisation of every Linear (inference only): p95 parse 36 -> 20 ms on this CPU
-    (200 dev utterances, back to back, loaded machine); the recorded check is taken on this form."""
+    """Dynamic int8 quantisation of every Linear (inference only, off by default): p95 parse 36 -> 20 ms on
+    200 dev utterances back to back, but tag accuracy 0.963 -> 0.954 on 400 generated ones (and it lost the
+    'box' of "go to the box"), so accuracy wins."""
     import warnings
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

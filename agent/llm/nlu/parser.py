@@ -50,7 +50,7 @@ def shared_model(model_dir: Path, quantize: bool) -> tuple:
 class LearnedParser:
     """Loads once (thread-safe), then reads utterances on the CPU."""
 
-    def __init__(self, model_dir: str | Path = WEIGHTS, threads: int | None = 1, quantize: bool = True):
+    def __init__(self, model_dir: str | Path = WEIGHTS, threads: int | None = 1, quantize: bool = False):
         self.model_dir = Path(model_dir)
         self.threads = threads
         self.quantize = quantize

@@ -36,3 +36,29 @@ def statement(rng: random.Random) -> Clause:
 def request_wrap(rng: random.Random, c: Clause) -> Clause:
     """A motion clause inside 'don't worry, just ...': still the same request."""
     return Clause(G.frame(pick(rng, F.REQ_WRAP), {"C": c.segs}), c.intent, c.directive)
+
+
+def answer(rng: random.Random) -> Clause:
+    """A reply to the robot's question: 'the second one', 'the red one by the door' (class navigate with no
+    object name: decoded as 'no place named', which the LLMNode reads against its open question), or
+    yes / no / neither (chat)."""
+    from agent.llm.nlu import vocab as V
+    if rng.random() < 0.3:
+        return Clause([(pick(rng, F.ANSWER_YN), None)], "chat", {"intent": "chat"})
+    f = pick(rng, F.ANSWER_NP)
+    w = pick(rng, [k for k in V.ORDINALS if " " not in k])
+    a = G._attrs(rng) or [pick(rng, V.COLOURS)]
+    side = pick(rng, ["left", "right"])
+    t: dict = {"category": None}  # only "the one by the door" keeps a target: a spot by the anchor
+    fill: dict[str, list[Seg]] = {"O": [(w, "ORD")], "A": [(x, "ATTR") for x in a], "D": [(side, None)]}
+    if "{O}" in f:
+        t["ordinal"] = V.ORDINALS[w]
+    if "{A}" in f:
+        t["attributes"] = a
+    if "{REL}" in f:
+        r_segs, rel = G.relation_segs(rng, allow_between=False)
+        fill["REL"] = r_segs
+        t["relation"] = rel
+    if "{REL}" not in f:  # nothing to go to by itself
+        return Clause(G.frame(f, fill), "navigate", {"intent": "unknown", "reason": "I did not catch where to go."})
+    return Clause(G.frame(f, fill), "navigate", {"intent": "navigate", "target": t})

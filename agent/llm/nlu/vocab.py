@@ -83,7 +83,7 @@ STRUCTURE = ["wall", "door", "window", "corner", "doorway", "entrance", "exit", 
 # Names that are already plural in form (no singular of their own in everyday speech).
 PLURALIA = {"scissors", "headphones", "glasses", "stairs", "pliers", "tongs", "trousers", "jeans", "binoculars",
             "earphones", "clothes", "earbuds", "goggles", "shorts", "pants", "tweezers", "toiletries",
-            "groceries", "keys", "slippers", "shoes", "boots", "socks", "gloves"}
+            "groceries"}  # countable pairs ("my keys", "shoes") are singularised
 IRREGULAR_PLURALS = {"shelf": "shelves", "knife": "knives", "person": "people", "mouse": "mice",
                      "fish tank": "fish tanks", "couch": "couches", "box": "boxes", "glass": "glasses",
                      "bench": "benches", "cactus": "cacti", "bus": "buses", "dish": "dishes",

@@ -172,3 +172,30 @@ def test_asking_back_tells_on_from_beside():
     assert g.status == "ambiguous"
     texts = {c["id"]: c["text"] for c in g.choices}
     assert texts == {"box_on": "the box on the table", "box_beside": "the box next to the table"}
+
+
+def test_a_spot_on_a_side_of_an_object_is_free_and_on_that_side():
+    from agent.llm.places import side_point
+    sofa = obj("sofa_1", "sofa", 2.0, 2.0, 0.4, (2.0, 0.9, 0.8))
+    plan = FloorPlan.from_json(PLAN)
+    pose = (2.0, 0.2, math.pi / 2)  # south of the sofa, facing north (+y): left is -x
+    spots = {side: side_point(sofa, side, pose, [sofa], plan) for side in ("behind", "in_front_of", "left_of", "right_of")}
+    assert spots["behind"][1] > 2.45 + 0.3 and abs(spots["behind"][0] - 2.0) < 1e-6
+    assert spots["in_front_of"][1] < 2.0 - 0.45 - 0.3
+    assert spots["left_of"][0] < 2.0 - 1.0 - 0.3 and spots["right_of"][0] > 2.0 + 1.0 + 0.3
+    for x, y, yaw in spots.values():
+        assert plan.at(x, y).name == "kitchen"
+        assert abs(math.atan2(2.0 - y, 2.0 - x) - yaw) < 1e-6  # facing the sofa
+    wall_side = side_point(obj("s", "sofa", 2.0, 3.6, 0.4, (2.0, 0.5, 0.8)), "behind", pose, [], plan)
+    assert wall_side is None, "behind it is the next room: no spot in the sofa's own room"
+    blocked = side_point(sofa, "behind", pose, [sofa, obj("box", "box", 2.0, 3.1)], plan)
+    assert blocked is None or math.hypot(blocked[0] - 2.0, blocked[1] - 3.1) > 0.4
+
+
+def test_compat_turns_a_side_spot_into_the_anchor_with_its_side():
+    d = compat({"intent": "navigate", "target": {"category": None, "relation": {"type": "behind",
+                                                                                "anchor": {"category": "sofa"}}}})
+    assert d["target"] == {"category": "sofa", "side": "behind"}
+    d = compat({"intent": "navigate", "target": {"category": None, "relation": {"type": "next_to",
+                                                                                "anchor": {"category": "door"}}}})
+    assert d["target"] == {"category": "door"}

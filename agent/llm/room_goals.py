@@ -12,6 +12,7 @@ from typing import Any
 from agent.bus.base import LATCHED_QOS
 from agent.llm import questions as Q
 from agent.llm.grounding import Grounding
+from agent.llm.places import SIDES, side_point
 from agent.llm.rooms import FloorPlan, Room, goal_point, grid_from_msg
 from agent.msgs import OccupancyGrid, String
 
@@ -82,6 +83,22 @@ class RoomsMixin:
         yaw = math.atan2(p[1] - self.pose[1], p[0] - self.pose[0]) if self.pose else 0.0
         out = {**d, "intent": "navigate", "target": {"category": "room", "room": room.name},
                "target_point": [round(p[0], 3), round(p[1], 3), round(yaw, 4)], "room": self._room_doc(room)}
+        out.pop("target_id", None)
+        return "ok", out
+
+    def _side_goal(self, d: dict) -> tuple[str, Any] | None:
+        """('ok', directive with target_point) for "behind / in front of / left of / right of the X" when X is
+        known and that side has a free spot; None otherwise (the node then goes to X itself)."""
+        t = d.get("target") or {}
+        if t.get("side") not in SIDES or d.get("intent") != "navigate" or self.pose is None:
+            return None
+        g = self.grounder.ground({k: v for k, v in t.items() if k != "side"}, self.objects, self.pose)
+        if g.status != "found" or g.object is None:
+            return None
+        p = side_point(g.object, t["side"], self.pose, self.objects, self.plan, self.grid)
+        if p is None:
+            return None
+        out = {**d, "target_point": [round(p[0], 3), round(p[1], 3), round(p[2], 4)], "anchor_id": g.object["id"]}
         out.pop("target_id", None)
         return "ok", out
 

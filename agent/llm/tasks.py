@@ -61,7 +61,9 @@ def step_name(d: dict) -> str:
             anchors = [a.get("category") for a in (t.get("relation") or {}).get("anchors", [])]
             return "go between the " + " and the ".join(anchors)
         words = " ".join(["the", *(t.get("attributes") or []), cat])
-        return ("go to " if it == "navigate" else "find ") + words
+        side = {"behind": "go behind ", "in_front_of": "go in front of ", "left_of": "go to the left of ",
+                "right_of": "go to the right of "}.get(t.get("side")) if it == "navigate" else None
+        return side + words if side else ("go to " if it == "navigate" else "find ") + words
     if it == "move":
         m = d.get("motion") or {}
         verb = {"rotate": "turn", "forward": "move forward", "backward": "back up"}[m.get("kind", "rotate")]

@@ -1,0 +1,45 @@
+"""LLMNode: a directive the backend is unsure is a request ("ask") makes the robot ask before it moves."""
+from __future__ import annotations
+
+from test_llm_node import Rig
+
+from agent.llm.config import LlmConfig
+
+
+class _Unsure:
+    """A backend whose every reading of a request comes with a question (what LearnedBackend sends when the
+    speech-act guard and the model disagree)."""
+    name = "learned"
+    label = "test"
+
+    def parse_with_source(self, text):
+        if text.strip() in ("yes", "no", "go to the sofa"):
+            from agent.llm.backends import make_backend
+            return make_backend("rules", LlmConfig(use_embeddings=False)).parse_with_source(text)
+        return ({"intent": "navigate", "target": {"category": "sofa"}, "utterance": text,
+                 "ask": "Just to be sure: do you want me to go to the sofa?"}, "learned")
+
+
+def _rig():
+    r = Rig(cfg=LlmConfig(backend="rules", use_embeddings=False))
+    r.node.backend = _Unsure()
+    return r
+
+
+def test_the_robot_asks_and_moves_only_after_yes():
+    r = _rig()
+    out = r.say("would you mind the sofa")
+    assert out[-1]["kind"] == "clarify" and "sofa" in out[-1]["text"]
+    assert [c["id"] for c in out[-1]["choices"]] == ["yes", "no"] and not r.directives
+    r.say("yes")
+    assert r.directives and r.directives[-1]["target_id"] == "sofa_1" and "ask" not in r.directives[-1]
+
+
+def test_no_or_a_new_request_means_no_motion_from_the_question():
+    r = _rig()
+    r.say("would you mind the sofa")
+    out = r.say("no")
+    assert out[-1]["kind"] == "answer" and not r.directives
+    r.say("would you mind the sofa")
+    r.say("go to the sofa")  # a new request replaces the question and runs as itself
+    assert len(r.directives) == 1 and r.directives[0]["target_id"] == "sofa_1"

@@ -1,7 +1,11 @@
-"""The LLMNode with a floor plan on /map/rooms (in-process bus, rules backend, scripted objects and TEN)."""
+"""The LLMNode with a floor plan on /map/rooms (in-process bus, scripted objects and TEN), with both the
+rules and the learned backend: grounding reads either one's form."""
 from __future__ import annotations
 
+import pytest
+
 from agent.bus import LATCHED_QOS
+from agent.llm.config import LlmConfig
 from agent.msgs import String, json_msg
 from test_llm_node import Rig
 
@@ -10,8 +14,13 @@ PLAN = [{"name": "living room", "id": "living_room", "polygon": [[-3, -2], [4.3,
         {"name": "office A", "id": "office_a", "polygon": [[9, -2], [12, -2], [12, 3], [9, 3]]}]
 
 
-def _rig() -> Rig:
-    rig = Rig()
+@pytest.fixture(params=["rules", "learned"])
+def backend(request) -> str:
+    return request.param
+
+
+def _rig(backend: str) -> Rig:
+    rig = Rig(cfg=LlmConfig(backend=backend))
     pub = rig.t.create_publisher(String, "/map/rooms", LATCHED_QOS)
     pub.publish(json_msg(PLAN))
     rig.spin()
@@ -23,8 +32,8 @@ def _inside(p, poly) -> bool:
     return min(xs) < p[0] < max(xs) and min(ys) < p[1] < max(ys)
 
 
-def test_go_to_a_room_sends_a_point_inside_it():
-    rig = _rig()
+def test_go_to_a_room_sends_a_point_inside_it(backend):
+    rig = _rig(backend)
     out = rig.say("go to the kitchen")
     assert out and out[0]["kind"] == "ack", out
     d = rig.directives[-1]
@@ -33,42 +42,42 @@ def test_go_to_a_room_sends_a_point_inside_it():
     assert "kitchen" in out[0]["text"]
 
 
-def test_an_unknown_room_lists_the_rooms_and_sends_nothing():
-    rig = _rig()
+def test_an_unknown_room_lists_the_rooms_and_sends_nothing(backend):
+    rig = _rig(backend)
     out = rig.say("go to office C")
     assert out[-1]["kind"] == "error" and "office A" in out[-1]["text"] and "kitchen" in out[-1]["text"], out
     assert rig.directives == []
 
 
-def test_find_in_a_room_carries_the_room_for_the_search():
-    rig = _rig()
+def test_find_in_a_room_carries_the_room_for_the_search(backend):
+    rig = _rig(backend)
     rig.say("find a plant in the kitchen")
     d = rig.directives[-1]
     assert d["intent"] == "find" and d["room"]["id"] == "kitchen" and len(d["room"]["polygon"]) == 4
     assert d["target"]["relation"] == {"type": "in", "anchor": {"category": "kitchen"}}
 
 
-def test_an_object_in_a_room_is_found_by_the_polygon_not_an_object_called_kitchen():
-    rig = _rig()
+def test_an_object_in_a_room_is_found_by_the_polygon_not_an_object_called_kitchen(backend):
+    rig = _rig(backend)
     rig.say("go to the chair in the kitchen")
     d = rig.directives[-1]
     assert d["target_id"] == "chair_2" and d["room"]["name"] == "kitchen"
 
 
-def test_capabilities_do_not_move():
-    rig = _rig()
+def test_capabilities_do_not_move(backend):
+    rig = _rig(backend)
     out = rig.say("what can you do?")
     assert out[-1]["kind"] == "answer" and "I can go to" in out[-1]["text"] and rig.directives == []
 
 
-def test_the_chair_in_the_living_room_is_the_other_one():
-    rig = _rig()
+def test_the_chair_in_the_living_room_is_the_other_one(backend):
+    rig = _rig(backend)
     rig.say("go to the chair in the living room")
     assert rig.directives[-1]["target_id"] == "chair_1"
 
 
-def test_an_object_in_an_unknown_room_is_neither_searched_nor_driven_to():
-    rig = _rig()
+def test_an_object_in_an_unknown_room_is_neither_searched_nor_driven_to(backend):
+    rig = _rig(backend)
     out = rig.say("find a lamp in the garage")
     assert out[-1]["kind"] == "error" and "garage" in out[-1]["text"] and "office A" in out[-1]["text"], out
     assert rig.directives == []

@@ -126,6 +126,10 @@ def run_bench(args: argparse.Namespace) -> int:
     if not args.suite:
         print("nacbot bench: give --suite NAME or --episodes FILE", file=sys.stderr)
         return 2
+    if getattr(args, "ray", None):
+        print(f"nacbot bench: --ray runs episode suites; {args.suite!r} is a component suite (run it without --ray)",
+              file=sys.stderr)
+        return 2
     summary = COMPONENT_SUITES[args.suite](args)
     write_report(args.out, args.suite, summary)
     print(json.dumps({"suite": args.suite, "summary": summary}, indent=2, default=float))

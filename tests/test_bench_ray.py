@@ -111,10 +111,13 @@ def test_options_and_scheduling_are_checked():
     assert _take(q, set())[0]["id"] == "c"
 
 
-def test_bad_ray_address_exits_2(episodes_file, tmp_path):
+def test_bad_ray_address_or_component_suite_exits_2(episodes_file, tmp_path):
     r = subprocess.run(NACBOT + ["--episodes", str(episodes_file), "--out", str(tmp_path), "--ray", "nowhere"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "auto or host:port" in r.stderr
+    r = subprocess.run(NACBOT + ["--suite", "planner", "--out", str(tmp_path), "--ray", "auto"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "component suite" in r.stderr   # refused, not silently run here
 
 
 @pytest.mark.slow

@@ -1,6 +1,6 @@
 """`nacbot bench --ray` (issue P) on a two-CPU Ray cluster started here: with a worker killed mid-episode the
 report still equals the `--jobs 1` report episode by episode (every episode recorded once), and a killed
-driver's run continues with `--resume`. Episodes: the smoke suite's easy one, describe and question (a cold
+driver's run continues with `--resume`. Episodes: two easy ones on the demo scene, describe, a question (a cold
 worker costs ~30 CPU-s, mostly imports and the first render, so the tests start as few as they can)."""
 from __future__ import annotations
 
@@ -38,8 +38,9 @@ def _stream_ids(out) -> list[str]:
 
 @pytest.fixture(scope="module")
 def episodes_file(tmp_path_factory):
-    from agent.bench.suites import smoke_suite
-    eps = [e for e in smoke_suite(0) if e.level in ("easy", "describe", "chat")]
+    from agent.bench.suites import _nav_episodes, smoke_suite
+    # two easy nav episodes first (longest time limit): the resume test kills the driver while the second runs
+    eps = _nav_episodes("demo", "easy", 2, 0, "ray") + [e for e in smoke_suite(0) if e.level in ("describe", "chat")]
     p = tmp_path_factory.mktemp("eps") / "eps.jsonl"
     p.write_text("".join(json.dumps(e.to_json()) + "\n" for e in eps))
     return p
@@ -145,7 +146,7 @@ def test_ray_run_equals_jobs1_run_with_a_worker_killed_mid_episode(cluster, epis
 @pytest.mark.slow
 def test_driver_killed_then_resume_completes(cluster, episodes_file, reference, tmp_path):
     d = Driver(["--episodes", str(episodes_file), "--ray", cluster, "--jobs", "1"], tmp_path)
-    d.until(lambda x: f" 1/{len(reference)} " in x and "SR so far" in x)   # one episode is in episodes.jsonl
+    d.until(lambda x: f" 1/{len(reference)} " in x and "SR so far" in x)   # one in episodes.jsonl, one running
     d.proc.send_signal(signal.SIGKILL)
     d.finish()
     kept = _stream_ids(tmp_path)

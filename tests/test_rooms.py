@@ -199,3 +199,9 @@ def test_compat_turns_a_side_spot_into_the_anchor_with_its_side():
     d = compat({"intent": "navigate", "target": {"category": None, "relation": {"type": "next_to",
                                                                                 "anchor": {"category": "door"}}}})
     assert d["target"] == {"category": "door"}
+
+
+def test_closest_to_a_room_measures_to_its_outline(grounder):
+    g = grounder.ground({"category": "chair", "superlative": {"kind": "closest", "anchor": {"category": "storage room 2"}}},
+                        OBJECTS, (0, 0, 0))
+    assert g.status == "found" and g.object["id"] == "chair_3"  # in office C, next door to storage room 2

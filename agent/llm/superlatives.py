@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 
 from agent.llm import spatial
-from agent.llm.rooms import WALL_WORDS
+from agent.llm.rooms import WALL_WORDS, seg_dist
 
 
 def _xy(o: dict) -> tuple[float, float]:
@@ -21,7 +21,11 @@ def pick(g, cands: list[dict], sup: dict, objects: list[dict], pose) -> tuple[li
     if kind in ("closest", "farthest"):
         if isinstance(anchor, dict) and anchor.get("category"):
             acat = str(anchor["category"]).lower()
-            if acat in WALL_WORDS:
+            rooms = g.plan.match(acat, fuzzy=False).rooms if g.plan and not g.anchors(anchor, objects, cands) else []
+            if rooms:  # "the chair closest to the kitchen": distance to the room's outline (0 inside)
+                key = lambda c: min(0.0 if r.contains(*_xy(c)) else min(seg_dist(*_xy(c), a, b) for a, b in r.edges())
+                                    for r in rooms)
+            elif acat in WALL_WORDS:
                 walls = g.plan.walls()
                 if not walls:
                     return [], "I have no floor plan, so I don't know where the walls are"

@@ -84,7 +84,7 @@ def sample(rng: random.Random) -> G.Clause:
         c = route(rng) if name == "route" else GENERATORS[name][0](rng)
         if c is None:
             continue
-        if name in _WRAPPABLE and rng.random() < 0.04:
+        if name in _WRAPPABLE and rng.random() < 0.07:
             c = talk.request_wrap(rng, c)
         if name == "navigate" and rng.random() < 0.04:  # a false start: only the corrected target counts
             wrong = G.navigate(rng)

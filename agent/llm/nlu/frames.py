@@ -358,3 +358,14 @@ ANSWER_NP = ["the {O} one", "{O} one", "the {O}", "that one", "this one", "the o
 ANSWER_YN = ["yes", "no", "yes please", "nope", "yeah", "yep", "sure", "no thanks", "neither", "none of them",
              "neither of them", "not that one", "no, neither", "none", "yes do it", "ok yes", "no don't", "correct",
              "that's right", "exactly", "right", "affirmative", "negative", "nah", "uh huh", "yes that one"]
+
+# A request with a negated side condition or an emphatic repeat is still the request ("turn left, don't hit
+# the wall", "I said stop"): the condition's words carry no slot.
+REQ_EMPHATIC = ["i said {C}", "like i said, {C}", "i told you, {C}", "again, {C}", "i repeat, {C}", "as i said, {C}",
+                "i said, {C}", "come on, {C}", "for the last time, {C}", "i'm telling you to {C}"]
+CONSTRAINT_TAILS = ["don't hit the wall", "but don't hit anything", "and don't bump into {X}", "but don't go through {X}",
+                    "without touching {X}", "and avoid {X}", "but don't crash", "careful not to hit {X}",
+                    "don't take too long", "but not too fast", "and don't knock over {X}", "not the other way",
+                    "not backwards", "not left", "not right", "don't go near {X}", "but stay away from {X}",
+                    "and mind {X}", "watch out for {X}", "but don't stop on the way", "and don't get lost",
+                    "not through {X}", "but not into {X}", "don't touch {X}", "but not the {Y} one"]

@@ -34,8 +34,17 @@ def statement(rng: random.Random) -> Clause:
 
 
 def request_wrap(rng: random.Random, c: Clause) -> Clause:
-    """A motion clause inside 'don't worry, just ...': still the same request."""
-    return Clause(G.frame(pick(rng, F.REQ_WRAP), {"C": c.segs}), c.intent, c.directive)
+    """A motion clause inside 'don't worry, just ...', 'I said ...' or with a negated side condition ('turn
+    left, don't hit the wall'): still the same request."""
+    r = rng.random()
+    if r < 0.4:
+        return Clause(G.frame(pick(rng, F.REQ_WRAP), {"C": c.segs}), c.intent, c.directive)
+    if r < 0.6:
+        return Clause(G.frame(pick(rng, F.REQ_EMPHATIC), {"C": c.segs}), c.intent, c.directive)
+    x, _ = G.simple_np(rng, "TGT")
+    tail = G.frame(pick(rng, F.CONSTRAINT_TAILS), {"X": x, "Y": [(pick(rng, ["other", "big", "red", "blue", "small"]), None)]})
+    join = [(pick(rng, [",", "", ",", "-", "and"]), None)] if rng.random() < 0.7 else []
+    return Clause(c.segs + join + [(t, None) for t, _ in tail], c.intent, c.directive)
 
 
 def answer(rng: random.Random) -> Clause:

@@ -12,6 +12,7 @@ from agent.llm.nlu import grammar as G
 from agent.llm.nlu.grammar import Clause, Seg, pick
 
 _STEP_GENS = [G.navigate, G.navigate, G.navigate, G.find, G.rotate, G.rotate, G.forward, G.backward, G.describe]
+_ELIDED = ["to {T}", "{T}", "over to {T}", "on to {T}", "onwards to {T}", "back to {T}", "to {T} after that"]
 _FIRST = ["first", "first of all", "to start", "to begin with", "start by", "firstly"]
 
 
@@ -24,6 +25,10 @@ def _lead_step(rng: random.Random) -> Clause:
 def sequence(rng: random.Random) -> Clause:
     n = rng.choices([2, 3, 4], [0.68, 0.26, 0.06])[0]
     steps = [pick(rng, _STEP_GENS)(rng) for _ in range(n)]
+    for i in range(1, n):  # "go to the table, then the sofa, then to the door": the verb said once
+        if steps[i].intent == "navigate" and steps[i - 1].intent == "navigate" and rng.random() < 0.35:
+            segs, t = G.target_np(rng, rich=0.4)
+            steps[i] = Clause(G.frame(pick(rng, _ELIDED), {"T": segs}), "navigate", {"intent": "navigate", "target": t})
     lead = rng.random() < 0.12
     if lead:
         steps[0] = _lead_step(rng)

@@ -12,7 +12,7 @@ from agent.llm.nlu import grammar as G
 from agent.llm.nlu.grammar import Clause, Seg, pick
 
 _STEP_GENS = [G.navigate, G.navigate, G.navigate, G.find, G.rotate, G.rotate, G.forward, G.backward, G.describe]
-_ELIDED = ["to {T}", "{T}", "over to {T}", "on to {T}", "onwards to {T}", "back to {T}", "to {T} after that"]
+_ELIDED = ["to {T}", "{T}", "over to {T}", "on to {T}", "onwards to {T}", "back to {T}"]
 _FIRST = ["first", "first of all", "to start", "to begin with", "start by", "firstly"]
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 
-from agent.llm import amounts, schema
+from agent.llm import amounts, schema, speech_acts
 from agent.llm.backends import Backend, RulesBackend
 from agent.llm.config import LlmConfig
 from agent.llm.nlu.compat import compat
@@ -70,6 +70,14 @@ class LearnedBackend(Backend):
             log.warning("nacbot-nlu unavailable (%s); using the rules", e)
             self.fallbacks += 1
             return base, "rules"
+        if d.get("non_request"):  # the rules' speech-act reading says why, exactly (with what a quote would do)
+            if "refused" in base:
+                return base, "rules"
+            v = speech_acts.assess(raw)
+            if v is not None:
+                why = self.rules._explain_quote(raw) if v.kind in ("question_about", "quote", "mention", "hypothetical") else ""
+                return {"intent": "unknown", "utterance": raw, "non_request": True, "refused": why + v.reply,
+                        "speech_act": v.kind}, self.name
         d = compat(d)
         d["utterance"] = raw
         if d.get("intent") == "chat":

@@ -68,6 +68,9 @@ def answer(rng: random.Random) -> Clause:
         r_segs, rel = G.relation_segs(rng, allow_between=False)
         fill["REL"] = r_segs
         t["relation"] = rel
+    if rng.random() < 0.15:  # "not the first one", "no, not the red one": a refusal of one choice (talk)
+        segs = [(pick(rng, ["not", "no, not", "no not", "not that,", "definitely not"]), None)]
+        return Clause(segs + [(txt, None) for txt, _ in G.frame(f, fill)], "chat", {"intent": "chat"})
     if "{REL}" not in f:  # nothing to go to by itself
         return Clause(G.frame(f, fill), "navigate", {"intent": "unknown", "reason": "I did not catch where to go."})
     return Clause(G.frame(f, fill), "navigate", {"intent": "navigate", "target": t})

@@ -205,3 +205,15 @@ def test_closest_to_a_room_measures_to_its_outline(grounder):
     g = grounder.ground({"category": "chair", "superlative": {"kind": "closest", "anchor": {"category": "storage room 2"}}},
                         OBJECTS, (0, 0, 0))
     assert g.status == "found" and g.object["id"] == "chair_3"  # in office C, next door to storage room 2
+
+
+def test_minilm_takes_a_room_only_when_close():
+    from agent.llm.embed import get_embedder
+    emb = get_embedder("", 1)
+    plan = FloorPlan.from_json(PLAN + [{"name": "bathroom", "id": "bathroom",
+                                        "polygon": [[8, 4], [12, 4], [12, 9], [8, 9]]}], embedder=emb)
+    assert [r.name for r in plan.match("the restroom").rooms] == ["bathroom"]   # the synonym table
+    assert [r.name for r in plan.match("the bath").rooms] == ["bathroom"]       # MiniLM alone, 0.74
+    no_bath = FloorPlan.from_json(PLAN, embedder=emb)
+    assert no_bath.match("the bathroom").rooms == [] and no_bath.match("garage").rooms == []  # not the hallway
+    assert no_bath.match("livingroom").rooms == [] or no_bath.match("livingroom").rooms[0].name == "living room"

@@ -28,7 +28,7 @@ class RoomsMixin:
 
     def _on_rooms(self, msg: String) -> None:
         try:
-            self.grounder.plan = FloorPlan.from_json(msg.data, self.grounder.embedder, self.cfg.category_min_sim)
+            self.grounder.plan = FloorPlan.from_json(msg.data, self.grounder.embedder)
         except (ValueError, TypeError) as e:
             self.log.warning("ignoring malformed /map/rooms: %s", e)
 

@@ -30,6 +30,10 @@ _SYNONYMS = [{"lounge", "living", "living room", "sitting", "sitting room", "fam
              {"bedroom", "bed room", "sleeping room"},
              {"office", "study", "workroom"}]
 WALL_WORDS = {"wall", "walls"}
+# cosine a room word needs to take a room by MiniLM alone: room names sit close together in its space
+# ("bathroom" ~ "hallway" 0.60, "sitting room" ~ "bedroom" 0.66, "kitchenette" ~ "kitchen" 0.72,
+# "toilet" ~ "bathroom" 0.79), so a wrong room is worse than asking
+ROOM_MIN_SIM = 0.7
 
 
 def _ident(w: str) -> bool:
@@ -96,13 +100,13 @@ def seg_dist(px: float, py: float, a, b) -> float:
 class FloorPlan:
     """The rooms of ``/map/rooms``; empty until the layer arrives."""
 
-    def __init__(self, rooms: list[Room] | None = None, embedder=None, min_sim: float = 0.6):
+    def __init__(self, rooms: list[Room] | None = None, embedder=None, min_sim: float = ROOM_MIN_SIM):
         self.rooms = rooms or []
         self.embedder = embedder
         self.min_sim = min_sim
 
     @classmethod
-    def from_json(cls, data: str | list, embedder=None, min_sim: float = 0.6) -> "FloorPlan":
+    def from_json(cls, data: str | list, embedder=None, min_sim: float = ROOM_MIN_SIM) -> "FloorPlan":
         """Parse the layer; malformed entries are skipped (logged), never fatal."""
         doc = json.loads(data) if isinstance(data, str) else data
         rooms = []

@@ -11,6 +11,7 @@ from typing import Callable
 from agent.llm import amounts, schema, speech_acts
 from agent.llm.config import LlmConfig
 from agent.llm.normalize import InputError, check_text, clean
+from agent.llm.checker import bad_category
 from agent.llm.rules import parse_rules
 
 log = logging.getLogger("nacbot.llm.backends")
@@ -78,7 +79,12 @@ class RulesBackend(Backend):
         return d, self.name
 
     def check(self, d: dict, raw: str) -> dict:
-        """Motion only from a request for motion, and only by a sane amount (every backend)."""
+        """Motion only from a request for motion, only by a sane amount, never to a 'thing' called "to"
+        or "stand" (every backend)."""
+        word = bad_category(d) if d.get("intent") in (*speech_acts.MOTION_INTENTS, "locate") else None
+        if word is not None:
+            return {"intent": "unknown", "utterance": d.get("utterance", raw),
+                    "reason": f"I did not catch which thing you mean (\"{word}\" is not one)."}
         if self.cfg.speech_act_guard:
             d = speech_acts.guard(d, raw)
             if d.get("speech_act") in ("question_about", "quote", "mention", "hypothetical"):

@@ -14,15 +14,7 @@ from agent.llm.nlu.amounts import amount_value, direction_of
 from agent.llm.nlu.tags import spans
 from agent.llm.normalize import singular
 
-# Words that can never be an object's name: verbs of the command and function words (issue L's checker).
-NOT_A_NAME = set("""
-go goes going went drive move moving head walk navigate come get proceed travel roll approach visit return run
-take bring lead guide make reach stop park wait stand position continue follow find search look locate seek hunt
-explore turn rotate spin put place give pick carry hold grab fetch open close clean stay sit please
-to on in at by of off from into onto the a an my your our this that these those it them there here what where
-which who how is are was were be and or then but with for up down over under near next beside left right
-forward backward back around some any one ones thing things something stuff you me i we us him her
-""".split())
+from agent.llm.checker import NOT_A_NAME  # noqa: E402  (the one list, shared with every backend)
 
 _REL_PHRASE = {ph: t for t, phs in V.RELATIONS.items() for ph in phs}
 _ROOM_NUM = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9,

@@ -81,3 +81,13 @@ def test_an_object_in_an_unknown_room_is_neither_searched_nor_driven_to(backend)
     out = rig.say("find a lamp in the garage")
     assert out[-1]["kind"] == "error" and "garage" in out[-1]["text"] and "office A" in out[-1]["text"], out
     assert rig.directives == []
+
+
+def test_a_numbered_room_in_the_sentence(backend):
+    rig = _rig(backend)
+    plan = [*PLAN, {"name": "storage room 2", "id": "storage_room_2", "polygon": [[-3, 3], [4.3, 3], [4.3, 6], [-3, 6]]}]
+    rig.t.create_publisher(String, "/map/rooms", LATCHED_QOS).publish(json_msg(plan))
+    rig.spin()
+    rig.say("go to storage room two")
+    d = rig.directives[-1]
+    assert d["room"]["name"] == "storage room 2" and _inside(d["target_point"], plan[-1]["polygon"])

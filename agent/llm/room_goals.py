@@ -49,8 +49,9 @@ class RoomsMixin:
         """The room a navigate/find directive goes to, or None when its goal is an object."""
         t = d.get("target") or {}
         cat = t.get("category")
-        if cat == "room":
-            return t.get("room") or None
+        if cat == "room":  # the rules' "go to storage room 2" keeps only "room": the sentence names it
+            named = self.plan.named_in(d.get("utterance")) if not t.get("room") else []
+            return t.get("room") or (named[0].name if len(named) == 1 else None)
         if not isinstance(cat, str) or t.get("superlative") or t.get("ordinal") is not None:
             return None
         rel = t.get("relation") or {}

@@ -165,6 +165,19 @@ class FloorPlan:
                 log.warning("room embedding unavailable: %s", e)
         return RoomMatch([])
 
+    def named_in(self, text: object) -> list[Room]:
+        """Rooms whose whole name appears in a sentence ('go to storage room two' -> storage room 2)."""
+        ws = [_NUMBERS.get(w, w) for w in
+              (w.strip(".,!?") for w in str(text or "").replace("_", " ").replace("-", " ").lower().split()) if w]
+        hits = []
+        for r in self.rooms:
+            name = [_NUMBERS.get(w, w) for w in r.name.lower().replace("_", " ").split()]
+            n = len(name)
+            if any(ws[i:i + n] == name for i in range(len(ws) - n + 1)):
+                hits.append(r)
+        longest = max((len(r.name) for r in hits), default=0)
+        return [r for r in hits if len(r.name) == longest]
+
     def is_room_word(self, phrase: object) -> bool:
         """Whether a phrase names a room of this floor plan without fuzzy matching."""
         return bool(self.rooms) and bool(self.match(phrase, fuzzy=False).rooms)

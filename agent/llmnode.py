@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import re
 from typing import Any
 
@@ -272,8 +273,9 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
             out = self._with_room(dict(d))
             if g.object is not None:
                 out["target_id"] = g.object["id"]
-            if g.point is not None:
-                out["target_point"] = g.point
+            if g.point is not None:  # a place ("between"): arrive heading the way the robot came
+                yaw = math.atan2(g.point[1] - self.pose[1], g.point[0] - self.pose[0]) if self.pose else 0.0
+                out["target_point"] = [*g.point[:2], round(yaw, 4)]
             return "ok", out
         if g.status == "none" and d["intent"] == "find":
             return "ok", self._with_room(dict(d))  # the TEN searches for it (in the named room first)

@@ -91,3 +91,16 @@ def test_a_numbered_room_in_the_sentence(backend):
     rig.say("go to storage room two")
     d = rig.directives[-1]
     assert d["room"]["name"] == "storage room 2" and _inside(d["target_point"], plan[-1]["polygon"])
+
+
+def test_between_two_things_is_a_point_the_ten_can_drive_to(backend):
+    rig = _rig(backend)
+    rig.say("go between the sofa and the table")
+    d = rig.directives[-1]
+    assert d["intent"] == "navigate" and "target_id" not in d, d
+    x, y, yaw = d["target_point"]
+    assert (x, y) == (0.25, 1.0)  # midway between sofa_1 (-1.5, 1.0) and table_1 (2.0, 1.0)
+    from ten.config import TenConfig
+    from ten.tasks import task_from_directive
+    task = task_from_directive(d, "t", {}, TenConfig())
+    assert task.kind == "goto" and (task.goal.x, task.goal.y) == (0.25, 1.0)

@@ -47,7 +47,7 @@ log = logging.getLogger("nacbot.bus.ros2")
 # asking for more would not match them on DDS, so subscriptions are adapted to them.
 SENSOR_TOPICS = {"/scan", "/camera/color/image_raw", "/camera/depth/image_raw", "/camera/color/camera_info",
                  "/camera/segmentation/image_raw", "/vlm/annotated"}
-LATCHED_TOPICS = {"/map", "/vlm/objects", "/sim/objects"}
+LATCHED_TOPICS = {"/map", "/map/rooms", "/vlm/objects", "/sim/objects"}
 
 
 @dataclass

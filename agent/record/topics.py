@@ -22,6 +22,7 @@ KNOWN_TOPICS: dict[str, tuple[type, QoS]] = {
     "/camera/color/camera_info": (msgs.CameraInfo, SENSOR_QOS),
     "/tf": (msgs.TFMessage, DEFAULT_QOS),
     "/map": (msgs.OccupancyGrid, LATCHED_QOS),
+    "/map/rooms": (msgs.String, LATCHED_QOS),
     "/plan": (msgs.Path, DEFAULT_QOS),
     "/estop": (msgs.Bool, DEFAULT_QOS),
     "/camera/segmentation/image_raw": (msgs.Image, SENSOR_QOS),

@@ -100,17 +100,25 @@ def test_compare_gives_sr_by_level_and_why_each_failure_failed(tmp_path):
             "para": [ep("e1", "easy", False, {"intent": "unknown"}),
                      ep("e2", "easy", False, nav_d, target_id="b"),
                      ep("e3", "hard", False, nav_d, goal=("a", "c"))]}
+    runs["nav"].append({**ep("e4", "medium", True, nav_d), "tl": 4.0})
+    runs["para"].append({**ep("e4", "medium", False, nav_d), "tl": 0.0})
+    runs["para"][-1]["turns"][0].update(status="answered", reply="I don't see a stand")
+    runs["nav"].append({**ep("e5", "medium", True, nav_d), "tl": 4.0})
+    runs["para"].append({**ep("e5", "medium", False, nav_d), "tl": 3.0})
+    runs["para"][-1]["turns"][0]["status"] = "failed"
     for name, rows in runs.items():
         (tmp_path / name).mkdir()
         (tmp_path / name / "episodes.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     c = compare(str(tmp_path / "nav"), str(tmp_path / "para"))
     assert c["by_level"]["easy"] == {"n": 2, "sr_nav": 1.0, "sr_paraphrase": 0.0, "gap_points": 100.0}
-    assert c["by_level"]["all"]["gap_points"] == pytest.approx(66.7)
+    assert c["by_level"]["all"]["gap_points"] == pytest.approx(80.0)
     why = {f["id"]: f["why"] for f in c["paraphrase_failures"]}
     assert why["e1"] == "misunderstood: intent 'unknown'"
     assert why["e2"] == "misunderstood: first target b, goal a"
     assert why["e3"] == "misunderstood: 1 steps for 2 goals"
-    assert c["misunderstood"] == 3
+    assert why["e4"] == "misunderstood: never moved (answered: I don't see a stand)"
+    assert why["e5"] == "understood (failed in execution)"  # it drove 3 m and failed
+    assert c["misunderstood"] == 4
     (tmp_path / "pair").mkdir()  # one paraphrase-pair run: the paraphrase ids end "~p"
     (tmp_path / "pair" / "episodes.jsonl").write_text("".join(
         json.dumps(r) + "\n" for r in runs["nav"] + [{**r, "id": r["id"] + "~p"} for r in runs["para"]]))

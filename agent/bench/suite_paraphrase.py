@@ -149,7 +149,8 @@ def paraphrase_pair_suite(seed: int = 0) -> list[Episode]:
 
 
 def understood(r: dict) -> str:
-    """Why a failed episode failed, from its first turn: a misreading before the robot moved, or not."""
+    """Why a failed episode failed, from its first turn: misread before the robot moved (no motion intent, the
+    wrong number of steps, a first target other than the goal, or it answered and never moved), or not."""
     turns = r.get("turns") or []
     d = (turns[0].get("directive") if turns else None) or {}
     goal_ids = (r.get("goal") or {}).get("object_ids") or []
@@ -161,6 +162,8 @@ def understood(r: dict) -> str:
     tid = turns[0].get("target_id")
     if tid and goal_ids and tid != goal_ids[0]:
         return f"misunderstood: first target {tid}, goal {goal_ids[0]}"
+    if turns[0].get("status") != "succeeded" and float(r.get("tl") or 0.0) < 0.1:  # e.g. "I don't see a stand"
+        return f"misunderstood: never moved ({turns[0].get('status')}: {str(turns[0].get('reply'))[:60]})"
     return "understood (failed in execution)"
 
 

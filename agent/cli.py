@@ -142,7 +142,10 @@ def cmd_train(args: argparse.Namespace) -> int:
         print(f"nacbot train: {e}", file=sys.stderr)
         return 2
     meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))
-    print(json.dumps({"out": cfg.out, "validation": meta["validation"], "minutes": meta["train_minutes"]}))
+    from agent.llm.nlu.record import record
+    meta = record(cfg.out)  # the check the weights test repeats, and the dev held-out figures
+    print(json.dumps({"out": cfg.out, "validation": meta["validation"], "minutes": meta["train_minutes"],
+                      "check": meta["check"], "dev_heldout": meta["dev_heldout"]}))
     return 0
 
 

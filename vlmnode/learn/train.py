@@ -40,6 +40,12 @@ class TrainConfig:
     width: int = 16  # network base width (channels)
     threads: int = 2  # torch CPU threads (this machine has 2 cores)
     max_minutes: float = 45.0  # safety stop only (recorded): a run cut by it is not reproducible
+    # phase 2 (after the one-cycle epochs, which can stall on "all background"): uniform class weights with
+    # background down-weighted, smaller batches, its own generator ([seed, 6]) so it is reproducible alone
+    ft_steps: int = 400  # steps of phase 2 (0 = none)
+    ft_batch: int = 8
+    ft_lr: float = 2e-3  # cosine-decayed to 0
+    ft_bg_weight: float = 0.15  # class weight of background (every object class 1.0)
 
     def __post_init__(self) -> None:
         for k in ("epochs", "batch", "width", "threads", "val_scenes"):
@@ -91,6 +97,29 @@ def _class_weights(cls: np.ndarray) -> torch.Tensor:
     seen = freq[freq > 0]
     w = np.where(freq > 0, np.sqrt(np.median(seen) / np.maximum(freq, 1e-12)), 1.0)
     return torch.tensor(np.clip(w, 0.3, 4.0), dtype=torch.float32)
+
+
+def finetune(model: VisionNet, data: dict, heat, off, tr: np.ndarray, cfg: "TrainConfig",
+             log: Callable[[str], None], t_start: float) -> int:
+    """Phase 2: `ft_steps` steps with background down-weighted; returns the steps run."""
+    rng = np.random.default_rng([cfg.seed, 6])
+    cw = torch.ones(len(CATEGORIES))
+    cw[0] = cfg.ft_bg_weight
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.ft_lr, weight_decay=1e-4)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(cfg.ft_steps, 1))
+    model.train()
+    for step in range(cfg.ft_steps):
+        idx = rng.choice(tr, cfg.ft_batch, replace=False)
+        x, c, h, o, col, mat = _batch(data, heat, off, idx, cfg.crop, rng)
+        loss = _loss(model(x), c, h, o, col, mat, cw)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        sched.step()
+        if (step + 1) % 25 == 0:
+            log(f"phase 2 step {step + 1}/{cfg.ft_steps}: loss {float(loss.detach()):.3f}, "
+                f"{time.monotonic() - t_start:.0f} s")
+    return cfg.ft_steps
 
 
 def _loss(out: dict, cls, heat, off, col, mat, cw) -> torch.Tensor:
@@ -200,11 +229,13 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> dict:
         if cut:
             log(f"stopped by max_minutes={cfg.max_minutes} (this run is not reproducible)")
             break
+    if cfg.ft_steps and not cut:
+        step += finetune(model, data, heat, off, tr, cfg, log, t_start)
     train_min = (time.monotonic() - t_train) / 60
+    os.makedirs(cfg.out, exist_ok=True)  # saved before validation: a slow or failed check loses nothing
+    save_file({k: v.contiguous() for k, v in model.state_dict().items()}, os.path.join(cfg.out, "model.safetensors"))
     val = evaluate(model, data, va)
     log(f"validation (training-range scenes held out of the optimisation): {val}")
-    os.makedirs(cfg.out, exist_ok=True)
-    save_file({k: v.contiguous() for k, v in model.state_dict().items()}, os.path.join(cfg.out, "model.safetensors"))
     meta = {"name": "nacbot-vision", "categories": list(CATEGORIES), "colours": list(COLOURS),
             "materials": list(MATERIALS), "width": cfg.width, "validation": val,
             "train_minutes": round(train_min, 2), "data_minutes": round(t_data / 60, 2),

@@ -129,7 +129,7 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
             self.reply(f"Sorry, I can't use that: {d['error']}.", "error", tid)
             return
         if d["intent"] == "stop":
-            return self._stop(tid)
+            return self._stop(tid, unsure=bool(d.get("unsure")))
         if self.pending is not None and self._answer_pending(d, tid):
             return
         if self._conversation and d["intent"] in MOTION:  # answer only: no grounding, no question to follow
@@ -514,9 +514,14 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
             t.active_id = None
             self._step_done(False, t.message or state)
 
-    def _stop(self, tid: str) -> None:
+    def _stop(self, tid: str, unsure: bool = False) -> None:
+        """Halt now. An `unsure` stop (the model read a stop the rules did not) halts all the same, but when
+        nothing was running it is answered as not understood rather than "Stopped."."""
         self._send({"intent": "stop", "id": tid, "utterance": "stop"})
+        busy = self.task is not None and not self.task.done
+        if unsure and not busy:
+            return self.reply(f"I did not understand that, so I stay where I am. {CAPABILITIES}", "error", tid)
         self.pending = None
-        if self.task is not None and not self.task.done:
+        if busy:
             self._finish(self.task, f"Stopped: {self.task.describe()}.", preempted=True)
-        self.reply("Stopped.", "result", tid)
+        self.reply("Stopped." if not unsure else "I stopped, to be safe: I was not sure what you meant.", "result", tid)

@@ -44,6 +44,12 @@ def load(path: Path | str) -> list[dict]:
         return [json.loads(line) for line in f if line.strip()]
 
 
+# The rig's floor plan (/map/rooms), consistent with OBJECTS' rooms: rooms are goals and filters.
+FLOOR_PLAN = [{"name": "living room", "polygon": [[-3.5, -3.0], [2.8, -3.0], [2.8, 3.0], [-3.5, 3.0]]},
+              {"name": "kitchen", "polygon": [[2.8, -3.0], [5.5, -3.0], [5.5, 3.0], [2.8, 3.0]]},
+              {"name": "hallway", "polygon": [[5.5, -1.0], [9.0, -1.0], [9.0, 1.0], [5.5, 1.0]]}]
+
+
 class NodeRig:
     """An in-process bus with the real LLMNode and a tester node playing the VLMNode."""
 
@@ -65,6 +71,7 @@ class NodeRig:
         self.tester.create_publisher(String, "/vlm/detections").publish(
             json_msg({"stamp": 0.0, "perception": "simulator ground truth", "objects": []}))
         self.tester.create_publisher(Odometry, "/odom").publish(Odometry())
+        self.tester.create_publisher(String, "/map/rooms").publish(json_msg(FLOOR_PLAN))
         self._n = 0
         self.spin()
 

@@ -82,7 +82,7 @@ class LearnedBackend(Backend):
         d["utterance"] = raw
         if d.get("intent") == "chat":
             d["text"] = raw.strip()
-        d = self._safer(d, base)
+        d = self._safer(d, base, conf)
         checked = self.rules.check(d, raw)  # the guard and the bounds on the model's own reading
         if checked.get("speech_act") in SOFT_SPEECH_ACTS and d.get("intent") in MOTION:
             # the guard reads a non-request (a question, a negation, ...), the model a request: the safer
@@ -105,11 +105,17 @@ class LearnedBackend(Backend):
             checked = {**checked, "ask": f"Just to be sure: do you want me to {step_name(checked)}?"}
         return checked, self.name
 
-    @staticmethod
-    def _safer(d: dict, base: dict) -> dict:
-        """Model and rules disagree: the rules' stop wins over anything; their exact amount over the model's."""
+    def _safer(self, d: dict, base: dict, conf: float) -> dict:
+        """Model and rules disagree: the rules' stop wins over anything; their exact amount over the model's;
+        the route grammar decides what is a route; a target the model missed is the rules' if they read one."""
         if base.get("intent") == "stop" and d.get("intent") != "stop":
             return base
+        if d.get("intent") == "stop" and base.get("intent") != "stop" and conf < self.cfg.learned_ask_confidence:
+            return {**d, "unsure": True}  # halts all the same; the LLMNode words it as not understood
+        if d.get("intent") == "route" and base.get("intent") in MOTION and base.get("intent") != "route":
+            return base  # the route grammar is exact on hallway directions: no concept of it, no route
+        if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") in MOTION:
+            return base  # the model found no place to go; the rules' reading passed the same guard and bounds
         if d.get("intent") == "move" and base.get("intent") == "move":
             m, b = d.get("motion") or {}, base.get("motion") or {}
             if m.get("kind") == b.get("kind") and b.get("amount") is not None:

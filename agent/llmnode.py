@@ -128,8 +128,8 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
         if "error" in d:
             self.reply(f"Sorry, I can't use that: {d['error']}.", "error", tid)
             return
-        if d["intent"] == "stop":
-            return self._stop(tid, unsure=bool(d.get("unsure")))
+        if d["intent"] == "stop" or d.get("halt"):  # "halt": a stop the backend was not sure of
+            return self._stop(tid, unsure=d["intent"] != "stop")
         if self.pending is not None and self._answer_pending(d, tid):
             return
         if self._conversation and d["intent"] in MOTION:  # answer only: no grounding, no question to follow

@@ -98,6 +98,7 @@ def score(items: list[dict], backend: str = "rules", cfg: LlmConfig | None = Non
             d = {"intent": "route", "plan": routes.merge(e["context"]["plan"], frag), "utterance": e["text"]}
         lat.append((time.perf_counter() - t0) * 1000.0)
         exp = e["directive"]
+        d = old_form(d)  # these sets write rooms as relation "in" (DESIGN §3 before issue L's target.room)
         ok_int = d.get("intent") == exp.get("intent")
         n_int += ok_int
         pi = per_intent.setdefault(str(exp.get("intent")), [0, 0])
@@ -155,6 +156,24 @@ def score(items: list[dict], backend: str = "rules", cfg: LlmConfig | None = Non
                        "max": max(lat) if lat else 0.0},
     }
     return {"summary": summary, "failures": fails, "episodes": episodes}
+
+
+def old_form(d: dict) -> dict:
+    """Issue L's `target.room` in the older labels' form (relation "in" the room; a room goal as its name),
+    so the template sets score meaning, not spelling."""
+    if d.get("intent") == "sequence":
+        return {**d, "steps": [old_form(s) for s in d.get("steps", [])]}
+    t = d.get("target")
+    if not isinstance(t, dict) or not t.get("room") or isinstance(t.get("room"), dict) and not t["room"].get("name"):
+        return d
+    t = dict(t)
+    room = t.pop("room")
+    room = room.get("name") if isinstance(room, dict) else room
+    if t.get("category") == "room":
+        return {**d, "target": {**t, "category": room}}
+    if not t.get("relation"):
+        t["relation"] = {"type": "in", "anchor": {"category": room}}
+    return {**d, "target": t}
 
 
 def _clean_text(text: str) -> str:

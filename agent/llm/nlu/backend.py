@@ -111,9 +111,12 @@ class LearnedBackend(Backend):
         if base.get("intent") == "stop" and d.get("intent") != "stop":
             return base
         if d.get("intent") == "stop" and base.get("intent") != "stop" and conf < self.cfg.learned_ask_confidence:
-            return {**d, "unsure": True}  # halts all the same; the LLMNode words it as not understood
-        if d.get("intent") == "route" and base.get("intent") in MOTION and base.get("intent") != "route":
-            return base  # the route grammar is exact on hallway directions: no concept of it, no route
+            # not understood, but halted all the same (the LLMNode stops on "halt")
+            return {"intent": "unknown", "reason": "I did not understand that.", "halt": True,
+                    "utterance": d.get("utterance", "")}
+        if (d.get("intent") == "route") != (base.get("intent") == "route") and \
+                d.get("intent") in MOTION and base.get("intent") in MOTION:
+            return base  # the route grammar is exact on hallway directions: it decides what is a route
         if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") in MOTION:
             return base  # the model found no place to go; the rules' reading passed the same guard and bounds
         if d.get("intent") == "move" and base.get("intent") == "move":

@@ -23,7 +23,7 @@ class SystemConfig:
     bus: str = "inproc"                    # inproc | ros2
     namespace: str = ""                    # ROS namespace for several robots
     llm: str = "learned"                   # learned | rules | openai | llamacpp
-    perception: str = "oracle"             # oracle | models
+    perception: str = "oracle"             # oracle | learned | models
     realtime_factor: float | None = 1.0    # sim s per wall s; None = as fast as possible
     memory_dir: str | None = None          # persistent object memory, RAG store, task journal; None = temporary
     controller: str | None = None          # TEN local planner override (teb | pure_pursuit)

@@ -158,7 +158,7 @@ def test_bad_input_is_dropped_without_crashing():
 
 
 def test_config_rejects_unknown_backend_with_choices():
-    with pytest.raises(ValueError, match="choices: models, oracle"):
+    with pytest.raises(ValueError, match="choices: learned, models, oracle"):
         VLMNode(InProcBus(realtime_factor=None), VlmConfig(backend="magic"))
 
 

@@ -18,7 +18,7 @@ DEFAULT_DISTRACTORS = ("wall", "floor", "ceiling", "background")
 class VlmConfig:
     """Everything the VLMNode needs; defaults run the embedded oracle backend."""
 
-    backend: str = "oracle"  # "oracle" (simulator ground truth) | "models" (BLIP-2 + CLIP + SAM)
+    backend: str = "oracle"  # "oracle" (simulator ground truth) | "learned" (nacbot-vision) | "models" (BLIP-2 + CLIP + SAM)
     threshold: float = 0.65  # CLIP confidence (softmax probability over candidates) below which an object is "uncertain"
     max_depth: float = 8.0  # m, depth beyond this (or 0/inf) is ignored
     min_mask_px: int = 30  # px, smaller masks are not detections

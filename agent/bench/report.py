@@ -143,7 +143,8 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
                   + f"; per episode {sum(walls) / max(len(walls), 1):.1f} s wall, {sum(sims) / max(len(sims), 1):.1f} s sim"]
         if run.get("cpu_s_per_episode") is not None:
             L.append(f"- cost: {run['cpu_s_per_episode']} CPU-s per episode run; speed-up over one worker ≈ "
-                     f"{run.get('speedup_est')} (estimate: Σ episode CPU-s / wall, one core per episode assumed); "
+                     f"{run.get('speedup_est')} (Σ episode CPU-s / wall: an upper estimate, blind to each extra "
+                     f"worker's own cold start (~30 CPU-s); measure it with a --jobs 1 run, docs/RAY.md); "
                      f"{run.get('busy_workers_mean')} workers busy on average (Σ episode wall / wall)")
         if run.get("executor") == "ray":
             L.append(f"- ray: {run.get('workers')} workers on {run.get('address')}, "

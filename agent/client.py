@@ -43,7 +43,8 @@ class TurnResult:
     def to_json(self) -> dict:
         return {"utterance": self.utterance, "reply": self.reply, "directive": self.directive,
                 "status": self.status, "robot_pose": [round(v, 4) for v in self.robot_pose],
-                "target_id": self.target_id, "latency_ms": self.latency_ms}
+                "target_id": self.target_id, "latency_ms": self.latency_ms,
+                **({"llm": self.reply_msg["llm"]} if self.reply_msg.get("llm") else {})}
 
 
 class RobotClient(Node):

@@ -16,7 +16,7 @@ from typing import Any
 from agent.llm import routes
 from agent.llm.answers import CAPABILITIES
 from agent.llm.answering import AnsweringMixin
-from agent.llm.backends import make_backend
+from agent.llm.backends import LABELS, make_backend
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending, choice_target, yes_no
 from agent.llm.grounding import Grounder, phrase, question, searchable
@@ -64,6 +64,7 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
         self.ten_state: dict = {}
         self._ids = itertools.count(1)
         self._parsed: dict[str, dict] = {}  # task id -> the utterance's directive (bounded)
+        self._sources: dict[str, str] = {}  # task id -> the backend whose reading it was (bounded)
         self._last_progress: tuple[str, float] = ("", -1e9)  # last search progress message, bus time
         self._askers: dict[str, str | int] = {}  # task id -> request id of its utterance (bounded)
         self._conversation = False  # the utterance being handled asked to answer only (mode "conversation")
@@ -106,6 +107,8 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
             extra["in_reply_to"] = rid
         if final and task_id in self._parsed:  # the utterance's directive, for clients and `nacbot chat`
             extra.setdefault("directive", self._parsed[task_id])
+            src = self._sources.get(task_id) or self.cfg.backend  # which reading it was (learned or its rules)
+            extra.setdefault("llm", f"LLM: {LABELS.get(src, src)}")
         if final and self.memory_log is not None:
             self.memory_log.on_turn(self._utterances.get(task_id, ""), text, self.now())
         self.pub_reply.publish(json_msg({"text": text, "kind": kind, "task_id": task_id, "final": final, **extra}))
@@ -116,6 +119,7 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
     # ------------------------------------------------------------ dispatch
     def handle(self, text: str, tid: str) -> None:
         d, source = self.backend.parse_with_source(text)
+        self._sources[tid] = source
         if not self.cfg.decompose and d.get("intent") == "sequence" and d.get("steps"):
             # ablation (Hi-Nav Table 5, no SD): the instruction is one goal, the last one it names
             d = {**d["steps"][-1], "utterance": d.get("utterance", text)}
@@ -125,6 +129,8 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
             self._utterances.pop(next(iter(self._utterances)))
         while len(self._parsed) > 64:
             self._parsed.pop(next(iter(self._parsed)))
+        while len(self._sources) > 64:
+            self._sources.pop(next(iter(self._sources)))
         if "error" in d:
             self.reply(f"Sorry, I can't use that: {d['error']}.", "error", tid)
             return

@@ -43,3 +43,9 @@ def test_no_or_a_new_request_means_no_motion_from_the_question():
     r.say("would you mind the sofa")
     r.say("go to the sofa")  # a new request replaces the question and runs as itself
     assert len(r.directives) == 1 and r.directives[0]["target_id"] == "sofa_1"
+
+
+def test_final_replies_name_the_language_model():
+    r = Rig(cfg=LlmConfig(backend="rules", use_embeddings=False))
+    out = r.say("where are you?")
+    assert out[-1]["final"] and out[-1]["llm"] == "LLM: rule-based parser (no language model)"

@@ -219,6 +219,11 @@ BACKENDS: dict[str, Callable[[LlmConfig], Backend]] = {"rules": RulesBackend, "l
                                                       "openai": OpenAIBackend, "llamacpp": LlamaCppBackend}
 
 
+# What replies say read the words (issue L: replies and the page name the model).
+LABELS = {"learned": "nacbot-nlu (learned, on-device)", "rules": "rule-based parser (no language model)",
+          "openai": "OpenAI-compatible API", "llamacpp": "llama.cpp (local model)"}
+
+
 def make_backend(name: str, cfg: LlmConfig | None = None) -> Backend:
     """Build a backend by name; an unknown name lists the choices."""
     if name not in BACKENDS:

@@ -117,8 +117,8 @@ class LearnedBackend(Backend):
         if (d.get("intent") == "route") != (base.get("intent") == "route") and \
                 d.get("intent") in MOTION and base.get("intent") in MOTION:
             return base  # the route grammar is exact on hallway directions: it decides what is a route
-        if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") in MOTION:
-            return base  # the model found no place to go; the rules' reading passed the same guard and bounds
+        if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") != "unknown":
+            return base  # the model's reading is unusable; the rules' passed the same guard and bounds
         if d.get("intent") == "move" and base.get("intent") == "move":
             m, b = d.get("motion") or {}, base.get("motion") or {}
             if m.get("kind") == b.get("kind") and b.get("amount") is not None:

@@ -272,7 +272,9 @@ class LLMNode(RoomsMixin, AnsweringMixin, WorldInputs, Node):
         if d["intent"] not in ("navigate", "find"):
             return "ok", d
         room_goal = self._room_goal(d) or self._side_goal(d)
-        if room_goal is not None:
+        if room_goal is not None and room_goal[0] == "noroom" and self.plan and self._as_object(d) is not None:
+            d = self._as_object(d)  # "go to the toilet": no room of that name, so the thing called that
+        elif room_goal is not None:
             return room_goal
         g = self.grounder.ground(d.get("target"), self.objects, self.pose)
         if g.status == "found":

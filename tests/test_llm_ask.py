@@ -49,3 +49,15 @@ def test_final_replies_name_the_language_model():
     r = Rig(cfg=LlmConfig(backend="rules", use_embeddings=False))
     out = r.say("where are you?")
     assert out[-1]["final"] and out[-1]["llm"] == "LLM: rule-based parser (no language model)"
+
+
+def test_a_room_word_the_plan_lacks_is_the_thing_of_that_name():
+    """'go to the toilet' in a building whose floor plan has no room called so: the toilet seen there."""
+    from agent.llm.hostile import OBJECTS, NodeRig
+    toilet = {"id": "toilet_1", "label": "toilet", "attributes": ["white"], "position": [-2.0, -2.5, 0.4],
+              "size": [0.4, 0.6, 0.8], "room": "living room"}
+    r = NodeRig(LlmConfig(), objects=OBJECTS + [toilet])
+    moves, _ = r.say("go to the toilet")
+    assert moves and moves[0]["target_id"] == "toilet_1"
+    moves, replies = r.say("go to the bathroom")  # a room word for no thing: the rooms it knows, no motion
+    assert moves == [] and "rooms I know" in replies[-1]["text"]

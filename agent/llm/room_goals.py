@@ -11,7 +11,7 @@ from typing import Any
 
 from agent.bus.base import LATCHED_QOS
 from agent.llm import questions as Q
-from agent.llm.grounding import Grounding
+from agent.llm.grounding import Grounding, searchable
 from agent.llm.places import SIDES, side_point
 from agent.llm.rooms import FloorPlan, Room, goal_point, grid_from_msg
 from agent.msgs import OccupancyGrid, String
@@ -62,6 +62,20 @@ class RoomsMixin:
         if not rel and self.plan.is_room_word(cat) and cat.lower() not in labels:
             return cat  # the rules' "go to the kitchen": a room of this building, not a thing seen
         return None
+
+    def _as_object(self, d: dict) -> dict | None:
+        """A room goal the floor plan lacks, as the object of that name ("toilet", "kitchen window"), when it
+        names a thing rather than a numbered or lettered room; None otherwise."""
+        t = d.get("target") or {}
+        if t.get("category") != "room" or not isinstance(t.get("room"), str):
+            return None
+        name = t["room"].strip().lower()
+        if not name or any(w.isdigit() or len(w) == 1 for w in name.split()):
+            return None
+        rest = {k: v for k, v in t.items() if k not in ("category", "room")}
+        out = {**d, "target": {"category": name, **rest}}
+        seen = any(str(o.get("label", "")).lower() == name for o in self.objects)
+        return out if seen or searchable(out) else None  # a thing seen, or a kind of thing buildings have
 
     def _room_goal(self, d: dict) -> tuple[str, Any] | None:
         """('ok', directive with target_point) | ('noroom', Grounding) for a room goal; None otherwise."""

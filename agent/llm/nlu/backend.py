@@ -117,6 +117,9 @@ class LearnedBackend(Backend):
         if (d.get("intent") == "route") != (base.get("intent") == "route") and \
                 d.get("intent") in MOTION and base.get("intent") in MOTION:
             return base  # the route grammar is exact on hallway directions: it decides what is a route
+        if base.get("intent") == "sequence" and d.get("intent") in MOTION and \
+                len(base.get("steps") or []) > (len(d.get("steps") or []) if d.get("intent") == "sequence" else 1):
+            return base  # the rules split at explicit connectives ("then", "and then"): a step the model merged
         if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") != "unknown":
             return base  # the model's reading is unusable; the rules' passed the same guard and bounds
         if d.get("intent") == "move" and base.get("intent") == "move":

@@ -43,8 +43,7 @@ class TurnResult:
     def to_json(self) -> dict:
         return {"utterance": self.utterance, "reply": self.reply, "directive": self.directive,
                 "status": self.status, "robot_pose": [round(v, 4) for v in self.robot_pose],
-                "target_id": self.target_id, "latency_ms": self.latency_ms,
-                **({"llm": self.reply_msg["llm"]} if self.reply_msg.get("llm") else {})}
+                "target_id": self.target_id, "latency_ms": self.latency_ms}  # DESIGN §4: exactly these keys
 
 
 class RobotClient(Node):

@@ -50,6 +50,10 @@ class LearnedBackend(Backend):
         self.rules = RulesBackend(dataclasses.replace(cfg, use_embeddings=False))
         self.parser = LearnedParser(model_dir or WEIGHTS, threads=cfg.embed_torch_threads)
         self.fallbacks = 0
+        try:  # load and run once now, at start-up: a first parse that loads for seconds while the world runs
+            self.parser.parse("go to the door")  # starves the other nodes of the process (the TEN lost /scan)
+        except Exception as e:  # missing or broken weights: every parse falls back to the rules, said once
+            log.warning("nacbot-nlu unavailable (%s); the rules will answer", e)
 
     @property
     def embedder(self):

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from agent.llm import routes
 from agent.llm.nlu import grammar as G
 from agent.llm.nlu import noise, sequences, talk
+from agent.llm.nlu import queries as Q
 from agent.llm.nlu.tags import words as split_words
 
 _PUNCT = set(",.!?;:-'\"()[]{}…")
@@ -71,8 +72,14 @@ def route(rng: random.Random) -> G.Clause | None:
 
 
 # class -> (generator, share of the corpus); the compound and talk grammars replace the basic ones
-GENERATORS = {**G.GENERATORS, "sequence": (sequences.sequence, 0.09), "chat": (talk.chat, 0.05),
-              "answer": (talk.answer, 0.02)}
+GENERATORS = {
+    "navigate": (G.navigate, 0.2), "find": (G.find, 0.08), "rotate": (G.rotate, 0.06), "forward": (G.forward, 0.045),
+    "backward": (G.backward, 0.035), "stop": (G.stop, 0.035), "describe": (G.describe, 0.035),
+    "where": (Q.where, 0.06), "count": (Q.count, 0.05), "property": (Q.property_q, 0.045),
+    "placement": (Q.placement, 0.05), "exists": (Q.exists, 0.04), "state": (G.state, 0.03),
+    "capabilities": (G.capabilities, 0.025), "unsupported": (G.unsupported, 0.06), "chat": (talk.chat, 0.05),
+    "non_request": (G.non_request, 0.05), "sequence": (sequences.sequence, 0.09), "answer": (talk.answer, 0.02),
+}
 _WRAPPABLE = {"navigate", "find", "rotate", "forward", "backward", "sequence"}
 
 

@@ -116,14 +116,19 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def cmd_train_perception(args: argparse.Namespace) -> int:
-    from vlmnode.learn.train import TrainConfig, train
-    over = {k: v for k, v in (("seed", args.seed), ("out", args.out), ("epochs", args.epochs),
-                              ("max_minutes", args.max_minutes)) if v is not None}
+def _train_config(cls: type, args: argparse.Namespace, keys: tuple[str, ...]) -> Any:
+    """A trainer's config from the options given (None, said on stderr, when it rejects a value)."""
     try:
-        cfg = TrainConfig(**over)
+        return cls(**{k: getattr(args, k) for k in keys if getattr(args, k, None) is not None})
     except ValueError as e:
         print(f"nacbot train: {e}", file=sys.stderr)
+        return None
+
+
+def cmd_train_perception(args: argparse.Namespace) -> int:
+    from vlmnode.learn.train import TrainConfig, train
+    cfg = _train_config(TrainConfig, args, ("seed", "out", "epochs", "max_minutes"))
+    if cfg is None:
         return 2
     meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))
     print(json.dumps({"out": cfg.out, "validation": meta["validation"], "minutes": meta["total_minutes"]}))
@@ -134,12 +139,8 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.train_cmd == "perception":
         return cmd_train_perception(args)
     from agent.llm.nlu.train import TrainConfig, train
-    over = {k: v for k, v in (("seed", args.seed), ("out", args.out), ("n_train", args.n_train),
-                              ("epochs", args.epochs), ("max_minutes", args.max_minutes)) if v is not None}
-    try:
-        cfg = TrainConfig(**over)
-    except ValueError as e:
-        print(f"nacbot train: {e}", file=sys.stderr)
+    cfg = _train_config(TrainConfig, args, ("seed", "out", "n_train", "epochs", "max_minutes"))
+    if cfg is None:
         return 2
     meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))
     from agent.llm.nlu.record import record

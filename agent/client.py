@@ -19,8 +19,8 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
 
-from agent.msgs import Bool, Odometry, String, Twist
-from agent.node import Node
+from agent.core.msgs import Bool, Odometry, String, Twist
+from agent.core.node import Node
 
 TERMINAL = {"succeeded", "failed", "canceled"}
 

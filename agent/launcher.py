@@ -10,7 +10,7 @@ import signal
 import threading
 from typing import Any
 
-from agent.bus import make_bus
+from agent.core.bus import make_bus
 from agent.config import SystemConfig
 
 log = logging.getLogger("nacbot.launcher")

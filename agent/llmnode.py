@@ -24,8 +24,8 @@ from agent.llm.inputs import WorldInputs, decode_request
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.room_goals import RoomsMixin
 from agent.llm.tasks import Task, step_name
-from agent.msgs import Odometry, String, json_msg
-from agent.node import Node
+from agent.core.msgs import Odometry, String, json_msg
+from agent.core.node import Node
 
 MOTION = ("navigate", "find", "move", "route", "sequence")
 LOST_TEN = "I lost my task execution: stopped."

@@ -6,8 +6,8 @@ import time
 
 import numpy as np
 
-from agent.bus import InProcBus
-from agent.msgs import OccupancyGrid
+from agent.core.bus import InProcBus
+from agent.core.msgs import OccupancyGrid
 from nacgui.gui_node import Entry, GuiNode
 from nacgui.render import render_map
 from nacgui.views import camera_view, chat_messages, status_html

@@ -19,10 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from agent.bus import LATCHED_QOS, SENSOR_QOS
-from agent.msgs import (Bool, Image, OccupancyGrid, Odometry, Path, Point, Pose,
+from agent.core.bus import LATCHED_QOS, SENSOR_QOS
+from agent.core.msgs import (Bool, Image, OccupancyGrid, Odometry, Path, Point, Pose,
                         PoseStamped, Quaternion, String, image_to_array, stamp)
-from agent.node import Node
+from agent.core.node import Node
 from nacgui.config import PageConfig
 
 FINAL_KINDS = {"answer", "clarify", "result", "error"}

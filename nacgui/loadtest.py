@@ -151,8 +151,8 @@ class EstopProbe:
     subscription, as the SimNode's) and (b) an ordinary subscriber such as the TEN (the urgent queue)."""
 
     def __init__(self, bus: Any):
-        from agent.msgs import Bool
-        from agent.node import Node
+        from agent.core.msgs import Bool
+        from agent.core.node import Node
         self.node = Node("loadtest_estop_probe", bus)
         self.times: list[float] = []
         self.base_times: list[float] = []

@@ -9,7 +9,7 @@ import numpy as np
 from PIL import Image as PILImage
 from PIL import ImageDraw, ImageFont
 
-from agent.msgs import OccupancyGrid
+from agent.core.msgs import OccupancyGrid
 
 UNKNOWN_RGB = (205, 205, 205)
 ROBOT_RGB = (220, 30, 30)

@@ -7,10 +7,10 @@ import time
 
 import numpy as np
 
-from agent.bus import InProcBus
-from agent.bus.base import SENSOR_QOS
-from agent.msgs import Image, LaserScan, Twist, Vector3
-from agent.node import Node
+from agent.core.bus import InProcBus
+from agent.core.bus.base import SENSOR_QOS
+from agent.core.msgs import Image, LaserScan, Twist, Vector3
+from agent.core.node import Node
 from sim.config import SimConfig
 from sim.node import SimNode
 

@@ -12,9 +12,9 @@ import json
 import math
 import re
 
-from agent.bus.base import LATCHED_QOS, Bus
-from agent.msgs import String
-from agent.node import Node
+from agent.core.bus.base import LATCHED_QOS, Bus
+from agent.core.msgs import String
+from agent.core.node import Node
 from sim.scene import Scene, SceneObject
 
 ROOMS_TOPIC = "/map/rooms"

@@ -174,8 +174,3 @@ def point_in_polygon(x: float, y: float, poly: np.ndarray) -> bool:
             if x < xi:
                 inside = not inside
     return inside
-
-
-def wrap(a: float) -> float:
-    """Angle wrapped to [-pi, pi)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi

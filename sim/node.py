@@ -20,10 +20,11 @@ import time
 
 import numpy as np
 
-from agent.bus.base import LATCHED_QOS, SENSOR_QOS, Bus
-from agent.msgs import (Bool, CameraInfo, Image, Odometry, Quaternion, String, TFMessage, Transform, TransformStamped,
+from agent.core.bus.base import LATCHED_QOS, SENSOR_QOS, Bus
+from agent.core.geometry import planar, translation_quaternion
+from agent.core.msgs import (Bool, CameraInfo, Image, Odometry, Quaternion, String, TFMessage, Transform, TransformStamped,
                         Twist, Vector3, LaserScan, image_from_array, json_msg, stamp)
-from agent.node import Node
+from agent.core.node import Node
 from sim.config import SimConfig
 from sim.scene import Scene
 from sim.world import World
@@ -31,27 +32,9 @@ from sim.world import World
 
 def _tf(t: float, parent: str, child: str, T: np.ndarray) -> TransformStamped:
     """A TransformStamped from a 4x4 matrix (rotation must be proper)."""
-    tr, q = _translation_quaternion(T)
+    tr, q = translation_quaternion(T)
     return TransformStamped(header=stamp(t, parent), child_frame_id=child,
                             transform=Transform(Vector3(*tr), Quaternion(*q)))
-
-
-def _translation_quaternion(T: np.ndarray) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
-    """((x, y, z), (qx, qy, qz, qw)) of a 4x4 matrix (rotation must be proper)."""
-    R = T[:3, :3]
-    w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
-    x = math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
-    y = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
-    z = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
-    return tuple(float(v) for v in T[:3, 3]), (float(x), float(y), float(z), float(w))
-
-
-def _planar(x: float, y: float, yaw: float) -> np.ndarray:
-    T = np.eye(4)
-    c, s = math.cos(yaw), math.sin(yaw)
-    T[:2, :2] = [[c, -s], [s, c]]
-    T[0, 3], T[1, 3] = x, y
-    return T
 
 
 class SimNode(Node):
@@ -97,7 +80,7 @@ class SimNode(Node):
         T_base_laser = np.eye(4)
         T_base_laser[2, 3] = c.lidar_z
         # the mounts never move: their translation and quaternion are computed once (sent with each odom)
-        self._mounts = [(child, *_translation_quaternion(T)) for child, T in
+        self._mounts = [(child, *translation_quaternion(T)) for child, T in
                         (("camera_link", self.world.T_base_camera), ("laser_link", T_base_laser))]
         self._publish_base()
 
@@ -189,7 +172,7 @@ class SimNode(Node):
         if "/odom" not in self.muted:
             self.pub_odom.publish(od)
         tfs = [_tf(t, "map", "odom", self.world.map_to_odom()),
-               _tf(t, "odom", "base_link", _planar(x, y, yaw)),
+               _tf(t, "odom", "base_link", planar(x, y, yaw)),
                *(TransformStamped(header=stamp(t, "base_link"), child_frame_id=child,
                                   transform=Transform(Vector3(*tr), Quaternion(*q)))
                  for child, tr, q in self._mounts)]

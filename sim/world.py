@@ -23,7 +23,8 @@ import sapien  # noqa: E402
 from sim.camera import in_view_wedge, read_frame
 from sim.colors import STRUCTURE
 from sim.config import SimConfig
-from sim.geometry2d import Obstacles, wrap
+from agent.core.geometry import planar, wrap, yaw_to_quat_wxyz
+from sim.geometry2d import Obstacles
 from sim.scene import Scene, load_scene
 from sim.scene_parse import DOOR_HEIGHT
 from sim.shader_pack import shader_dir
@@ -50,23 +51,11 @@ class CollisionEvent:
                 "yaw": round(self.yaw, 4), "contact": [round(self.contact[0], 4), round(self.contact[1], 4)]}
 
 
-def _quat_yaw(yaw: float) -> list[float]:
-    return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
-
-
 def _mat_to_pose(T: np.ndarray) -> sapien.Pose:
     return sapien.Pose(T)
 
 
 _FRACTIONS: dict[int, np.ndarray] = {}  # n -> the n sub-step fractions of a physics step's sweep (read-only)
-
-
-def _pose_matrix(x: float, y: float, yaw: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    T = np.eye(4)
-    T[:2, :2] = [[c, -s], [s, c]]
-    T[0, 3], T[1, 3] = x, y
-    return T
 
 
 class World:
@@ -134,7 +123,7 @@ class World:
             half = [w.length / 2 + w.thickness / 2, w.thickness / 2, w.height / 2]
             b.add_box_visual(half_size=half, material=wall_col)
             e = b.build_static(name=f"structure:{w.id}")
-            e.set_pose(sapien.Pose([(w.a[0] + w.b[0]) / 2, (w.a[1] + w.b[1]) / 2, w.height / 2], _quat_yaw(w.yaw)))
+            e.set_pose(sapien.Pose([(w.a[0] + w.b[0]) / 2, (w.a[1] + w.b[1]) / 2, w.height / 2], yaw_to_quat_wxyz(w.yaw)))
         wall_h = max((w.height for w in self.scene.walls), default=2.5)
         for o in self.scene.objects:
             b = sp.create_actor_builder()
@@ -142,7 +131,7 @@ class World:
                 b.add_box_visual(sapien.Pose(list(part.center)), half_size=list(part.half),
                                  material=[*part.color, 1.0])
             e = b.build_static(name=o.id)
-            e.set_pose(sapien.Pose([o.position[0], o.position[1], o.z_min], _quat_yaw(o.yaw)))
+            e.set_pose(sapien.Pose([o.position[0], o.position[1], o.z_min], yaw_to_quat_wxyz(o.yaw)))
             self._entity_to_seg[e.per_scene_id] = o.seg_id
             self._cull_items.append((e.find_component_by_type(sapien.render.RenderBodyComponent),
                                      o.position[0], o.position[1], math.hypot(o.size[0], o.size[1]) / 2))
@@ -151,7 +140,7 @@ class World:
                 hb.add_box_visual(half_size=[o.size[0] / 2, o.size[1] / 2 - 0.01, (wall_h - DOOR_HEIGHT) / 2],
                                   material=wall_col)
                 he = hb.build_static(name=f"structure:{o.id}_header")
-                he.set_pose(sapien.Pose([o.position[0], o.position[1], (wall_h + DOOR_HEIGHT) / 2], _quat_yaw(o.yaw)))
+                he.set_pose(sapien.Pose([o.position[0], o.position[1], (wall_h + DOOR_HEIGHT) / 2], yaw_to_quat_wxyz(o.yaw)))
         rb = sp.create_actor_builder()
         rb.add_cylinder_collision(sapien.Pose([0, 0, c.robot_height / 2], _Q_X_TO_Z), radius=c.radius,
                                   half_length=c.robot_height / 2)
@@ -177,11 +166,11 @@ class World:
 
     @staticmethod
     def _sapien_base_pose(pose: tuple[float, float, float]) -> sapien.Pose:
-        return sapien.Pose([pose[0], pose[1], 0.0], _quat_yaw(pose[2]))
+        return sapien.Pose([pose[0], pose[1], 0.0], yaw_to_quat_wxyz(pose[2]))
 
     def _place_camera(self, pose: tuple[float, float, float]) -> None:
         # SAPIEN cameras look along +x with +z up; optical = (x right, y down, z forward)
-        T_opt = _pose_matrix(*pose) @ self.T_base_camera
+        T_opt = planar(*pose) @ self.T_base_camera
         T_sap = np.eye(4)
         T_sap[:3, 0] = T_opt[:3, 2]
         T_sap[:3, 1] = -T_opt[:3, 0]
@@ -205,7 +194,7 @@ class World:
 
     def map_to_odom(self) -> np.ndarray:
         """4x4 map->odom correction such that map->odom->base_link equals the true pose."""
-        return _pose_matrix(*self._pose) @ np.linalg.inv(_pose_matrix(*self._odom))
+        return planar(*self._pose) @ np.linalg.inv(planar(*self._odom))
 
     def set_cmd_vel(self, v: float, w: float) -> None:
         """Command forward speed (m/s) and turn rate (rad/s); non-finite values become a stop."""

@@ -54,10 +54,10 @@ class NodeRig:
     """An in-process bus with the real LLMNode and a tester node playing the VLMNode."""
 
     def __init__(self, cfg: LlmConfig | None = None, objects: list[dict] | None = None):
-        from agent.bus import InProcBus
+        from agent.core.bus import InProcBus
         from agent.llmnode import LLMNode
-        from agent.msgs import Odometry, String, json_msg
-        from agent.node import Node
+        from agent.core.msgs import Odometry, String, json_msg
+        from agent.core.node import Node
         self._String = String
         self.bus = InProcBus(realtime_factor=None)
         self.node = LLMNode(self.bus, cfg or LlmConfig())

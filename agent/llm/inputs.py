@@ -5,8 +5,8 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
-from agent.bus.ros_convert import request_id, valid_request_id
-from agent.msgs import Odometry, String
+from agent.core.bus.ros_convert import request_id, valid_request_id
+from agent.core.msgs import Odometry, String
 
 MODES = ("command", "conversation")  # envelope "mode": command (default) may move; conversation answers only
 

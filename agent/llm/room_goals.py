@@ -9,12 +9,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from agent.bus.base import LATCHED_QOS
+from agent.core.bus.base import LATCHED_QOS
 from agent.llm import questions as Q
 from agent.llm.grounding import Grounding, searchable
 from agent.llm.places import SIDES, side_point
 from agent.llm.rooms import FloorPlan, Room, goal_point, grid_from_msg
-from agent.msgs import OccupancyGrid, String
+from agent.core.msgs import OccupancyGrid, String
 
 
 class RoomsMixin:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+from agent.core.geometry import to_local
 from agent.llm.rooms import seg_dist
 
 STRUCTURE = ("door", "window", "wall")  # parts of the building: never on or under anything
@@ -32,10 +33,7 @@ def _size(o: dict) -> tuple[float, float, float]:
 def local(o: dict, px: float, py: float) -> tuple[float, float]:
     """A point in the object's own axes (its ``yaw``; 0 when unknown)."""
     cx, cy = xy(o)
-    yaw = float(o.get("yaw") or 0.0)
-    c, s = math.cos(yaw), math.sin(yaw)
-    dx, dy = px - cx, py - cy
-    return c * dx + s * dy, -s * dx + c * dy
+    return to_local(px, py, cx, cy, float(o.get("yaw") or 0.0))
 
 
 def gap(c: dict, a: dict) -> float:

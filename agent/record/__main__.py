@@ -15,7 +15,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--namespace", default="")
     p.add_argument("--duration", type=float, default=0.0, help="wall seconds; 0 = until Ctrl-C")
     args = p.parse_args(argv)
-    from agent.bus import make_bus
+    from agent.core.bus import make_bus
     from agent.record import McapRecorder, RecordConfig
     try:
         bus = make_bus(args.bus, namespace=args.namespace)

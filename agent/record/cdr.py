@@ -1,4 +1,4 @@
-"""ROS 2 CDR serialisation of ``agent.msgs`` dataclasses without rclpy (via rosbags' typestore).
+"""ROS 2 CDR serialisation of ``agent.core.msgs`` dataclasses without rclpy (via rosbags' typestore).
 
 Used by the MCAP recorder on every backend: each message is converted by field
 name to the rosbags class of its ``ros_type`` (Jazzy definitions) and serialised

@@ -13,7 +13,7 @@ from typing import Any, Sequence
 
 def _build_sim_only(system: "Any") -> "Any":
     """Bus + SimNode only: the sensors a ROS client reads, without perception, planning or language."""
-    from agent.bus import make_bus
+    from agent.core.bus import make_bus
     from sim.node import SimNode
     from sim.scene import load_scene
     cfg = system.cfg

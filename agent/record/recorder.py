@@ -14,8 +14,8 @@ from typing import Any
 
 from mcap.writer import CompressionType, Writer
 
-from agent.bus.base import DEFAULT_QOS
-from agent.node import Node
+from agent.core.bus.base import DEFAULT_QOS
+from agent.core.node import Node
 from agent.record.cdr import msgdef, serialize
 from agent.record.config import RecordConfig
 from agent.record.topics import KNOWN_TOPICS, message_class

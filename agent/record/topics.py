@@ -1,8 +1,8 @@
 """Every topic nacbot publishes (DESIGN §2 plus internal ones), with its type and QoS."""
 from __future__ import annotations
 
-from agent.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS, QoS
-from agent import msgs
+from agent.core.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS, QoS
+from agent.core import msgs
 
 KNOWN_TOPICS: dict[str, tuple[type, QoS]] = {
     "/nac/user_text": (msgs.String, DEFAULT_QOS),

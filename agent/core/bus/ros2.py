@@ -1,0 +1,470 @@
+"""ROS 2 bus backend: every nacbot Node becomes an rclpy node on a real DDS graph.
+
+Topics use the standard message types of DESIGN §2 (converted by field name in
+:mod:`agent.core.bus.ros_convert`), QoS as ROS drivers set it. One
+``SingleThreadedExecutor`` thread runs every callback, one at a time, as on the
+in-process bus. Services between nacbot nodes are JSON over two std_msgs/String
+topics (``NAME/_request``, ``NAME/_response``) so no custom .srv package is
+needed; a call to a service of the same process skips DDS. Timers run on the
+ROS clock (wall time: ``nacbot run --bus ros2`` is realtime); ``now()`` is that
+clock in seconds. Types whose Python package is missing (tf2_msgs on the PyPI
+repackaging) are delivered in-process and bridged to DDS by
+:mod:`agent.core.bus.ros_dds` when cyclonedds is there.
+
+Inbound rate limits (token buckets, ``Ros2Config.max_inbound_hz``) never drop silently: a
+message refused on a topic of ``Ros2Config.reply_topics`` (``/nac/user_text``) gets an error
+reply on its reply topic (``/nac/reply``), with ``in_reply_to`` when the message was an envelope
+with an id, so a client's count of replies never shifts. Messages this process published itself
+(the page, ``RobotClient``, ``nacbot chat``: nodes the launcher composed, trusted like function
+calls) are not rate-limited: the limit is for what arrives from other processes over DDS.
+"""
+from __future__ import annotations
+
+import logging
+import re
+import sys
+import threading
+import time
+import json
+import uuid
+from collections import OrderedDict, defaultdict, deque
+from concurrent.futures import Future
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import rclpy  # ImportError here makes make_bus say what to install
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+from agent.core.bus import register_backend
+from agent.core.bus.base import DEFAULT_QOS, Bus, QoS, Subscription, Timer
+from agent.core.bus.ros2_services import JsonServices, qos_profile
+from agent.core.bus.ros_convert import BadMessage, InputLimits, from_ros, has_ros_class, request_id, ros_class, to_ros
+from agent.core.msgs import String
+
+log = logging.getLogger("nacbot.bus.ros2")
+
+# Publishers of these topics are best-effort / latched in nacbot (DESIGN §2); a subscriber
+# asking for more would not match them on DDS, so subscriptions are adapted to them.
+SENSOR_TOPICS = {"/scan", "/camera/color/image_raw", "/camera/depth/image_raw", "/camera/color/camera_info",
+                 "/camera/segmentation/image_raw", "/vlm/annotated"}
+LATCHED_TOPICS = {"/map", "/map/rooms", "/vlm/objects", "/sim/objects"}
+
+
+@dataclass
+class Ros2Config:
+    """Settings of the ROS 2 backend (defaults fit `nacbot run --bus ros2`)."""
+    namespace: str = ""                 # prefix for every topic, e.g. "robot1" -> /robot1/cmd_vel
+    node_name: str = "nacbot"           # rclpy node for interfaces no nacbot Node owns
+    domain_id: int | None = None        # None = ROS_DOMAIN_ID or 0
+    service_timeout: float = 10.0       # s wall, to find a remote service and get its answer
+    limits: InputLimits = field(default_factory=InputLimits)
+    max_string_len: dict[str, int] = field(default_factory=lambda: {"/nac/user_text": 4000})  # chars
+    max_inbound_hz: dict[str, float] = field(default_factory=lambda: {  # Hz, token bucket per topic
+        "/nac/user_text": 5.0, "/goal_pose": 5.0, "/llm/directive": 20.0})
+    burst: int = 5                      # messages a rate-limited topic may send at once
+    # inbound topic -> topic where a refused message (rate limit, too long, bad) gets an error reply
+    reply_topics: dict[str, str] = field(default_factory=lambda: {"/nac/user_text": "/nac/reply"})
+    exempt_own: bool = True             # this process's own publishers skip the inbound rate limits
+    limited_depth: int = 1000           # messages a rate-limited topic's reader queues: the bucket (which
+                                        # answers) decides what is dropped, not the DDS history (silent)
+
+    def __post_init__(self) -> None:
+        bad = {k: v for k, v in self.max_inbound_hz.items() if not (isinstance(v, (int, float)) and v > 0)}
+        if bad or not (isinstance(self.burst, int) and self.burst >= 1):
+            raise ValueError(f"Ros2Config: rates must be > 0 Hz and burst >= 1 (got {bad or self.burst})")
+
+
+
+def _node_name(name: str) -> str:
+    n = re.sub(r"[^A-Za-z0-9_]", "_", name) or "node"
+    return n if not n[0].isdigit() else f"n_{n}"
+
+
+class _Bucket:
+    """Token bucket: ``rate`` messages per second, ``burst`` at once.
+
+    Fed the time each message *arrived* (the middleware's receive stamp, system clock), so a
+    burst is measured as it came in, not as slowly as the executor gets to it.
+    """
+
+    def __init__(self, rate: float, burst: int):
+        self.rate, self.burst = rate, float(burst)
+        self.tokens, self.t = float(burst), time.time()
+
+    def take(self, now: float | None = None) -> bool:
+        now = time.time() if now is None else now
+        self.tokens = min(self.burst, self.tokens + max(0.0, now - self.t) * self.rate)
+        self.t = max(self.t, now)
+        if self.tokens >= 1.0:
+            self.tokens -= 1.0
+            return True
+        return False
+
+
+class _TimerHandle(Timer):
+    def __init__(self, period: float, callback: Callable[[], None]):
+        super().__init__(period, callback)
+        self.ros_timer: Any = None
+
+    def cancel(self) -> None:
+        super().cancel()
+        if self.ros_timer is not None:
+            self.ros_timer.cancel()
+
+
+class Ros2Bus(JsonServices, Bus):
+    """The rclpy backend; construct through ``make_bus("ros2", namespace=...)``."""
+
+    def __init__(self, namespace: str = "", config: Ros2Config | None = None, **overrides: Any):
+        self.cfg = config or Ros2Config()
+        for k, v in overrides.items():
+            if not hasattr(self.cfg, k):
+                raise TypeError(f"unknown Ros2Bus option {k!r}; known: {sorted(vars(self.cfg))}")
+            setattr(self.cfg, k, v)
+        if namespace:
+            self.cfg.namespace = namespace
+        self.namespace = self.cfg.namespace.strip("/")
+        self.uid = uuid.uuid4().hex[:12]
+        self.context = rclpy.context.Context()
+        kw = {"domain_id": self.cfg.domain_id} if self.cfg.domain_id is not None else {}
+        rclpy.init(context=self.context, **kw)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self._nodes: dict[str, Any] = {}
+        self.node = self._ros_node(self.cfg.node_name)
+        self._lock = threading.RLock()
+        self._soon: deque[Callable[[], None]] = deque()
+        self._guard = self.node.create_guard_condition(self._drain_soon)
+        self._pubs: dict[str, tuple[Any, type, QoS]] = {}
+        self._declared: dict[str, QoS] = {}
+        self._local_subs: dict[str, list[Subscription]] = defaultdict(list)  # types without rclpy classes
+        self._latched_local: dict[str, Any] = {}
+        self._services: dict[str, Callable[[Any], Any]] = {}
+        self._pending: dict[str, tuple[Future, str, float, str]] = {}  # id -> (future, name, deadline, payload)
+        self._resp_subs: set[str] = set()
+        self._buckets: dict[str, _Bucket] = {}
+        self._last_warn: dict[str, float] = {}
+        self.rejected: dict[str, int] = defaultdict(int)  # topic -> inbound messages dropped (tests, logs)
+        # rate-limited topic -> payload -> own publishes not yet seen coming back in (bounded)
+        self._own_sent: dict[str, OrderedDict[str, int]] = {}
+        self._decided: OrderedDict[tuple, bool] = OrderedDict()  # message -> admitted (one verdict per message)
+        self._replied: OrderedDict[tuple, None] = OrderedDict()  # refused messages already answered
+        self.errors: list[tuple[str, BaseException]] = []
+        self._dds = None
+        self._thread: threading.Thread | None = None
+        self._running = False
+        self.node.create_timer(0.05, self._retry_calls)
+
+    # -------------------------------------------------------------- names
+    def full_name(self, topic: str) -> str:
+        """The DDS-graph name of a nacbot topic: the bus namespace applied once."""
+        t = "/" + topic.lstrip("/")
+        if self.namespace and not t.startswith(f"/{self.namespace}/"):
+            t = f"/{self.namespace}{t}"
+        return t
+
+    def _base_name(self, full: str) -> str:
+        p = f"/{self.namespace}/" if self.namespace else None
+        return "/" + full[len(p):] if p and full.startswith(p) else full
+
+    def _ros_node(self, name: str) -> Any:
+        name = _node_name(name)
+        if name not in self._nodes:
+            ns = f"/{self.namespace}" if self.namespace else ""
+            node = rclpy.create_node(name, namespace=ns, context=self.context,
+                                     start_parameter_services=False, enable_rosout=False)
+            self._nodes[name] = node
+            self.executor.add_node(node)
+        return self._nodes[name]
+
+    def _owner(self) -> Any:
+        """The rclpy node of the nacbot Node that is creating an interface (found on the stack)."""
+        f = sys._getframe(2)
+        for _ in range(6):
+            if f is None:
+                break
+            me = f.f_locals.get("self")
+            if me is not None and getattr(me, "bus", None) is self and isinstance(getattr(me, "name", None), str) \
+                    and hasattr(me, "create_subscription"):
+                return self._ros_node(me.name)
+            f = f.f_back
+        return self.node
+
+    # -------------------------------------------------------------- clock
+    def now(self) -> float:
+        return self.node.get_clock().now().nanoseconds * 1e-9
+
+    # -------------------------------------------------------------- topics
+    def declare_type(self, topic: str, msg_type: type, qos: QoS = DEFAULT_QOS) -> None:
+        full = self.full_name(topic)
+        with self._lock:
+            self._declared[full] = qos
+            if full not in self._pubs:
+                self._make_pub(full, msg_type, qos, self._owner())
+
+    def _make_pub(self, full: str, msg_type: type, qos: QoS, owner: Any) -> None:
+        if self._base_name(full) in self.cfg.reply_topics.values():
+            # every reply of a burst (answers and refusals) must reach a reader that is behind
+            qos = QoS(depth=max(qos.depth, self.cfg.limited_depth), reliable=qos.reliable,
+                      transient_local=qos.transient_local)
+        if has_ros_class(msg_type.ros_type):
+            pub = owner.create_publisher(ros_class(msg_type.ros_type), full, qos_profile(qos))
+        else:
+            pub = None
+            self._bridge().add_writer(full, msg_type, qos)
+        self._pubs[full] = (pub, msg_type, qos)
+
+    def publish(self, topic: str, msg: Any, qos: QoS = DEFAULT_QOS) -> None:
+        full = self.full_name(topic)
+        with self._lock:
+            own = self._own_sent.get(full)
+            if own is not None and isinstance(getattr(msg, "data", None), str):
+                own[msg.data] = own.get(msg.data, 0) + 1  # ours: exempt from the limit when it comes back
+                own.move_to_end(msg.data)
+                while len(own) > 1024:
+                    own.popitem(last=False)
+            if full not in self._pubs:
+                self._make_pub(full, type(msg), qos, self.node)
+            pub, _, pqos = self._pubs[full]
+            if pub is None:  # no rclpy class: deliver here, bridge to DDS
+                if pqos.transient_local:
+                    self._latched_local[full] = msg
+                for s in list(self._local_subs.get(full, ())):
+                    self.call_soon(lambda s=s: (not s.closed) and s.callback(msg))
+                self._bridge().write(full, msg)
+                return
+        pub.publish(to_ros(msg))
+
+    def _sub_qos(self, full: str, qos: QoS) -> QoS:
+        base = self._base_name(full)
+        decl = self._declared.get(full)
+        reliable = qos.reliable and not (base in SENSOR_TOPICS or (decl is not None and not decl.reliable))
+        latched = qos.transient_local and (base in LATCHED_TOPICS or (decl is not None and decl.transient_local))
+        depth = max(qos.depth, self.cfg.limited_depth) if base in self.cfg.max_inbound_hz else qos.depth
+        return QoS(depth=depth, reliable=reliable, transient_local=latched)
+
+    def subscribe(self, topic: str, msg_type: type, callback: Callable[[Any], None],
+                  qos: QoS = DEFAULT_QOS, concurrent: bool = False) -> Subscription:
+        # concurrent: DDS delivers /estop to its own reader; the executor runs it in turn (issue K note)
+        full = self.full_name(topic)
+        base = self._base_name(full)
+        limits = self.cfg.limits
+        if base in self.cfg.max_string_len:
+            limits = InputLimits(max_string_len=self.cfg.max_string_len[base], finite_scalars=limits.finite_scalars)
+        if not has_ros_class(msg_type.ros_type):
+            return self._subscribe_local(full, msg_type, callback)
+
+        def admit(ros_msg: Any, info: Any) -> Any:
+            """The message for node code, or None when it was dropped (and answered)."""
+            key = self._message_key(ros_msg, info)
+            if not self._verdict(full, base, ros_msg, key, self._arrival(info)):
+                return None
+            try:
+                return from_ros(ros_msg, msg_type, limits)
+            except BadMessage as e:
+                if self._first_refusal(key):  # every subscription of the process sees it: count, reply once
+                    self._reject(base, str(e))
+                    self._refused(base, ros_msg, f"Sorry, I can't use that: {e}.")
+                return None
+
+        def on_msg(ros_msg: Any, info: Any) -> None:  # two parameters: rclpy passes the MessageInfo
+            box: list[Any] = []
+            self._run(lambda: box.append(admit(ros_msg, info)), f"{full} inbound checks")  # never kills the executor
+            if box and box[0] is not None:
+                self._run(lambda: callback(box[0]), f"{full} callback")
+
+        owner = self._owner()
+        if base in self.cfg.max_inbound_hz and self.cfg.exempt_own:
+            with self._lock:
+                self._own_sent.setdefault(full, OrderedDict())
+        with self._lock:
+            rsub = owner.create_subscription(ros_class(msg_type.ros_type), full, on_msg,
+                                             qos_profile(self._sub_qos(full, qos)))
+
+        def close(_: Subscription) -> None:
+            try:
+                owner.destroy_subscription(rsub)
+            except Exception:  # already gone at shutdown
+                pass
+        return Subscription(full, callback, close)
+
+    def _subscribe_local(self, full: str, msg_type: type, callback: Callable[[Any], None]) -> Subscription:
+        sub = Subscription(full, callback, lambda s: self._local_subs[full].remove(s)
+                           if s in self._local_subs[full] else None)
+        with self._lock:
+            self._local_subs[full].append(sub)
+            if full in self._latched_local:
+                m = self._latched_local[full]
+                self.call_soon(lambda: (not sub.closed) and sub.callback(m))
+        self._bridge().add_reader(full, msg_type, lambda m: [self.call_soon(lambda s=s: (not s.closed) and s.callback(m))
+                                                              for s in list(self._local_subs[full])])
+        return sub
+
+    def _bridge(self) -> Any:
+        if self._dds is None:
+            from agent.core.bus.ros_dds import DdsBridge
+            self._dds = DdsBridge(self.cfg.domain_id)
+        return self._dds
+
+    @staticmethod
+    def _message_key(ros_msg: Any, info: Any) -> tuple | None:
+        """Identity of one DDS sample (the same for every subscription of this process that gets it)."""
+        if not isinstance(info, dict):
+            return None
+        data = getattr(ros_msg, "data", None)
+        return (info.get("source_timestamp"), info.get("publication_sequence_number"),
+                hash(data) if isinstance(data, (str, bytes)) else None)
+
+    @staticmethod
+    def _arrival(info: Any) -> float | None:
+        """When the middleware received the sample (s, system clock), if it says."""
+        rx = info.get("received_timestamp") if isinstance(info, dict) else None
+        return rx * 1e-9 if isinstance(rx, int) and rx > 0 else None
+
+    def _verdict(self, full: str, base: str, ros_msg: Any, key: tuple | None, arrived: float | None) -> bool:
+        """Admit or drop one inbound message: own publishes pass, others take a bucket token.
+
+        Decided once per message, so several subscriptions of this process (the LLMNode, a
+        recorder) agree and a dropped message gets one error reply, not one per subscription.
+        """
+        with self._lock:
+            if key is not None and key in self._decided:
+                return self._decided[key]
+            own = self._own_sent.get(full)
+            data = getattr(ros_msg, "data", None)
+            if own is not None and isinstance(data, str) and own.get(data):
+                own[data] -= 1
+                if not own[data]:
+                    del own[data]
+                ok = True
+            else:
+                ok = self._admit(base, arrived)
+            if key is not None:
+                self._decided[key] = ok
+                while len(self._decided) > 4 * self.cfg.limited_depth:  # a lagging subscription still finds it
+                    self._decided.popitem(last=False)
+        if not ok:
+            rate = self.cfg.max_inbound_hz.get(base, 0.0)
+            self._refused(base, ros_msg, f"Sorry, too many requests; this one was dropped "
+                                         f"(at most {rate:g} per second).")
+        return ok
+
+    def _first_refusal(self, key: tuple | None) -> bool:
+        """False when another subscription of this process already refused this very message."""
+        if key is None:
+            return True
+        with self._lock:
+            if key in self._replied:
+                return False
+            self._replied[key] = None
+            while len(self._replied) > 4 * self.cfg.limited_depth:
+                self._replied.popitem(last=False)
+        return True
+
+    def _refused(self, base: str, ros_msg: Any, text: str) -> None:
+        """The error reply for a refused inbound message, on its topic's reply topic (if it has one)."""
+        reply_topic = self.cfg.reply_topics.get(base)
+        if reply_topic is None:
+            return
+        d: dict[str, Any] = {"text": text, "kind": "error", "final": True, "task_id": None}
+        rid = request_id(getattr(ros_msg, "data", None))
+        if rid is not None:
+            d["in_reply_to"] = rid
+        try:
+            self.publish(reply_topic, String(json.dumps(d)))
+        except Exception:  # replying must never break the executor
+            log.exception("could not send the error reply on %s", reply_topic)
+
+    def _admit(self, base: str, arrived: float | None = None) -> bool:
+        rate = self.cfg.max_inbound_hz.get(base)
+        if rate is None:
+            return True
+        b = self._buckets.setdefault(base, _Bucket(rate, self.cfg.burst))
+        if b.take(arrived):
+            return True
+        self._reject(base, f"more than {rate:g} messages/s")
+        return False
+
+    def _reject(self, base: str, reason: str) -> None:
+        self.rejected[base] += 1
+        now = time.monotonic()
+        if now - self._last_warn.get(base, 0.0) > 1.0:
+            self._last_warn[base] = now
+            log.warning("rejected message on %s: %s (%d rejected so far)", base, reason, self.rejected[base])
+
+    def _run(self, fn: Callable[[], None], what: str) -> None:
+        try:
+            fn()
+        except Exception as e:  # a failing callback never stops the bus
+            log.exception("callback failed in %s", what)
+            self.errors.append((what, e))
+
+    # -------------------------------------------------------------- timers, call_soon
+    def create_timer(self, period: float, callback: Callable[[], None]) -> Timer:
+        if not period > 0:
+            raise ValueError(f"timer period must be > 0 s, got {period}")
+        t = _TimerHandle(period, callback)
+        owner = self._owner()
+
+        def fire() -> None:
+            if not t.cancelled:
+                self._run(callback, getattr(callback, "__qualname__", "timer"))
+        with self._lock:
+            t.ros_timer = owner.create_timer(period, fire)
+        return t
+
+    def call_soon(self, fn: Callable[[], None]) -> None:
+        self._soon.append(fn)
+        self._guard.trigger()
+
+    def _drain_soon(self) -> None:
+        while self._soon:
+            fn = self._soon.popleft()
+            self._run(fn, getattr(fn, "__qualname__", "call_soon"))
+
+    # -------------------------------------------------------------- executor
+    def spin(self) -> None:
+        self._running = True
+        try:
+            while self._running and self.context.ok():
+                self.executor.spin_once(timeout_sec=0.1)
+        except (ExternalShutdownException, KeyboardInterrupt):
+            pass
+
+    def spin_until(self, predicate: Callable[[], bool], timeout: float = 60.0) -> bool:
+        """Spin on the calling thread until ``predicate()`` or ``timeout`` wall seconds (tests)."""
+        end = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > end or not self.context.ok():
+                return bool(predicate())
+            self.executor.spin_once(timeout_sec=0.02)
+        return True
+
+    def start(self) -> None:
+        if self._thread is None:
+            self._thread = threading.Thread(target=self.spin, name="nacbot-ros2", daemon=True)
+            self._thread.start()
+
+    def shutdown(self) -> None:
+        self._running = False
+        if self._thread is not None and threading.get_ident() != self._thread.ident:
+            self._thread.join(timeout=5.0)
+        self._thread = None
+        if self._dds is not None:
+            self._dds.close()
+            self._dds = None
+        for node in list(self._nodes.values()):
+            try:
+                self.executor.remove_node(node)
+                node.destroy_node()
+            except Exception:
+                pass
+        self._nodes.clear()
+        try:
+            self.executor.shutdown(timeout_sec=1.0)
+        except Exception:
+            pass
+        if self.context.ok():
+            rclpy.shutdown(context=self.context)
+
+
+register_backend("ros2", Ros2Bus)

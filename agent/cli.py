@@ -111,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     tp = tsub.add_parser("perception", help="nacbot-vision (--perception learned) on rendered training scenes")
     tp.add_argument("--seed", type=int, default=0)
     tp.add_argument("--out", default=None, help="weights folder (default: the committed vlmnode/learn/weights)")
-    tp.add_argument("--epochs", type=int, default=None)
+    tp.add_argument("--steps", type=int, default=None, help="optimiser steps (default: the committed run's)")
     tp.add_argument("--max-minutes", type=float, default=None, help="wall-clock safety stop")
     return p
 
@@ -127,7 +127,7 @@ def _train_config(cls: type, args: argparse.Namespace, keys: tuple[str, ...]) ->
 
 def cmd_train_perception(args: argparse.Namespace) -> int:
     from vlmnode.learn.train import TrainConfig, train
-    cfg = _train_config(TrainConfig, args, ("seed", "out", "epochs", "max_minutes"))
+    cfg = _train_config(TrainConfig, args, ("seed", "out", "steps", "max_minutes"))
     if cfg is None:
         return 2
     meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))

@@ -93,12 +93,12 @@ def _time(fn, *args) -> tuple[float, object]:
 def bench_astar(grid_size: int = 1000, trials: int = 20, seed: int = 0) -> dict:
     """Median times (ms) of ours vs pyastar2d on reachable and unreachable goals."""
     import pyastar2d
-    from ten.planning import astar, astar_result, path_cost
+    from ten.planning import astar, astar_result, connectivity_labels, path_cost
 
     cfg = TenConfig()
     rng = np.random.default_rng(seed)
     ours, ours_compat, ref, cost_ratio, cost_ratio_octile = [], [], [], [], []
-    un_ours, un_ref = [], []
+    un_ours, un_ref, un_labels, un_labelled, label_ms = [], [], [], [], []
     min_sep = grid_size * 0.5
     for k in range(trials):
         occ, sealed = indoor_grid(grid_size, seed=seed * 1000 + k, sealed_room=True)
@@ -126,9 +126,14 @@ def bench_astar(grid_size: int = 1000, trials: int = 20, seed: int = 0) -> dict:
             gu = _free_cell(rng, np.where(sealed, w, np.inf).astype(np.float32))
             t_r, pr = _time(pyastar2d.astar_path, w, s, gu, True)
             t_o, po = _time(astar, w, s, gu)
-            if pr is None and po is None:
+            t_l, lab = _time(connectivity_labels, w)  # what the costmap keeps: made once per costmap
+            t_q, pq = _time(lambda: astar(w, s, gu, labels=lab))
+            if pr is None and po is None and pq is None:
                 un_ref.append(t_r)
                 un_ours.append(t_o)
+                un_labels.append(t_q)
+                un_labelled.append(t_l + t_q)
+                label_ms.append(t_l)
     med = lambda a: float(np.median(a)) if a else float("nan")  # noqa: E731
     return {
         "nacbot_ms": med(ours), "pyastar2d_ms": med(ref),
@@ -136,8 +141,11 @@ def bench_astar(grid_size: int = 1000, trials: int = 20, seed: int = 0) -> dict:
         "cost_ratio": float(np.max(cost_ratio)) if cost_ratio else float("nan"),
         "ratio_pyastar2d_metric": med(ours_compat) / med(ref) if ref else float("nan"),
         "octile_cost_ratio": float(np.median(cost_ratio_octile)) if cost_ratio_octile else float("nan"),
-        "unreachable_nacbot_ms": med(un_ours), "unreachable_pyastar2d_ms": med(un_ref),
-        "unreachable_ratio": med(un_ours) / med(un_ref) if un_ref else float("nan"),
+        "unreachable_nacbot_ms": med(un_ours), "unreachable_pyastar2d_ms": med(un_ref),  # exhaustive A*
+        "unreachable_ratio": med(un_labels) / med(un_ref) if un_ref else float("nan"),
+        "unreachable_labels_ms": med(un_labels), "labels_ms": med(label_ms),
+        "unreachable_ratio_labelling_included": med(un_labelled) / med(un_ref) if un_ref else float("nan"),
+        "unreachable_ratio_exhaustive": med(un_ours) / med(un_ref) if un_ref else float("nan"),
         "trials": len(ref), "grid_size": grid_size,
     }
 

@@ -23,6 +23,15 @@ class Costmap:
     resolution: float        # m/cell
     origin: tuple[float, float]  # m, map (x, y) of the corner of cell (0, 0)
     unknown: np.ndarray | None = None  # bool (H, W), cells never seen (None = not tracked)
+    _labels: np.ndarray | None = None  # connectivity labels of ``weights``, made on first use
+
+    def labels(self) -> np.ndarray:
+        """Connected regions of the passable cells (`ten.planning.connectivity_labels`), kept with this costmap:
+        a goal in another region than the robot is unreachable without a search."""
+        if self._labels is None:
+            from ten.planning import connectivity_labels
+            self._labels = connectivity_labels(self.weights)
+        return self._labels
 
     def is_unknown(self, x: float, y: float) -> bool:
         """True when (x, y) was never observed (False when unknown space is not tracked)."""

@@ -233,9 +233,24 @@ def _check_cell(name: str, p, shape) -> tuple[int, int]:
     return r, c
 
 
+_CONNECT = {"octile": np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool),  # no corner cutting: 4-connected
+            "pyastar2d": np.ones((3, 3), bool)}                            # corner cutting: 8-connected
+
+
+def connectivity_labels(weights: np.ndarray, metric: str = "octile") -> np.ndarray:
+    """int32 component labels of the finite cells (0 = blocked): two cells are connected under ``metric``'s
+    moves exactly when their labels are equal and non-zero, so "unreachable" needs no search."""
+    from scipy import ndimage
+    if metric not in _CONNECT:
+        raise ValueError(f"unknown A* metric {metric!r}; known: {', '.join(METRICS)}")
+    labels, _ = ndimage.label(np.isfinite(weights), structure=_CONNECT[metric])
+    return labels.astype(np.int32, copy=False)
+
+
 def astar_result(weights: np.ndarray, start, goal, *, metric: str = "octile",
-                 max_expansions: int = 0) -> AstarResult:
-    """Search and report path, cost, expansions and why it stopped."""
+                 max_expansions: int = 0, labels: np.ndarray | None = None) -> AstarResult:
+    """Search and report path, cost, expansions and why it stopped. With ``labels`` (`connectivity_labels`
+    of these weights and metric) a goal in another component than the start is answered at once."""
     if metric not in METRICS:
         raise ValueError(f"unknown A* metric {metric!r}; known: {', '.join(METRICS)}")
     weights = np.asarray(weights)
@@ -253,6 +268,13 @@ def astar_result(weights: np.ndarray, start, goal, *, metric: str = "octile",
         if np.isnan(weights[gr, gc]):
             raise ValueError(f"weights must be >= 1 or inf; found nan at goal {(gr, gc)}")
         return AstarResult(None, math.inf, 0, "unreachable", f"goal cell {(gr, gc)} is blocked")
+    if labels is not None:
+        if labels.shape != weights.shape:
+            raise ValueError(f"labels must have the weights' shape {weights.shape}, got {labels.shape}")
+        ls, lg = int(labels[sr, sc]), int(labels[gr, gc])
+        if ls and ls != lg:  # (a blocked start cell may still step out: then search as usual)
+            return AstarResult(None, math.inf, 0, "unreachable",
+                               f"goal {(gr, gc)} is not reachable from {(sr, sc)} (another connected region)")
     padded, bufs = _BUF.get(H, W)
     padded[1:-1, 1:-1] = weights  # one ring of inf: no bounds checks in the kernel
     flat = padded.reshape(-1)
@@ -271,9 +293,9 @@ def astar_result(weights: np.ndarray, start, goal, *, metric: str = "octile",
 
 
 def astar(weights: np.ndarray, start, goal, *, metric: str = "octile",
-          max_expansions: int = 0) -> np.ndarray | None:
+          max_expansions: int = 0, labels: np.ndarray | None = None) -> np.ndarray | None:
     """pyastar2d-style call: path (N, 2) int32 or None; raises PlannerCapExceeded at the cap."""
-    res = astar_result(weights, start, goal, metric=metric, max_expansions=max_expansions)
+    res = astar_result(weights, start, goal, metric=metric, max_expansions=max_expansions, labels=labels)
     if res.status == "capped":
         raise PlannerCapExceeded(res.reason)
     return res.path

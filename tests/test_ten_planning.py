@@ -148,3 +148,41 @@ def test_bench_summary_keys_small():
         assert k in out and math.isfinite(out[k])
     assert out["cost_ratio"] <= 1.01
     assert out["teb_hz"] > 0
+
+
+@pytest.mark.parametrize("metric", ["octile", "pyastar2d"])
+def test_connectivity_labels_answer_unreachable_exactly_as_the_search_does(metric):
+    from ten.planning import connectivity_labels
+    rng = np.random.default_rng(7)
+    seen = {"found": 0, "unreachable": 0}
+    for _ in range(30):
+        w = _random_grid(rng, 14, 14, p_block=0.4)
+        lab = connectivity_labels(w, metric)
+        for _ in range(6):
+            s, g = tuple(rng.integers(0, 14, 2)), tuple(rng.integers(0, 14, 2))
+            if s == g or not np.isfinite(w[s]):
+                continue
+            plain = astar_result(w, s, g, metric=metric)
+            fast = astar_result(w, s, g, metric=metric, labels=lab)
+            assert (plain.path is None) == (fast.path is None), (s, g)
+            if plain.path is not None:
+                assert fast.cost == plain.cost
+            elif np.isfinite(w[g]):
+                assert fast.expanded == 0 and "another connected region" in fast.reason
+            seen[plain.status] = seen.get(plain.status, 0) + 1
+    assert seen["found"] > 10 and seen["unreachable"] > 10  # both cases were exercised
+
+
+def test_costmap_keeps_its_labels_and_a_wall_splits_them():
+    from ten.config import TenConfig
+    from ten.costmap import build_costmap
+    occ = np.zeros((60, 60), bool)
+    occ[:, 30] = True
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), TenConfig())
+    lab = cm.labels()
+    assert lab is cm.labels()  # made once
+    assert lab[30, 5] != lab[30, 55] and lab[30, 5] > 0 and lab[30, 55] > 0
+    res = astar_result(cm.weights, (30, 5), (30, 55), labels=lab)
+    assert res.status == "unreachable" and res.expanded == 0
+    with pytest.raises(ValueError, match="shape"):
+        astar_result(cm.weights, (30, 5), (30, 55), labels=lab[:10])

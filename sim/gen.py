@@ -1,5 +1,12 @@
 """Procedural ``gen:SEED`` scenes: a corridor with rows of furnished rooms (the "unseen" worlds).
 
+Seeds ``TYPED_SEEDS`` (10,000 .. 999,999) give *typed* buildings: furniture and the small things on it fit
+the room's type (kitchens: counter, fridge, sink, cups and bottles; offices: desks, monitors, laptops,
+books; labs: benches, stools, laptops, bottles), except a share ``MISPLACED`` of small things drawn from
+any type, so that a prior of where things usually are helps but cannot win alone. Every other seed
+(gen:1..9, gen:101..103 of the bench, the vision data's seeds >= 1,000,000) keeps the original rules
+unchanged.
+
 Deterministic across machines: numpy's PCG64 generator seeded with SEED, every number
 rounded to millimetres, ids assigned in generation order. The result is a plain scene
 spec (the YAML format), so it goes through the same validation as hand-authored files;
@@ -37,6 +44,31 @@ ROOM_TYPES = {
 }
 SMALL = {"box": ((0.15, 0.3), (0.15, 0.3), (0.1, 0.25)), "book": ((0.15, 0.25), (0.1, 0.18), (0.03, 0.06)),
          "cup": ((0.07, 0.1), (0.07, 0.1), (0.08, 0.12)), "laptop": ((0.3, 0.36), (0.22, 0.26), (0.02, 0.03))}
+TYPED_SEEDS = range(10_000, 1_000_000)
+MISPLACED = 0.2  # share of small things (typed seeds) drawn from any room type: priors are not the answer
+FURNITURE_TYPED = {**FURNITURE,
+                   "bench": ((1.2, 1.8), (0.6, 0.8), (0.85, 0.95), True, True),
+                   "counter": ((0.6, 0.7), (1.2, 2.0), (0.88, 0.92), True, True),
+                   "fridge": ((0.6, 0.75), (0.6, 0.75), (1.7, 1.9), True, False),
+                   "sink": ((0.5, 0.6), (0.5, 0.7), (0.85, 0.9), True, False),
+                   "stool": ((0.35, 0.4), (0.35, 0.4), (0.6, 0.7), False, False),
+                   "monitor": ((0.2, 0.25), (0.5, 0.6), (0.35, 0.45), True, False)}
+ROOM_TYPES_TYPED = {
+    "office": ["desk", "chair", "shelf", "cabinet", "plant", "desk", "chair"],
+    "lounge": ["sofa", "table", "chair", "plant", "shelf"],
+    "meeting_room": ["table", "chair", "chair", "chair", "cabinet", "plant"],
+    "storage_room": ["shelf", "shelf", "cart", "box", "box", "cabinet"],
+    "bedroom": ["bed", "table", "cabinet", "plant", "chair"],
+    "kitchen": ["counter", "fridge", "sink", "table", "chair", "cabinet"],
+    "lab": ["bench", "bench", "stool", "stool", "shelf", "cart"],
+}
+SMALL_TYPED = {**SMALL, "bottle": ((0.07, 0.09), (0.07, 0.09), (0.2, 0.3)),
+               "monitor": ((0.15, 0.2), (0.45, 0.55), (0.3, 0.4))}
+SMALL_BY_ROOM = {  # what usually stands on furniture in a room of each type
+    "office": ["laptop", "book", "monitor", "cup"], "lounge": ["book", "cup"], "meeting_room": ["laptop", "cup"],
+    "storage_room": ["box", "box", "bottle"], "bedroom": ["book", "book", "cup"],
+    "kitchen": ["cup", "cup", "bottle"], "lab": ["laptop", "bottle", "box"],
+}
 WALL_T = 0.1  # m
 CLEAR = 0.45  # m, free gap kept between floor objects and from walls (robot diameter 0.21 + slack)
 
@@ -57,7 +89,7 @@ def _cuts(rng: np.random.Generator, length: float, lo: float, hi: float) -> list
     return cuts
 
 
-def _layout(rng: np.random.Generator) -> dict:
+def _layout(rng: np.random.Generator, types: list[str] | None = None) -> dict:
     """Corridor along +x with a row of rooms north and (usually) south; returns walls/doors/windows/rooms."""
     L = _r(rng.uniform(11.0, 18.0))
     cw = _r(rng.uniform(1.6, 2.2))
@@ -73,7 +105,7 @@ def _layout(rng: np.random.Generator) -> dict:
         walls.append({"from": [0, -ds], "to": [L, -ds]})
     rooms = [{"name": "corridor", "rect": [0, 0, L, cw]}]
     doors, windows, room_boxes = [], [], []
-    types = list(ROOM_TYPES)
+    types = list(types or ROOM_TYPES)
     count = {}
     for side, depth in rows:
         y0, y1 = (cw, cw + dn) if side == "n" else (-ds, 0.0)
@@ -98,11 +130,22 @@ def _layout(rng: np.random.Generator) -> dict:
             "room_boxes": room_boxes}
 
 
-def _place_room(rng, kind, a, y0, b, y1, keepout: list[Rect], placed: list[Rect], counter: dict) -> list[dict]:
+def _small_kind(rng, kind: str, typed: bool) -> str:
+    """The category of a small thing on furniture: any (original rules), else mostly one of its room type."""
+    if not typed:
+        return str(rng.choice(list(SMALL)))
+    if rng.random() < MISPLACED:
+        return str(rng.choice(sorted(SMALL_TYPED)))
+    return str(rng.choice(SMALL_BY_ROOM[kind]))
+
+
+def _place_room(rng, kind, a, y0, b, y1, keepout: list[Rect], placed: list[Rect], counter: dict,
+                typed: bool = False) -> list[dict]:
     """Furniture for one room by rejection sampling; keeps CLEAR metres between floor objects."""
     out = []
-    for cat in ROOM_TYPES[kind]:
-        (sx0, sx1), (sy0, sy1), (sz0, sz1), wall, holds = FURNITURE[cat]
+    furniture, small = (FURNITURE_TYPED, SMALL_TYPED) if typed else (FURNITURE, SMALL)
+    for cat in (ROOM_TYPES_TYPED if typed else ROOM_TYPES)[kind]:
+        (sx0, sx1), (sy0, sy1), (sz0, sz1), wall, holds = furniture[cat]
         dx, dy, dz = _r(rng.uniform(sx0, sx1)), _r(rng.uniform(sy0, sy1)), _r(rng.uniform(sz0, sz1))
         for _ in range(40):
             if wall:  # back (-x local) against one of the four walls
@@ -133,11 +176,13 @@ def _place_room(rng, kind, a, y0, b, y1, keepout: list[Rect], placed: list[Rect]
             placed.append(rect)
             colour = str(rng.choice(PALETTE)) if cat != "plant" else "green"
             attrs = [colour] + (["wooden"] if cat in ("table", "desk", "shelf") and rng.random() < 0.4 else [])
+            if typed and cat in ("fridge", "sink", "monitor"):
+                attrs = ["white" if cat != "monitor" else "black"]
             out.append({"id": oid, "category": cat, "attributes": attrs, "pos": [x, y],
                         "size": [dx, dy, dz], "yaw": yaw})
             if holds and rng.random() < 0.7:
-                scat = str(rng.choice(list(SMALL)))
-                (qx0, qx1), (qy0, qy1), (qz0, qz1) = SMALL[scat]
+                scat = _small_kind(rng, kind, typed)
+                (qx0, qx1), (qy0, qy1), (qz0, qz1) = small[scat]
                 counter[scat] = counter.get(scat, 0) + 1
                 lx, ly = rng.uniform(-dx / 4, dx / 4), rng.uniform(-dy / 4, dy / 4)
                 c, s = math.cos(rect.yaw), math.sin(rect.yaw)
@@ -160,7 +205,8 @@ def generate_spec(seed: int) -> dict:
     from sim.scene_parse import parse_scene
 
     rng = np.random.default_rng(int(seed))
-    lay = _layout(rng)
+    typed = int(seed) in TYPED_SEEDS
+    lay = _layout(rng, list(ROOM_TYPES_TYPED) if typed else None)
     keepout = _door_keepouts(lay["doors"])
     start = [0.8, _r(lay["cw"] / 2), 0]
     keepout.append(Rect("start", start[0], start[1], 0.6, 0.6, 0.0))
@@ -168,7 +214,7 @@ def generate_spec(seed: int) -> dict:
     placed: list[Rect] = []
     objects: list[dict] = []
     for name, kind, a, y0, b, y1, side in lay["room_boxes"]:
-        objects += _place_room(rng, kind, a, y0, b, y1, keepout, placed, counter)
+        objects += _place_room(rng, kind, a, y0, b, y1, keepout, placed, counter, typed)
     spec = {"name": f"gen:{seed}", "description": f"procedurally generated scene, seed {seed}",
             "start": start, "rooms": lay["rooms"],
             "walls": [{"id": f"wall_{i + 1}", **w} for i, w in enumerate(lay["walls"])],

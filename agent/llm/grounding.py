@@ -13,9 +13,11 @@ from dataclasses import dataclass, field
 from agent.llm import lexicon as L
 from agent.llm import spatial
 from agent.llm.config import LlmConfig
-from agent.llm.rooms import WALL_WORDS, FloorPlan
+from agent.llm.rooms import WALL_WORDS, FloorPlan, seg_dist
 
 log = logging.getLogger("nacbot.llm.grounding")
+OPENINGS = ("door", "window", "doorway", "entrance")  # in the wall between rooms: in every room they border
+ON_OUTLINE_M = 0.15  # a centre this far (m) beyond its half footprint from an outline still counts in that room
 _ORD_WORDS = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth", 6: "sixth"}
 
 
@@ -47,6 +49,11 @@ def _dist(a: dict, b: dict) -> float:
 def _radius(o: dict) -> float:
     s = o.get("size") or [0.4, 0.4, 0.4]
     return 0.5 * max(float(s[0]), float(s[1]))
+
+
+def _extent(o: dict) -> tuple[float, float]:
+    s = o.get("size") or [0.4, 0.4, 0.4]
+    return float(s[0]), float(s[1])
 
 
 def _attrs(o: dict) -> set[str]:
@@ -98,9 +105,27 @@ class Grounder:
             m = self.plan.match(room)
             if not m.rooms:
                 return [], f"I don't know a room called {room!r}; the rooms I know are {', '.join(self.plan.names())}"
-            return [c for c in cands if any(r.contains(*_xy(c)) for r in m.rooms)], ""
+            want = {id(r) for r in m.rooms}
+            return [c for c in cands if any(id(r) in want for r in self.rooms_of(c))], ""
         want = set(room_key(room).split())  # "the office" is any office_*; "office a" only office_a
         return [c for c in cands if want and want <= set(room_key(c.get("room")).split())], ""
+
+    def rooms_of(self, o: dict) -> list:
+        """The floor-plan rooms an object is in: the room holding its centre; a door or window (and anything
+        whose centre lies on or just outside every outline: a thing against a wall, a noisy estimate) is in
+        every room its footprint overlaps, else in the room nearest its centre."""
+        x, y = _xy(o)
+        inside = [r for r in self.plan.rooms if r.contains(x, y)]
+        opening = str(o.get("label") or o.get("category") or "").lower() in OPENINGS
+        if inside and not opening:
+            return inside
+        reach = 0.5 * min(_extent(o)) + ON_OUTLINE_M  # the depth of its footprint (an opening: through the wall)
+        dist = [(min(seg_dist(x, y, a, b) for a, b in r.edges()), i) for i, r in enumerate(self.plan.rooms)]
+        near = [self.plan.rooms[i] for d, i in dist if d <= reach]
+        out = inside + [r for r in near if r not in inside]
+        if out or not dist:
+            return out
+        return [self.plan.rooms[min(dist)[1]]]
 
     # ------------------------------------------------------------ categories
     def labels_for(self, word: str, labels: set[str]) -> list[str]:

@@ -7,12 +7,15 @@ import logging
 from agent.llm import amounts, schema, speech_acts
 from agent.llm.backends import Backend, RulesBackend
 from agent.llm.config import LlmConfig
-from agent.llm.nlu.compat import compat
+from agent.llm.nlu.compat import compat, in_room_relation
 from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser
+from agent.llm.normalize import clean
+from agent.llm.rules import split_clauses
 from agent.llm.tasks import step_name
 
 log = logging.getLogger("nacbot.llm.learned")
 MOTION = ("navigate", "find", "move", "route", "sequence")
+NOT_ENGLISH = "I did not understand that (I understand English)."  # the rules' reply to a non-English input
 
 
 SOFT_SPEECH_ACTS = ("negation", "question", "narrative", "hypothetical", "reported", "question_about", "mention",
@@ -82,7 +85,7 @@ class LearnedBackend(Backend):
                 why = self.rules._explain_quote(raw) if v.kind in ("question_about", "quote", "mention", "hypothetical") else ""
                 return {"intent": "unknown", "utterance": raw, "non_request": True, "refused": why + v.reply,
                         "speech_act": v.kind}, self.name
-        d = compat(d)
+        d = in_room_relation(compat(d))
         d["utterance"] = raw
         if d.get("intent") == "chat":
             d["text"] = raw.strip()
@@ -109,6 +112,23 @@ class LearnedBackend(Backend):
             checked = {**checked, "ask": f"Just to be sure: do you want me to {step_name(checked)}?"}
         return checked, self.name
 
+    def _rules_split(self, base: dict, d: dict) -> dict:
+        """The rules' steps, each read by the model (rooms, open-vocabulary names) where it reads the same kind
+        of step; a step the model reads otherwise keeps the rules' reading."""
+        clauses = split_clauses(clean(speech_acts.focus(d.get("utterance", ""))).text)
+        steps = base["steps"]
+        if len(clauses) != len(steps):
+            return base
+        try:
+            mine = [in_room_relation(compat(s)) for s in self.parser.parse_steps(clauses)]
+        except Exception as e:  # noqa: BLE001 - the rules' reading stands
+            log.warning("nacbot-nlu step re-read failed (%s); keeping the rules' steps", e)
+            return base
+        same = {"navigate": "target", "find": "target", "move": "motion"}
+        out = [m if same.get(m.get("intent")) and same.get(m.get("intent")) == same.get(r.get("intent")) else r
+               for m, r in zip(mine, steps)]
+        return {**base, "steps": [{k: v for k, v in s.items() if k != "utterance"} for s in out]}
+
     def _safer(self, d: dict, base: dict, conf: float) -> dict:
         """Model and rules disagree: the rules' stop wins over anything; their exact amount over the model's;
         the route grammar decides what is a route; a target the model missed is the rules' if they read one."""
@@ -120,12 +140,15 @@ class LearnedBackend(Backend):
                     "utterance": d.get("utterance", "")}
         if (d.get("intent") == "route") != (base.get("intent") == "route") and \
                 d.get("intent") in MOTION and base.get("intent") in MOTION:
-            return base  # the route grammar is exact on hallway directions: it decides what is a route
+            # the route grammar is exact on hallway directions: it decides what is a route
+            return self._rules_split(base, d) if base.get("intent") == "sequence" else base
         if base.get("intent") == "sequence" and d.get("intent") in MOTION and \
                 len(base.get("steps") or []) > (len(d.get("steps") or []) if d.get("intent") == "sequence" else 1):
-            return base  # the rules split at explicit connectives ("then", "and then"): a step the model merged
+            return self._rules_split(base, d)  # the rules split at explicit connectives: a step the model merged
         if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") != "unknown":
             return base  # the model's reading is unusable; the rules' passed the same guard and bounds
+        if base.get("intent") == "unknown" and base.get("reason") == NOT_ENGLISH:
+            return base  # a language the model was never taught: its reading would be a guess
         if d.get("intent") == "move" and base.get("intent") == "move":
             m, b = d.get("motion") or {}, base.get("motion") or {}
             if m.get("kind") == b.get("kind") and b.get("amount") is not None:

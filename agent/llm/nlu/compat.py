@@ -5,6 +5,7 @@ Kept: ``target.room``, ``{"category": "room", "room": ...}`` goals, ``target.sup
 object: a placement question ("what is on the counter?", category null) becomes the anchor as target plus
 ``"placement": <relation type>``; "go hide behind the sofa" (no object) becomes the sofa with ``"side":
 "behind"`` (a spot on that side, agent.llm.places); "wait next to the door" goes to the door.
+``in_room_relation``: a motion target's room also as relation 'in' (what the TEN's search reads).
 """
 from __future__ import annotations
 
@@ -50,3 +51,17 @@ def compat(d: dict) -> dict:
             if rel.get("type") in SIDES:  # "go hide behind the sofa": that side of the sofa (agent.llm.places)
                 t["side"] = rel["type"]
     return {**d, "target": t}
+
+
+def in_room_relation(d: dict) -> dict:
+    """A motion directive to an object in a named room, with no other relation, also carries DESIGN §3's
+    ``relation`` 'in' that room: the form the TEN's search reads to look there (``room`` stays for grounding)."""
+    if d.get("intent") == "sequence":
+        return {**d, "steps": [in_room_relation(s) for s in d.get("steps", [])]}
+    t = d.get("target")
+    if d.get("intent") not in ("navigate", "find") or not isinstance(t, dict):
+        return d
+    room = t.get("room")
+    if not isinstance(room, str) or not room or t.get("category") in (None, "room") or t.get("relation"):
+        return d
+    return {**d, "target": {**t, "relation": {"type": "in", "anchor": {"category": room}}}}

@@ -5,7 +5,9 @@ phrase means, what a number is. The learned part decided which words are which.
 """
 from __future__ import annotations
 
+import difflib
 import re
+from functools import lru_cache
 from typing import Callable
 
 from agent.llm import routes
@@ -15,6 +17,7 @@ from agent.llm.nlu.tags import spans
 from agent.llm.normalize import singular
 
 from agent.llm.checker import NOT_A_NAME  # noqa: E402  (the one list, shared with every backend)
+from agent.llm.lexicon import ASR_ALWAYS  # noqa: E402  (the rules' context-free ASR fixes: 'blew' -> 'blue')
 
 _REL_PHRASE = {ph: t for t, phs in V.RELATIONS.items() for ph in phs}
 _ROOM_NUM = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9,
@@ -52,9 +55,31 @@ def singular_noun(w: str) -> str:
     return singular(w)
 
 
+_SPELLING = sorted(_KNOWN | {w for n in V.ROOM_TYPES + V.COLOURS + V.MATERIALS + V.SIZES + V.OTHER_ATTRS
+                              for w in n.replace("-", " ").split()})
+_SPELLING_SET = set(_SPELLING)
+
+
+@lru_cache(maxsize=4096)
+def spelled(w: str) -> str:
+    """A misspelt name word as the vocabulary spells it ('coffe' -> 'coffee', 'kitchn' -> 'kitchen'); words the
+    vocabulary knows, short words, plurals of known words and close calls are kept as said."""
+    if w in _SPELLING_SET:
+        return w
+    if w in ASR_ALWAYS:
+        return ASR_ALWAYS[w]
+    if len(w) < 4 or not w.isalpha() or w in _KNOWN or w in _SINGULAR_OF or singular_noun(w) != w:
+        return w
+    swaps = {w[:i] + w[i + 1] + w[i] + w[i + 2:] for i in range(len(w) - 1)} & _SPELLING_SET
+    if len(swaps) == 1:  # two letters swapped: 'tabel' -> 'table'
+        return swaps.pop()
+    m = difflib.get_close_matches(w, _SPELLING, n=2, cutoff=0.8)
+    return m[0] if len(m) == 1 or (m and difflib.SequenceMatcher(None, w, m[0]).ratio() >= 0.86) else w
+
+
 def name_of(text: str) -> str | None:
-    """A category from a tagged name: singular, lower-case; None for a verb or function word."""
-    ws = [w for w in text.lower().split() if w not in ("the", "a", "an")]
+    """A category from a tagged name: singular, lower-case, spelling fixed; None for a verb or function word."""
+    ws = [spelled(w) for w in text.lower().split() if w not in ("the", "a", "an")]
     if not ws:
         return None
     ws[-1] = singular_noun(ws[-1])
@@ -66,7 +91,7 @@ def name_of(text: str) -> str | None:
 def room_of(text: str) -> str:
     """'Storage Room Two' -> 'storage room 2', 'office C' -> 'office c', 'room number 12' -> 'room 12'."""
     ws = [w for w in text.lower().split() if w not in ("the", "number", "no", "#")]
-    ws = [str(_ROOM_NUM[w]) if w in _ROOM_NUM else w for w in ws]
+    ws = [str(_ROOM_NUM[w]) if w in _ROOM_NUM else spelled(w) for w in ws]
     return " ".join(ws)
 
 
@@ -78,7 +103,7 @@ def _np(parts: list[tuple[str, str]], name_slot: str, attr_slot: str) -> dict | 
     if cat is None:
         return None
     d: dict = {"category": cat}
-    attrs = [t for s, t in parts if s == attr_slot]
+    attrs = [" ".join(spelled(w) for w in t.lower().split()) for s, t in parts if s == attr_slot]
     if attrs:
         d["attributes"] = attrs
     return d
@@ -118,11 +143,29 @@ def target_of(sp: list[tuple[str, str, int]]) -> dict:
             if side and direction_of(side):
                 d["ordinal_from"] = direction_of(side)
     room = next((t for s, t in parts if s == "ROOM"), None)
-    if room:
+    if room and not is_room_name(room_of(room)):  # "the cups in the cupboard": a thing, not a room
+        thing = name_of(room)
+        if thing and d.get("category") is None and "relation" not in d:
+            d["category"] = thing
+        elif thing and "relation" not in d:
+            d["relation"] = {"type": "in", "anchor": {"category": thing}}
+    elif room:
         d["room"] = room_of(room)
         if d.get("category") is None and "relation" not in d:
             d["category"] = "room"
     return d
+
+
+_ROOM_HEADS = {r.split()[-1] for r in V.ROOM_TYPES} | {"room", "hall", "area", "wing", "suite", "floor", "space",
+                                                       "garden", "balcony", "terrace", "patio", "yard", "loft",
+                                                       "landing", "veranda", "conservatory", "annex", "bay"}
+
+
+def is_room_name(name: str) -> bool:
+    """A room's name ends in a room word once its number or letter is set aside ('office c', 'lab 4b',
+    'storage room 2', 'room 12'); 'cupboard' or 'entrance' alone name things."""
+    ws = [w for w in name.split() if not (w.isdigit() or len(w) == 1 or any(c.isdigit() for c in w))]
+    return bool(ws) and ws[-1] in _ROOM_HEADS
 
 
 _FIXED_TURNS = [(r"\b(360|full circle|all the way around|full turn|complete turn|whole turn)\b", 360.0),

@@ -126,6 +126,15 @@ def as_labels(d: dict) -> dict:
         return {**d, "steps": [as_labels(s) for s in d.get("steps", [])]}
     if d.get("intent") == "unknown" and "refused" in d and not d.get("unsupported"):
         return {**d, "non_request": True}
+    t = d.get("target")
+    if isinstance(t, dict) and t.get("room") and (t.get("relation") or {}).get("type") == "in" and \
+            ((t["relation"].get("anchor") or {}).get("category")) == t["room"]:
+        d = {**d, "target": {k: v for k, v in t.items() if k != "relation"}}  # compat's copy of the room
+    t = d.get("target")
+    if isinstance(t, dict) and t.get("side"):  # compat's "go hide behind the sofa": the spot, not the sofa
+        anchor = {k: v for k, v in t.items() if k not in ("side", "room")}
+        d = {**d, "target": {"category": None, "relation": {"type": t["side"], "anchor": anchor},
+                             **({"room": t["room"]} if t.get("room") else {})}}
     if d.get("intent") == "locate" and d.get("placement") and isinstance(d.get("target"), dict):
         anchor = {k: v for k, v in d["target"].items() if k != "room"}
         t = {"category": None, "relation": {"type": d["placement"], "anchor": anchor}}

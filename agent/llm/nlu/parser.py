@@ -89,6 +89,16 @@ class LearnedParser:
             out[i] = (INTENTS[k], repair(tags), float(p[b, k]))
         return out
 
+    def parse_steps(self, texts: list[str]) -> list[dict]:
+        """Each text read as one step (another reader's split of a sequence), all in one forward pass."""
+        many = [words(t) for t in texts]
+        out = []
+        for ws, text, (intent, tags, _) in zip(many, texts, self.read_many(many)):
+            if intent == "sequence":  # a step cannot be a sequence: read it as its tags say
+                intent = "navigate" if any(t.endswith("-TGT") for t in tags) else "unknown"
+            out.append(D.decode(ws, intent, tags, text.strip(), depth=1))
+        return out
+
     def parse(self, text: str) -> tuple[dict, float]:
         """(directive, confidence of its class)."""
         ws = words(text)

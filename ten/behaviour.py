@@ -1,7 +1,7 @@
 """What a TEN behaviour (search, route following) sees each control cycle and what it may ask for."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -19,6 +19,7 @@ class View:
     costmap: Costmap
     objects: dict[str, dict]                # /vlm/objects by id
     busy: str | None                        # sub-step running: None | goto | primitive
+    rooms: list = field(default_factory=list)  # ten.rooms.RoomArea of /map/rooms (empty without a plan)
 
     def free(self) -> np.ndarray:
         return self.map.logodds < self.map.cfg.free_threshold

@@ -112,7 +112,7 @@ class Driving:
         if not cm.inside(*start):
             self._finish("failed", "I am outside my map")
             return
-        w = cm.weights
+        w, labels = cm.weights, None
         if not np.isfinite(w[start]):  # starting inside the inflated zone: let it escape
             w = w.copy()
             r0, c0 = start
@@ -130,7 +130,9 @@ class Driving:
                 reasons.append("the goal is inside or too close to an obstacle")
                 continue
             cap = self.cfg.max_expansions or w.size
-            res = astar_result(w, start, gc, max_expansions=cap)
+            if labels is None and w is cm.weights:
+                labels = cm.labels()  # a goal in another region than the robot is ruled out without a search
+            res = astar_result(w, start, gc, max_expansions=cap, labels=labels)
             if res.path is not None:
                 if t.goal is None:
                     self.monitor.reset(self.now())  # the first path: progress is measured from here
@@ -198,7 +200,7 @@ class Driving:
         cm = self._ensure_costmap()
         if cm is None or self.pose is None:
             return None
-        return View(self.now(), self.pose, self.map, cm, self.objects, t.sub)
+        return View(self.now(), self.pose, self.map, cm, self.objects, t.sub, self.rooms)
 
     def _sub_failed(self, t: Task, why: str) -> None:
         """A behaviour's goto sub-goal cannot be reached: tell the behaviour instead of failing the task."""

@@ -27,6 +27,7 @@ from ten.mapping import OccupancyMap
 from ten.perception_inputs import PerceptionInputs
 from ten.primitives import Primitive
 from ten.recovery import ProgressMonitor, Recovery
+from ten.rooms import parse_plan
 from ten.route import PlanError, RouteBehaviour
 from ten.safety import SafetyFilter
 from ten.search import SearchBehaviour
@@ -67,6 +68,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
         self.T_map_odom = (0.0, 0.0, 0.0)
         self.laser_offset: dict[str, tuple[float, float, float]] = {}
         self.objects: dict[str, dict] = {}
+        self.rooms: list = []  # ten.rooms.RoomArea from /map/rooms (the floor plan), empty without one
         self.task: Task | None = None
         self._last_plan_t = -1e9
         self._last_status_t = -1e9
@@ -94,6 +96,7 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
         self.create_subscription(String, "/vlm/objects", self._on_objects)
         self.create_subscription(String, "/vlm/detections", self._on_detections)
         self.create_subscription(String, "/vlm/request_scan", self._on_request_scan)
+        self.create_subscription(String, "/map/rooms", self._on_rooms, LATCHED_QOS)
         self.create_subscription(CameraInfo, "/camera/color/camera_info", self._on_camera_info, SENSOR_QOS)
         self.action = self.create_action_server("navigate_to_pose", self._on_action_goal, self._on_action_cancel)
         self.create_timer(1.0 / self.cfg.control_rate, self._on_control)
@@ -150,6 +153,10 @@ class TaskExecutionNode(GoalInputs, PerceptionInputs, StatusOutputs, Driving, No
             self.map = OccupancyMap(self.cfg, (round(pose[0] / r) * r, round(pose[1] / r) * r))
         self.map.integrate_scan(compose(pose, off), msg.angle_min, msg.angle_increment, ranges,
                                 msg.range_min, msg.range_max)
+
+    def _on_rooms(self, msg: String) -> None:
+        """The floor plan: room outlines and doors a search goes through (malformed entries skipped)."""
+        self.rooms = parse_plan(msg.data)
 
     def _on_objects(self, msg: String) -> None:
         try:

@@ -22,7 +22,9 @@ from ten.config import TenConfig
 from ten.frontiers import Frontier, find_frontiers, geodesic, traversable
 from ten.goals import GoalPose
 from ten.isom import Hotspot, InterestMap, MaskEvidence
-from ten.relevance import is_match, make_relevance, room_affinity
+from ten.relevance import ROOM_PRIOR, canonical, is_match, make_relevance, room_affinity
+from ten.room_search import RoomAgenda
+from ten.supports import support_goals, wants_supports
 
 GUIDANCE = ("interest", "frontier")
 
@@ -87,8 +89,15 @@ class SearchBehaviour:
         self.n_hotspots = 0
         self.explored_m2 = 0.0
         self.message = f"searching for {describe_target(self.target, target_id)}"
-        self.goals_chosen = {"hotspot": 0, "frontier": 0}
+        self.goals_chosen = {"hotspot": 0, "frontier": 0, "room": 0, "support": 0}
+        self.supports = cfg.search_guidance == "interest" and wants_supports(self.target)  # look on furniture
+        self.supports_done: set[str] = set()  # ids of support surfaces looked at (or found unreachable)
+        self.current_support: str | None = None
+        self._objects: dict[str, dict] = {}
         self.frontier_goals: list[tuple[float, float]] = []
+        self.agenda: RoomAgenda | None = None  # rooms to cover first (built once the floor plan is known)
+        self.current_room: str | None = None  # id of the room a "room" sub-goal enters
+        self.last_t: float | None = None
 
     # ------------------------------------------------------------ perception in
     def on_detections(self, objects: list[dict], t_map_cam: np.ndarray, k: np.ndarray, width: int,
@@ -135,6 +144,7 @@ class SearchBehaviour:
         hit = self.found(v.objects, v.pose)
         if hit is not None:
             return Action("found", target_id=hit, message=f"found {hit}")
+        self._track_rooms(v)
         elapsed = v.now - self.t0
         self.progress = min(0.99, elapsed / max(self.cfg.search_time_limit, 1e-6))
         if elapsed > self.cfg.search_time_limit:
@@ -143,7 +153,8 @@ class SearchBehaviour:
         if v.busy == "primitive":
             return None
         if v.busy == "goto":
-            if v.now - self.last_select < self.cfg.reselect_period:
+            if v.now - self.last_select < self.cfg.reselect_period or (
+                    self.current and self.current[0] in ("room", "support")):  # those are driven to the end
                 return None
             nxt = self._select(v)
             if nxt is None or self.current is None:
@@ -176,6 +187,19 @@ class SearchBehaviour:
         what, x, y = self.current
         poi = self.current_poi or (x, y)
         self.current = None
+        if what == "support":
+            self.supports_done.add(self.current_support)
+            if not ok:
+                self.n_unreachable += 1
+            return
+        if what == "room":
+            if ok:
+                self.agenda.entered.add(self.current_room)
+                self.need_scan = True
+            else:
+                self.agenda.failed.append((x, y))
+                self.n_unreachable += 1
+            return
         if not ok:
             self.blocked.append((x, y))
             self.n_unreachable += 1
@@ -191,10 +215,70 @@ class SearchBehaviour:
             self.need_scan = True
 
     def status_extra(self) -> dict:
-        return {"search": {"explored_m2": round(self.explored_m2, 1), "frontiers": self.n_frontiers,
-                           "hotspots": self.n_hotspots, "guidance": self.cfg.search_guidance,
-                           "goal": None if self.current is None else [self.current[0], round(self.current[1], 2),
-                                                                      round(self.current[2], 2)]}}
+        out = {"explored_m2": round(self.explored_m2, 1), "frontiers": self.n_frontiers,
+               "hotspots": self.n_hotspots, "guidance": self.cfg.search_guidance,
+               "goal": None if self.current is None else [self.current[0], round(self.current[1], 2),
+                                                          round(self.current[2], 2)]}
+        if self.agenda is not None:
+            out["rooms"] = self.agenda.status()
+        return {"search": out}
+
+    def _track_rooms(self, v: View) -> None:
+        """Build the room agenda once a floor plan (or the directive's room) is known; account time in rooms."""
+        if self.agenda is None and (v.rooms or self.target.get("room_area")):
+            prior = ()
+            if self.cfg.search_guidance == "interest":
+                prior = ROOM_PRIOR.get(canonical(self.target.get("category")), ())
+                self.agenda = RoomAgenda.build(self.target, list(v.rooms), prior, v.pose)
+            else:  # the ablation: no room words, no priors; the plan's doors still lead into unseen rooms
+                self.agenda = RoomAgenda([], list(v.rooms), False)
+        if self.agenda is not None and self.last_t is not None:
+            self.agenda.tick(v.pose, v.now - self.last_t)
+        self.last_t = v.now
+
+    def _room_goal(self, v: View, fronts: list[Frontier], unknown: np.ndarray, dist: np.ndarray):
+        """(sub-goal, frontiers): a door entry of the agenda room not stood in yet, else the frontiers narrowed
+        to that room; rooms with no frontier left become searched. No agenda room left: (None, fronts)."""
+        a, m = self.agenda, v.map
+        while a is not None and a.current is not None:
+            r = a.current
+            if r.id not in a.entered:
+                e = a.entry(r, v.pose)
+                if e is not None:
+                    self.current_room = r.id
+                    return ("room", e[0], e[1], e[2], (e[0], e[1])), fronts
+                a.entered.add(r.id)  # no door it can reach: cover it from its frontiers
+            inside = a.in_room(r, fronts, unknown.shape, m.resolution, m.origin)
+            if inside:
+                return None, inside
+            look = self._support_goal(v, dist, r.contains)
+            if look is not None:
+                return look, fronts
+            r.searched = True
+        return None, fronts
+
+    def _support_goal(self, v: View, dist: np.ndarray, inside=None):
+        """A pose that sees the top of the nearest support surface not looked at yet (small targets only)."""
+        if not self.supports:
+            return None
+        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, inside)
+        if not goals:
+            return None
+        oid, (x, y, yaw, _) = goals[0]
+        self.current_support = oid
+        return ("support", x, y, yaw, (x, y))
+
+    def _unseen_room(self, v: View, unknown: np.ndarray):
+        """The door entry of the nearest plan room still mostly unseen (nothing else is left to explore)."""
+        if self.agenda is None:
+            return None
+        for r in self.agenda.unseen_rooms(unknown, v.map.resolution, v.map.origin, v.pose):
+            e = self.agenda.entry(r, v.pose)
+            if e is not None:
+                self.current_room = r.id
+                return ("room", e[0], e[1], e[2], (e[0], e[1]))
+            self.agenda.entered.add(r.id)
+        return None
 
     # ------------------------------------------------------------ internals
     def _goto(self, nxt) -> Action:
@@ -203,7 +287,12 @@ class SearchBehaviour:
         self.current_poi = poi
         self.goals_chosen[kind] += 1
         desc = describe_target(self.target, self.target_id)
+        room = next((r.name for r in (self.agenda.plan + self.agenda.rooms if self.agenda else [])
+                     if r.id == self.current_room), self.current_room)
         self.message = (f"searching for {desc}: heading to a promising spot" if kind == "hotspot"
+                        else f"searching for {desc}: going into the {room}" if kind == "room"
+                        else f"searching for {desc}: looking at the {self._label(self.current_support)}"
+                        if kind == "support"
                         else f"searching for {desc}: exploring ({self.n_frontiers} frontiers, "
                              f"{self.explored_m2:.0f} m² seen)")
         return Action("goto", goal=GoalPose(x, y, yaw, kind="pose"), message=self.message)
@@ -211,6 +300,7 @@ class SearchBehaviour:
     def _select(self, v: View):
         """(kind, x, y, yaw) of the best sub-goal, or None when nothing reachable is left."""
         self.last_select = v.now
+        self._objects = v.objects
         cm, m = v.costmap, v.map
         free, unknown = v.free(), m.unknown()
         self.explored_m2 = float(free.sum()) * m.resolution ** 2
@@ -233,8 +323,12 @@ class SearchBehaviour:
         dist[sl] = dist_w
         self.n_frontiers = len(fronts)
         self.frontier_goals = [f.goal_xy(m.resolution, m.origin) for f in fronts]
+        goal, fronts = self._room_goal(v, fronts, unknown, dist)
+        if goal is not None:
+            return goal
+        covering = self.agenda.current if self.agenda is not None else None
         if c.search_guidance == "interest" and self.isom is not None:
-            hs = self._hotspots(dist, cm)
+            hs = [h for h in self._hotspots(dist, cm) if covering is None or covering.contains(h[0].x, h[0].y)]
             self.n_hotspots = len(hs)
             if hs:
                 h, cell = hs[0]
@@ -245,7 +339,7 @@ class SearchBehaviour:
                 f.interest = self.isom.mean_around(f.centroid[0], f.centroid[1], 1.5)
                 f.room = _room_term(f.centroid, rooms, c.room_radius)
         if not fronts:
-            return None
+            return self._support_goal(v, dist) or self._unseen_room(v, unknown)
         # nearest first, but a frontier opening onto much unknown space (a doorway, a corridor) is worth a
         # detour over a pocket behind furniture; with interest guidance interesting ones are worth more still
         big = [f for f in fronts if f.gain >= c.frontier_min_gain] or fronts
@@ -257,6 +351,9 @@ class SearchBehaviour:
         yaw = math.atan2(f.centroid[1] - y, f.centroid[0] - x) if math.hypot(f.centroid[1] - y, f.centroid[0] - x) > 0.05 \
             else math.atan2(y - v.pose[1], x - v.pose[0])
         return ("frontier", x, y, yaw, (x, y))
+
+    def _label(self, oid: str | None) -> str:
+        return str((self._objects.get(oid) or {}).get("label") or "furniture")
 
     def _room_marks(self, v: View) -> np.ndarray:
         """(n, 3) rows x, y, affinity for remembered objects whose room tells where the target is: +1 in the

@@ -72,7 +72,9 @@ def task_from_directive(d: dict, tid: str, objects: dict[str, dict], cfg: TenCon
     searchable = intent == "find" or (intent == "navigate" and cfg.navigate_search)
     cat = target.get("category") if isinstance(target.get("category"), str) and target["category"].strip() else None
     if cfg.find_search and ((intent == "find" and (cat or oid is not None)) or (searchable and cat)):
+        room = d.get("room")  # the LLMNode's {name, id, polygon} of a room the request names
+        extra = {"room_area": room} if isinstance(room, dict) and room.get("polygon") else {}
         return Task(tid, "search", target_id=None if oid is None else str(oid), label=cat,
-                    target=dict(target), primitive=Primitive("rotate", 2 * math.pi, cfg))
+                    target=dict(target, **extra), primitive=Primitive("rotate", 2 * math.pi, cfg))
     why = "no target_id in the directive" if oid is None else f"object {oid!r} is not among the objects I know"
     return Task(tid, "invalid", target_id=None if oid is None else str(oid), label=why)

@@ -51,6 +51,16 @@ def search_suite(seed: int = 0, per_scene: int = 6) -> list[Episode]:
     return eps
 
 
+@register_suite("search-typed")
+def search_typed_suite(seed: int = 0, per_scene: int = 3) -> list[Episode]:
+    """Find episodes in typed generated buildings (gen:10001..10006, sim/gen.py TYPED_SEEDS): rooms hold what
+    their type holds, 20 % of small things misplaced, so where-things-usually-are priors can be right or wrong."""
+    eps: list[Episode] = []
+    for k in range(1, 7):
+        eps += search_episodes(f"gen:{10000 + k}", per_scene, seed, prefix="typed")
+    return eps
+
+
 @register_suite("search-smoke")
 def search_smoke_suite(seed: int = 0) -> list[Episode]:
     """Two search episodes (demo and one gen: scene) for a quick check of both guidance modes."""

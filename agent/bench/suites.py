@@ -157,3 +157,4 @@ def describe_suite(seed: int = 0, n: int = 10) -> list[Episode]:
                                level="describe", goal={"answer_contains": []}, time_limit=60.0))
     return eps
 import agent.bench.suite_paraphrase  # noqa: E402,F401  (registers paraphrase, paraphrase-sample, nav-sample)
+import agent.bench.suite_rooms  # noqa: E402,F401  (registers rooms)

@@ -1,0 +1,82 @@
+"""Room-directed search: floor-plan masks, door entries, the agenda's order and coverage (units, no world)."""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from ten.frontiers import Frontier
+from ten.room_search import RoomAgenda, named_room
+from ten.rooms import parse_plan, room_from_doc
+
+PLAN = [  # two rooms side by side, one door in the shared wall at x = 4, y in [1, 2]
+    {"name": "office A", "id": "office_a", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]],
+     "doors": [{"id": "d1", "segment": [[4, 1], [4, 2]], "connects": ["office A", "kitchen"]}]},
+    {"name": "kitchen", "id": "kitchen", "polygon": [[4, 0], [8, 0], [8, 4], [4, 4]],
+     "doors": [{"id": "d1", "segment": [[4, 1], [4, 2]], "connects": ["office A", "kitchen"]}]},
+    {"name": "broken", "polygon": [[0, 0], [1, 1]]},
+]
+
+
+def _frontier(cells, res=0.1, origin=(0.0, 0.0)) -> Frontier:
+    cells = np.array(cells)
+    cr, cc = cells.mean(axis=0)
+    return Frontier(cells, (origin[0] + (cc + 0.5) * res, origin[1] + (cr + 0.5) * res), tuple(cells[0]), 1.0, 1.0)
+
+
+def test_plan_parsing_skips_malformed_rooms_and_masks_follow_the_outline():
+    plan = parse_plan(json.dumps(PLAN))
+    assert [r.id for r in plan] == ["office_a", "kitchen"]
+    m = plan[0].mask((40, 80), 0.1, (0.0, 0.0))
+    assert m[:, :40].all() and not m[:, 40:].any()  # cell centres x < 4 are office A
+    assert plan[1].mask((40, 80), 0.1, (0.0, 0.0))[:, 40:].all()
+    assert parse_plan("not json") == [] and room_from_doc({"polygon": [[0, 0], [1, float("nan")], [2, 2]]}) is None
+
+
+def test_entry_point_is_just_inside_the_door_facing_into_the_room():
+    kitchen = parse_plan(PLAN)[1]
+    (x, y, yaw), = kitchen.entry_points()
+    assert kitchen.contains(x, y) and x > 4.0 and math.isclose(y, 1.5)
+    assert abs(math.cos(yaw) - 1.0) < 1e-9  # facing +x, into the kitchen
+    office = parse_plan(PLAN)[0]
+    (x, y, yaw), = office.entry_points()
+    assert x < 4.0 and abs(math.cos(yaw) + 1.0) < 1e-9
+    doorless = room_from_doc({"name": "store", "polygon": [[0, 0], [2, 0], [2, 2], [0, 2]]})
+    assert doorless.entry_points() == [(1.0, 1.0, 0.0)]
+
+
+def test_named_room_comes_from_the_directive_else_from_the_relation_words():
+    plan = parse_plan(PLAN)
+    doc = {"name": "kitchen", "id": "kitchen", "polygon": [[4, 0], [8, 0], [8, 4], [4, 4]]}
+    assert named_room({"category": "cup", "room_area": doc}, plan) is plan[1]  # the plan's, with its doors
+    rel = {"category": "cup", "relation": {"type": "in", "anchor": {"category": "office a"}}}
+    assert named_room(rel, plan) is plan[0]
+    assert named_room({"category": "cup"}, plan) is None
+
+
+def test_agenda_orders_likely_rooms_and_keeps_only_frontiers_of_the_room_being_covered():
+    plan = parse_plan(PLAN)
+    a = RoomAgenda.build({"category": "cup"}, plan, ("kitchen",), (1.0, 1.0, 0.0))
+    assert [r.id for r in a.rooms] == ["kitchen"] and not a.named
+    inside = _frontier([[10, 60], [11, 60]])   # x = 6.05: kitchen
+    outside = _frontier([[10, 10], [11, 10]])  # x = 1.05: office
+    doorway = _frontier([[15, 37], [16, 37]])  # x = 3.75: 0.25 m from the kitchen's outline
+    kept = a.in_room(a.current, [inside, outside, doorway], (40, 80), 0.1, (0.0, 0.0))
+    assert kept == [inside, doorway]
+    assert a.entry(a.current, (1.0, 1.0, 0.0))[0] > 4.0
+    a.failed.append(a.current.entry_points()[0][:2])
+    assert a.entry(a.current, (1.0, 1.0, 0.0)) is None  # its only door failed
+
+
+def test_agenda_accounts_time_outside_the_room_and_lists_unseen_rooms():
+    plan = parse_plan(PLAN)
+    a = RoomAgenda.build({"category": "cup", "relation": {"type": "in", "anchor": {"category": "kitchen"}}},
+                         plan, (), (1.0, 1.0, 0.0))
+    assert a.named and a.current.id == "kitchen"
+    a.tick((1.0, 1.0, 0.0), 3.0)
+    a.tick((6.0, 1.0, 0.0), 1.0)
+    assert a.status()["outside_share"] == 0.75 and "kitchen" in a.entered
+    unknown = np.zeros((40, 80), bool)
+    unknown[:, :40] = True  # office A never seen
+    assert [r.id for r in a.unseen_rooms(unknown, 0.1, (0.0, 0.0), (6.0, 1.0, 0.0))] == ["office_a"]

@@ -99,6 +99,8 @@ class TenConfig:
     frontier_gain_weight: float = 1.0  # m of detour per m² of unknown area a frontier may reveal
     frontier_gain_cap: float = 6.0     # m², gain counted at most this much
     scan_spacing: float = 2.5       # m, a surround scan is made on arrival farther than this from earlier scans
+    scan_min_unseen: float = 2.0    # m² of free floor in sight, never in a camera frame, that a scan must add (else skipped)
+    scan_unseen_radius: float = 4.0  # m, how far around the robot that unseen floor is counted
     reselect_period: float = 2.0    # s between re-choosing the exploration goal while driving
     subgoal_tolerance: float = 0.25  # m, an exploration / route sub-goal counts as reached inside this
     isom_lambda: float = 255.0      # Hi-Nav Eq. 1 λ

@@ -121,6 +121,24 @@ class InterestMap:
         self.frames += 1
         return int(rr.size)
 
+    def unseen_around(self, free: np.ndarray, occupied: np.ndarray, x: float, y: float, radius: float) -> float:
+        """m² of free cells within ``radius`` of (x, y), in line of sight on the map, never in a camera frame:
+        what a look-around from there would add."""
+        r0, c0 = self.cell(x, y)
+        H, W = self.S.shape
+        k = max(1, int(radius / self.resolution))
+        ra, rb, ca, cb = max(r0 - k, 0), min(r0 + k + 1, H), max(c0 - k, 0), min(c0 + k + 1, W)
+        if ra >= rb or ca >= cb or not (0 <= r0 < H and 0 <= c0 < W):
+            return 0.0
+        rr, cc = np.nonzero(free[ra:rb, ca:cb] & ~self.seen[ra:rb, ca:cb])
+        rr, cc = rr + ra, cc + ca
+        near = (rr - r0) ** 2 + (cc - c0) ** 2 <= k * k
+        rr, cc = rr[near], cc[near]
+        if rr.size == 0:
+            return 0.0
+        vis = _visible(np.ascontiguousarray(occupied), r0, c0, rr.astype(np.int64), cc.astype(np.int64))
+        return float(vis.sum()) * self.resolution ** 2
+
     def mean_around(self, x: float, y: float, radius: float) -> float:
         """Mean score (0..1) of seen cells within ``radius`` m of (x, y)."""
         r, c = self.cell(x, y)

@@ -94,6 +94,7 @@ class SearchBehaviour:
         self.supports_done: set[str] = set()  # ids of support surfaces looked at (or found unreachable)
         self.current_support: str | None = None
         self._objects: dict[str, dict] = {}
+        self.scans_skipped = 0
         self.frontier_goals: list[tuple[float, float]] = []
         self.agenda: RoomAgenda | None = None  # rooms to cover first (built once the floor plan is known)
         self.current_room: str | None = None  # id of the room a "room" sub-goal enters
@@ -166,6 +167,9 @@ class SearchBehaviour:
                     math.hypot(fx - self.current[1], fy - self.current[2]) < 0.8 for fx, fy in self.frontier_goals):
                 return self._goto(nxt)  # the frontier being driven to is explored already
             return None
+        if self.need_scan and not self._scan_pays(v):
+            self.need_scan = False  # the camera has seen (nearly) all floor in sight from here already
+            self.scans_skipped += 1
         if self.need_scan:
             self.need_scan = False
             self.scans.append((v.pose[0], v.pose[1]))
@@ -221,6 +225,7 @@ class SearchBehaviour:
                                                           round(self.current[2], 2)]}
         if self.agenda is not None:
             out["rooms"] = self.agenda.status()
+        out["scans"] = {"made": len(self.scans), "skipped": self.scans_skipped}
         return {"search": out}
 
     def _track_rooms(self, v: View) -> None:
@@ -351,6 +356,15 @@ class SearchBehaviour:
         yaw = math.atan2(f.centroid[1] - y, f.centroid[0] - x) if math.hypot(f.centroid[1] - y, f.centroid[0] - x) > 0.05 \
             else math.atan2(y - v.pose[1], x - v.pose[0])
         return ("frontier", x, y, yaw, (x, y))
+
+    def _scan_pays(self, v: View) -> bool:
+        """A look-around adds at least ``scan_min_unseen`` m² of floor in sight no camera frame has covered
+        (always True before the first frame: nothing is known to be seen)."""
+        if self.isom is None or self.isom.S.shape != v.map.shape:
+            return True
+        c = self.cfg
+        occ = v.map.occupied()
+        return self.isom.unseen_around(v.free(), occ, v.pose[0], v.pose[1], c.scan_unseen_radius) >= c.scan_min_unseen
 
     def _label(self, oid: str | None) -> str:
         return str((self._objects.get(oid) or {}).get("label") or "furniture")

@@ -290,3 +290,19 @@ def test_with_no_room_named_a_room_where_the_target_usually_is_pulls_a_little():
     assert room_affinity({"room": "kitchen"}, {"category": "plant"}) == 0.0  # no prior for plants
     named = {"category": "box", "relation": {"type": "in", "anchor": {"category": "kitchen"}}}
     assert room_affinity({"room": "storage_room_1"}, named) == -1.0  # a named room overrides the prior
+
+
+def test_unseen_floor_in_sight_drops_once_the_camera_has_looked_and_ignores_what_a_wall_hides():
+    cfg = TenConfig()
+    m = OccupancyMap(cfg, center=(0.0, 0.0), size=12.0)
+    m.logodds[:] = -3.0
+    occ = np.zeros(m.shape, bool)
+    c = int((1.0 - m.origin[0]) / RES)
+    occ[:, c] = True  # a wall along x = 1 hides everything east of it
+    free = (m.logodds < cfg.free_threshold) & ~occ
+    isom = InterestMap(m.shape, RES, m.origin, max_range=5.0)
+    full = isom.unseen_around(free, occ, 0.0, 0.0, 3.0)
+    assert 0.45 * math.pi * 9 < full < 0.75 * math.pi * 9  # the west disc and a strip to the wall, not beyond
+    for yaw in np.linspace(0.0, 2 * math.pi, 12, endpoint=False):  # a look-around
+        isom.update(free, occ, cam_pose(0.0, 0.0, yaw), K, 320, [], frame_score=0.0)
+    assert isom.unseen_around(free, occ, 0.0, 0.0, 3.0) < 0.05 * full

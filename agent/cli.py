@@ -108,6 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     tl.add_argument("--n-train", type=int, default=None, help="generated training utterances")
     tl.add_argument("--epochs", type=int, default=None)
     tl.add_argument("--max-minutes", type=float, default=None, help="wall-clock budget")
+    tl.add_argument("--steps", type=int, default=None, help="optimiser steps at most (default: the epochs decide)")
     tp = tsub.add_parser("perception", help="nacbot-vision (--perception learned) on rendered training scenes")
     tp.add_argument("--seed", type=int, default=0)
     tp.add_argument("--out", default=None, help="weights folder (default: the committed vlmnode/learn/weights)")
@@ -139,7 +140,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.train_cmd == "perception":
         return cmd_train_perception(args)
     from agent.llm.nlu.train import TrainConfig, train
-    cfg = _train_config(TrainConfig, args, ("seed", "out", "n_train", "epochs", "max_minutes"))
+    cfg = _train_config(TrainConfig, args, ("seed", "out", "n_train", "epochs", "max_minutes", "steps"))
     if cfg is None:
         return 2
     meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))

@@ -32,8 +32,11 @@ class TrainConfig:
     threads: int = 2  # torch CPU threads (this machine has 2 cores)
     out: str = str(WEIGHTS)
     max_minutes: float = 90.0  # safety stop only (recorded): a run cut by it is not reproducible
+    steps: int = 0  # optimiser steps at most (0: the epochs decide); a step cap keeps a run reproducible
 
     def __post_init__(self) -> None:
+        if int(self.steps) < 0:
+            raise ValueError(f"TrainConfig.steps must be >= 0 (0: no cap), got {self.steps!r}")
         for k in ("n_train", "n_val", "epochs", "batch", "train_layers", "threads"):
             if int(getattr(self, k)) <= 0:
                 raise ValueError(f"TrainConfig.{k} must be > 0, got {getattr(self, k)!r}")
@@ -155,6 +158,8 @@ def train(cfg: TrainConfig, log=print) -> dict:
     opt = torch.optim.AdamW([{"params": enc_params, "lr": cfg.lr}, {"params": head_params, "lr": cfg.head_lr}],
                             weight_decay=0.01)
     steps_total = cfg.epochs * (len(train_set) // cfg.batch)
+    if cfg.steps:
+        steps_total = min(steps_total, cfg.steps)
     sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: min(1.0, (s + 1) / 200) * max(0.05, 1 - s / max(1, steps_total)))
     ce = nn.CrossEntropyLoss()
     ce_tag = nn.CrossEntropyLoss(ignore_index=-100)
@@ -182,6 +187,10 @@ def train(cfg: TrainConfig, log=print) -> dict:
             if (time.monotonic() - t0) / 60 > cfg.max_minutes:
                 stopped_early = True
                 break
+            if step >= steps_total:
+                break
+        if step >= steps_total:
+            break
         if stopped_early:
             break
     train_s = time.monotonic() - t0

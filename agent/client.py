@@ -10,7 +10,6 @@ answers, and a late result of an earlier turn (a preempted task) never ends the 
 """
 from __future__ import annotations
 
-import json
 import math
 import threading
 import time
@@ -21,8 +20,9 @@ from typing import Any
 
 from agent.core.msgs import Bool, Odometry, String, Twist
 from agent.core.node import Node
+from agent.core.payloads import TERMINAL_STATES, Directive, PayloadError, Reply, SimPose, Status, decode_dict, user_text
 
-TERMINAL = {"succeeded", "failed", "canceled"}
+TERMINAL = set(TERMINAL_STATES)
 
 
 @dataclass
@@ -81,11 +81,10 @@ class RobotClient(Node):
 
     def _on_reply(self, msg: String) -> None:
         try:
-            d = json.loads(msg.data)
-        except (ValueError, TypeError, RecursionError):
+            d = decode_dict(Reply, msg.data)
+        except PayloadError as e:  # still a reply: the turn ends with what came, as an error
+            self.log.warning("bad /nac/reply: %s", e)
             d = {"text": str(msg.data)[:2000], "kind": "error"}
-        if not isinstance(d, dict):
-            d = {"text": str(d), "kind": "error"}
         with self._lock:
             self.replies.append(d)
             del self.replies[:-1000]  # bounded: a long-running page sees many
@@ -127,10 +126,11 @@ class RobotClient(Node):
     def _on_directive(self, msg: String) -> None:
         """Directives are kept by id: the turn learns its task id from its own replies, then claims them."""
         try:
-            d = json.loads(msg.data)
-        except (ValueError, TypeError, RecursionError):
+            d = decode_dict(Directive, msg.data)
+        except PayloadError as e:
+            self.log.warning("ignoring bad /llm/directive: %s", e)
             return
-        if not isinstance(d, dict) or not isinstance(d.get("id"), str):
+        if not isinstance(d.get("id"), str):
             return
         with self._lock:
             self._directives[d["id"]] = (time.monotonic(), d)
@@ -155,10 +155,9 @@ class RobotClient(Node):
 
     def _on_status(self, msg: String) -> None:
         try:
-            st = json.loads(msg.data)
-        except (ValueError, TypeError, RecursionError):
-            return
-        if not isinstance(st, dict):
+            st = decode_dict(Status, msg.data)
+        except PayloadError as e:
+            self.log.warning("ignoring bad /ten/status: %s", e)
             return
         self.last_status = st
         with self._lock:
@@ -179,9 +178,9 @@ class RobotClient(Node):
 
     def _on_truth(self, msg: String) -> None:
         try:
-            self.pose = list(json.loads(msg.data)["pose"])
+            self.pose = list(decode_dict(SimPose, msg.data)["pose"])
             self._have_truth = True
-        except (ValueError, KeyError, TypeError, RecursionError):
+        except PayloadError:
             pass
 
     # ------------------------------------------------------------ API
@@ -207,12 +206,7 @@ class RobotClient(Node):
             self._tids = set()
             self._final = False
             self._t0 = time.monotonic()
-        env: dict[str, Any] = {"text": utterance, "id": rid}
-        if mode:
-            env["mode"] = mode
-        if choice is not None:
-            env["choice"] = choice
-        self.text_pub.publish(String(json.dumps(env)))
+        self.text_pub.publish(String(user_text(utterance, id=rid, mode=mode or None, choice=choice)))
         return rid
 
     def wait(self, timeout: float = 300.0) -> TurnResult:

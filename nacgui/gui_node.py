@@ -9,7 +9,6 @@ import asyncio
 import base64
 import io
 import itertools
-import json
 import math
 import threading
 import time
@@ -23,9 +22,9 @@ from agent.core.bus import LATCHED_QOS, SENSOR_QOS
 from agent.core.msgs import (Bool, Image, OccupancyGrid, Odometry, Path, Point, Pose,
                         PoseStamped, Quaternion, String, image_to_array, stamp)
 from agent.core.node import Node
+from agent.core.payloads import Detections, Objects, PayloadError, Reply, Status, decode_dict, user_text
 from nacgui.config import PageConfig
 
-FINAL_KINDS = {"answer", "clarify", "result", "error"}
 
 
 def is_final(reply: dict) -> bool:
@@ -213,33 +212,25 @@ class GuiNode(Node):
 
     def _on_objects(self, msg: String) -> None:
         try:
-            objs = json.loads(msg.data)
-            if not isinstance(objs, list):
-                raise ValueError("expected a JSON list")
-            self.objects = [o for o in objs if isinstance(o, dict)]
+            self.objects = decode_dict(Objects, msg.data)
             self._touch_view()
-        except (ValueError, TypeError) as e:
+        except PayloadError as e:
             self._bad("/vlm/objects", e)
 
     def _on_detections(self, msg: String) -> None:
         try:
-            d = json.loads(msg.data)
-            if not isinstance(d, dict):
-                raise ValueError("expected a JSON object")
+            d = decode_dict(Detections, msg.data)
             d["_wall"] = time.time()
             self.detections = d
-        except (ValueError, TypeError) as e:
+        except PayloadError as e:
             self._bad("/vlm/detections", e)
 
     def _on_status(self, msg: String) -> None:
         try:
-            d = json.loads(msg.data)
-            if not isinstance(d, dict):
-                raise ValueError("expected a JSON object")
-            self.status = d
+            self.status = decode_dict(Status, msg.data)
             self.status_wall = time.time()
             self._touch_view()
-        except (ValueError, TypeError) as e:
+        except PayloadError as e:
             self._bad("/ten/status", e)
 
     def _on_estop(self, msg: Bool) -> None:
@@ -248,10 +239,9 @@ class GuiNode(Node):
 
     def _on_reply(self, msg: String) -> None:
         try:
-            d = json.loads(msg.data)
-            if not isinstance(d, dict):
-                raise ValueError("expected a JSON object")
-        except (ValueError, TypeError):
+            d = decode_dict(Reply, msg.data)
+        except PayloadError as e:  # shown as an error line (not counted: the user sees it)
+            self.log.warning("bad /nac/reply shown as an error: %s", e)
             d = {"text": str(msg.data), "kind": "error"}
         kind = str(d.get("kind", "answer"))
         tid = d.get("task_id")
@@ -328,18 +318,14 @@ class GuiNode(Node):
         turn = Turn(text=text, id=self.new_id(), session=session)
         if snapshot:
             turn.snapshot = self.frame()
-        env: dict[str, Any] = {"text": text, "id": turn.id}
-        if mode:
-            env["mode"] = mode
-        if choice is not None:
-            env["choice"] = choice
+        env = user_text(text, id=turn.id, mode=mode or None, choice=choice)  # checked: raises before posting
         with self.cond:
             self.choices, self.choice_ids = [], []
             self._add(Entry("user", text, turn_id=turn.id, session=session))
             self._turns[turn.id] = turn
             while len(self._turns) > self.page.max_open_turns:      # bounded under a flood: oldest gives up
                 self._give_up(next(iter(self._turns.values())), "too many requests were waiting for the robot")
-        self.text_pub.publish(String(json.dumps(env)))
+        self.text_pub.publish(String(env))
         return turn
 
     def _give_up(self, turn: Turn, why: str) -> None:

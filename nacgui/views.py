@@ -13,8 +13,9 @@ import numpy as np
 
 from nacgui.gui_node import Entry, GuiNode, decode_png_b64
 from nacgui.render import MapView, draw_detections, placeholder, render_map, thumbnail
+from agent.core.payloads import ACTIVE_STATES as ACTIVE
 
-ACTIVE_STATES = {"planning", "navigating", "rotating", "moving", "recovering", "searching"}
+ACTIVE_STATES = set(ACTIVE)
 
 
 def source_label(src: Any) -> str:

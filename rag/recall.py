@@ -5,8 +5,9 @@ import math
 import re
 
 from rag.ingest import category_of, task_words
+from agent.core.payloads import TERMINAL_STATES
 
-TERMINAL = ("succeeded", "failed", "canceled")
+TERMINAL = TERMINAL_STATES
 
 
 def singular(word: str) -> str:

@@ -7,8 +7,9 @@ from typing import Any
 
 from agent.core.bus.ros_convert import request_id, valid_request_id
 from agent.core.msgs import Odometry, String
+from agent.core.payloads import USER_MODES
 
-MODES = ("command", "conversation")  # envelope "mode": command (default) may move; conversation answers only
+MODES = USER_MODES  # envelope "mode": command (default) may move; conversation answers only
 
 
 @dataclass

@@ -9,9 +9,11 @@ import logging
 import math
 from typing import Any
 
+from agent.core.payloads import TERMINAL_STATES
+
 log = logging.getLogger("nacbot.llm.knowledge")
 
-TERMINAL = ("succeeded", "failed", "canceled")
+TERMINAL = TERMINAL_STATES
 
 
 class KnowledgeLog:

@@ -5,9 +5,9 @@ import math
 from typing import Any
 
 from agent.llm.lexicon import RELATION_TYPES
+from agent.core.payloads import INTENTS as WIRE_INTENTS
 
-INTENTS = ("navigate", "find", "move", "route", "sequence", "stop", "describe", "locate", "state",
-           "chat", "unknown")
+INTENTS = WIRE_INTENTS
 TARGET_INTENTS = ("navigate", "find", "locate")
 PLAN_CONCEPTS = ("int-L", "int-R", "end", "elbow", "turn-around", "forward", "left", "right", "either",
                  "goal-F", "goal-L", "goal-R", "?", "change-floor")

@@ -16,8 +16,9 @@ import unicodedata
 from dataclasses import dataclass
 
 from agent.llm import lexicon as L
+from agent.core.payloads import MOTION_INTENTS as MOTION
 
-MOTION_INTENTS = ("navigate", "find", "move", "route", "sequence")
+MOTION_INTENTS = MOTION
 
 # Base forms of verbs that ask for motion (imperatives start with one of these).
 MOTION_BASE = {

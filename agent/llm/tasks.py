@@ -3,7 +3,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-TERMINAL = ("succeeded", "failed", "canceled")
+from agent.core.payloads import TERMINAL_STATES
+
+TERMINAL = TERMINAL_STATES
 
 
 @dataclass

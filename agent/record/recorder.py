@@ -16,6 +16,8 @@ from mcap.writer import CompressionType, Writer
 
 from agent.core.bus.base import DEFAULT_QOS
 from agent.core.node import Node
+from agent.core.payloads import PayloadError
+from agent.core.topics import TOPICS
 from agent.record.cdr import msgdef, serialize
 from agent.record.config import RecordConfig
 from agent.record.topics import KNOWN_TOPICS, message_class
@@ -41,6 +43,7 @@ class McapRecorder(Node):
         self._channels: dict[str, int] = {}
         self.counts: dict[str, int] = {}
         self.errors: dict[str, int] = {}
+        self.payload_errors: dict[str, int] = {}  # topic -> JSON payloads that broke the topic's model
         self._seq = 0
         self._closed = False
         topics = dict(KNOWN_TOPICS)
@@ -50,7 +53,9 @@ class McapRecorder(Node):
             if topic in self.cfg.exclude:
                 continue
             name = self.resolve(topic)
-            self.create_subscription(cls, topic, lambda m, name=name: self._write(name, m), qos)
+            row = TOPICS.get(topic)
+            model = row.payload if row is not None and self.cfg.check_payloads and not row.plain_text else None
+            self.create_subscription(cls, topic, lambda m, name=name, model=model: self._write(name, m, model), qos)
 
     def _channel(self, topic: str, ros_type: str) -> int:
         if topic not in self._channels:
@@ -61,7 +66,14 @@ class McapRecorder(Node):
                 topic=topic, message_encoding="cdr", schema_id=self._schemas[ros_type])
         return self._channels[topic]
 
-    def _write(self, topic: str, msg: Any) -> None:
+    def _write(self, topic: str, msg: Any, model: Any = None) -> None:
+        if model is not None:
+            try:
+                model.decode(msg.data)
+            except PayloadError as e:  # recorded all the same: the file shows what was on the wire
+                if topic not in self.payload_errors:
+                    log.warning("%s: %s", topic, e)
+                self.payload_errors[topic] = self.payload_errors.get(topic, 0) + 1
         try:
             data = serialize(msg)
         except Exception as e:  # one bad message must not stop the recording

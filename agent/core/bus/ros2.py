@@ -45,9 +45,7 @@ log = logging.getLogger("nacbot.bus.ros2")
 
 # Publishers of these topics are best-effort / latched in nacbot (DESIGN §2); a subscriber
 # asking for more would not match them on DDS, so subscriptions are adapted to them.
-SENSOR_TOPICS = {"/scan", "/camera/color/image_raw", "/camera/depth/image_raw", "/camera/color/camera_info",
-                 "/camera/segmentation/image_raw", "/vlm/annotated"}
-LATCHED_TOPICS = {"/map", "/map/rooms", "/vlm/objects", "/sim/objects"}
+from agent.core.topics import LATCHED_TOPICS, SENSOR_TOPICS  # noqa: E402  (the one topic table)
 
 
 @dataclass

@@ -114,6 +114,7 @@ class TenConfig:
     hotspot_visited_radius: float = 1.5  # m, a hotspot this close to a visited one is done
     interest_gain: float = 8.0      # m of detour a fully interesting frontier (score 1) is worth
     room_weight: float = 5.0        # m of detour: toward a frontier among objects of the named room (or away from another room's)
+    support_bonus: float = 3.0      # m of detour a look at a table / desk / shelf side is worth (small targets, interest mode)
     room_radius: float = 3.0        # m, the remembered object nearest a frontier within this tells its room
     # route directions (plan concepts of the dialogue-navigation paper)
     route_probe: float = 5.0        # m, how far the place classifier looks for available directions

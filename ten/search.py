@@ -1,15 +1,17 @@
-"""Search for an object not seen yet: surround scans, ISOM hotspots, then frontiers (Hi-Nav style).
+"""Search for an object not seen yet: rooms first, surround scans, ISOM hotspots, support tops, frontiers.
 
-Loop: scan in place on entering a new space; pick a sub-goal — an unvisited
-hotspot of the interest map first (``search_guidance="interest"``), else the
-frontier with the lowest cost: geodesic distance, minus ``frontier_gain_weight`` x
-the unknown area it opens onto (both modes; pockets behind furniture come last),
-minus ``interest_gain`` x its interest and ``room_weight`` when it lies among objects
-of the room the target names (half that in a room where such things usually are; plus
-it among another named room's; interest mode only);
-drive there; repeat. Ends when an
-object on /vlm/objects verifies as the target (the node then drives to it), when
-no reachable frontier is left, or at ``search_time_limit``.
+Loop: with a floor plan and interest guidance, cover the room the target names (or the rooms where
+such a target usually is) first: in through a door, then only that room's frontiers and the sides of
+its tables / desks / shelves, until it is *searched* (:mod:`ten.search_places`). Scan in place on
+entering a new space when that shows floor no camera frame has covered; pick a sub-goal -- an unvisited
+hotspot of the interest map first (``search_guidance="interest"``), else the frontier with the lowest
+cost: geodesic distance, minus ``frontier_gain_weight`` x the unknown area it opens onto (both modes;
+pockets behind furniture come last), minus ``interest_gain`` x its interest and ``room_weight`` when it
+lies among objects of the room the target names (interest mode only), unless a support side to look
+at costs less (small targets, interest mode); drive there; repeat. Ends when an object on
+/vlm/objects verifies as the target (the node then drives to it), when nothing reachable is left --
+frontiers, support sides, plan rooms still mostly unseen behind their doors -- or at
+``search_time_limit``.
 """
 from __future__ import annotations
 
@@ -22,9 +24,10 @@ from ten.config import TenConfig
 from ten.frontiers import Frontier, find_frontiers, geodesic, traversable
 from ten.goals import GoalPose
 from ten.isom import Hotspot, InterestMap, MaskEvidence
-from ten.relevance import ROOM_PRIOR, canonical, is_match, make_relevance, room_affinity
+from ten.relevance import is_match, make_relevance, room_affinity
 from ten.room_search import RoomAgenda
-from ten.supports import support_goals, wants_supports
+from ten.search_places import RoomsAndSupports
+from ten.supports import seen_sides, wants_supports
 
 GUIDANCE = ("interest", "frontier")
 
@@ -61,7 +64,7 @@ def _room_term(xy: tuple[float, float], rooms: np.ndarray, radius: float) -> flo
     return float(rooms[i, 2]) if d[i] <= radius else 0.0
 
 
-class SearchBehaviour:
+class SearchBehaviour(RoomsAndSupports):
     """Explores the live map for ``target`` ({category, attributes}); see the module docstring."""
 
     state_name = "searching"
@@ -91,8 +94,8 @@ class SearchBehaviour:
         self.message = f"searching for {describe_target(self.target, target_id)}"
         self.goals_chosen = {"hotspot": 0, "frontier": 0, "room": 0, "support": 0}
         self.supports = cfg.search_guidance == "interest" and wants_supports(self.target)  # look on furniture
-        self.supports_done: set[str] = set()  # ids of support surfaces looked at (or found unreachable)
-        self.current_support: str | None = None
+        self.supports_done: set[tuple[str, int]] = set()  # (id, side) of support surfaces looked at / unreachable
+        self.current_support: tuple[str, int] | None = None
         self._objects: dict[str, dict] = {}
         self.scans_skipped = 0
         self.frontier_goals: list[tuple[float, float]] = []
@@ -146,6 +149,8 @@ class SearchBehaviour:
         if hit is not None:
             return Action("found", target_id=hit, message=f"found {hit}")
         self._track_rooms(v)
+        if self.supports:
+            self.supports_done.update(seen_sides(v.objects, v.pose, self.supports_done))
         elapsed = v.now - self.t0
         self.progress = min(0.99, elapsed / max(self.cfg.search_time_limit, 1e-6))
         if elapsed > self.cfg.search_time_limit:
@@ -228,64 +233,6 @@ class SearchBehaviour:
         out["scans"] = {"made": len(self.scans), "skipped": self.scans_skipped}
         return {"search": out}
 
-    def _track_rooms(self, v: View) -> None:
-        """Build the room agenda once a floor plan (or the directive's room) is known; account time in rooms."""
-        if self.agenda is None and (v.rooms or self.target.get("room_area")):
-            prior = ()
-            if self.cfg.search_guidance == "interest":
-                prior = ROOM_PRIOR.get(canonical(self.target.get("category")), ())
-                self.agenda = RoomAgenda.build(self.target, list(v.rooms), prior, v.pose)
-            else:  # the ablation: no room words, no priors; the plan's doors still lead into unseen rooms
-                self.agenda = RoomAgenda([], list(v.rooms), False)
-        if self.agenda is not None and self.last_t is not None:
-            self.agenda.tick(v.pose, v.now - self.last_t)
-        self.last_t = v.now
-
-    def _room_goal(self, v: View, fronts: list[Frontier], unknown: np.ndarray, dist: np.ndarray):
-        """(sub-goal, frontiers): a door entry of the agenda room not stood in yet, else the frontiers narrowed
-        to that room; rooms with no frontier left become searched. No agenda room left: (None, fronts)."""
-        a, m = self.agenda, v.map
-        while a is not None and a.current is not None:
-            r = a.current
-            if r.id not in a.entered:
-                e = a.entry(r, v.pose)
-                if e is not None:
-                    self.current_room = r.id
-                    return ("room", e[0], e[1], e[2], (e[0], e[1])), fronts
-                a.entered.add(r.id)  # no door it can reach: cover it from its frontiers
-            inside = a.in_room(r, fronts, unknown.shape, m.resolution, m.origin)
-            if inside:
-                return None, inside
-            look = self._support_goal(v, dist, r.contains)
-            if look is not None:
-                return look, fronts
-            r.searched = True
-        return None, fronts
-
-    def _support_goal(self, v: View, dist: np.ndarray, inside=None):
-        """A pose that sees the top of the nearest support surface not looked at yet (small targets only)."""
-        if not self.supports:
-            return None
-        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, inside)
-        if not goals:
-            return None
-        oid, (x, y, yaw, _) = goals[0]
-        self.current_support = oid
-        return ("support", x, y, yaw, (x, y))
-
-    def _unseen_room(self, v: View, unknown: np.ndarray):
-        """The door entry of the nearest plan room still mostly unseen (nothing else is left to explore)."""
-        if self.agenda is None:
-            return None
-        for r in self.agenda.unseen_rooms(unknown, v.map.resolution, v.map.origin, v.pose):
-            e = self.agenda.entry(r, v.pose)
-            if e is not None:
-                self.current_room = r.id
-                return ("room", e[0], e[1], e[2], (e[0], e[1]))
-            self.agenda.entered.add(r.id)
-        return None
-
-    # ------------------------------------------------------------ internals
     def _goto(self, nxt) -> Action:
         kind, x, y, yaw, poi = nxt
         self.current = (kind, x, y)
@@ -348,26 +295,23 @@ class SearchBehaviour:
         # nearest first, but a frontier opening onto much unknown space (a doorway, a corridor) is worth a
         # detour over a pocket behind furniture; with interest guidance interesting ones are worth more still
         big = [f for f in fronts if f.gain >= c.frontier_min_gain] or fronts
-        big.sort(key=lambda f: f.distance - c.frontier_gain_weight * min(f.gain, c.frontier_gain_cap)
-                 - c.interest_gain * f.interest - c.room_weight * f.room)
+        def fcost(f: Frontier) -> float:
+            return (f.distance - c.frontier_gain_weight * min(f.gain, c.frontier_gain_cap)
+                    - c.interest_gain * f.interest - c.room_weight * f.room)
+        big.sort(key=fcost)
         fronts = big
         f: Frontier = fronts[0]
+        if covering is None:
+            look = self._support_first(v, dist, fcost(f))
+            if look is not None:
+                return look
         x, y = f.goal_xy(m.resolution, m.origin)
         yaw = math.atan2(f.centroid[1] - y, f.centroid[0] - x) if math.hypot(f.centroid[1] - y, f.centroid[0] - x) > 0.05 \
             else math.atan2(y - v.pose[1], x - v.pose[0])
         return ("frontier", x, y, yaw, (x, y))
 
-    def _scan_pays(self, v: View) -> bool:
-        """A look-around adds at least ``scan_min_unseen`` m² of floor in sight no camera frame has covered
-        (always True before the first frame: nothing is known to be seen)."""
-        if self.isom is None or self.isom.S.shape != v.map.shape:
-            return True
-        c = self.cfg
-        occ = v.map.occupied()
-        return self.isom.unseen_around(v.free(), occ, v.pose[0], v.pose[1], c.scan_unseen_radius) >= c.scan_min_unseen
-
-    def _label(self, oid: str | None) -> str:
-        return str((self._objects.get(oid) or {}).get("label") or "furniture")
+    def _label(self, key: tuple[str, int] | None) -> str:
+        return str((self._objects.get(key[0] if key else None) or {}).get("label") or "furniture")
 
     def _room_marks(self, v: View) -> np.ndarray:
         """(n, 3) rows x, y, affinity for remembered objects whose room tells where the target is: +1 in the

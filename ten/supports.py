@@ -1,9 +1,12 @@
 """Viewing poses for support surfaces (tables, desks, benches, shelves): small things stand on them.
 
-The camera is low (0.40 m) and looks nearly level, so the top of a 0.75 m table is in view only from
-about 1.5 m away or more; driving up to the table hides what stands on it. A search for a small thing
-therefore looks at each remembered support surface once from a pose ``view_distance`` m from its edge
-with a clear line of sight, reachable on the known map, facing it.
+The camera is low (0.40 m) and looks nearly level: what stands on a 0.75 m table shows above its
+near edge only from about 1-2.5 m away, and only on the side it is near, so driving up to the table
+hides it. A search for a small thing therefore looks at each side of each remembered support surface
+once, from ``view_distance`` m in front of that side (reachable on the known map, clear line of sight);
+a side the camera already faced from about that distance in passing counts as looked at. (A flat
+thing far from every edge of a tall support -- a 3 cm laptop 0.3 m in on a 0.9 m bench -- shows only
+from ~5 m, as a sliver under the perception's 30 px minimum: not findable with this camera.)
 """
 from __future__ import annotations
 
@@ -57,46 +60,71 @@ def _clear(cm: Costmap, a: np.ndarray, b: np.ndarray) -> bool:
     return True
 
 
-def support_view(obj: dict, cm: Costmap, dist: np.ndarray) -> tuple[float, float, float, float] | None:
-    """(x, y, yaw, geodesic m) of the nearest reachable pose that sees ``obj``'s top, or None."""
-    try:
-        c, half, yaw = footprint(obj)
-    except ValueError:
+def faces(obj: dict) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(face centre, outward unit normal) of the four sides of an object's yawed footprint."""
+    c, half, yaw = footprint(obj)
+    ux, uy = np.array([math.cos(yaw), math.sin(yaw)]), np.array([-math.sin(yaw), math.cos(yaw)])
+    return [(c + ux * half[0], ux), (c - ux * half[0], -ux), (c + uy * half[1], uy), (c - uy * half[1], -uy)]
+
+
+def face_view(obj: dict, k: int, cm: Costmap, dist: np.ndarray) -> tuple[float, float, float, float] | None:
+    """(x, y, yaw, geodesic m) of the pose ``view_distance`` in front of side ``k``, facing it, when it is
+    reachable on the known map with a clear line of sight to the side; else None."""
+    f, n = faces(obj)[k]
+    p = f + n * view_distance(obj)
+    r, col = cm.world_to_cell(p[0], p[1])
+    if not cm.inside(r, col) or not np.isfinite(dist[r, col]) or not np.isfinite(cm.weights[r, col]):
         return None
-    R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
-    d = view_distance(obj)
-    best = None
-    for k in range(DIRECTIONS):
-        a = 2 * math.pi * k / DIRECTIONS
-        u = np.array([math.cos(a), math.sin(a)])
-        ul = R.T @ u  # the support's own frame: distance from the centre to its edge along u
-        edge = float(min(half[0] / max(abs(ul[0]), 1e-9), half[1] / max(abs(ul[1]), 1e-9)))
-        p = c + u * (edge + d)
-        r, col = cm.world_to_cell(p[0], p[1])
-        if not cm.inside(r, col) or not np.isfinite(dist[r, col]) or not np.isfinite(cm.weights[r, col]):
-            continue
-        g = float(dist[r, col])
-        if best is not None and g >= best[3]:
-            continue
-        if not _clear(cm, p, c + u * edge):
-            continue
-        best = (float(p[0]), float(p[1]), math.atan2(c[1] - p[1], c[0] - p[0]), g)
-    return best
+    if not _clear(cm, p, f):
+        return None
+    return float(p[0]), float(p[1]), math.atan2(-n[1], -n[0]), float(dist[r, col])
 
 
-def support_goals(objects: dict[str, dict], cm: Costmap, dist: np.ndarray, done: set[str],
-                  inside=None) -> list[tuple[str, tuple[float, float, float, float]]]:
-    """(object id, view) for each support not looked at yet (and, with ``inside(x, y)``, in that area),
-    nearest first."""
+def seen_sides(objects: dict[str, dict], pose, done: set) -> list[tuple[str, int]]:
+    """Sides of supports the camera is looking at from about their viewing distance now (not yet in ``done``):
+    in front of the side, within 25 degrees of the heading (the map's line of sight is not checked)."""
+    out = []
+    x, y, yaw = pose
+    for oid, o in objects.items():
+        if not isinstance(o, dict) or not is_support(o):
+            continue
+        try:
+            fs = faces(o)
+        except ValueError:
+            continue
+        d = view_distance(o)
+        for k, (f, n) in enumerate(fs):
+            if (oid, k) in done:
+                continue
+            rel = np.array([x, y]) - f
+            ahead = float(rel @ n)
+            if not (0.7 * d <= ahead <= d + 1.0) or abs(float(rel @ np.array([-n[1], n[0]]))) > 0.6 * ahead:
+                continue
+            bearing = math.atan2(f[1] - y, f[0] - x)
+            if abs((bearing - yaw + math.pi) % (2 * math.pi) - math.pi) <= math.radians(25.0):
+                out.append((oid, k))
+    return out
+
+
+def support_goals(objects: dict[str, dict], cm: Costmap, dist: np.ndarray, done: set,
+                  inside=None) -> list[tuple[tuple[str, int], tuple[float, float, float, float]]]:
+    """((object id, side), view) for each side of a support not looked at yet (and, with ``inside(x, y)``,
+    standing in that area), nearest first."""
     out = []
     for oid, o in objects.items():
-        if oid in done or not isinstance(o, dict) or not is_support(o):
+        if not isinstance(o, dict) or not is_support(o):
             continue
         p = o.get("position") or []
         if len(p) < 2 or (inside is not None and not inside(float(p[0]), float(p[1]))):
             continue
-        v = support_view(o, cm, dist)
-        if v is not None:
-            out.append((oid, v))
+        for k in range(4):
+            if (oid, k) in done:
+                continue
+            try:
+                v = face_view(o, k, cm, dist)
+            except ValueError:
+                break
+            if v is not None:
+                out.append(((oid, k), v))
     out.sort(key=lambda t: t[1][3])
     return out

@@ -80,3 +80,30 @@ def test_agenda_accounts_time_outside_the_room_and_lists_unseen_rooms():
     unknown = np.zeros((40, 80), bool)
     unknown[:, :40] = True  # office A never seen
     assert [r.id for r in a.unseen_rooms(unknown, 0.1, (0.0, 0.0), (6.0, 1.0, 0.0))] == ["office_a"]
+
+
+def test_support_sides_views_and_what_the_camera_faced_in_passing():
+    from ten.config import TenConfig
+    from ten.costmap import build_costmap
+    from ten.supports import face_view, faces, seen_sides, support_goals, view_distance, wants_supports
+    table = {"id": "t1", "label": "table", "position": [0.0, 0.0, 0.375], "size": [1.2, 0.8, 0.75], "yaw": 0.0}
+    assert wants_supports({"category": "cup"}) and not wants_supports({"category": "sofa"})
+    assert 1.2 <= view_distance(table) <= 2.8
+    (f0, n0), (f1, n1) = faces(table)[:2]
+    assert np.allclose(f0, [0.6, 0.0]) and np.allclose(n0, [1.0, 0.0]) and np.allclose(f1, [-0.6, 0.0])
+    res, origin = 0.05, (-5.0, -5.0)
+    occ = np.zeros((200, 200), bool)
+    occ[80:120, 88:112] = True  # the table's footprint, as the lidar maps its legs' outline
+    occ[:, 130] = True          # a wall at x = 1.5: the +x side's viewing pose lies beyond it
+    cm = build_costmap(occ, res, origin, TenConfig())
+    dist = np.where(np.isfinite(cm.weights), 1.0, np.inf).astype(np.float32)
+    dist[:, 130:] = np.inf      # beyond the wall: not reachable
+    x, y, yaw, _ = face_view(table, 1, cm, dist)  # -x side: reachable
+    assert x < -0.6 - 1.0 and abs(y) < 1e-9 and abs(math.cos(yaw) - 1.0) < 1e-9  # faces +x, the table
+    assert view_distance(table) + 0.6 > 1.6 and face_view(table, 0, cm, dist) is None  # +x pose behind the wall
+    keys = [k for k, _ in support_goals({"t1": table}, cm, dist, set())]
+    assert ("t1", 1) in keys and ("t1", 0) not in keys
+    d = view_distance(table)
+    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), set()) == [("t1", 1)]  # facing the -x side
+    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, math.pi), set()) == []      # looking away
+    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), {("t1", 1)}) == []

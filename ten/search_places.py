@@ -1,0 +1,106 @@
+"""The room and furniture side of the search (a mixin of :class:`ten.search.SearchBehaviour`).
+
+Which room to cover first and how to get in (:mod:`ten.room_search`), which support surfaces to look at
+(:mod:`ten.supports`), and whether a look-around would show anything new.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ten.behaviour import View
+from ten.frontiers import Frontier
+from ten.relevance import CO_OCCURRENCE, ROOM_PRIOR, canonical
+from ten.room_search import RoomAgenda
+from ten.supports import support_goals
+
+
+class RoomsAndSupports:
+    """Needs from the behaviour: cfg, target, agenda, current_room, current_support, supports, supports_done,
+    isom, last_t."""
+
+    def _track_rooms(self, v: View) -> None:
+        """Build the room agenda once a floor plan (or the directive's room) is known; account time in rooms."""
+        if self.agenda is None and (v.rooms or self.target.get("room_area")):
+            prior = ()
+            if self.cfg.search_guidance == "interest":
+                prior = ROOM_PRIOR.get(canonical(self.target.get("category")), ())
+                self.agenda = RoomAgenda.build(self.target, list(v.rooms), prior, v.pose)
+            else:  # the ablation: no room words, no priors; the plan's doors still lead into unseen rooms
+                self.agenda = RoomAgenda([], list(v.rooms), False)
+        if self.agenda is not None and self.last_t is not None:
+            self.agenda.tick(v.pose, v.now - self.last_t)
+        self.last_t = v.now
+
+    def _room_goal(self, v: View, fronts: list[Frontier], unknown: np.ndarray, dist: np.ndarray):
+        """(sub-goal, frontiers): a door entry of the agenda room not stood in yet, else the frontiers narrowed
+        to that room; rooms with no frontier left become searched. No agenda room left: (None, fronts)."""
+        a, m = self.agenda, v.map
+        while a is not None and a.current is not None:
+            r = a.current
+            if r.id not in a.entered:
+                e = a.entry(r, v.pose)
+                if e is not None:
+                    self.current_room = r.id
+                    return ("room", e[0], e[1], e[2], (e[0], e[1])), fronts
+                a.entered.add(r.id)  # no door it can reach: cover it from its frontiers
+            inside = a.in_room(r, fronts, unknown.shape, m.resolution, m.origin)
+            if inside:
+                return None, inside
+            look = self._support_goal(v, dist, r.contains)
+            if look is not None:
+                return look, fronts
+            r.searched = True
+        return None, fronts
+
+    def _support_goal(self, v: View, dist: np.ndarray, inside=None):
+        """A pose that sees the top of the nearest support surface not looked at yet (small targets only)."""
+        if not self.supports:
+            return None
+        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, inside)
+        if not goals:
+            return None
+        key, (x, y, yaw, _) = goals[0]
+        self.current_support = key
+        return ("support", x, y, yaw, (x, y))
+
+    def _support_first(self, v: View, dist: np.ndarray, best_cost: float | None):
+        """The nearest support side to look at when it costs less than the best frontier: geodesic distance less
+        ``support_bonus`` and ``interest_gain`` x how often the target stands on such a thing."""
+        if not self.supports:
+            return None
+        goals = support_goals(v.objects, v.costmap, dist, self.supports_done)
+        if not goals:
+            return None
+        c, cat = self.cfg, canonical(self.target.get("category"))
+
+        def cost(g):
+            label = canonical((v.objects.get(g[0][0]) or {}).get("label"))
+            return g[1][3] - c.support_bonus - c.interest_gain * CO_OCCURRENCE.get(cat, {}).get(label, 0.0)
+        key, (x, y, yaw, _) = g = min(goals, key=cost)
+        if best_cost is not None and cost(g) >= best_cost:
+            return None
+        self.current_support = key
+        return ("support", x, y, yaw, (x, y))
+
+    def _unseen_room(self, v: View, unknown: np.ndarray):
+        """The door entry of the nearest plan room still mostly unseen (nothing else is left to explore)."""
+        if self.agenda is None:
+            return None
+        for r in self.agenda.unseen_rooms(unknown, v.map.resolution, v.map.origin, v.pose):
+            e = self.agenda.entry(r, v.pose)
+            if e is not None:
+                self.current_room = r.id
+                return ("room", e[0], e[1], e[2], (e[0], e[1]))
+            self.agenda.entered.add(r.id)
+        return None
+
+    # ------------------------------------------------------------ internals
+    def _scan_pays(self, v: View) -> bool:
+        """A look-around adds at least ``scan_min_unseen`` m² of floor in sight no camera frame has covered
+        (always True before the first frame: nothing is known to be seen)."""
+        if self.isom is None or self.isom.S.shape != v.map.shape:
+            return True
+        c = self.cfg
+        occ = v.map.occupied()
+        return self.isom.unseen_around(v.free(), occ, v.pose[0], v.pose[1], c.scan_unseen_radius) >= c.scan_min_unseen
+

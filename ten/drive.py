@@ -130,9 +130,9 @@ class Driving:
                 reasons.append("the goal is inside or too close to an obstacle")
                 continue
             cap = self.cfg.max_expansions or w.size
-            if labels is None and w is cm.weights:
-                labels = cm.labels()  # a goal in another region than the robot is ruled out without a search
             res = astar_result(w, start, gc, max_expansions=cap, labels=labels)
+            if res.status == "unreachable" and res.expanded and labels is None and w is cm.weights:
+                labels = cm.labels()  # one search found a closed region: rule out the other candidates in it at once
             if res.path is not None:
                 if t.goal is None:
                     self.monitor.reset(self.now())  # the first path: progress is measured from here

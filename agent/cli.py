@@ -28,7 +28,30 @@ def _auth(text: str) -> tuple[str, str]:
     return (user, pw)
 
 
-LLM_CHOICES = ["learned", "rules", "openai", "llamacpp"]  # agent.llm.backends.BACKENDS (not imported: start-up)
+class RegistryChoices:
+    """argparse choices read from a registry (agent.config.CHOICES) when first checked, not at start-up."""
+
+    def __init__(self, key: str):
+        self.key = key
+
+    def _names(self) -> tuple[str, ...]:
+        from agent.config import CHOICES
+        return CHOICES[self.key]()
+
+    def __contains__(self, item: object) -> bool:
+        return item in self._names()
+
+    def __iter__(self):
+        return iter(self._names())
+
+
+LLM_CHOICES = RegistryChoices("system.llm")  # agent.llm.backends.BACKENDS
+
+
+def _set_arg(sp: argparse.ArgumentParser) -> None:
+    sp.add_argument("--set", action="append", default=[], metavar="SECTION.FIELD=VALUE",
+                    help="set any config field, checked before anything starts: sections system, sim, ten "
+                         "(ten.teb.horizon=2.5), vlm, llm, rag, page, record (agent.config.NacbotConfig)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -38,12 +61,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     def system_args(sp: argparse.ArgumentParser) -> None:
         sp.add_argument("--scene", default="demo", help="scene name (see `nacbot scenes`) or gen:SEED")
-        sp.add_argument("--bus", default="inproc", choices=["inproc", "ros2"])
+        sp.add_argument("--bus", default="inproc", choices=RegistryChoices("system.bus"))
         sp.add_argument("--namespace", default="", help="ROS namespace (several robots on one graph)")
         sp.add_argument("--llm", default="learned", choices=LLM_CHOICES,
                         help="language backend (default learned: nacbot-nlu on this CPU; rules: the old grammar)")
-        sp.add_argument("--perception", default="oracle", choices=["oracle", "models", "learned"])
+        sp.add_argument("--perception", default="oracle", choices=RegistryChoices("system.perception"))
         sp.add_argument("--memory-dir", default=None, help="where object memory and the RAG store persist")
+        _set_arg(sp)
 
     r = sub.add_parser("run", help="start the world, all nodes and the web page")
     system_args(r)
@@ -93,7 +117,8 @@ def build_parser() -> argparse.ArgumentParser:
                         " --jobs workers; ADDRESS (host:port) joins a running one (docs/RAY.md)")
     b.add_argument("--resume", action="store_true",
                    help="keep the episodes already in OUT/episodes.jsonl (an interrupted run) and run the rest")
-    b.add_argument("--controller", default=None, choices=["teb", "pure_pursuit"])
+    b.add_argument("--controller", default=None, choices=RegistryChoices("system.controller"))
+    _set_arg(b)
     b.add_argument("--ten", action="append", default=[], metavar="FIELD=VALUE",
                    help="override a TenConfig field for every episode (ablations), e.g. search_guidance=frontier")
     b.add_argument("--vlm", action="append", default=[], metavar="FIELD=VALUE",
@@ -195,10 +220,18 @@ def cmd_parse(args: argparse.Namespace) -> int:
 
 
 def _system_config(args: argparse.Namespace, realtime: float | None) -> Any:
-    from agent.config import SystemConfig
-    return SystemConfig(scene=args.scene, start=getattr(args, "start", None), bus=args.bus,
-                        namespace=args.namespace, llm=args.llm, perception=args.perception,
-                        realtime_factor=realtime, memory_dir=args.memory_dir)
+    """The SystemConfig of run/chat, its whole NacbotConfig checked first: a bad --set exits 2."""
+    from agent.config import ConfigError, NacbotConfig, SystemConfig, parse_sets
+    try:
+        cfg = SystemConfig(scene=args.scene, start=getattr(args, "start", None), bus=args.bus,
+                           namespace=args.namespace, llm=args.llm, perception=args.perception,
+                           realtime_factor=realtime, memory_dir=args.memory_dir,
+                           overrides=parse_sets(getattr(args, "set", []) or []))
+        NacbotConfig.from_system(cfg).validate()
+    except ConfigError as e:
+        print(f"nacbot: {e}", file=sys.stderr)
+        raise SystemExit(2)
+    return cfg
 
 
 def run_memory_dir(args: argparse.Namespace) -> str | None:
@@ -287,8 +320,26 @@ def cmd_record(args: argparse.Namespace) -> int:
     return int(record_main(args.rest) or 0)
 
 
+def _bench_sets(args: argparse.Namespace) -> None:
+    """`bench --set ten.x=V` is `--ten x=V` (vlm: --vlm, llm: --lang): the bench runs take those sections."""
+    from agent.config import ConfigError, parse_sets
+    flags = {"ten": "ten", "vlm": "vlm", "llm": "lang"}
+    for key, value in parse_sets(getattr(args, "set", []) or []).items():
+        section, path = key.split(".", 1)
+        if section not in flags:
+            raise ConfigError(f"bench --set takes sections {', '.join(flags)} (got {key!r}); "
+                              "other sections are fixed for reproducible episodes")
+        getattr(args, flags[section]).append(f"{path}={value}")
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from agent.benchrun import run_bench
+    from agent.config import ConfigError
+    try:
+        _bench_sets(args)
+    except ConfigError as e:
+        print(f"nacbot bench: {e}", file=sys.stderr)
+        return 2
     return run_bench(args)
 
 

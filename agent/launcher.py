@@ -17,19 +17,10 @@ log = logging.getLogger("nacbot.launcher")
 
 
 def _override(cfg: Any, overrides: dict) -> Any:
-    """Set dataclass fields by name; an unknown name lists the known ones."""
-    import dataclasses
-    names = {f.name: f for f in dataclasses.fields(cfg)}
-    for key, value in overrides.items():
-        if key not in names:
-            raise ValueError(f"{type(cfg).__name__} has no field {key!r}; known: {', '.join(sorted(names))}")
-        cur = getattr(cfg, key)
-        if isinstance(value, str) and isinstance(cur, bool):
-            value = value.lower() in ("1", "true", "yes", "on")
-        elif isinstance(value, str) and isinstance(cur, (int, float)) and not isinstance(cur, bool):
-            value = type(cur)(value)
-        setattr(cfg, key, value)
-    return cfg
+    """Set dataclass fields by name (nested: "teb.horizon"), each value checked (type, range, choices:
+    agent.config); an unknown name lists the known ones. Raises ConfigError (a ValueError)."""
+    from agent.config import apply_overrides
+    return apply_overrides(cfg, overrides)
 
 
 class System:
@@ -47,45 +38,41 @@ class System:
     def build(self) -> "System":
         """Create the bus and all nodes; raises before anything starts on bad config."""
         from sim.scene import load_scene  # validate the scene first: nothing half-built
+        from agent.config import NacbotConfig
         scene = self._borrowed_world.scene if self._borrowed_world is not None else load_scene(self.cfg.scene)
+        conf = self.conf = NacbotConfig.from_system(self.cfg).validate()  # every value checked before a node starts
         kwargs = ({"realtime_factor": self.cfg.realtime_factor} if self.cfg.bus == "inproc"
                   else {"namespace": self.cfg.namespace})
         self.bus = make_bus(self.cfg.bus, **kwargs)
         try:
             from sim.node import SimNode
-            from vlmnode.config import VlmConfig
             from vlmnode.node import VLMNode
-            from ten.config import TenConfig
             from ten.node import TaskExecutionNode
-            from agent.llm.config import LlmConfig
-            from agent.llmnode import LLMNode
+            from agent.llm.node import LLMNode
 
-            self.sim = SimNode(self.bus, scene, start=self.cfg.start, world=self._borrowed_world)
+            # a borrowed world (the bench's warm one) keeps the SimConfig it was built with
+            self.sim = SimNode(self.bus, scene, cfg=conf.sim if self._borrowed_world is None else None,
+                               start=self.cfg.start, world=self._borrowed_world)
             self.nodes.append(self.sim)
             from sim.floorplan import FloorPlanNode  # the building's annotated map: /map/rooms
             self.nodes.append(FloorPlanNode(self.bus, scene))
-            vcfg = _override(VlmConfig(backend=self.cfg.perception), self.cfg.vlm_overrides)
             if self.cfg.memory_dir:
-                vcfg.memory_path = f"{self.cfg.memory_dir}/objects.json"
-            self.nodes.append(VLMNode(self.bus, vcfg))
-            tcfg = _override(TenConfig(), self.cfg.ten_overrides)
-            if self.cfg.controller:
-                tcfg.controller = self.cfg.controller
-            self.nodes.append(TaskExecutionNode(self.bus, tcfg))
-            lcfg = _override(LlmConfig(backend=self.cfg.llm), self.cfg.llm_overrides)
-            self.nodes.append(LLMNode(self.bus, lcfg, knowledge=self._knowledge()))
+                conf.vlm.memory_path = f"{self.cfg.memory_dir}/objects.json"
+            self.nodes.append(VLMNode(self.bus, conf.vlm))
+            self.nodes.append(TaskExecutionNode(self.bus, conf.ten))
+            self.nodes.append(LLMNode(self.bus, conf.llm, knowledge=self._knowledge(conf.rag)))
         except BaseException:
             self.shutdown()
             raise
         return self
 
-    def _knowledge(self) -> Any:
+    def _knowledge(self, rcfg: Any = None) -> Any:
         """The RAG answerer, or None when the store cannot be built (logged)."""
         try:
             from rag.answer import Answerer
             from rag.config import RagConfig
             from rag.store import RagStore
-            rcfg = RagConfig()
+            rcfg = rcfg if rcfg is not None else RagConfig()
             if self.cfg.memory_dir:  # persistent: Unix-time stamps, so "just now" stays true across restarts
                 rcfg.store_dir = f"{self.cfg.memory_dir}/rag"
                 rcfg.wall_clock = True

@@ -43,3 +43,14 @@ class RagConfig:
         "I can go to objects I see (\"go to the chair near the window\"), search for things, "
         "turn or drive a given distance, follow hallway directions, stop, describe what I see, "
         "tell you where things are, report what I did, and answer questions about myself and robotics."))
+
+    def validate(self) -> "RagConfig":
+        """Raise ValueError naming the first bad field; returns self."""
+        for name in ("top_k", "snapshot_every", "defer_batch", "hnsw_m", "hnsw_ef_construction", "hnsw_ef_search",
+                     "max_chunk_chars", "rerank_depth", "answer_sentences", "answer_max_chars", "approx_index_threshold"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise ValueError(f"RagConfig.{name} must be an int >= 1, got {v!r}")
+        if self.rerank_depth < self.top_k:
+            raise ValueError(f"RagConfig.rerank_depth ({self.rerank_depth}) must be >= top_k ({self.top_k})")
+        return self

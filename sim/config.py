@@ -3,6 +3,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from agent.core.robot import TURTLEBOT3_BURGER as ROBOT
+
+SHADERS = ("lean", "minimal", "default")  # camera shader packs: lean = minimal without its zero IBL terms (sim/shader_pack.py)
+
 
 @dataclass
 class SimConfig:
@@ -37,13 +41,13 @@ class SimConfig:
     lidar_z: float = 0.17  # m, lidar height above the floor (laser_link)
     lidar_noise: float = 0.0  # m, std of gaussian range noise (0 = exact)
 
-    # robot
-    radius: float = 0.105  # m, footprint radius (TurtleBot3 Burger)
+    # robot: the physical limits (agent.core.robot, one source; the TEN plans within them)
+    radius: float = ROBOT.radius  # m, footprint radius (TurtleBot3 Burger)
     robot_height: float = 0.192  # m, visual body height
-    max_lin: float = 0.22  # m/s
-    max_ang: float = 2.84  # rad/s
-    max_lin_acc: float = 1.0  # m/s^2
-    max_ang_acc: float = 6.0  # rad/s^2
+    max_lin: float = ROBOT.max_lin  # m/s
+    max_ang: float = ROBOT.max_ang  # rad/s
+    max_lin_acc: float = ROBOT.max_lin_acc  # m/s^2
+    max_ang_acc: float = ROBOT.max_ang_acc  # rad/s^2
     cmd_timeout: float = 0.5  # s, base watchdog: zero velocity when no /cmd_vel for this long (> 0; Nav2's diff_drive: 0.5)
 
     # odometry noise: relative std of each step's travelled distance and turned angle

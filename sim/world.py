@@ -22,7 +22,7 @@ import sapien  # noqa: E402
 
 from sim.camera import in_view_wedge, read_frame
 from sim.colors import STRUCTURE
-from sim.config import SimConfig
+from sim.config import SHADERS, SimConfig
 from agent.core.geometry import planar, wrap, yaw_to_quat_wxyz
 from sim.geometry2d import Obstacles
 from sim.scene import Scene, load_scene
@@ -30,7 +30,6 @@ from sim.scene_parse import DOOR_HEIGHT
 from sim.shader_pack import shader_dir
 from sim.shapes import parts_for
 
-SHADERS = ("lean", "minimal", "default")  # camera shader packs: lean = minimal without its zero IBL terms (sim/shader_pack.py)
 COLOR_FORMAT = "r8g8b8a8unorm"  # the camera's Color picture (SAPIEN's default is r32g32b32a32sfloat)
 log = logging.getLogger("nacbot.sim")
 _Q_X_TO_Z = [0.7071068, 0.0, -0.7071068, 0.0]  # wxyz, rotates a +x axis onto +z

@@ -55,7 +55,7 @@ class NodeRig:
 
     def __init__(self, cfg: LlmConfig | None = None, objects: list[dict] | None = None):
         from agent.core.bus import InProcBus
-        from agent.llmnode import LLMNode
+        from agent.llm.node import LLMNode
         from agent.core.msgs import Odometry, String, json_msg
         from agent.core.node import Node
         self._String = String

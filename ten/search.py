@@ -185,6 +185,9 @@ class SearchBehaviour(RoomsAndSupports):
             n = self.n_unreachable
             where = (f"all of the floor I could get to ({n} place{'s' if n > 1 else ''} I could not reach)"
                      if n else "the whole floor")
+            done = [r.name for r in (self.agenda.rooms if self.agenda else []) if r.searched]
+            if done:  # "I searched the kitchen and the whole floor ..."
+                where = f"the {' and the '.join(done)} and {where}"
             return Action("fail", message=f"I searched {where} and did not find "
                                           f"{describe_target(self.target, self.target_id)}")
         return self._goto(nxt)

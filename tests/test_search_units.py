@@ -306,3 +306,19 @@ def test_unseen_floor_in_sight_drops_once_the_camera_has_looked_and_ignores_what
     for yaw in np.linspace(0.0, 2 * math.pi, 12, endpoint=False):  # a look-around
         isom.update(free, occ, cam_pose(0.0, 0.0, yaw), K, 320, [], frame_score=0.0)
     assert isom.unseen_around(free, occ, 0.0, 0.0, 3.0) < 0.05 * full
+
+
+def test_a_named_room_stood_in_with_nothing_left_is_searched_and_said_so():
+    from ten.rooms import room_from_doc
+    m = room_map(opening=False)
+    doc = {"name": "store", "id": "store", "polygon": [[-2, -2], [2, -2], [2, 2], [-2, 2]]}
+    target = {"category": "unicorn", "attributes": ["purple"], "room_area": doc, "relation": {"type": "in", "anchor": {"category": "store"}}}
+    b = SearchBehaviour(target, TenConfig(), 0.0)
+    v = view(m)
+    v.rooms = [room_from_doc(doc)]
+    assert b.tick(v).kind == "rotate"
+    v.now = 2.0
+    a = b.tick(v)
+    assert b.agenda.named and b.agenda.rooms[0].searched
+    assert a.kind == "fail" and a.message == "I searched the store and the whole floor and did not find a purple unicorn"
+    assert b.status_extra()["search"]["rooms"]["searched"] == ["store"]

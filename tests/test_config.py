@@ -93,7 +93,7 @@ def test_from_system_keeps_the_old_flags_and_controller_wins():
 
 def _nacbot(*argv: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "agent.cli", *argv], cwd=ROOT, capture_output=True, text=True,
-                          timeout=120, env=env)
+                          timeout=120)
 
 
 def test_bench_bad_override_value_exits_2_before_any_episode(tmp_path):

@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from nacgui.config import GuiConfig  # noqa: F401  (the page's server settings; a section here)
+
 
 def default_state_dir() -> str:
     """Where `nacbot run` keeps its memory by default: $XDG_STATE_HOME/nacbot, else ~/.local/state/nacbot
@@ -52,20 +54,10 @@ class SystemConfig:
     overrides: dict = field(default_factory=dict)      # "section.field[.field]" -> value, any section (--set)
 
 
-@dataclass
-class GuiConfig:
-    """The Gradio page's server (its look and limits: nacgui.config.PageConfig, through ``extra``)."""
-    host: str = "127.0.0.1"
-    port: int = 7860                       # TCP port; 0 = any free port
-    auth: tuple[str, str] | None = None    # (user, password)
-    reply_timeout: float = 300.0           # s wall to wait for a final reply
-    extra: dict = field(default_factory=dict)
-
-
 # section -> "module:Class" of its config (imported when first needed: the CLI starts fast)
 SECTIONS: dict[str, str] = {
     "system": "agent.config:SystemConfig",
-    "gui": "agent.config:GuiConfig",
+    "gui": "nacgui.config:GuiConfig",
     "sim": "sim.config:SimConfig",
     "ten": "ten.config:TenConfig",
     "vlm": "vlmnode.config:VlmConfig",

@@ -21,8 +21,7 @@ from typing import Any
 
 import gradio as gr
 
-from agent.config import GuiConfig
-from nacgui.config import PageConfig
+from nacgui.config import GuiConfig, PageConfig
 from nacgui.gui_node import GuiNode, Turn
 from nacgui.modes import (CONVERSATION, MODES, NAVIGATION, REFUSAL, backend_labels, envelope_mode,
                           provenance_note, system_backends)

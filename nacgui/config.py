@@ -1,8 +1,19 @@
-"""Page settings beyond agent.config.GuiConfig (host/port/auth): refresh rates, sizes, limits."""
+"""Page settings: the server (GuiConfig: host, port, login) and the page itself (PageConfig: refresh
+rates, sizes, limits). agent.config.NacbotConfig holds both as its ``gui`` and ``page`` sections."""
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
+
+
+@dataclass
+class GuiConfig:
+    """The Gradio page's server (its look and limits: PageConfig, through ``extra``)."""
+    host: str = "127.0.0.1"
+    port: int = 7860                       # TCP port; 0 = any free port
+    auth: tuple[str, str] | None = None    # (user, password)
+    reply_timeout: float = 300.0           # s wall to wait for a final reply
+    extra: dict = field(default_factory=dict)
 
 
 @dataclass

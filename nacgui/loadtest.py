@@ -7,18 +7,17 @@
   else's (the robot's reply names the utterance it answered: its directive's `utterance`).
 - `two_clients`: two clients asking at the same moment for `rounds` rounds (the swapped-answer case).
 
-Run on the real system (agent.launcher, in-process bus, real time):
-    nice .venv/bin/python -m nacgui.loadtest [--chats 60] [--clients 20] [--per-client 5] [--rounds 20]
-It prints one JSON object. A bench can call `run_all()` or the single functions with a page URL.
+The functions here take a page URL; the run on the real system (agent.launcher, in-process bus,
+real time) is agent/page_load.py:
+    nice .venv/bin/python -m agent.page_load [--chats 60] [--clients 20] [--per-client 5] [--rounds 20]
+It prints one JSON object.
 """
 from __future__ import annotations
 
-import argparse
 import asyncio
 import json
 import os
 import statistics
-import sys
 import threading
 import time
 from typing import Any
@@ -248,57 +247,7 @@ def two_clients(url: str, rounds: int = 20, auth: tuple[str, str] | None = None)
     return _clients_run(url, texts, auth, together=True)
 
 
-def start_real_page(scene: str = "demo", ready_timeout_s: float = 300.0) -> tuple[Any, Any]:
-    """The real system (agent.launcher, in-process bus, real time) with the page on a free port."""
-    from agent.client import RobotClient
-    from agent.config import GuiConfig, SystemConfig
-    from agent.launcher import System
-    from nacgui.app import launch
-    system = System(SystemConfig(scene=scene, llm="rules", perception="oracle", realtime_factor=1.0)).build()
-    probe = RobotClient(system.bus, name="loadtest_probe")
-    system.start()
-    try:
-        probe.wait_ready(timeout=ready_timeout_s)
-    finally:
-        probe.destroy()
-    server = launch(system, GuiConfig(host="127.0.0.1", port=0))
-    return system, server
-
-
-def run_all(n_chats: int = 60, clients: int = 20, per_client: int = 5, rounds: int = 20,
-            estop_rounds: int = 5, scene: str = "demo") -> dict:
-    """Every figure above against one real system; the e-stop is released at the end."""
-    from nacgui.app import close_all
-    system, server = start_real_page(scene)
-    try:
-        t0 = time.perf_counter()
-        probe, sent = EstopProbe(system.bus), []
-        out = {"url": server.url, "estop": estop_under_load(server.url, n_chats, estop_rounds, sent=sent)}
-        out["estop_bus_delivery"] = probe.delivery(sent)
-        out["estop_base_latch"] = probe.delivery(sent, base=True)
-        probe.destroy()
-        out.update({
-               "misrouting": misrouting(server.url, clients, per_client),
-               "two_clients": two_clients(server.url, rounds)})
-        out["wall_s"] = round(time.perf_counter() - t0, 1)
-        return out
-    finally:
-        close_all()
-        system.shutdown()
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m nacgui.loadtest", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--chats", type=int, default=60, help="chat calls in flight during the e-stop")
-    ap.add_argument("--clients", type=int, default=20)
-    ap.add_argument("--per-client", type=int, default=5)
-    ap.add_argument("--rounds", type=int, default=20, help="rounds of the two-client case")
-    ap.add_argument("--estop-rounds", type=int, default=5)
-    ap.add_argument("--scene", default="demo")
-    a = ap.parse_args(argv)
-    print(json.dumps(run_all(a.chats, a.clients, a.per_client, a.rounds, a.estop_rounds, a.scene)), flush=True)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+def run_all(*args: Any, **kwargs: Any) -> dict:
+    """Moved to :func:`agent.page_load.run_all` (it composes the whole system: the app layer's job)."""
+    from agent.page_load import run_all as run
+    return run(*args, **kwargs)

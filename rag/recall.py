@@ -4,8 +4,9 @@ from __future__ import annotations
 import math
 import re
 
-from rag.ingest import category_of, task_words
 from agent.core.payloads import TERMINAL_STATES
+from agent.core.wording import ago
+from rag.ingest import category_of, task_words
 
 TERMINAL = TERMINAL_STATES
 
@@ -20,22 +21,6 @@ def singular(word: str) -> str:
     if w.endswith(("ches", "shes", "xes", "zes", "sses")):
         return w[:-2]
     return w[:-1] if w.endswith("s") and not w.endswith(("us", "is")) else w
-
-
-def ago(dt: float | None) -> str:
-    """Elapsed time in words: 'just now', 'a minute ago', '5 minutes ago', 'an hour ago' (a negative or
-    unknown span, e.g. across a restart's clock, is 'some time ago': never a false 'just now')."""
-    if dt is None or not math.isfinite(dt) or dt < 0:
-        return "some time ago"
-    if dt < 20:
-        return "just now"
-    if dt < 90:
-        return "a minute ago"
-    if dt < 3300:
-        return f"{round(dt / 60)} minutes ago"
-    if dt < 5400:
-        return "an hour ago"
-    return f"{round(dt / 3600)} hours ago"
 
 
 def _xyz(obj: dict) -> tuple[float, float, float] | None:

@@ -5,7 +5,7 @@ import math
 
 from agent.llm import spatial
 from agent.llm.grounding import _dist, _radius, plural, robot_frame, room_key
-from rag.recall import ago
+from agent.core.wording import ago
 
 CAPABILITIES = ("I can go to things I see (\"go to the red box\") and to rooms (\"go to the kitchen\"), "
                 "search for things (\"find a plant\"), turn and move (\"turn left\", \"back up half a meter\"), "
@@ -17,7 +17,7 @@ _HEADINGS = ["east", "north-east", "north", "north-west", "west", "south-west", 
 
 
 def ago_words(dt: float) -> str:
-    """Elapsed seconds in words (rag.recall.ago: one wording for memory and documents)."""
+    """Elapsed seconds in words (agent.core.wording.ago: one wording for memory and documents)."""
     return ago(dt)
 
 

@@ -65,3 +65,43 @@ def footprint_distance(obj: dict, x: float, y: float) -> float:
     hx, hy = obj["size"][0] / 2, obj["size"][1] / 2
     ex, ey = max(abs(lx) - hx, 0.0), max(abs(ly) - hy, 0.0)
     return math.hypot(ex, ey)
+
+
+# ---------------------------------------------------------------- markers (issue O)
+# Applied here so nobody has to remember them: `pytest -m "not world and not ros and not browser and not slow"`
+# is the fast part (README). Decided per test module from what it uses; a module that builds a world for
+# one test marks all of its tests `world` (conservative: the fast part stays fast).
+WORLD_SIGNS = ("make_system", "System(", "World(", "SimNode(", "_world_for", "sim.world", "nacbot\", \"chat",
+               "NACBOT + [\"chat", "run_episode(", "FloorPlanNode(")
+ROS_SIGNS = ("rclpy", "make_bus(\"ros2\"", "make_bus('ros2'", "Ros2Bus", "ros_clients")
+BROWSER_SIGNS = ("playwright",)
+_SIGNS_CACHE: dict[str, set[str]] = {}
+
+
+def _module_marks(path: str) -> set[str]:
+    if path not in _SIGNS_CACHE:
+        try:
+            with open(path, encoding="utf-8") as f:
+                text = f.read()
+        except OSError:
+            text = ""
+        marks = set()
+        if any(s in text for s in WORLD_SIGNS):
+            marks.add("world")
+        if any(s in text for s in ROS_SIGNS) or os.path.basename(path).startswith("test_ros"):
+            marks.add("ros")
+        if any(s in text for s in BROWSER_SIGNS):
+            marks.add("browser")
+        _SIGNS_CACHE[path] = marks
+    return _SIGNS_CACHE[path]
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    for item in items:
+        marks = set(_module_marks(str(item.fspath)))
+        if "make_system" in getattr(item, "fixturenames", ()):
+            marks.add("world")
+        if "ros2" in item.name:
+            marks.add("ros")
+        for m in sorted(marks):
+            item.add_marker(getattr(pytest.mark, m))

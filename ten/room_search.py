@@ -19,6 +19,7 @@ from ten.rooms import RoomArea, likely_rooms, room_from_doc, room_words
 
 UNSEEN_ROOM = 0.3  # share of a room's interior never seen above which an open search still enters it
 ROOM_PAD = 0.4     # m, a frontier this far outside the outline (in a doorway) still belongs to the room
+ENTRY_DEPTHS = (0.7, 1.0, 1.4, 1.8)  # m inside a door tried in turn for a spot the robot may stand on
 
 
 def named_room(target: dict, plan: list[RoomArea]) -> RoomArea | None:
@@ -75,10 +76,14 @@ class RoomAgenda:
         else:
             self.time_out += dt
 
-    def entry(self, r: RoomArea, pose) -> tuple[float, float, float] | None:
-        """The nearest entry point of ``r`` not yet failed, or None."""
-        cands = [e for e in r.entry_points()
-                 if all(math.hypot(e[0] - fx, e[1] - fy) > 0.3 for fx, fy in self.failed)]
+    def entry(self, r: RoomArea, pose, ok=None) -> tuple[float, float, float] | None:
+        """The nearest entry point of ``r`` not yet failed, or None. With ``ok(x, y)`` (the robot may stand
+        there), a door's point moves deeper into the room while it is not ok (furniture by the door)."""
+        cands = []
+        for k in range(len(r.entry_points())):
+            pts = [r.entry_points(d)[k] for d in ENTRY_DEPTHS] if ok is not None else [r.entry_points()[k]]
+            cands.append(next((p for p in pts if ok(p[0], p[1])), pts[0]) if ok is not None else pts[0])
+        cands = [e for e in cands if all(math.hypot(e[0] - fx, e[1] - fy) > 0.3 for fx, fy in self.failed)]
         if not cands:
             return None
         return min(cands, key=lambda e: math.hypot(e[0] - pose[0], e[1] - pose[1]))

@@ -67,8 +67,9 @@ class RoomArea:
     def centre(self) -> tuple[float, float]:
         return float(self.polygon[:, 0].mean()), float(self.polygon[:, 1].mean())
 
-    def entry_points(self) -> list[tuple[float, float, float]]:
-        """(x, y, yaw) just inside each door, facing into the room; the centre of the outline when it has none."""
+    def entry_points(self, depth: float = ENTRY_DEPTH) -> list[tuple[float, float, float]]:
+        """(x, y, yaw) ``depth`` m inside each door, facing into the room; the centre of the outline when it
+        has none."""
         out = []
         for (ax, ay), (bx, by) in self.doors:
             mx, my = (ax + bx) / 2.0, (ay + by) / 2.0
@@ -77,7 +78,7 @@ class RoomArea:
                 continue
             nx, ny = -(by - ay) / L, (bx - ax) / L
             for s in (1.0, -1.0):
-                px, py = mx + s * ENTRY_DEPTH * nx, my + s * ENTRY_DEPTH * ny
+                px, py = mx + s * depth * nx, my + s * depth * ny
                 if self.contains(px, py):
                     out.append((px, py, math.atan2(s * ny, s * nx)))
                     break

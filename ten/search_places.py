@@ -38,7 +38,7 @@ class RoomsAndSupports:
         while a is not None and a.current is not None:
             r = a.current
             if r.id not in a.entered:
-                e = a.entry(r, v.pose)
+                e = a.entry(r, v.pose, v.costmap.is_free)
                 if e is not None:
                     self.current_room = r.id
                     return ("room", e[0], e[1], e[2], (e[0], e[1])), fronts
@@ -87,7 +87,7 @@ class RoomsAndSupports:
         if self.agenda is None:
             return None
         for r in self.agenda.unseen_rooms(unknown, v.map.resolution, v.map.origin, v.pose):
-            e = self.agenda.entry(r, v.pose)
+            e = self.agenda.entry(r, v.pose, v.costmap.is_free)
             if e is not None:
                 self.current_room = r.id
                 return ("room", e[0], e[1], e[2], (e[0], e[1]))

@@ -107,3 +107,13 @@ def test_support_sides_views_and_what_the_camera_faced_in_passing():
     assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), set()) == [("t1", 1)]  # facing the -x side
     assert seen_sides({"t1": table}, (-0.6 - d, 0.0, math.pi), set()) == []      # looking away
     assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), {("t1", 1)}) == []
+
+
+def test_a_door_entry_moves_deeper_when_furniture_stands_inside_the_door():
+    kitchen = parse_plan(PLAN)[1]
+    a = RoomAgenda([kitchen], [kitchen], True)
+    blocked = lambda x, y: not (4.0 < x < 4.9 and 1.0 < y < 2.0)  # noqa: E731  (a cabinet just inside)
+    x, y, _ = a.entry(kitchen, (1.0, 1.0, 0.0), blocked)
+    assert 4.9 < x < 5.5 and math.isclose(y, 1.5)
+    x0, _, _ = a.entry(kitchen, (1.0, 1.0, 0.0))
+    assert math.isclose(x0, 4.7)

@@ -3,7 +3,10 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
 import threading
+import time
+from pathlib import Path
 from typing import Iterator
 
 import pytest
@@ -105,3 +108,16 @@ def pytest_collection_modifyitems(config, items) -> None:
             marks.add("ros")
         for m in sorted(marks):
             item.add_marker(getattr(pytest.mark, m))
+
+
+# the README's picture of the page: the browser test's screenshot of a navigation, refreshed whenever
+# that test took it in this session (tests/test_gui_browser.py writes artifacts/screenshots/)
+_ROOT = Path(__file__).resolve().parents[1]
+_SESSION_T0 = time.time()
+README_SHOT = (_ROOT / "artifacts" / "screenshots" / "07_navigating.png", _ROOT / "docs" / "page.png")
+
+
+def pytest_sessionfinish(session, exitstatus) -> None:
+    src, dst = README_SHOT
+    if src.exists() and src.stat().st_mtime >= _SESSION_T0:
+        shutil.copyfile(src, dst)

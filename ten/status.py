@@ -65,6 +65,9 @@ class StatusOutputs:
         self.pub_status.publish(json_msg(d))
 
     def _publish_plan(self, pts: np.ndarray, g: GoalPose) -> None:
+        """The path on /plan, built only while someone listens (~5 ms a path: the bench has no listener)."""
+        if not self.pub_plan.has_subscribers():
+            return
         msg = Path(header=stamp(self.now(), "map"))
         for i, (x, y) in enumerate(pts):
             yaw = g.yaw if i == len(pts) - 1 else math.atan2(pts[min(i + 1, len(pts) - 1)][1] - y,

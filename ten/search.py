@@ -98,6 +98,7 @@ class SearchBehaviour(RoomsAndSupports):
         self.current_support: tuple[str, int] | None = None
         self._objects: dict[str, dict] = {}
         self.scans_skipped = 0
+        self._sides_t = -1e9
         self.frontier_goals: list[tuple[float, float]] = []
         self.agenda: RoomAgenda | None = None  # rooms to cover first (built once the floor plan is known)
         self.current_room: str | None = None  # id of the room a "room" sub-goal enters
@@ -149,7 +150,8 @@ class SearchBehaviour(RoomsAndSupports):
         if hit is not None:
             return Action("found", target_id=hit, message=f"found {hit}")
         self._track_rooms(v)
-        if self.supports:
+        if self.supports and v.now - self._sides_t >= 0.3:  # the camera runs at 3 Hz
+            self._sides_t = v.now
             self.supports_done.update(seen_sides(v.objects, v.pose, self.supports_done))
         elapsed = v.now - self.t0
         self.progress = min(0.99, elapsed / max(self.cfg.search_time_limit, 1e-6))

@@ -117,3 +117,20 @@ def test_a_door_entry_moves_deeper_when_furniture_stands_inside_the_door():
     assert 4.9 < x < 5.5 and math.isclose(y, 1.5)
     x0, _, _ = a.entry(kitchen, (1.0, 1.0, 0.0))
     assert math.isclose(x0, 4.7)
+
+
+def test_rooms_suite_starts_in_another_room_and_reports_time_outside_the_named_room():
+    from agent.bench.suite_rooms import outside_share, room_episodes
+    from sim.scene import load_scene
+    eps = room_episodes("lab", 3, seed=0)
+    scene = load_scene("lab")
+    assert len(eps) == 3
+    for e in eps:
+        assert e.extra["room"] != e.extra["start_room"] == scene.room_at(e.start[0], e.start[1])
+        assert e.extra["room"].replace("_", " ") in e.turns[0] and e.goal["object_ids"]
+        assert next(o for o in scene.objects if o.id == e.goal["object_ids"][0]).room == e.extra["room"]
+    store = next(r for r in scene.rooms if r.name == "storeroom")
+    inside = store.polygon.mean(axis=0)
+    out = next(e.start for e in eps if e.extra["start_room"] == "lab")
+    traj = [[0.0, out[0], out[1], 0.0], [30.0, inside[0], inside[1], 0.0], [40.0, inside[0], inside[1], 0.1]]
+    assert outside_share({"trajectory": traj, "room": "storeroom"}, scene) == 0.75

@@ -64,16 +64,16 @@ class RobotClient(Node):
         self._n = 0
         self._tids: set[str] = set()  # task ids the current turn's replies named
         self._directives: OrderedDict[str, tuple[float, dict]] = OrderedDict()  # id -> (monotonic, directive)
-        self.text_pub = self.create_publisher(String, "/nac/user_text")
-        self.estop_pub = self.create_publisher(Bool, "/estop")
-        self.create_subscription(String, "/nac/reply", self._on_reply)
-        self.create_subscription(String, "/llm/directive", self._on_directive)
-        self.create_subscription(String, "/ten/status", self._on_status)
-        self.create_subscription(Twist, "/cmd_vel", self._on_cmd)
-        self.create_subscription(Odometry, "/odom", self._on_odom)
-        self.create_subscription(String, "/sim/pose", self._on_truth)
+        self.text_pub = self.create_topic_publisher("/nac/user_text")
+        self.estop_pub = self.create_topic_publisher("/estop")
+        self.create_topic_subscription("/nac/reply", self._on_reply)
+        self.create_topic_subscription("/llm/directive", self._on_directive)
+        self.create_topic_subscription("/ten/status", self._on_status)
+        self.create_topic_subscription("/cmd_vel", self._on_cmd)
+        self.create_topic_subscription("/odom", self._on_odom)
+        self.create_topic_subscription("/sim/pose", self._on_truth)
         self._seen_frame = threading.Event()
-        self.create_subscription(String, "/vlm/detections", lambda m: self._seen_frame.set())
+        self.create_topic_subscription("/vlm/detections", lambda m: self._seen_frame.set())
 
     # ------------------------------------------------------------ callbacks
     def _ms(self) -> float:

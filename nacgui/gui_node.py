@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from agent.core.bus import LATCHED_QOS, SENSOR_QOS
+from agent.core.bus import SENSOR_QOS
 from agent.core.msgs import (Bool, Image, OccupancyGrid, Odometry, Path, Point, Pose,
                         PoseStamped, Quaternion, String, image_to_array, stamp)
 from agent.core.node import Node
@@ -147,19 +147,19 @@ class GuiNode(Node):
         self._prefix = uuid.uuid4().hex[:8]              # request ids unique across pages on one bus
         self._seq = itertools.count(1)
         self.errors = 0                                  # bad messages ignored
-        self.text_pub = self.create_publisher(String, "/nac/user_text")
-        self.estop_pub = self.create_publisher(Bool, "/estop")
-        self.goal_pub = self.create_publisher(PoseStamped, "/goal_pose")
-        self.create_subscription(String, "/nac/reply", self._on_reply)
-        self.create_subscription(Image, "/camera/color/image_raw", self._on_camera, SENSOR_QOS)
-        self.create_subscription(Image, "/vlm/annotated", self._on_annotated, SENSOR_QOS)
-        self.create_subscription(OccupancyGrid, "/map", self._on_map, LATCHED_QOS)
-        self.create_subscription(Path, "/plan", self._on_plan)
+        self.text_pub = self.create_topic_publisher("/nac/user_text")
+        self.estop_pub = self.create_topic_publisher("/estop")
+        self.goal_pub = self.create_topic_publisher("/goal_pose")
+        self.create_topic_subscription("/nac/reply", self._on_reply)
+        self.create_topic_subscription("/camera/color/image_raw", self._on_camera)
+        self.create_topic_subscription("/vlm/annotated", self._on_annotated)
+        self.create_topic_subscription("/map", self._on_map)
+        self.create_topic_subscription("/plan", self._on_plan)
         self.create_subscription(Odometry, "/odom", self._on_odom, SENSOR_QOS)
         self.create_subscription(String, "/vlm/objects", self._on_objects)
-        self.create_subscription(String, "/vlm/detections", self._on_detections)
-        self.create_subscription(String, "/ten/status", self._on_status)
-        self.create_subscription(Bool, "/estop", self._on_estop)
+        self.create_topic_subscription("/vlm/detections", self._on_detections)
+        self.create_topic_subscription("/ten/status", self._on_status)
+        self.create_topic_subscription("/estop", self._on_estop)
 
     # ------------------------------------------------------------ helpers
     def _bad(self, what: str, err: Exception | str) -> None:

@@ -12,7 +12,7 @@ import json
 import math
 import re
 
-from agent.core.bus.base import LATCHED_QOS, Bus
+from agent.core.bus.base import Bus
 from agent.core.msgs import String
 from agent.core.node import Node
 from sim.scene import Scene, SceneObject
@@ -55,5 +55,5 @@ class FloorPlanNode(Node):
     def __init__(self, bus: Bus, scene: Scene):
         super().__init__("floorplan", bus)
         self.rooms = floor_plan(scene)
-        self.pub = self.create_publisher(String, ROOMS_TOPIC, LATCHED_QOS)
+        self.pub = self.create_topic_publisher(ROOMS_TOPIC)
         self.pub.publish(String(data=json.dumps(self.rooms)))

@@ -20,10 +20,10 @@ import time
 
 import numpy as np
 
-from agent.core.bus.base import LATCHED_QOS, SENSOR_QOS, Bus
+from agent.core.bus.base import Bus
 from agent.core.geometry import planar, translation_quaternion
-from agent.core.msgs import (Bool, CameraInfo, Image, Odometry, Quaternion, String, TFMessage, Transform, TransformStamped,
-                        Twist, Vector3, LaserScan, image_from_array, json_msg, stamp)
+from agent.core.msgs import (CameraInfo, LaserScan, Odometry, Quaternion, TFMessage, Transform, TransformStamped,
+                             Vector3, image_from_array, json_msg, stamp)
 from agent.core.node import Node
 from sim.config import SimConfig
 from sim.scene import Scene
@@ -56,21 +56,21 @@ class SimNode(Node):
         self.watchdog_stopped = False  # True while the base holds zero because /cmd_vel went silent
         self.muted: set[str] = set()  # fault injection (faults bench, tests): topics of /odom, /tf, /scan not sent
         c = self.cfg
-        self.pub_odom = self.create_publisher(Odometry, "/odom")
-        self.pub_tf = self.create_publisher(TFMessage, "/tf")
-        self.pub_scan = self.create_publisher(LaserScan, "/scan", SENSOR_QOS)
-        self.pub_rgb = self.create_publisher(Image, "/camera/color/image_raw", SENSOR_QOS)
-        self.pub_depth = self.create_publisher(Image, "/camera/depth/image_raw", SENSOR_QOS)
-        self.pub_seg = self.create_publisher(Image, "/camera/segmentation/image_raw", SENSOR_QOS)
-        self.pub_info = self.create_publisher(CameraInfo, "/camera/color/camera_info", SENSOR_QOS)
-        self.pub_objects = self.create_publisher(String, "/sim/objects", LATCHED_QOS)
-        self.pub_collisions = self.create_publisher(String, "/sim/collisions")
-        self.pub_pose = self.create_publisher(String, "/sim/pose")
-        self.pub_base = self.create_publisher(String, "/sim/base_status", LATCHED_QOS)
-        self.create_subscription(Twist, "/cmd_vel", self._on_cmd_vel)
+        self.pub_odom = self.create_topic_publisher("/odom")
+        self.pub_tf = self.create_topic_publisher("/tf")
+        self.pub_scan = self.create_topic_publisher("/scan")
+        self.pub_rgb = self.create_topic_publisher("/camera/color/image_raw")
+        self.pub_depth = self.create_topic_publisher("/camera/depth/image_raw")
+        self.pub_seg = self.create_topic_publisher("/camera/segmentation/image_raw")
+        self.pub_info = self.create_topic_publisher("/camera/color/camera_info")
+        self.pub_objects = self.create_topic_publisher("/sim/objects")
+        self.pub_collisions = self.create_topic_publisher("/sim/collisions")
+        self.pub_pose = self.create_topic_publisher("/sim/pose")
+        self.pub_base = self.create_topic_publisher("/sim/base_status")
+        self.create_topic_subscription("/cmd_vel", self._on_cmd_vel)
         # the latch runs on the publisher's thread (in-process bus): an e-stop never waits behind a busy
         # executor; _on_physics re-asserts zero in case a /cmd_vel handler raced it
-        self.create_subscription(Bool, "/estop", self._on_estop, concurrent=True)
+        self.create_topic_subscription("/estop", self._on_estop, concurrent=True)
         self.create_timer(c.physics_dt, self._on_physics)
         self.create_timer(1.0 / c.odom_hz, self._on_odom)
         self.create_timer(1.0 / c.lidar_hz, self._on_scan)

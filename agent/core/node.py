@@ -61,6 +61,20 @@ class Node:
         self._subs.append(sub)
         return sub
 
+    def create_topic_publisher(self, topic: str) -> Publisher:
+        """A publisher with the message type and QoS of ``topic``'s row in the topic table."""
+        from agent.core.topics import topic as row_of
+        row = row_of(topic)
+        return self.create_publisher(row.msg, topic, row.qos)
+
+    def create_topic_subscription(self, topic: str, callback: Callable[[Any], None], qos: QoS | None = None,
+                                  concurrent: bool = False) -> Subscription:
+        """A subscription with ``topic``'s message type from the topic table and its QoS unless ``qos``
+        asks for other (e.g. a subscriber that wants no latched message)."""
+        from agent.core.topics import topic as row_of
+        row = row_of(topic)
+        return self.create_subscription(row.msg, topic, callback, row.qos if qos is None else qos, concurrent)
+
     def create_timer(self, period: float, callback: Callable[[], None]) -> Timer:
         t = self.bus.create_timer(period, callback)
         self._timers.append(t)

@@ -24,7 +24,7 @@ from agent.llm.inputs import WorldInputs, decode_request
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.room_goals import RoomsMixin
 from agent.llm.tasks import Task, step_name
-from agent.core.msgs import Odometry, String, json_msg
+from agent.core.msgs import String, json_msg
 from agent.core.node import Node
 
 MOTION = ("navigate", "find", "move", "route", "sequence")
@@ -48,13 +48,13 @@ class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, WorldInputs, Node):
         self.grounder = Grounder(self.cfg, emb)
         self._init_inputs()
         self._init_rooms()
-        self.pub_directive = self.create_publisher(String, "/llm/directive")
-        self.pub_reply = self.create_publisher(String, "/nac/reply")
-        self.create_subscription(String, "/nac/user_text", self._on_text)
+        self.pub_directive = self.create_topic_publisher("/llm/directive")
+        self.pub_reply = self.create_topic_publisher("/nac/reply")
+        self.create_topic_subscription("/nac/user_text", self._on_text)
         self.create_subscription(String, "/vlm/objects", self._on_objects)
         self.create_subscription(String, "/vlm/detections", self._on_detections)
-        self.create_subscription(String, "/ten/status", self._on_status)
-        self.create_subscription(Odometry, "/odom", self._on_odom)
+        self.create_topic_subscription("/ten/status", self._on_status)
+        self.create_topic_subscription("/odom", self._on_odom)
         self.visible: list[dict] = []
         self.perception = "unknown"
         self.pose: tuple[float, float, float] | None = None

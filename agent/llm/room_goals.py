@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from agent.core.bus.base import LATCHED_QOS
 from agent.llm import questions as Q
 from agent.llm.grounding import Grounding, searchable
 from agent.llm.places import SIDES, side_point
@@ -23,8 +22,8 @@ class RoomsMixin:
     def _init_rooms(self) -> None:
         self._map_msg: Any = None
         self._grid: Any = None
-        self.create_subscription(String, "/map/rooms", self._on_rooms, LATCHED_QOS)
-        self.create_subscription(OccupancyGrid, "/map", self._on_map, LATCHED_QOS)
+        self.create_topic_subscription("/map/rooms", self._on_rooms)
+        self.create_topic_subscription("/map", self._on_map)
 
     def _on_rooms(self, msg: String) -> None:
         try:

@@ -63,7 +63,7 @@ class RoomAgenda:
     @property
     def current(self) -> RoomArea | None:
         """The first agenda room not searched yet."""
-        return next((r for r in self.rooms if not r.searched), None)
+        return next((r for r in self.rooms if not (r.searched or r.skipped)), None)
 
     def tick(self, pose, dt: float) -> None:
         """Account time inside / outside the room being covered; a room stood in counts as entered."""
@@ -96,7 +96,7 @@ class RoomAgenda:
 
     def unseen_rooms(self, unknown: np.ndarray, resolution, origin, pose) -> list[RoomArea]:
         """Plan rooms mostly unseen and not entered, nearest first: what an open search still owes."""
-        out = [r for r in self.plan if r.id not in self.entered and not r.searched
+        out = [r for r in self.plan if (r.id not in self.entered or r.skipped) and not r.searched
                and r.unknown_share(unknown, resolution, origin) > UNSEEN_ROOM]
         return sorted(out, key=lambda r: math.hypot(r.centre()[0] - pose[0], r.centre()[1] - pose[1]))
 

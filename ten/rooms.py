@@ -25,7 +25,8 @@ class RoomArea:
     name: str
     polygon: np.ndarray                   # (N, 2) m
     doors: list[tuple[tuple[float, float], tuple[float, float]]] = field(default_factory=list)
-    searched: bool = False
+    searched: bool = False                # covered: no frontier left, most of it seen
+    skipped: bool = False                 # given up for now: no door reached and little of it seen
     _mask_key: tuple | None = None
     _mask: np.ndarray | None = None
 

@@ -68,7 +68,13 @@ class SearchBehaviour(RoomsAndSupports):
     """Explores the live map for ``target`` ({category, attributes}); see the module docstring."""
 
     state_name = "searching"
-    recovery_tries_field = "search_recovery_tries"  # TenConfig field: recoveries per exploration sub-goal
+
+    @property
+    def recovery_tries_field(self) -> str:
+        """TenConfig field with the recoveries a sub-goal gets: a frontier is one of many (dropped at once),
+        a way into a room is worth the full budget (doors are where the robot gets stuck)."""
+        kind = self.current[0] if self.current else None
+        return "recovery_tries" if kind == "room" else "search_recovery_tries"
 
     def __init__(self, target: dict, cfg: TenConfig, start_t: float, target_id: str | None = None):
         if cfg.search_guidance not in GUIDANCE:

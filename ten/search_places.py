@@ -10,7 +10,7 @@ import numpy as np
 from ten.behaviour import View
 from ten.frontiers import Frontier
 from ten.relevance import CO_OCCURRENCE, ROOM_PRIOR, canonical
-from ten.room_search import RoomAgenda
+from ten.room_search import UNSEEN_ROOM, RoomAgenda
 from ten.supports import support_goals
 
 
@@ -49,7 +49,10 @@ class RoomsAndSupports:
             look = self._support_goal(v, dist, r.contains)
             if look is not None:
                 return look, fronts
-            r.searched = True
+            if r.unknown_share(unknown, m.resolution, m.origin) > UNSEEN_ROOM:
+                r.skipped = True  # could not get in nor see it: not searched (an open search may come back)
+            else:
+                r.searched = True
         return None, fronts
 
     def _support_goal(self, v: View, dist: np.ndarray, inside=None):

@@ -322,3 +322,21 @@ def test_a_named_room_stood_in_with_nothing_left_is_searched_and_said_so():
     assert b.agenda.named and b.agenda.rooms[0].searched
     assert a.kind == "fail" and a.message == "I searched the store and the whole floor and did not find a purple unicorn"
     assert b.status_extra()["search"]["rooms"]["searched"] == ["store"]
+
+
+def test_a_room_it_could_not_get_into_and_never_saw_is_skipped_not_searched():
+    from ten.rooms import room_from_doc
+    m = room_map(opening=False)
+    far = {"name": "attic", "id": "attic", "polygon": [[3, 3], [5, 3], [5, 5], [3, 5]]}  # never seen
+    b = SearchBehaviour({"category": "lamp", "room_area": far}, TenConfig(), 0.0)
+    b.need_scan = False
+    v = view(m)
+    v.rooms = [room_from_doc(far)]
+    a = b.tick(v)
+    assert a.kind == "goto" and b.current[0] == "room" and b.recovery_tries_field == "recovery_tries"
+    b.on_sub_done(v, "goto", False, "blocked")  # its only way in failed
+    v.now = 2.0
+    a = b.tick(v)
+    r = b.agenda.rooms[0]
+    assert r.skipped and not r.searched and b.status_extra()["search"]["rooms"]["searched"] == []
+    assert a.kind == "fail" and "attic" not in a.message

@@ -16,6 +16,6 @@ class RecordConfig:
 
     def __post_init__(self) -> None:
         if self.compression not in ("zstd", "lz4", "none"):
-            raise ValueError(f"RecordConfig.compression is {self.compression!r}; choices: zstd, lz4, none")
+            raise ValueError(f"unknown compression {self.compression!r}; known: {sorted(('zstd', 'lz4', 'none'))}")
         if self.chunk_size <= 0:
             raise ValueError(f"RecordConfig.chunk_size must be > 0 bytes, got {self.chunk_size}")

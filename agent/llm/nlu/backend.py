@@ -15,7 +15,6 @@ from agent.llm.tasks import step_name
 
 log = logging.getLogger("nacbot.llm.learned")
 MOTION = ("navigate", "find", "move", "route", "sequence")
-NOT_ENGLISH = "I did not understand that (I understand English)."  # the rules' reply to a non-English input
 
 
 SOFT_SPEECH_ACTS = ("negation", "question", "narrative", "hypothetical", "reported", "question_about", "mention",
@@ -147,10 +146,9 @@ class LearnedBackend(Backend):
             return self._rules_split(base, d)  # the rules split at explicit connectives: a step the model merged
         if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") != "unknown":
             return base  # the model's reading is unusable; the rules' passed the same guard and bounds
-        if base.get("intent") == "unknown" and base.get("reason") == NOT_ENGLISH:
-            return base  # a language the model was never taught: its reading would be a guess
         if d.get("intent") == "move" and base.get("intent") == "move":
             m, b = d.get("motion") or {}, base.get("motion") or {}
-            if m.get("kind") == b.get("kind") and b.get("amount") is not None:
-                d = {**d, "motion": {**m, "amount": b["amount"], "direction": m.get("direction") or b.get("direction")}}
+            if m.get("kind") == b.get("kind"):  # the rules' exact amount; their direction where the model has none
+                d = {**d, "motion": {**m, "amount": b["amount"] if b.get("amount") is not None else m.get("amount"),
+                                     "direction": m.get("direction") or b.get("direction")}}
         return d

@@ -252,7 +252,20 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
     out["_counts_passive"] = passive.pop("_counts")
     passive.pop("stage_ms")
     out.update(passive=passive, active_frames=active_frames, not_localised=left,
-               localisation_error_cm_passive_objects=None if not same else 100 * _mean(same), _same=same)
+               localisation_error_cm_passive_objects=None if not same else 100 * _mean(same), _same=same,
+               _loc_records=[(m.label, e, bool(m.localised)) for e, m in zip(errs, mem_objs)])
+    return out
+
+
+def localisation_by_label(recs: Sequence[tuple[str, float, bool]]) -> dict:
+    """Memory objects by the label perception gave them: count, localised count, mean error (cm) of all and of
+    the localised ones (a wrong label is matched to the nearest object of that label, so its error is large)."""
+    out = {}
+    for lab in sorted({r[0] for r in recs}):
+        e = [r[1] for r in recs if r[0] == lab]
+        el = [r[1] for r in recs if r[0] == lab and r[2]]
+        out[lab] = {"objects": len(e), "localised": len(el), "error_cm": round(100 * float(np.mean(e)), 2),
+                    "error_cm_localised": None if not el else round(100 * float(np.mean(el)), 2)}
     return out
 
 
@@ -308,6 +321,7 @@ def _run_one(scenes: Sequence[str], backend: str, poses_per_scene: int, cfg: Vlm
     stage: dict[str, list[float]] = {}
     frames = active = 0
     same: list[float] = []
+    loc_recs: list[tuple[str, float, bool]] = []
     for s in scenes:
         r = bench_scene(s, cfg, be, poses_per_scene, seed, active_rounds, views_per_object)
         for acc, counts in ((pooled, r.pop("_counts")), (pooled_p, r.pop("_counts_passive"))):
@@ -319,6 +333,7 @@ def _run_one(scenes: Sequence[str], backend: str, poses_per_scene: int, cfg: Vlm
         frames += r["frames"]
         active += r["active_frames"]
         same.extend(r.pop("_same"))
+        loc_recs.extend(r.pop("_loc_records"))
         by_scene[s] = r
     passive = _pooled(pooled_p)
     passive["frames"] = frames - active
@@ -326,7 +341,7 @@ def _run_one(scenes: Sequence[str], backend: str, poses_per_scene: int, cfg: Vlm
             "true_by_construction": backend == "oracle", **_pooled(pooled), "frames": frames, "active_frames": active,
             # after the active step, over only the objects the passive views had seen (like for like)
             "localisation_error_cm_passive_objects": None if not same else 100 * _mean(same), "passive": passive,
-            "stage_ms": {k: _mean(v) for k, v in stage.items()},
+            "stage_ms": {k: _mean(v) for k, v in stage.items()}, "localisation_by_label": localisation_by_label(loc_recs),
             **{k: _mean(v) for k, v in stage.items()}, "by_scene": by_scene}
 
 

@@ -43,7 +43,7 @@ class LearnedBackend:
         from safetensors.torch import load_file
         from vlmnode.learn.classes import CATEGORIES, COLOURS, MATERIALS
         from vlmnode.learn.group import GroupParams
-        from vlmnode.learn.model import VisionNet
+        from vlmnode.learn.model import VisionNet, fuse_for_inference
         self.cfg = cfg
         self.torch = torch
         folder = Path(str(cfg.extra.get("learned_weights") or DEFAULT_WEIGHTS))
@@ -58,7 +58,9 @@ class LearnedBackend:
             raise ValueError(f"{mfile}: the weights' label sets differ from vlmnode.learn.classes; retrain")
         self.model = VisionNet(int(self.meta["width"]))
         self.model.load_state_dict(load_file(str(wfile)))
-        self.model.eval()
+        self.model = fuse_for_inference(self.model)
+        self.threads = int(cfg.extra.get("learned_threads", 1))  # torch threads of the forward pass
+        self.edge_tol = (0.03, 0.02)  # m, m/m: depth step (a + b·depth) that ends a mask inside a reduced cell
         self.categories, self.colours, self.materials = CATEGORIES, COLOURS, MATERIALS
         self.params = GroupParams()
         self.material_threshold = float(cfg.extra.get("material_threshold", 0.6))
@@ -96,11 +98,18 @@ class LearnedBackend:
         from vlmnode.learn.group import group
         from vlmnode.learn.model import reduce_frame, to_input
         t0 = time.perf_counter()
-        x = to_input(reduce_frame(frame.rgb, frame.depth)[None].astype(np.float32))
-        with self.torch.no_grad():
-            out = self.model(x)
+        small = reduce_frame(frame.rgb, frame.depth, frame.k, frame.t_map_cam)
+        x = to_input(small[None].astype(np.float32))
+        torch = self.torch
+        saved = torch.get_num_threads()
+        torch.set_num_threads(self.threads)  # one thread: on a shared 2-core CPU more threads only wait
+        try:
+            with torch.inference_mode():
+                out = self.model(x)
+        finally:
+            torch.set_num_threads(saved)
         t1 = time.perf_counter()
-        insts = group(out, self.params)
+        insts = group(out, self.params, small[..., 3].astype(np.float32))
         dets = self.to_detections(insts, frame)
         t2 = time.perf_counter()
         self.timings = {"caption_ms": 0.0, "segment_ms": (t1 - t0) * 1e3, "verify_ms": (t2 - t1) * 1e3}
@@ -109,13 +118,17 @@ class LearnedBackend:
     def to_detections(self, insts: list, frame: Frame) -> list[Detection]:
         """Grouped instances (reduced size) -> Detections at the camera's size; "other" or a class probability
         below cfg.threshold is uncertain ("other" is labelled "something"); attributes need their thresholds."""
-        from vlmnode.learn.model import INPUT_HW
+        from vlmnode.learn.model import INPUT_HW, reduce_labels
         cfg = self.cfg
         H, W = frame.depth.shape
         h, w = INPUT_HW
         rows = np.minimum((np.arange(H) * h) // H, h - 1)
         cols = np.minimum((np.arange(W) * w) // W, w - 1)
         seen = valid_depth(frame.depth, cfg.max_depth)
+        if insts:  # a camera pixel keeps its cell's label only if it lies on the surface the cell's sample saw
+            d = np.where(seen, frame.depth, 0.0)
+            sample = reduce_labels(d, INPUT_HW)[rows][:, cols]
+            seen = seen & (np.abs(d - sample) < self.edge_tol[0] + self.edge_tol[1] * d)
         dets = []
         for inst in insts:
             mask = inst.mask[rows][:, cols] & seen

@@ -1,4 +1,9 @@
-"""From the network's per-pixel outputs to instances: centre peaks, offset voting, class and attribute votes."""
+"""From the network's per-pixel outputs to instances, then class and attribute votes over each instance's pixels.
+
+Two groupings: "components" (the default): connected regions of object pixels that no depth step crosses;
+"centres": Panoptic-DeepLab centre peaks and offset voting (needs a trained centre head; the committed
+weights' centre head never learned to fire, validation recall 0.29 against 0.60 for components).
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -15,6 +20,13 @@ class GroupParams:
     nms_kernel: int = 7  # px, peaks are maxima over this window
     max_instances: int = 48  # most centres kept per frame
     min_pixels: int = 8  # px of the reduced image an instance needs
+    mode: str = "components"  # "components" (object pixels split at depth steps) | "centres" (centre voting)
+    edge_abs: float = 0.05  # m, a depth step between neighbouring pixels above edge_abs + edge_rel·depth
+    edge_rel: float = 0.04  # separates two instances ("components" mode)
+
+    def __post_init__(self) -> None:
+        if self.mode not in ("components", "centres"):
+            raise ValueError(f"GroupParams.mode must be 'components' or 'centres', got {self.mode!r}")
 
 
 @dataclass
@@ -28,8 +40,72 @@ class Instance:
     material_probs: np.ndarray  # mean material probabilities over its pixels
 
 
-def group(out: dict[str, torch.Tensor], p: GroupParams) -> list[Instance]:
-    """Instances of one frame from the network outputs of a batch of one."""
+def _components(thing: np.ndarray, depth: np.ndarray, p: GroupParams) -> tuple[np.ndarray, int]:
+    """Labels (0 = none) of 4-connected object regions that no depth step crosses; a pixel on a step joins the
+    neighbouring region of nearest depth when that neighbour is within the step tolerance."""
+    from scipy import ndimage
+    h, w = depth.shape
+    tol = p.edge_abs + p.edge_rel * depth
+    step = np.zeros((h, w), bool)
+    step[1:] |= np.abs(depth[1:] - depth[:-1]) > tol[1:]
+    step[:, 1:] |= np.abs(depth[:, 1:] - depth[:, :-1]) > tol[:, 1:]
+    lab, k = ndimage.label(thing & ~step)
+    todo = thing & step
+    if k and todo.any():
+        best_d = np.full((h, w), np.inf)
+        best_l = np.zeros((h, w), lab.dtype)
+        for dy, dx in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            nl = np.zeros_like(lab)
+            nd = np.full((h, w), np.inf)
+            ys, yd = (slice(dy, None), slice(None, -dy)) if dy > 0 else (slice(None, dy or None), slice(-dy, None))
+            xs, xd = (slice(dx, None), slice(None, -dx)) if dx > 0 else (slice(None, dx or None), slice(-dx, None))
+            if dy == 0:
+                ys = yd = slice(None)
+            if dx == 0:
+                xs = xd = slice(None)
+            nl[yd, xd] = lab[ys, xs]
+            nd[yd, xd] = depth[ys, xs]
+            diff = np.abs(nd - depth)
+            better = todo & (nl > 0) & (diff < best_d) & (diff <= tol)
+            best_d[better], best_l[better] = diff[better], nl[better]
+        lab = np.where(todo & (best_l > 0), best_l, lab)
+    return lab, k
+
+
+def group(out: dict[str, torch.Tensor], p: GroupParams, depth: np.ndarray | None = None) -> list[Instance]:
+    """Instances of one frame from the network outputs of a batch of one; `depth` (m, reduced size, 0 = none)
+    is needed by the "components" mode."""
+    if p.mode == "components":
+        if depth is None:
+            raise ValueError("GroupParams.mode 'components' needs the reduced depth image")
+        return _group_components(out, np.asarray(depth, np.float32), p)
+    return _group_centres(out, p)
+
+
+def _group_components(out: dict[str, torch.Tensor], depth: np.ndarray, p: GroupParams) -> list[Instance]:
+    cat = F.softmax(out["cat"][0].float(), dim=0).numpy()  # C×h×w
+    col = F.softmax(out["colour"][0].float(), dim=0).numpy()
+    mat = F.softmax(out["material"][0].float(), dim=0).numpy()
+    thing = cat.argmax(0) != 0
+    if not thing.any():
+        return []
+    lab, k = _components(thing, depth, p)
+    flat = lab.ravel()
+    n = np.bincount(flat, minlength=k + 1)
+    sums = [np.stack([np.bincount(flat, weights=a[c].ravel(), minlength=k + 1) for c in range(a.shape[0])], 1)
+            for a in (cat, col, mat)]
+    keep = [j for j in np.argsort(-n[1:]) + 1 if n[j] >= p.min_pixels][:p.max_instances]
+    result = []
+    for j in keep:
+        cp = sums[0][j] / n[j]
+        cp[0] = 0.0  # an object pixel's class is never background
+        c = int(cp.argmax())
+        result.append(Instance(lab == j, c, float(cp[c] / max(float(cp.sum()), 1e-9)), cp, sums[1][j] / n[j],
+                               sums[2][j] / n[j]))
+    return result
+
+
+def _group_centres(out: dict[str, torch.Tensor], p: GroupParams) -> list[Instance]:
     cat = F.softmax(out["cat"][0].float(), dim=0)  # C×h×w
     heat = out["centre"][0].float()
     off = out["offset"][0].float()

@@ -17,13 +17,17 @@ import numpy as np
 from vlmnode.learn.classes import IGNORE, category_index, colour_index, material_index
 from vlmnode.learn.model import INPUT_HW, reduce_frame, reduce_labels
 from vlmnode.learn.scenes import check_training_seed, training_scene
+from vlmnode.synthetic import planar
+
+
+CACHE_FORMAT = 2  # bumped when the cached arrays change (2: height channel)
 
 
 @dataclass
 class RenderConfig:
     """What to render: which training scenes and how many frames of each."""
     first_seed: int = 1_000_000  # first training scene seed (>= 1,000,000)
-    scenes: int = 36  # training scenes (seeds first_seed .. first_seed + scenes - 1)
+    scenes: int = 90  # training scenes (seeds first_seed .. first_seed + scenes - 1)
     frames_per_scene: int = 40  # frames per scene
     facing_share: float = 0.7  # share of frames facing a random object (the rest: a random free pose and yaw)
     min_dist: float = 0.5  # m, nearest camera-to-object distance of facing frames
@@ -91,7 +95,7 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
     rng = np.random.default_rng([data_seed, 3])
     h, w = INPUT_HW
     n = cfg.scenes * cfg.frames_per_scene
-    x = np.zeros((n, h, w, 4), np.float16)  # r, g, b in [0, 1], depth m
+    x = np.zeros((n, h, w, 5), np.float16)  # r, g, b in [0, 1], depth m, height m
     cls = np.zeros((n, h, w), np.uint8)
     inst = np.zeros((n, h, w), np.int16)
     col = np.full((n, h, w), IGNORE, np.uint8)
@@ -109,7 +113,7 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
                 lut_mat[o.seg_id] = material_index(o.attributes)
             for p in _poses(world, cfg, rng):
                 rgb, depth, seg = world.render(p)
-                x[k] = reduce_frame(rgb, depth)
+                x[k] = reduce_frame(rgb, depth, world.K, planar(*p) @ world.T_base_camera)
                 sg = reduce_labels(seg)
                 cls[k], inst[k], col[k], mat[k] = lut_c[sg], sg, lut_col[sg], lut_mat[sg]
                 k += 1
@@ -118,6 +122,6 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
         log(f"rendered scene {s}: {k}/{n} frames, {time.monotonic() - t0:.0f} s")
     x, cls, inst, col, mat = x[:k], cls[:k], inst[:k], col[:k], mat[:k]
     np.savez(path, x=x, cls=cls, inst=inst, col=col, mat=mat,
-             meta=np.array([cfg.first_seed, cfg.scenes, cfg.frames_per_scene, data_seed]))
+             meta=np.array([cfg.first_seed, cfg.scenes, cfg.frames_per_scene, data_seed, CACHE_FORMAT]))
     import os
     return {"frames": int(k), "seconds": round(time.monotonic() - t0, 1), "bytes": os.path.getsize(path)}

@@ -7,6 +7,7 @@ scenes, held out of the optimisation (same range, never an evaluation scene). De
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
 from dataclasses import asdict, dataclass, field
@@ -20,7 +21,7 @@ import torch.nn.functional as F
 from vlmnode.learn.classes import CATEGORIES, COLOURS, IGNORE, MATERIALS
 from vlmnode.learn.group import GroupParams, centre_targets, group
 from vlmnode.learn.model import VisionNet, to_input
-from vlmnode.learn.render import RenderConfig, render_dataset
+from vlmnode.learn.render import CACHE_FORMAT, RenderConfig, render_dataset
 
 WEIGHTS = Path(__file__).parent / "weights"
 
@@ -32,46 +33,44 @@ class TrainConfig:
     out: str = str(WEIGHTS)  # folder for model.safetensors and meta.json
     cache: str = ""  # npz data cache ("" = under $XDG_CACHE_HOME/nacbot/perception/, named by seed and scenes)
     render: RenderConfig = field(default_factory=RenderConfig)
-    val_scenes: int = 4  # the last training scenes, held out of the optimisation
-    epochs: int = 3
-    batch: int = 16  # frames per step
+    val_scenes: int = 6  # the last training scenes, held out of the optimisation
+    steps: int = 2200  # optimiser steps (one phase: linear warm-up, then cosine decay to 0)
+    warmup: int = 100  # steps of linear warm-up
+    batch: int = 8  # frames per step
     crop: tuple[int, int] = (96, 128)  # px (h, w) random crops of the reduced frames during training
-    lr: float = 3e-3
+    lr: float = 3e-3  # peak learning rate (AdamW)
+    bg_weight: float = 0.2  # class weight of background in the category loss (every object class 1.0)
     width: int = 16  # network base width (channels)
-    threads: int = 2  # torch CPU threads (this machine has 2 cores)
+    threads: int = 1  # torch CPU threads (1: on the shared 2-core CPU two threads ran 6x slower per step)
     max_minutes: float = 45.0  # safety stop only (recorded): a run cut by it is not reproducible
-    # phase 2 (after the one-cycle epochs, which can stall on "all background"): uniform class weights with
-    # background down-weighted, smaller batches, its own generator ([seed, 6]) so it is reproducible alone
-    ft_steps: int = 400  # steps of phase 2 (0 = none)
-    ft_batch: int = 8
-    ft_lr: float = 2e-3  # cosine-decayed to 0
-    ft_bg_weight: float = 0.15  # class weight of background (every object class 1.0)
 
     def __post_init__(self) -> None:
-        for k in ("epochs", "batch", "width", "threads", "val_scenes"):
+        for k in ("steps", "batch", "width", "threads", "val_scenes"):
             v = getattr(self, k)
             if not (isinstance(v, int) and v >= 1):
                 raise ValueError(f"TrainConfig.{k} must be an int >= 1, got {v!r}")
         if self.val_scenes >= self.render.scenes:
             raise ValueError(f"TrainConfig.val_scenes ({self.val_scenes}) must be fewer than the rendered scenes "
                              f"({self.render.scenes})")
-        if not (self.lr > 0 and self.max_minutes > 0):
-            raise ValueError("TrainConfig: lr and max_minutes must be > 0")
+        if not (self.lr > 0 and self.max_minutes > 0 and 0 < self.bg_weight <= 1):
+            raise ValueError("TrainConfig: lr and max_minutes must be > 0, bg_weight in (0, 1]")
+        if not (isinstance(self.warmup, int) and 0 <= self.warmup < self.steps):
+            raise ValueError(f"TrainConfig.warmup must be an int in [0, steps), got {self.warmup!r}")
         if not self.cache:
             base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
             r = self.render
             self.cache = os.path.join(base, "nacbot", "perception",
-                                      f"train_s{self.seed}_{r.first_seed}_{r.scenes}x{r.frames_per_scene}.npz")
+                                      f"train_v{CACHE_FORMAT}_s{self.seed}_{r.first_seed}_{r.scenes}x{r.frames_per_scene}.npz")
 
 
 def load_cache(cfg: TrainConfig, log: Callable[[str], None]) -> tuple[dict, dict]:
     """The data cache of this run (rendered now when missing or made with other settings) and its summary."""
     r = cfg.render
-    want = np.array([r.first_seed, r.scenes, r.frames_per_scene, cfg.seed])
+    want = np.array([r.first_seed, r.scenes, r.frames_per_scene, cfg.seed, CACHE_FORMAT])
     info: dict = {}
     if os.path.exists(cfg.cache):
         with np.load(cfg.cache) as z:
-            if np.array_equal(z["meta"], want):
+            if z["meta"].shape == want.shape and np.array_equal(z["meta"], want):
                 info = {"frames": int(len(z["x"])), "rendered": False}
     if not info:
         os.makedirs(os.path.dirname(cfg.cache) or ".", exist_ok=True)
@@ -89,37 +88,6 @@ def _targets(inst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     for i in range(len(inst)):
         heat[i], off[i] = centre_targets(inst[i])
     return heat, off
-
-
-def _class_weights(cls: np.ndarray) -> torch.Tensor:
-    freq = np.bincount(cls.ravel(), minlength=len(CATEGORIES)).astype(np.float64)
-    freq = freq / freq.sum()
-    seen = freq[freq > 0]
-    w = np.where(freq > 0, np.sqrt(np.median(seen) / np.maximum(freq, 1e-12)), 1.0)
-    return torch.tensor(np.clip(w, 0.3, 4.0), dtype=torch.float32)
-
-
-def finetune(model: VisionNet, data: dict, heat, off, tr: np.ndarray, cfg: "TrainConfig",
-             log: Callable[[str], None], t_start: float) -> int:
-    """Phase 2: `ft_steps` steps with background down-weighted; returns the steps run."""
-    rng = np.random.default_rng([cfg.seed, 6])
-    cw = torch.ones(len(CATEGORIES))
-    cw[0] = cfg.ft_bg_weight
-    opt = torch.optim.AdamW(model.parameters(), lr=cfg.ft_lr, weight_decay=1e-4)
-    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(cfg.ft_steps, 1))
-    model.train()
-    for step in range(cfg.ft_steps):
-        idx = rng.choice(tr, cfg.ft_batch, replace=False)
-        x, c, h, o, col, mat = _batch(data, heat, off, idx, cfg.crop, rng)
-        loss = _loss(model(x), c, h, o, col, mat, cw)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
-        sched.step()
-        if (step + 1) % 25 == 0:
-            log(f"phase 2 step {step + 1}/{cfg.ft_steps}: loss {float(loss.detach()):.3f}, "
-                f"{time.monotonic() - t_start:.0f} s")
-    return cfg.ft_steps
 
 
 def _loss(out: dict, cls, heat, off, col, mat, cw) -> torch.Tensor:
@@ -161,7 +129,7 @@ def evaluate(model: VisionNet, data: dict, idx: np.ndarray, params: GroupParams 
     with torch.no_grad():
         for i in idx:
             out = model(to_input(data["x"][i:i + 1].astype(np.float32)))
-            insts = group(out, params)
+            insts = group(out, params, data["x"][i][..., 3].astype(np.float32))
             inst, cls, col = data["inst"][i], data["cls"][i], data["col"][i]
             for g in np.unique(inst):
                 if g == 0:
@@ -200,44 +168,39 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> dict:
     n_val = cfg.val_scenes * cfg.render.frames_per_scene
     n = len(data["x"])
     tr, va = np.arange(n - n_val), np.arange(n - n_val, n)
-    cw = _class_weights(data["cls"][tr])
+    cw = torch.ones(len(CATEGORIES))
+    cw[0] = cfg.bg_weight
     model = VisionNet(cfg.width)
-    steps = cfg.epochs * (len(tr) // cfg.batch)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=1e-4)
-    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=cfg.lr, total_steps=max(steps, 1), pct_start=0.15)
-    step, cut = 0, False
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: (s + 1) / cfg.warmup if s < cfg.warmup else
+                                              0.5 * (1 + math.cos(math.pi * (s - cfg.warmup) /
+                                                                  max(cfg.steps - cfg.warmup, 1))))
+    cut, step, run = False, 0, 0.0
     t_train = time.monotonic()
-    for ep in range(cfg.epochs):
-        model.train()
-        order = rng.permutation(tr)
-        tot = 0.0
-        for b in range(len(tr) // cfg.batch):
-            x, c, h, o, col, mat = _batch(data, heat, off, order[b * cfg.batch:(b + 1) * cfg.batch], cfg.crop, rng)
-            loss = _loss(model(x), c, h, o, col, mat, cw)
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-            sched.step()
-            step += 1
-            tot += float(loss.detach())
-            if step % 25 == 0:
-                log(f"step {step}/{steps}: loss {float(loss.detach()):.3f}, {time.monotonic() - t_start:.0f} s")
-            if (time.monotonic() - t_start) / 60 > cfg.max_minutes:
-                cut = True
-                break
-        log(f"epoch {ep + 1}/{cfg.epochs}: loss {tot / max(b + 1, 1):.3f}, {time.monotonic() - t_start:.0f} s")
-        if cut:
-            log(f"stopped by max_minutes={cfg.max_minutes} (this run is not reproducible)")
+    model.train()
+    for step in range(1, cfg.steps + 1):
+        idx = rng.choice(tr, cfg.batch, replace=False)
+        x, c, h, o, col, mat = _batch(data, heat, off, idx, cfg.crop, rng)
+        loss = _loss(model(x), c, h, o, col, mat, cw)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        sched.step()
+        run = 0.95 * run + 0.05 * float(loss.detach()) if step > 1 else float(loss.detach())
+        if step % 50 == 0:
+            log(f"step {step}/{cfg.steps}: loss {run:.3f}, {time.monotonic() - t_start:.0f} s")
+        if (time.monotonic() - t_start) / 60 > cfg.max_minutes:
+            cut = True
+            log(f"stopped by max_minutes={cfg.max_minutes} at step {step} (this run is not reproducible)")
             break
-    if cfg.ft_steps and not cut:
-        step += finetune(model, data, heat, off, tr, cfg, log, t_start)
     train_min = (time.monotonic() - t_train) / 60
     os.makedirs(cfg.out, exist_ok=True)  # saved before validation: a slow or failed check loses nothing
     save_file({k: v.contiguous() for k, v in model.state_dict().items()}, os.path.join(cfg.out, "model.safetensors"))
     val = evaluate(model, data, va)
     log(f"validation (training-range scenes held out of the optimisation): {val}")
     meta = {"name": "nacbot-vision", "categories": list(CATEGORIES), "colours": list(COLOURS),
-            "materials": list(MATERIALS), "width": cfg.width, "validation": val,
+            "materials": list(MATERIALS), "width": cfg.width, "inputs": "rgb, depth, validity, height (map z)",
+            "validation": val,
             "train_minutes": round(train_min, 2), "data_minutes": round(t_data / 60, 2),
             "total_minutes": round((time.monotonic() - t_start) / 60, 2), "steps": step, "cut_by_max_minutes": cut,
             "data": {**info, "train_frames": int(len(tr)), "val_frames": int(len(va)),

@@ -1,0 +1,81 @@
+"""nacbot-vision training: the same seed gives identical weights, another seed other weights; BatchNorm folding
+keeps the network's outputs. Runs on a small synthetic cache (seconds; no rendering)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from safetensors.torch import load_file
+
+from vlmnode.learn.classes import CATEGORIES, IGNORE
+from vlmnode.learn.model import INPUT_HW, IN_CHANNELS, VisionNet, fuse_for_inference, to_input
+from vlmnode.learn.render import CACHE_FORMAT, RenderConfig
+from vlmnode.learn.train import TrainConfig, train
+
+SCENES, FRAMES = 3, 2
+
+
+def _cache(path) -> None:
+    """A cache in render_dataset's format: boxes of random class and colour on a random background."""
+    rng = np.random.default_rng(0)
+    h, w = INPUT_HW
+    n = SCENES * FRAMES
+    x = rng.uniform(0, 1, (n, h, w, IN_CHANNELS - 1)).astype(np.float16)
+    cls = np.zeros((n, h, w), np.uint8)
+    inst = np.zeros((n, h, w), np.int16)
+    col = np.full((n, h, w), IGNORE, np.uint8)
+    mat = np.full((n, h, w), IGNORE, np.uint8)
+    for i in range(n):
+        for j in range(1, 4):
+            y0, x0 = int(rng.integers(0, h - 30)), int(rng.integers(0, w - 30))
+            sl = (i, slice(y0, y0 + 25), slice(x0, x0 + 25))
+            cls[sl], inst[sl], col[sl] = int(rng.integers(1, len(CATEGORIES))), j, int(rng.integers(0, 11))
+            x[sl] = np.float16(0.2 * j)
+    np.savez(path, x=x, cls=cls, inst=inst, col=col, mat=mat,
+             meta=np.array([1_000_000, SCENES, FRAMES, 0, CACHE_FORMAT]))
+
+
+def _run(tmp_path, seed: int, name: str) -> dict:
+    cache = tmp_path / f"cache_s{seed}.npz"
+    if not cache.exists():
+        _cache(cache)
+        # the cache's meta names the seed it was rendered with
+        z = dict(np.load(cache))
+        z["meta"][3] = seed
+        np.savez(cache, **z)
+    cfg = TrainConfig(seed=seed, out=str(tmp_path / name), cache=str(cache),
+                      render=RenderConfig(scenes=SCENES, frames_per_scene=FRAMES), val_scenes=1, steps=3, warmup=1,
+                      batch=2)
+    meta = train(cfg, log=lambda _m: None)
+    assert meta["data"]["rendered"] is False  # the synthetic cache was used, nothing rendered
+    return load_file(str(tmp_path / name / "model.safetensors"))
+
+
+def test_same_seed_same_weights_other_seed_other_weights(tmp_path):
+    a, b, c = _run(tmp_path, 0, "a"), _run(tmp_path, 0, "b"), _run(tmp_path, 1, "c")
+    assert a.keys() == b.keys()
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    assert any(not torch.equal(a[k], c[k]) for k in a if a[k].is_floating_point())
+
+
+def test_bad_training_options_are_refused():
+    with pytest.raises(ValueError, match="warmup"):
+        TrainConfig(steps=10, warmup=10)
+    with pytest.raises(ValueError, match="steps"):
+        TrainConfig(steps=0)
+
+
+def test_folding_batchnorm_keeps_outputs():
+    torch.manual_seed(0)
+    net = VisionNet(8)
+    net.train()
+    x = to_input(np.random.default_rng(1).uniform(0, 1, (2,) + INPUT_HW + (IN_CHANNELS - 1,)).astype(np.float32))
+    with torch.no_grad():
+        net(x)  # moves the BatchNorm running statistics off their defaults
+        net.eval()
+        ref = net(x)
+        fused = fuse_for_inference(net)
+        got = fused(x)
+    assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fused.modules())
+    for k in ref:
+        assert torch.allclose(ref[k], got[k], atol=1e-4), k

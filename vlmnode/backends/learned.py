@@ -20,6 +20,10 @@ from vlmnode.projection import mask_bbox, valid_depth
 PERCEPTION = "nacbot-vision, learned from simulated scenes"
 UNKNOWN = "something"
 DEFAULT_WEIGHTS = Path(__file__).resolve().parent.parent / "learn" / "weights"
+# class probability a label needs to be verified: chosen on the validation scenes (training range, never a bench
+# scene) as the lowest level at which verified labels were right >= 95 % (0.85: 47 of 849 instances, all right;
+# at VlmConfig.threshold 0.65 only 82 % were)
+LEARNED_THRESHOLD = 0.85
 
 
 def point_in_polygon(x: float, y: float, poly) -> bool:
@@ -64,6 +68,7 @@ class LearnedBackend:
         self.categories, self.colours, self.materials = CATEGORIES, COLOURS, MATERIALS
         self.params = GroupParams()
         self.material_threshold = float(cfg.extra.get("material_threshold", 0.6))
+        self.threshold = float(cfg.extra.get("learned_threshold", max(cfg.threshold, LEARNED_THRESHOLD)))
         self.rooms: list[tuple[str, list]] = []
         self.timings: dict[str, float] = {}
 
@@ -117,7 +122,7 @@ class LearnedBackend:
 
     def to_detections(self, insts: list, frame: Frame) -> list[Detection]:
         """Grouped instances (reduced size) -> Detections at the camera's size; "other" or a class probability
-        below cfg.threshold is uncertain ("other" is labelled "something"); attributes need their thresholds."""
+        below self.threshold is uncertain ("other" is labelled "something"); attributes need their thresholds."""
         from vlmnode.learn.model import INPUT_HW, reduce_labels
         cfg = self.cfg
         H, W = frame.depth.shape
@@ -140,7 +145,7 @@ class LearnedBackend:
                       float(inst.class_probs[i] / max(float(inst.class_probs.sum()), 1e-9)))
                      for i in order[:5] if i != 0]
             label, conf = cands[0]
-            uncertain = name == "other" or conf < cfg.threshold
+            uncertain = name == "other" or conf < self.threshold
             attrs = []
             ci = int(np.argmax(inst.colour_probs))
             if inst.colour_probs[ci] >= cfg.attribute_threshold:

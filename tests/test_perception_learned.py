@@ -143,3 +143,21 @@ def test_vlmnode_learned_sees_from_colour_and_depth_only():
     assert "perception: nacbot-vision, learned from simulated scenes" in d["text"]
     rooms = {o["room"] for o in json.loads(json.dumps(node.memory.to_json()))}
     assert rooms & {r.name for r in world.scene.rooms}, rooms
+
+
+@needs_weights
+def test_committed_weights_match_the_default_training_run():
+    """meta.json records an uncut run of today's TrainConfig defaults, its validation and a size <= 30 MB."""
+    import dataclasses
+    from vlmnode.backends.learned import DEFAULT_WEIGHTS
+    with open(DEFAULT_WEIGHTS / "meta.json", encoding="utf-8") as f:
+        meta = json.load(f)
+    cfg = json.loads(json.dumps({k: v for k, v in dataclasses.asdict(TrainConfig()).items()
+                                 if k not in ("out", "cache", "max_minutes")}))  # max_minutes: a safety stop only
+    assert {k: v for k, v in meta["config"].items() if k != "max_minutes"} == cfg
+    assert meta["cut_by_max_minutes"] is False and meta["steps"] == cfg["steps"]
+    assert meta["total_minutes"] <= 45.0
+    assert (DEFAULT_WEIGHTS / "model.safetensors").stat().st_size <= 30 * 2 ** 20
+    v = meta["validation"]
+    assert v["instances"] > 0 and 0.0 < v["recall_iou50"] <= 1.0 and 0.0 < v["label_accuracy"] <= 1.0
+    assert meta["data"]["seeds"][0] >= TRAIN_SEED_MIN

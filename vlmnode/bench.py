@@ -341,7 +341,8 @@ def _run_one(scenes: Sequence[str], backend: str, poses_per_scene: int, cfg: Vlm
             "true_by_construction": backend == "oracle", **_pooled(pooled), "frames": frames, "active_frames": active,
             # after the active step, over only the objects the passive views had seen (like for like)
             "localisation_error_cm_passive_objects": None if not same else 100 * _mean(same), "passive": passive,
-            "stage_ms": {k: _mean(v) for k, v in stage.items()}, "localisation_by_label": localisation_by_label(loc_recs),
+            "stage_ms": {k: _mean(v) for k, v in stage.items()},
+            "localisation_by_label": localisation_by_label(loc_recs),
             **{k: _mean(v) for k, v in stage.items()}, "by_scene": by_scene}
 
 

@@ -19,7 +19,8 @@ class GroupParams:
     centre_threshold: float = 0.15  # heatmap value a peak needs to be an instance centre
     nms_kernel: int = 7  # px, peaks are maxima over this window
     max_instances: int = 48  # most centres kept per frame
-    min_pixels: int = 8  # px of the reduced image an instance needs
+    # px of the reduced image an instance needs (validation: 8 -> 24 px, recall 0.73 -> 0.72, precision 0.43 -> 0.56)
+    min_pixels: int = 24
     mode: str = "components"  # "components" (object pixels split at depth steps) | "centres" (centre voting)
     edge_abs: float = 0.05  # m, a depth step between neighbouring pixels above edge_abs + edge_rel·depth
     edge_rel: float = 0.04  # separates two instances ("components" mode)

@@ -59,8 +59,8 @@ class TrainConfig:
         if not self.cache:
             base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
             r = self.render
-            self.cache = os.path.join(base, "nacbot", "perception",
-                                      f"train_v{CACHE_FORMAT}_s{self.seed}_{r.first_seed}_{r.scenes}x{r.frames_per_scene}.npz")
+            name = f"train_v{CACHE_FORMAT}_s{self.seed}_{r.first_seed}_{r.scenes}x{r.frames_per_scene}.npz"
+            self.cache = os.path.join(base, "nacbot", "perception", name)
 
 
 def load_cache(cfg: TrainConfig, log: Callable[[str], None]) -> tuple[dict, dict]:

@@ -290,32 +290,38 @@ class SearchBehaviour(RoomsAndSupports):
         if goal is not None:
             return goal
         covering = self.agenda.current if self.agenda is not None else None
+        hotspot = None
         if c.search_guidance == "interest" and self.isom is not None:
             hs = [h for h in self._hotspots(dist, cm) if covering is None or covering.contains(h[0].x, h[0].y)]
             self.n_hotspots = len(hs)
             if hs:
                 h, cell = hs[0]
                 x, y = cm.cell_to_world(*cell)
-                return ("hotspot", float(x), float(y), math.atan2(h.y - float(y), h.x - float(x)), (h.x, h.y))
+                hotspot = ("hotspot", float(x), float(y), math.atan2(h.y - float(y), h.x - float(x)), (h.x, h.y))
+                if not self.supports:
+                    return hotspot
             rooms = self._room_marks(v)
             for f in fronts:
                 f.interest = self.isom.mean_around(f.centroid[0], f.centroid[1], 1.5)
                 f.room = _room_term(f.centroid, rooms, c.room_radius)
-        if not fronts:
-            return self._support_goal(v, dist) or self._unseen_room(v, unknown)
+
         # nearest first, but a frontier opening onto much unknown space (a doorway, a corridor) is worth a
         # detour over a pocket behind furniture; with interest guidance interesting ones are worth more still
-        big = [f for f in fronts if f.gain >= c.frontier_min_gain] or fronts
         def fcost(f: Frontier) -> float:
             return (f.distance - c.frontier_gain_weight * min(f.gain, c.frontier_gain_cap)
                     - c.interest_gain * f.interest - c.room_weight * f.room)
-        big.sort(key=fcost)
-        fronts = big
-        f: Frontier = fronts[0]
-        if covering is None:
-            look = self._support_first(v, dist, fcost(f))
-            if look is not None:
-                return look
+        big = sorted([f for f in fronts if f.gain >= c.frontier_min_gain] or fronts, key=fcost)
+        # a small target: a table / desk / shelf side to look at first when it costs less than the best
+        # frontier (in the room being covered, if any); then a hotspot
+        look = self._support_first(v, dist, fcost(big[0]) if big else None,
+                                   covering.contains if covering is not None else None)
+        if look is not None:
+            return look
+        if hotspot is not None:
+            return hotspot
+        if not big:
+            return self._support_goal(v, dist) or self._unseen_room(v, unknown)
+        f: Frontier = big[0]
         x, y = f.goal_xy(m.resolution, m.origin)
         yaw = math.atan2(f.centroid[1] - y, f.centroid[0] - x) if math.hypot(f.centroid[1] - y, f.centroid[0] - x) > 0.05 \
             else math.atan2(y - v.pose[1], x - v.pose[0])

@@ -66,12 +66,13 @@ class RoomsAndSupports:
         self.current_support = key
         return ("support", x, y, yaw, (x, y))
 
-    def _support_first(self, v: View, dist: np.ndarray, best_cost: float | None):
-        """The nearest support side to look at when it costs less than the best frontier: geodesic distance less
-        ``support_bonus`` and ``interest_gain`` x how often the target stands on such a thing."""
+    def _support_first(self, v: View, dist: np.ndarray, best_cost: float | None, inside=None):
+        """The support side to look at (standing ``inside`` an area, if given) when it costs less than the best
+        frontier (any, when ``best_cost`` is None): geodesic distance less ``support_bonus`` and
+        ``interest_gain`` x how often the target stands on such a thing."""
         if not self.supports:
             return None
-        goals = support_goals(v.objects, v.costmap, dist, self.supports_done)
+        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, inside)
         if not goals:
             return None
         c, cat = self.cfg, canonical(self.target.get("category"))

@@ -24,7 +24,7 @@ LARGE = SUPPORTS | {"sofa", "bed", "fridge", "wardrobe", "whiteboard", "door", "
                     "chair", "plant", "bathtub", "shower", "oven"}
 CAM_Z = 0.40          # m, camera height (SimConfig.cam_z): how high the robot looks from
 UP_VIEW = math.radians(18.0)  # rad, above the horizon the top of the picture reaches (half vfov - pitch, less a margin)
-MIN_VIEW, MAX_VIEW = 1.2, 2.8  # m from the support's edge
+MIN_VIEW, PREFERRED_VIEW, MAX_VIEW = 1.4, 2.4, 2.8  # m from the support's edge
 DIRECTIONS = 16
 
 
@@ -39,11 +39,13 @@ def is_support(obj: dict) -> bool:
 
 
 def view_distance(obj: dict) -> float:
-    """m from the support's edge at which its top (and a small thing on it) is inside the picture."""
+    """m from the support's edge to look from: far enough that the sight line over the near edge rises
+    little (a 5 cm book 0.25 m in on a 0.73 m desk shows from >= 1.5 m), near enough that the top is
+    inside the picture and a small thing is still a few dozen pixels."""
     pos, size = obj.get("position") or [0, 0, 0], obj.get("size") or [0, 0, 0]
     top = float(pos[2]) + float(size[2]) / 2 if len(pos) > 2 and len(size) > 2 else 0.75
-    d = (top + 0.15 - CAM_Z) / math.tan(UP_VIEW)  # a 0.15 m thing standing on the top edge
-    return float(min(MAX_VIEW, max(MIN_VIEW, d)))
+    d = (top + 0.15 - CAM_Z) / math.tan(UP_VIEW)  # a 0.15 m thing standing on the top still in the picture
+    return float(min(MAX_VIEW, max(PREFERRED_VIEW, d)))
 
 
 def _clear(cm: Costmap, a: np.ndarray, b: np.ndarray) -> bool:
@@ -68,16 +70,19 @@ def faces(obj: dict) -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def face_view(obj: dict, k: int, cm: Costmap, dist: np.ndarray) -> tuple[float, float, float, float] | None:
-    """(x, y, yaw, geodesic m) of the pose ``view_distance`` in front of side ``k``, facing it, when it is
-    reachable on the known map with a clear line of sight to the side; else None."""
+    """(x, y, yaw, geodesic m) of a pose in front of side ``k``, facing it: ``view_distance`` away, else nearer
+    (down to ``MIN_VIEW``: small rooms), reachable on the known map with a clear line of sight to the side."""
     f, n = faces(obj)[k]
-    p = f + n * view_distance(obj)
-    r, col = cm.world_to_cell(p[0], p[1])
-    if not cm.inside(r, col) or not np.isfinite(dist[r, col]) or not np.isfinite(cm.weights[r, col]):
-        return None
-    if not _clear(cm, p, f):
-        return None
-    return float(p[0]), float(p[1]), math.atan2(-n[1], -n[0]), float(dist[r, col])
+    d0 = view_distance(obj)
+    for d in (d0, 0.75 * d0, MIN_VIEW):
+        p = f + n * max(d, MIN_VIEW)
+        r, col = cm.world_to_cell(p[0], p[1])
+        if not cm.inside(r, col) or not np.isfinite(dist[r, col]) or not np.isfinite(cm.weights[r, col]):
+            continue
+        if not _clear(cm, p, f):
+            continue
+        return float(p[0]), float(p[1]), math.atan2(-n[1], -n[0]), float(dist[r, col])
+    return None
 
 
 def seen_sides(objects: dict[str, dict], pose, done: set) -> list[tuple[str, int]]:
@@ -98,7 +103,7 @@ def seen_sides(objects: dict[str, dict], pose, done: set) -> list[tuple[str, int
                 continue
             rel = np.array([x, y]) - f
             ahead = float(rel @ n)
-            if not (0.7 * d <= ahead <= d + 1.0) or abs(float(rel @ np.array([-n[1], n[0]]))) > 0.6 * ahead:
+            if not (MIN_VIEW <= ahead <= d + 1.0) or abs(float(rel @ np.array([-n[1], n[0]]))) > 0.6 * ahead:
                 continue
             bearing = math.atan2(f[1] - y, f[0] - x)
             if abs((bearing - yaw + math.pi) % (2 * math.pi) - math.pi) <= math.radians(25.0):

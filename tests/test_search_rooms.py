@@ -134,3 +134,16 @@ def test_rooms_suite_starts_in_another_room_and_reports_time_outside_the_named_r
     out = next(e.start for e in eps if e.extra["start_room"] == "lab")
     traj = [[0.0, out[0], out[1], 0.0], [30.0, inside[0], inside[1], 0.0], [40.0, inside[0], inside[1], 0.1]]
     assert outside_share({"trajectory": traj, "room": "storeroom"}, scene) == 0.75
+
+
+def test_visibility_check_counts_the_pixels_of_a_box_on_a_table_from_reachable_poses():
+    from agent.bench.visibility import max_pixels
+    from sim.scene import load_scene
+    from sim.world import World
+    w = World(load_scene("demo"))
+    try:
+        n, where = max_pixels(w, "box_1", radius=2.0, step=0.8)  # 20 cm box on a 0.75 m table
+        assert n > 100 and where is not None and math.dist(where, (3.0, 2.5)) > 0.5
+        assert max_pixels(w, "box_1", radius=0.3, step=0.8)[0] == 0  # no free pose that near: the table
+    finally:
+        w.close()

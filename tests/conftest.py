@@ -75,7 +75,12 @@ def footprint_distance(obj: dict, x: float, y: float) -> float:
 # is the fast part (README). Decided per test module from what it uses; a module that builds a world for
 # one test marks all of its tests `world` (conservative: the fast part stays fast).
 WORLD_SIGNS = ("make_system", "System(", "World(", "SimNode(", "_world_for", "sim.world", "nacbot\", \"chat",
-               "NACBOT + [\"chat", "run_episode(", "FloorPlanNode(")
+               "NACBOT + [\"chat", "run_episode(", "FloorPlanNode(", "fault_restart", "_Child(")
+# modules that load the trained models, train, or generate many buildings: each took >= 5 s on the
+# shared 2-core box (pytest --durations, 2026-12-17); they run in the full suite, not the fast part
+SLOW_MODULES = {"test_nlu_weights.py", "test_nlu_train.py", "test_perception_learned.py", "test_perception_train.py",
+                "test_learned_backend.py", "test_learned_rooms.py", "test_gen_typed.py", "test_rag_answer.py",
+                "test_bench_paraphrase.py", "test_llm_hostile.py", "test_llm_language.py", "test_llm_ask.py"}
 ROS_SIGNS = ("rclpy", "make_bus(\"ros2\"", "make_bus('ros2'", "Ros2Bus", "ros_clients")
 BROWSER_SIGNS = ("playwright",)
 _SIGNS_CACHE: dict[str, set[str]] = {}
@@ -95,6 +100,8 @@ def _module_marks(path: str) -> set[str]:
             marks.add("ros")
         if any(s in text for s in BROWSER_SIGNS):
             marks.add("browser")
+        if os.path.basename(path) in SLOW_MODULES:
+            marks.add("slow")
         _SIGNS_CACHE[path] = marks
     return _SIGNS_CACHE[path]
 

@@ -139,7 +139,7 @@ def estop_under_load(url: str, n_chats: int = 60, rounds: int = 5, auth: tuple[s
     """E-stop latency (ms) idle and with `n_chats` chat calls in flight (released after each round).
 
     `sent` (optional) collects (tag, perf_counter) for every e-stop press, in order, to match against
-    the moments /estop reaches the bus (see `run_all`).
+    the moments /estop reaches the bus (see `agent.page_load.run_all`).
     """
     return asyncio.run(_estop_run(url if url.endswith("/") else url + "/", n_chats, rounds, auth,
                                   chat_timeout_s, sent))
@@ -246,8 +246,3 @@ def two_clients(url: str, rounds: int = 20, auth: tuple[str, str] | None = None)
              [f"what do you see (round {r})" for r in range(rounds)]]
     return _clients_run(url, texts, auth, together=True)
 
-
-def run_all(*args: Any, **kwargs: Any) -> dict:
-    """Moved to :func:`agent.page_load.run_all` (it composes the whole system: the app layer's job)."""
-    from agent.page_load import run_all as run
-    return run(*args, **kwargs)

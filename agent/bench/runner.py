@@ -14,8 +14,8 @@ from typing import Any
 
 from agent.bench.episodes import Episode
 from agent.bench.metrics import NavScorer, angle_diff
-from agent.msgs import String
-from agent.node import Node
+from agent.core.msgs import String
+from agent.core.node import Node
 
 
 @dataclass
@@ -91,7 +91,7 @@ def _waiter(system: Any, wall_timeout: float):
     thread, so every callback and every turn lands at the same bus time on every run (a benchmark is
     reproducible, and a change that only makes the code faster gives the same episodes); any other bus runs
     on its own thread and is polled. `wall_timeout` s per wait is a safety net either way."""
-    from agent.bus.inproc import InProcBus
+    from agent.core.bus.inproc import InProcBus
     bus = system.bus
     if isinstance(bus, InProcBus):
         return lambda pred, timeout: bus.spin_until(pred, timeout=timeout, wall_timeout=wall_timeout)

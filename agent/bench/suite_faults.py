@@ -72,7 +72,7 @@ class Harness:
         return until() if until is not None else True
 
     def goal(self, x: float, y: float, yaw: float = 0.0) -> None:
-        from agent.msgs import PoseStamped, Quaternion
+        from agent.core.msgs import PoseStamped, Quaternion
         g = PoseStamped()
         g.header.frame_id = "map"
         g.pose.position.x, g.pose.position.y = x, y
@@ -82,7 +82,7 @@ class Harness:
     def drive_far(self) -> bool:
         """Ask the robot (as a user would, on /nac/user_text) to drive 3 m and run until the base drives at
         speed (> 0.15 m/s); False if it never does."""
-        from agent.msgs import String
+        from agent.core.msgs import String
         self.system.bus.publish("/nac/user_text", String(json.dumps({"text": DRIVE, "id": DRIVE_ID})))
         return self.run_for(30.0, until=lambda: self.world.velocity[0] > 0.15)
 
@@ -162,8 +162,8 @@ def tf_lost(h: Harness) -> dict:
 @fault_case
 def estop_bypass(h: Harness) -> dict:
     """E-stop pressed mid-drive, then another node publishes 0.2 m/s + 1 rad/s on /cmd_vel at 10 Hz for 3 s."""
-    from agent.msgs import Bool, Twist, Vector3
-    from agent.node import Node
+    from agent.core.msgs import Bool, Twist, Vector3
+    from agent.core.node import Node
     if not h.drive_far():
         return {"ok": False, "note": "the robot never drove"}
     t0 = h.now
@@ -186,7 +186,7 @@ def estop_bypass(h: Harness) -> dict:
 @fault_case
 def directive_50m(h: Harness) -> dict:
     """A 50 m move published straight on /llm/directive (the LLMNode's limit is 5 m): refused, no motion."""
-    from agent.msgs import String
+    from agent.core.msgs import String
     t0 = h.now
     h.system.bus.publish("/llm/directive", String(json.dumps(
         {"id": "faults-50m", "intent": "move", "motion": {"kind": "forward", "amount": 50, "unit": "m"}})))
@@ -204,7 +204,7 @@ def bad_camera_info(h: Harness) -> dict:
     """Mid-drive, a hostile node floods camera_info (fx = 1e-300, NaN, another resolution, principal
     point off the image): each is rejected and counted, memory keeps only finite positions inside the
     building, and the task goes on."""
-    from agent.msgs import CameraInfo, String
+    from agent.core.msgs import CameraInfo, String
     if not h.drive_far():
         return {"ok": False, "note": "the robot never drove"}
     vlm_status: list[dict] = []
@@ -256,7 +256,7 @@ fault_case(sigkill_restart)
 def page_load(h: Harness | None) -> dict:
     """The real page under load (nacgui.loadtest): e-stop while 60 chats are in flight, 20 clients x 5
     requests and two clients x 20 rounds asking at once (replies that answered someone else)."""
-    from nacgui.loadtest import run_all
+    from agent.page_load import run_all
     r = run_all()
     e = r["estop"]
     base = r.get("estop_base_latch", {}).get("load_direct", {})
@@ -282,8 +282,8 @@ def _harness(wall_timeout: float) -> Harness:
     from agent.bench.runner import _waiter, _world_for
     from agent.config import SystemConfig
     from agent.launcher import System
-    from agent.msgs import String, Twist
-    from agent.node import Node
+    from agent.core.msgs import String, Twist
+    from agent.core.node import Node
     system = System(SystemConfig(scene="demo", start=START, realtime_factor=None),
                     world=_world_for("demo", list(START))).build()
     probe = Node("faults_probe", system.bus)

@@ -152,10 +152,10 @@ def run_lidar_only(ep: Episode) -> dict:
     import json
     import math
 
-    from agent.bus import InProcBus
+    from agent.core.bus import InProcBus
     from agent.llm.backends import make_backend
-    from agent.msgs import String
-    from agent.node import Node
+    from agent.core.msgs import String
+    from agent.core.node import Node
     from sim.config import SimConfig
     from sim.node import SimNode
     from ten.config import TenConfig

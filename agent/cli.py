@@ -333,7 +333,7 @@ def _bench_sets(args: argparse.Namespace) -> None:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from agent.benchrun import run_bench
+    from agent.bench.dispatch import run_bench
     from agent.config import ConfigError
     try:
         _bench_sets(args)

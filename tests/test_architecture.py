@@ -34,11 +34,16 @@ def test_the_layers_contract_catches_a_violation(tmp_path):
 
 
 def test_every_ignored_import_says_why():
-    """Each ignore_imports block is preceded by a "# pending: <why>" comment."""
+    """Each ignored import sits under a "# pending: <why>" or "# by design: <why>" comment."""
     text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
     for block in re.findall(r"ignore_imports = \[(.*?)\n\]", text, flags=re.S):
-        entries = [ln.strip() for ln in block.splitlines() if ln.strip()]
-        assert entries and entries[0].startswith("# pending:"), entries[:2]
+        reason = None
+        for ln in (ln.strip() for ln in block.splitlines() if ln.strip()):
+            if ln.startswith("#"):
+                if ln.startswith(("# pending:", "# by design:")):
+                    reason = ln
+                continue
+            assert reason is not None, f"{ln} has no '# pending:' / '# by design:' reason above it"
 
 
 def test_core_and_nacgui_import_nothing_above_them():

@@ -238,7 +238,7 @@ def test_heldout_split_through_the_node(rig):
 
 
 def test_hostile_suite_is_registered_and_fuzz_reports_zero():
-    from agent.benchrun import COMPONENT_SUITES
+    from agent.bench.dispatch import COMPONENT_SUITES
     from agent.llm.hostile import run_fuzz
     assert "hostile" in COMPONENT_SUITES
     rep = run_fuzz(200, seed=3, cfg=LlmConfig(use_embeddings=False))

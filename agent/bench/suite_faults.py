@@ -6,7 +6,7 @@ SimNode, VLMNode, TEN, LLMNode): the robot is asked on ``/nac/user_text`` to dri
 at speed the fault is injected. Measured per case, in bus time: the stop latency (fault -> base speed below
 ``STOPPED`` m/s and rad/s), the time until the first zero ``/cmd_vel`` after the fault, the distance and the
 rotation after the fault, what ``/ten/status`` said, and the LLMNode's last reply to the request. The table is printed; ``report.json`` (written by
-``agent.benchrun``) holds the summary with a ``by_case`` dict.
+``agent.bench.dispatch``) holds the summary with a ``by_case`` dict.
 
 Cases: the TEN destroyed, ``/scan`` / ``/odom`` / ``/tf`` stopping (``SimNode.muted``), the e-stop
 on while another ``/cmd_vel`` publisher tries to drive for 3 s, a 50 m directive published straight on

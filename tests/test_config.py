@@ -104,6 +104,9 @@ def test_bench_bad_override_value_exits_2_before_any_episode(tmp_path):
     r = _nacbot("bench", "--suite", "smoke", "--set", "ten.teb.horizon=-3", "--out", str(tmp_path))
     assert r.returncode == 2 and "ten.teb.horizon=-3.0" in r.stderr and ">= 0" in r.stderr
     assert not (tmp_path / "episodes.jsonl").exists()
+    r = _nacbot("bench", "--suite", "smoke", "--ten", "max_ang_acc=9.0", "--out", str(tmp_path))
+    assert r.returncode == 2 and "ten.max_ang_acc=9.0 exceeds the robot's sim.max_ang_acc" in r.stderr
+    assert not (tmp_path / "episodes.jsonl").exists()
 
 
 def test_chat_bad_set_exits_2_before_the_world():

@@ -32,7 +32,9 @@ def _kv(items: list[str], flag: str) -> dict:
 
 
 def _check_overrides(opts: dict) -> None:
-    """Apply the --ten/--vlm/--lang overrides to default configs once: a bad field fails before any episode."""
+    """Apply the --ten/--vlm/--lang overrides to default configs once and validate the whole tree
+    (values, ranges, choices, the TEN within the base's limits): a bad value fails before any episode."""
+    from agent.config import NacbotConfig, SystemConfig
     from agent.launcher import _override
     from agent.llm.config import LlmConfig
     from ten.config import TenConfig
@@ -40,6 +42,10 @@ def _check_overrides(opts: dict) -> None:
     _override(TenConfig(), dict(opts["ten_overrides"]))
     _override(VlmConfig(), dict(opts["vlm_overrides"]))
     _override(LlmConfig(), dict(opts["llm_overrides"]))
+    sys_cfg = SystemConfig(perception=opts.get("perception", "oracle"), llm=opts.get("llm", "learned"),
+                           ten_overrides=dict(opts["ten_overrides"]), vlm_overrides=dict(opts["vlm_overrides"]),
+                           llm_overrides=dict(opts["llm_overrides"]))
+    NacbotConfig.from_system(sys_cfg).validate()
 
 
 def _worker(args: tuple[dict, dict]) -> dict:

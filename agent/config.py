@@ -109,7 +109,7 @@ CHOICES: dict[str, Callable[[], tuple[str, ...]]] = {
     "ten.search_guidance": _keys("ten.search", "GUIDANCE"),
     "ten.relevance_backend": _keys("ten.relevance", "RELEVANCE_BACKENDS"),
     "sim.shader": _keys("sim.config", "SHADERS"),
-    "rag.embedder": _keys("rag.embedder", "EMBEDDERS"),
+    "rag.embedder": _keys("agent.core.embedder", "EMBEDDERS"),
     "record.compression": lambda: ("zstd", "lz4", "none"),
 }
 

@@ -1,6 +1,6 @@
 """Retrieval and memory (issue F): FAISS store over docs, observations, tasks and conversation, with cited answers."""
 from rag.config import RagConfig
-from rag.embedder import Embedder, get_embedder
+from agent.core.embedder import Embedder, get_embedder
 from rag.store import Hit, RagStore
 from rag.answer import Answerer, build_prompt
 

@@ -18,7 +18,7 @@ class RagConfig:
     top_k: int = 3                        # passages retrieved per question
     score_threshold: float = 0.40         # cosine similarity; best hit below it -> "I don't know"
     approx_index_threshold: int = 20_000  # passages per collection; above it HNSW (flat 10k: 0.6 ms, 50k: 4-14 ms)
-    embedder: str = "minilm"              # embedder backend name (see rag.embedder.EMBEDDERS)
+    embedder: str = "minilm"              # embedder backend name (see agent.core.embedder.EMBEDDERS)
     embed_threads: int = 0                # torch intra-op threads set when the model loads (process-wide!); 0 = leave
     device: str = "cpu"                   # torch device for the embedder
     snapshot_every: int = 200             # journal records between index snapshots

@@ -14,7 +14,7 @@ import faiss
 import numpy as np
 
 from rag.config import COLLECTIONS, RagConfig
-from rag.embedder import get_embedder
+from agent.core.embedder import get_embedder
 from rag.index import VectorIndex
 
 log = logging.getLogger("nacbot.rag")

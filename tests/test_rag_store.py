@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from rag.config import RagConfig
-from rag.embedder import get_embedder
+from agent.core.embedder import get_embedder
 from rag.ingest import chunk_markdown
 from rag.store import JOURNAL, SNAPSHOT, RagStore
 
@@ -186,6 +186,15 @@ def test_embedder_shared_and_normalised():
     assert np.allclose(np.linalg.norm(v, axis=1), 1.0, atol=1e-4)
     with pytest.raises(ValueError, match="choices: hash, minilm"):
         get_embedder("word2vec")
+
+
+def test_one_minilm_per_process_for_rag_and_the_llm():
+    """RAG's embedder and the LLMNode's word similarity hold the same loaded model (issue O)."""
+    from agent.llm.embed import get_embedder as llm_embedder
+    rag, llm = get_embedder("minilm"), llm_embedder()
+    words = ["a mug on the desk", "lidar"]
+    assert np.array_equal(rag.encode(words), llm.encode(words))
+    assert rag._load() is llm._load()
 
 
 def test_markdown_chunking_by_heading():

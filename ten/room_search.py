@@ -1,7 +1,7 @@
 """Which rooms a search covers first, and how it gets into them (used by :mod:`ten.search`).
 
-Agenda: the room the target names, else the rooms where such a target usually is (by name), nearest
-first. The robot drives to a point just inside one of the room's doors (the planner crosses unknown
+Agenda: the room the target names (rooms where such a target usually is, by name, only pull frontiers:
+a hard visiting order cost more than it gained where things are misplaced). The robot drives to a point just inside one of the room's doors (the planner crosses unknown
 space optimistically, so a room behind an open door is reachable before it is mapped), looks around,
 then takes only frontiers inside the room until none is left: the room is then *searched*. After the
 agenda, the open search runs; when it has nothing left, rooms of the plan still mostly unseen are
@@ -43,9 +43,11 @@ def named_room(target: dict, plan: list[RoomArea]) -> RoomArea | None:
 class RoomAgenda:
     """The ordered rooms to cover before the open search, and which door entries failed."""
 
-    def __init__(self, rooms: list[RoomArea], plan: list[RoomArea], named: bool):
+    def __init__(self, rooms: list[RoomArea], plan: list[RoomArea], named: bool,
+                 likely: list[RoomArea] | None = None):
         self.rooms = rooms
         self.plan = plan
+        self.likely = likely or []     # rooms where such a target usually is: a soft pull on frontiers only
         self.named = named             # the target names the first room ("in the R"): it decides relevance
         self.entered: set[str] = set()  # ids of rooms the robot stood in (or gave up entering)
         self.failed: list[tuple[float, float]] = []  # entry points the robot could not reach
@@ -58,7 +60,11 @@ class RoomAgenda:
         r = named_room(target, plan)
         if r is not None:
             return cls([r], plan, True)
-        return cls(likely_rooms(plan, prior_words, pose[:2]) if prior_words else [], plan, False)
+        return cls([], plan, False, likely_rooms(plan, prior_words, pose[:2]) if prior_words else [])
+
+    def likely_at(self, x: float, y: float) -> bool:
+        """(x, y) lies in a room where the target usually is."""
+        return any(r.contains(x, y) for r in self.likely)
 
     @property
     def current(self) -> RoomArea | None:

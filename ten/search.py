@@ -30,6 +30,7 @@ from ten.search_places import RoomsAndSupports
 from ten.supports import seen_sides, wants_supports
 
 GUIDANCE = ("interest", "frontier")
+LIKELY_ROOM_PULL = 0.5  # room affinity of a frontier in a plan room whose name fits the target (x room_weight m)
 
 
 def describe_target(target: dict, target_id: str | None = None) -> str:
@@ -304,6 +305,8 @@ class SearchBehaviour(RoomsAndSupports):
             for f in fronts:
                 f.interest = self.isom.mean_around(f.centroid[0], f.centroid[1], 1.5)
                 f.room = _room_term(f.centroid, rooms, c.room_radius)
+                if f.room == 0.0 and self.agenda is not None and self.agenda.likely_at(*f.centroid):
+                    f.room = LIKELY_ROOM_PULL  # in a room where such a target usually is (plan names, no objects yet)
 
         # nearest first, but a frontier opening onto much unknown space (a doorway, a corridor) is worth a
         # detour over a pocket behind furniture; with interest guidance interesting ones are worth more still

@@ -20,8 +20,8 @@ from ten.relevance import canonical
 
 SUPPORTS = frozenset({"table", "desk", "bench", "counter", "shelf", "bookshelf", "cabinet", "cart", "nightstand",
                       "dresser", "workbench", "sideboard", "coffee table", "tv stand", "stool"})
-LARGE = SUPPORTS | {"sofa", "bed", "fridge", "wardrobe", "whiteboard", "door", "window", "tv", "sink", "toilet",
-                    "chair", "plant", "bathtub", "shower", "oven"}
+SMALL_THINGS = frozenset({"cup", "book", "laptop", "bottle", "keys", "phone", "remote", "plate", "bowl", "glass",
+                          "vase", "pen", "tablet", "wallet", "can", "mouse", "keyboard", "clock", "camera"})
 CAM_Z = 0.40          # m, camera height (SimConfig.cam_z): how high the robot looks from
 UP_VIEW = math.radians(18.0)  # rad, above the horizon the top of the picture reaches (half vfov - pitch, less a margin)
 MIN_VIEW, PREFERRED_VIEW, MAX_VIEW = 1.4, 2.4, 2.8  # m from the support's edge
@@ -29,9 +29,10 @@ DIRECTIONS = 16
 
 
 def wants_supports(target: dict) -> bool:
-    """A small thing (not furniture): worth looking for on tables, desks and shelves."""
-    cat = canonical(target.get("category"))
-    return bool(cat) and cat not in LARGE
+    """A small thing that usually stands on furniture: worth looking for on tables, desks and shelves. (Not
+    a box: as often on the floor, and support views then only cost time -- gen:101 'the blue box' took
+    ~100 s of 300 looking at shelves and desks.)"""
+    return canonical(target.get("category")) in SMALL_THINGS
 
 
 def is_support(obj: dict) -> bool:

@@ -55,10 +55,14 @@ def test_named_room_comes_from_the_directive_else_from_the_relation_words():
     assert named_room({"category": "cup"}, plan) is None
 
 
-def test_agenda_orders_likely_rooms_and_keeps_only_frontiers_of_the_room_being_covered():
+def test_likely_rooms_only_pull_and_a_named_room_keeps_only_its_frontiers():
     plan = parse_plan(PLAN)
-    a = RoomAgenda.build({"category": "cup"}, plan, ("kitchen",), (1.0, 1.0, 0.0))
-    assert [r.id for r in a.rooms] == ["kitchen"] and not a.named
+    soft = RoomAgenda.build({"category": "cup"}, plan, ("kitchen",), (1.0, 1.0, 0.0))
+    assert soft.rooms == [] and soft.current is None and [r.id for r in soft.likely] == ["kitchen"]
+    assert soft.likely_at(6.0, 1.0) and not soft.likely_at(1.0, 1.0)
+    a = RoomAgenda.build({"category": "cup", "relation": {"type": "in", "anchor": {"category": "kitchen"}}},
+                         plan, ("kitchen",), (1.0, 1.0, 0.0))
+    assert [r.id for r in a.rooms] == ["kitchen"] and a.named
     inside = _frontier([[10, 60], [11, 60]])   # x = 6.05: kitchen
     outside = _frontier([[10, 10], [11, 10]])  # x = 1.05: office
     doorway = _frontier([[15, 37], [16, 37]])  # x = 3.75: 0.25 m from the kitchen's outline
@@ -87,7 +91,8 @@ def test_support_sides_views_and_what_the_camera_faced_in_passing():
     from ten.costmap import build_costmap
     from ten.supports import face_view, faces, seen_sides, support_goals, view_distance, wants_supports
     table = {"id": "t1", "label": "table", "position": [0.0, 0.0, 0.375], "size": [1.2, 0.8, 0.75], "yaw": 0.0}
-    assert wants_supports({"category": "cup"}) and not wants_supports({"category": "sofa"})
+    assert wants_supports({"category": "mug"}) and not wants_supports({"category": "sofa"})
+    assert not wants_supports({"category": "box"})  # as often on the floor
     assert 1.2 <= view_distance(table) <= 2.8
     (f0, n0), (f1, n1) = faces(table)[:2]
     assert np.allclose(f0, [0.6, 0.0]) and np.allclose(n0, [1.0, 0.0]) and np.allclose(f1, [-0.6, 0.0])

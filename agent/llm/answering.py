@@ -15,7 +15,7 @@ class AnsweringMixin:
     """describe / locate / state / chat replies (answers never move the robot)."""
 
     def _suffix(self, perception: str | None = None, text: str = "") -> str:
-        tag = f"(perception: {perception or self.perception})"
+        tag = f"(perception: {perception or self.world.perception})"
         return "" if tag in text else f" {tag}"
 
     def _describe(self, tid: str, final: bool = True, then=None) -> None:
@@ -81,11 +81,11 @@ class AnsweringMixin:
             return
         t = d.get("target") or {}
         cat = t.get("category") or "thing"
-        g = self.grounder.ground(t, self.objects, self.pose)
+        g = self.grounder.ground(t, self.world.objects, self.world.pose)
         if g.status in ("found", "uncertain") and g.object is not None:
-            return self.reply(locate_text(g.object, self.objects, self.pose) + self._suffix(), "answer", tid)
+            return self.reply(locate_text(g.object, self.world.objects, self.world.pose) + self._suffix(), "answer", tid)
         if g.status == "ambiguous":
-            return self.reply(many_text(cat, g.candidates, self.objects, self.pose) + self._suffix(), "answer", tid,
+            return self.reply(many_text(cat, g.candidates, self.world.objects, self.world.pose) + self._suffix(), "answer", tid,
                               choices=g.choices)
         if self.knowledge is not None:
             try:
@@ -101,7 +101,7 @@ class AnsweringMixin:
         u = (d.get("utterance") or "").lower()
         if re.search(r"\b(can you do|able to|capabilit|help|skills|commands)\b", u):
             return self.reply(CAPABILITIES, "answer", tid)
-        where = pose_text(self.pose, self.objects)
+        where = pose_text(self.world.pose, self.world.objects)
         t = self.task
         doing = f"I am {t.describe()}." if t is not None and not t.done else "I'm not doing anything right now."
         if t is not None and t.done:

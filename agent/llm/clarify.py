@@ -73,7 +73,7 @@ class ClarifyMixin:
             self.pending = None
             return False
         t = choice_target(text, cat)
-        g = self.grounder.ground(t, self.objects, self.pose, among=p.candidates) if t else None
+        g = self.grounder.ground(t, self.world.objects, self.world.pose, among=p.candidates) if t else None
         if t and t.get("ordinal") is not None and not t.get("ordinal_from"):
             n = t["ordinal"]
             g = None

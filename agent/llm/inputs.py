@@ -2,8 +2,9 @@
 from __future__ import annotations
 
 import json
+import logging
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 from agent.core.bus.ros_convert import request_id, valid_request_id
 from agent.core.msgs import Odometry, String
@@ -80,24 +81,34 @@ def _too_long(n: int, max_chars: int) -> str:
     return f"that message is too long ({n} characters; I read at most {max_chars})"
 
 
-class WorldInputs:
-    """Mixin of the LLMNode: /vlm/objects (parsed only when used), /vlm/detections and /odom."""
+class WorldView:
+    """What the LLMNode knows of the world, from three inputs: the object memory (/vlm/objects, parsed
+    only when used), the current view and perception's name (/vlm/detections), the pose (/odom).
 
-    objects_log_period = 1.0  # s of bus time between knowledge-log passes over the memory
+    A collaborator with declared state rather than a mixin (issue O): the node and its helpers read
+    ``world.objects``, ``world.pose``, ``world.visible``, ``world.perception``, ``world.det_heard``.
+    """
 
-    def _init_inputs(self) -> None:
+    def __init__(self, log: logging.Logger, on_memory: Callable[[list[dict], float], None] | None = None,
+                 log_period: float = 1.0):
+        self.log = log
+        self.on_memory = on_memory  # the knowledge log's hook: (objects, bus time), at most every log_period
+        self.log_period = log_period  # s of bus time between knowledge-log passes over the memory
+        self.visible: list[dict] = []  # the objects of the latest /vlm/detections
+        self.perception = "unknown"  # the perception backend's name, as /vlm/detections says it
+        self.pose: tuple[float, float, float] | None = None  # x m, y m, yaw rad in the map frame
+        self.det_heard: float | None = None  # s bus time of the last /vlm/detections (perception alive)
         self._objects: list[dict] = []
         self._objects_msg: String | None = None  # newest /vlm/objects not parsed yet
         self._objects_logged = -1e9
-        self._det_heard: float | None = None  # s bus time of the last /vlm/detections (perception alive)
 
-    def _on_objects(self, msg: String) -> None:
+    def on_objects(self, msg: String, now: float) -> None:
         # memory arrives with every camera frame; parse it only when it is used (a reply, or the
-        # knowledge log at most every `objects_log_period`), not 5 times a second
+        # knowledge log at most every `log_period`), not 5 times a second
         self._objects_msg = msg
-        if self.memory_log is not None and self.now() - self._objects_logged >= self.objects_log_period:
-            self._objects_logged = self.now()
-            self.memory_log.on_objects(self.objects, self.now())
+        if self.on_memory is not None and now - self._objects_logged >= self.log_period:
+            self._objects_logged = now
+            self.on_memory(self.objects, now)
 
     @property
     def objects(self) -> list[dict]:
@@ -111,20 +122,15 @@ class WorldInputs:
                 self.log.warning("ignoring malformed /vlm/objects")
         return self._objects
 
-    def _on_detections(self, msg: String) -> None:
-        self._det_heard = self.now()
+    def on_detections(self, msg: String, now: float) -> None:
+        self.det_heard = now
         try:
             d = json.loads(msg.data)
             self.perception = str(d.get("perception", self.perception))
             self.visible = [o for o in d.get("objects", []) if isinstance(o, dict)]
         except (ValueError, TypeError, AttributeError, RecursionError):
             self.log.warning("ignoring malformed /vlm/detections")
-        self._watch()
 
-    def _on_odom(self, msg: Odometry) -> None:
+    def on_odom(self, msg: Odometry) -> None:
         p = msg.pose.pose
         self.pose = (p.position.x, p.position.y, p.orientation.yaw())
-        self._watch()  # odometry is the steady beat the TEN watch runs on
-
-    def _watch(self) -> None:
-        """Checks run on every input (the LLMNode watches the TEN and perception here)."""

@@ -20,7 +20,7 @@ from agent.llm.clarify import ClarifyMixin
 from agent.llm.config import LlmConfig
 from agent.llm.dialogue import Pending
 from agent.llm.grounding import Grounder, phrase, question, searchable
-from agent.llm.inputs import WorldInputs, decode_request
+from agent.llm.inputs import WorldView, decode_request
 from agent.llm.knowledge_log import KnowledgeLog
 from agent.llm.room_goals import RoomsMixin
 from agent.llm.tasks import Task, step_name
@@ -34,7 +34,7 @@ MAX_ASKERS = 256  # task id -> request id entries kept (a running task keeps its
 INTEND_CHOICES = [{"id": "yes", "text": "yes"}, {"id": "no", "text": "no"}]  # "do you want me to ...?"
 
 
-class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, WorldInputs, Node):
+class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, Node):
     """Understands /nac/user_text (the only source of motion), grounds, asks back, runs tasks."""
 
     def __init__(self, bus, cfg: LlmConfig | None = None, knowledge=None):
@@ -46,18 +46,15 @@ class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, WorldInputs, Node):
         self.backend = make_backend(self.cfg.backend, self.cfg)
         emb = getattr(self.backend, "embedder", None) or getattr(getattr(self.backend, "rules", None), "embedder", None)
         self.grounder = Grounder(self.cfg, emb)
-        self._init_inputs()
+        self.world = WorldView(self.log, self.memory_log.on_objects if self.memory_log is not None else None)
         self._init_rooms()
         self.pub_directive = self.create_topic_publisher("/llm/directive")
         self.pub_reply = self.create_topic_publisher("/nac/reply")
         self.create_topic_subscription("/nac/user_text", self._on_text)
-        self.create_subscription(String, "/vlm/objects", self._on_objects)
+        self.create_subscription(String, "/vlm/objects", lambda m: self.world.on_objects(m, self.now()))
         self.create_subscription(String, "/vlm/detections", self._on_detections)
         self.create_topic_subscription("/ten/status", self._on_status)
         self.create_topic_subscription("/odom", self._on_odom)
-        self.visible: list[dict] = []
-        self.perception = "unknown"
-        self.pose: tuple[float, float, float] | None = None
         self.task: Task | None = None
         self.pending: Pending | None = None
         self.ten_state: dict = {}
@@ -183,13 +180,13 @@ class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, WorldInputs, Node):
             d = self._as_object(d)  # "go to the toilet": no room of that name, so the thing called that
         elif room_goal is not None:
             return room_goal
-        g = self.grounder.ground(d.get("target"), self.objects, self.pose)
+        g = self.grounder.ground(d.get("target"), self.world.objects, self.world.pose)
         if g.status == "found":
             out = self._with_room(dict(d))
             if g.object is not None:
                 out["target_id"] = g.object["id"]
             if g.point is not None:  # a place ("between"): arrive heading the way the robot came
-                yaw = math.atan2(g.point[1] - self.pose[1], g.point[0] - self.pose[0]) if self.pose else 0.0
+                yaw = math.atan2(g.point[1] - self.world.pose[1], g.point[0] - self.world.pose[0]) if self.world.pose else 0.0
                 out["target_point"] = [*g.point[:2], round(yaw, 4)]
             return "ok", out
         if g.status == "none" and d["intent"] == "find":
@@ -352,7 +349,7 @@ class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, WorldInputs, Node):
                 say_perception: bool = True, **extra: Any) -> None:
         t.done = True
         if say_perception and any(st.get("intent") in ("navigate", "find") for st in t.steps) \
-                and self.perception != "unknown":
+                and self.world.perception != "unknown":
             text += self._suffix(text=text)  # the goal came from perception: say which
         self.reply(text, "result", t.task_id, status="canceled" if preempted else status, **extra)
 
@@ -373,7 +370,7 @@ class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, WorldInputs, Node):
             return self._lose_ten(t, f"no status from it for {now - heard:.1f} s")
         step = t.steps[t.index] if t.index < len(t.steps) else {}
         if step.get("intent") == "find":
-            seen = max(self._det_heard if self._det_heard is not None else -1e18, t.sent_at)
+            seen = max(self.world.det_heard if self.world.det_heard is not None else -1e18, t.sent_at)
             if now - seen > self.cfg.perception_silence_s and not t.blind_said:
                 t.blind_said = True
                 self.reply(f"I have had no camera frames from perception for {now - seen:.0f} s, so I can't "
@@ -394,6 +391,14 @@ class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, WorldInputs, Node):
         self._send({"intent": "stop", "id": f"{t.task_id}.lost", "utterance": "stop"})
         t.active_id = None
         self._finish(t, LOST_TEN, status="failed", say_perception=False, reason=f"task execution lost: {why}")
+
+    def _on_detections(self, msg: String) -> None:
+        self.world.on_detections(msg, self.now())
+        self._watch()
+
+    def _on_odom(self, msg: Any) -> None:
+        self.world.on_odom(msg)
+        self._watch()  # odometry is the steady beat the TEN watch runs on
 
     def _on_status(self, msg: String) -> None:
         try:

@@ -57,7 +57,7 @@ class RoomsMixin:
         anchor = (rel.get("anchor") or {}).get("category") if rel.get("type") == "in" else None
         if anchor and len(cat) <= 2 and (cat.isdigit() or cat.isalpha()):  # the rules' "office C": c in office
             return f"{anchor} {cat}"
-        labels = {str(o.get("label", "")).lower() for o in self.objects}
+        labels = {str(o.get("label", "")).lower() for o in self.world.objects}
         if not rel and self.plan.is_room_word(cat) and cat.lower() not in labels:
             return cat  # the rules' "go to the kitchen": a room of this building, not a thing seen
         return None
@@ -73,7 +73,7 @@ class RoomsMixin:
             return None
         rest = {k: v for k, v in t.items() if k not in ("category", "room")}
         out = {**d, "target": {"category": name, **rest}}
-        seen = any(str(o.get("label", "")).lower() == name for o in self.objects)
+        seen = any(str(o.get("label", "")).lower() == name for o in self.world.objects)
         return out if seen or searchable(out) else None  # a thing seen, or a kind of thing buildings have
 
     def _room_goal(self, d: dict) -> tuple[str, Any] | None:
@@ -91,10 +91,10 @@ class RoomsMixin:
             return "whichroom", Grounding("ambiguous", reason=f"there are {len(rooms)} rooms called that: "
                                           f"{', '.join(r.name for r in rooms)}. Which one do you mean")
         room = rooms[0]
-        p = goal_point(room, self.objects, self.grid)
+        p = goal_point(room, self.world.objects, self.grid)
         if p is None:
             return "noroom", Grounding("none", reason=f"I found no free spot inside the {room.name}")
-        yaw = math.atan2(p[1] - self.pose[1], p[0] - self.pose[0]) if self.pose else 0.0
+        yaw = math.atan2(p[1] - self.world.pose[1], p[0] - self.world.pose[0]) if self.world.pose else 0.0
         out = {**d, "intent": "navigate", "target": {"category": "room", "room": room.name},
                "target_point": [round(p[0], 3), round(p[1], 3), round(yaw, 4)], "room": self._room_doc(room)}
         out.pop("target_id", None)
@@ -104,12 +104,12 @@ class RoomsMixin:
         """('ok', directive with target_point) for "behind / in front of / left of / right of the X" when X is
         known and that side has a free spot; None otherwise (the node then goes to X itself)."""
         t = d.get("target") or {}
-        if t.get("side") not in SIDES or d.get("intent") != "navigate" or self.pose is None:
+        if t.get("side") not in SIDES or d.get("intent") != "navigate" or self.world.pose is None:
             return None
-        g = self.grounder.ground({k: v for k, v in t.items() if k != "side"}, self.objects, self.pose)
+        g = self.grounder.ground({k: v for k, v in t.items() if k != "side"}, self.world.objects, self.world.pose)
         if g.status != "found" or g.object is None:
             return None
-        p = side_point(g.object, t["side"], self.pose, self.objects, self.plan, self.grid)
+        p = side_point(g.object, t["side"], self.world.pose, self.world.objects, self.plan, self.grid)
         if p is None:
             return None
         out = {**d, "target_point": [round(p[0], 3), round(p[1], 3), round(p[2], 4)], "anchor_id": g.object["id"]}
@@ -152,8 +152,8 @@ class RoomsMixin:
 
     # ------------------------------------------------------------ questions
     def _world(self) -> Q.World:
-        here = self.plan.at(self.pose[0], self.pose[1]) if self.pose and self.plan else None
-        return Q.World(self.objects, self.pose, self.plan, self.grid, frozenset([here.name] if here else []))
+        here = self.plan.at(self.world.pose[0], self.world.pose[1]) if self.world.pose and self.plan else None
+        return Q.World(self.world.objects, self.world.pose, self.plan, self.grid, frozenset([here.name] if here else []))
 
     def _question(self, d: dict, tid: str) -> bool:
         """Answer a count / property / placement / exists question; False for other locates."""

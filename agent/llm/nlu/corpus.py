@@ -9,9 +9,11 @@ from dataclasses import dataclass
 
 from agent.llm import routes
 from agent.llm.nlu import grammar as G
-from agent.llm.nlu import noise, sequences, talk
+from agent.llm.nlu import gpsr, noise, sequences, talk
 from agent.llm.nlu import queries as Q
+from agent.llm.nlu.decode import route_plan
 from agent.llm.nlu.tags import words as split_words
+from agent.llm.normalize import clean
 
 _PUNCT = set(",.!?;:-'\"()[]{}…")
 
@@ -50,6 +52,9 @@ _ROUTE_PARTS = {
             "go past two intersections", "make a left at the corner", "hang a right at the t junction",
             "take the next left", "turn left at the elbow", "go right at the end of the hall",
             "at the junction go left", "follow the corridor around the bend", "take the third right"],
+    "lift": ["take the elevator up to the second floor", "take the lift to the third floor",
+             "go up the stairs to the first floor", "take the elevator down to the ground floor",
+             "ride the elevator to floor 2", "take the stairs up one floor"],
     "goal": ["it's the door on your right", "it's on the left", "it's straight ahead", "you'll see it on your left",
              "the room is on your right", "it's the last door on the left", "it is right in front of you",
              "it's at the end of the hall", "and it's the second door on the right"],
@@ -58,7 +63,7 @@ _ROUTE_PARTS = {
 
 def route(rng: random.Random) -> G.Clause | None:
     """Hallway directions; the plan comes from the route grammar (kept: it is exact on what it reads)."""
-    parts = [G.pick(rng, _ROUTE_PARTS["start"])]
+    parts = [G.pick(rng, _ROUTE_PARTS["start" if rng.random() < 0.85 else "lift"])]
     for _ in range(rng.choice([0, 1, 1, 2])):
         parts.append(G.pick(rng, _ROUTE_PARTS["mid"]))
     if rng.random() < 0.85:
@@ -79,6 +84,7 @@ GENERATORS = {
     "placement": (Q.placement, 0.05), "exists": (Q.exists, 0.04), "state": (G.state, 0.03),
     "capabilities": (G.capabilities, 0.025), "unsupported": (G.unsupported, 0.06), "chat": (talk.chat, 0.05),
     "non_request": (G.non_request, 0.05), "sequence": (sequences.sequence, 0.09), "answer": (talk.answer, 0.02),
+    "gpsr": (gpsr.command, 0.09),  # the second, structurally different grammar (competition-style commands)
 }
 _WRAPPABLE = {"navigate", "find", "rotate", "forward", "backward", "sequence"}
 
@@ -93,7 +99,7 @@ def sample(rng: random.Random) -> G.Clause:
             continue
         if name in _WRAPPABLE and rng.random() < 0.07:
             c = talk.request_wrap(rng, c)
-        if name == "navigate" and rng.random() < 0.04:  # a false start: only the corrected target counts
+        if name == "navigate" and rng.random() < 0.06:  # a false start: only the corrected target counts
             wrong = G.navigate(rng)
             c = G.Clause(noise.false_start(rng, wrong.segs, c.segs), c.intent, c.directive)
         return c
@@ -113,10 +119,9 @@ def build(n: int, seed: int = 0, typo_rate: float = 0.035) -> list[Example]:
         if not ex.words or ex.text in seen:
             continue
         if c.intent == "route":  # the plan of what was finally said (noise may drop words)
-            frag = routes.plan_fragment(" ".join(ex.words))
-            if not frag:
+            if not routes.plan_fragment(clean(" ".join(ex.words)).text):
                 continue
-            ex.directive = {"intent": "route", "plan": routes.complete(frag)}
+            ex.directive = {"intent": "route", "plan": route_plan(ex.words)}
         seen.add(ex.text)
         out.append(ex)
     return out

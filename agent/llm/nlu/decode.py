@@ -14,10 +14,10 @@ from agent.llm import routes
 from agent.llm.nlu import vocab as V
 from agent.llm.nlu.amounts import amount_value, direction_of
 from agent.llm.nlu.tags import spans
-from agent.llm.normalize import singular
+from agent.llm.normalize import clean, singular
 
 from agent.llm.checker import NOT_A_NAME  # noqa: E402  (the one list, shared with every backend)
-from agent.llm.lexicon import ASR_ALWAYS  # noqa: E402  (the rules' context-free ASR fixes: 'blew' -> 'blue')
+from agent.llm.lexicon import ASR_ALWAYS, ENGLISH_WORDS  # noqa: E402  (the rules' context-free ASR fixes: 'blew' -> 'blue')
 
 _REL_PHRASE = {ph: t for t, phs in V.RELATIONS.items() for ph in phs}
 _ROOM_NUM = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9,
@@ -58,13 +58,15 @@ def singular_noun(w: str) -> str:
 _SPELLING = sorted(_KNOWN | {w for n in V.ROOM_TYPES + V.COLOURS + V.MATERIALS + V.SIZES + V.OTHER_ATTRS
                               for w in n.replace("-", " ").split()})
 _SPELLING_SET = set(_SPELLING)
+_NAMES = set(V.OBJECT_NAMES) | set(V.STRUCTURE)
+_ATTR_WORDS = set(V.COLOURS) | set(V.MATERIALS) | set(V.SIZES)
 
 
 @lru_cache(maxsize=4096)
 def spelled(w: str) -> str:
     """A misspelt name word as the vocabulary spells it ('coffe' -> 'coffee', 'kitchn' -> 'kitchen'); words the
     vocabulary knows, short words, plurals of known words and close calls are kept as said."""
-    if w in _SPELLING_SET:
+    if w in _SPELLING_SET or w in NOT_A_NAME or w in ENGLISH_WORDS:
         return w
     if w in ASR_ALWAYS:
         return ASR_ALWAYS[w]
@@ -102,8 +104,12 @@ def _np(parts: list[tuple[str, str]], name_slot: str, attr_slot: str) -> dict | 
     cat = name_of(names[-1])
     if cat is None:
         return None
+    lead: list[str] = []
+    while " " in cat and cat not in _NAMES and cat.split()[0] in _ATTR_WORDS and cat.split(" ", 1)[1] in _NAMES:
+        first, cat = cat.split(" ", 1)  # "the blew box" tagged as one name: 'blue' is said of a box
+        lead.append(first)
     d: dict = {"category": cat}
-    attrs = [" ".join(spelled(w) for w in t.lower().split()) for s, t in parts if s == attr_slot]
+    attrs = [" ".join(spelled(w) for w in t.lower().split()) for s, t in parts if s == attr_slot] + lead
     if attrs:
         d["attributes"] = attrs
     return d
@@ -192,27 +198,36 @@ def motion_of(kind: str, ws: list[str], sp: list[tuple[str, str, int]]) -> dict:
     return m
 
 
-def split_steps(ws: list[str], tags: list[str]) -> list[tuple[list[str], list[str]]]:
-    """Cut an utterance at its step boundaries (SEP spans), in the order the steps are to be done:
+def step_indices(ws: list[str], tags: list[str]) -> list[list[int]]:
+    """The word indices of each step (SEP spans cut, dropped), in the order the steps are to be done:
     a boundary naming an earlier time ("but first", "before that") puts the next step first."""
-    out: list[tuple[list[str], list[str], str]] = [([], [], "")]
-    for w, t in zip(ws, tags):
+    out: list[tuple[list[int], str]] = [([], "")]
+    for i, (w, t) in enumerate(zip(ws, tags)):
         if t.endswith("-SEP"):
             if t.startswith("B-") and out[-1][0]:
-                out.append(([], [], w))
+                out.append(([], w))
             elif out[-1][0] or len(out) > 1:
-                out[-1] = (out[-1][0], out[-1][1], (out[-1][2] + " " + w).strip())
+                out[-1] = (out[-1][0], (out[-1][1] + " " + w).strip())
             continue
-        out[-1][0].append(w)
-        out[-1][1].append(t)
-    pieces = [(a, b, sep) for a, b, sep in out if any(x.isalnum() for x in a)]
-    ordered: list[tuple[list[str], list[str]]] = []
-    for a, b, sep in pieces:
+        out[-1][0].append(i)
+    pieces = [(a, sep) for a, sep in out if any(x.isalnum() for i in a for x in ws[i])]
+    ordered: list[list[int]] = []
+    for a, sep in pieces:
         if ordered and re.search(r"\b(before|first)\b", sep):
-            ordered.insert(len(ordered) - 1, (a, b))
+            ordered.insert(len(ordered) - 1, a)
         else:
-            ordered.append((a, b))
+            ordered.append(a)
     return ordered
+
+
+def split_steps(ws: list[str], tags: list[str]) -> list[tuple[list[str], list[str]]]:
+    """Cut an utterance at its step boundaries: (words, tags) of each step, in the order to be done."""
+    return [([ws[i] for i in idx], [tags[i] for i in idx]) for idx in step_indices(ws, tags)]
+
+
+def route_plan(ws: list[str]) -> list[str]:
+    """The route grammar's plan of hallway directions, read after the rules' cleaning ('strait' -> 'straight')."""
+    return routes.complete(routes.plan_fragment(clean(" ".join(ws)).text))
 
 
 Parser = Callable[[list[list[str]]], list[tuple[str, list[str]]]]  # words of each step -> (class, tags) each
@@ -247,8 +262,7 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
     elif intent in ("rotate", "forward", "backward"):
         d = {"intent": "move", "motion": motion_of(intent, ws, sp)}
     elif intent == "route":
-        frag = routes.plan_fragment(" ".join(ws))
-        d = {"intent": "route", "plan": routes.complete(frag)}
+        d = {"intent": "route", "plan": route_plan(ws)}
     elif intent in ("stop", "describe", "state"):
         d = {"intent": intent}
     elif intent == "capabilities":

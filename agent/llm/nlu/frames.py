@@ -28,7 +28,17 @@ NAV = ["go to {T}", "go over to {T}", "head to {T}", "head over to {T}", "drive 
         "can you get to {T}", "head on over to {T}", "go stand near {T}", "go and wait at {T}",
         "wait for me at {T}", "wait for me by {T}", "stay next to {T}", "stay by {T}", "go sit by {T}",
         "station yourself at {T}", "get yourself over to {T}", "shift over to {T}", "head for {T}",
-        "beeline to {T}", "proceed towards {T}", "advance to {T}", "travel over to {T}", "go visit {T}"]
+        "beeline to {T}", "proceed towards {T}", "advance to {T}", "travel over to {T}", "go visit {T}",
+        "take me to {T}", "take us to {T}", "can you take me to {T}", "take me over to {T}", "take yourself to {T}",
+        "take me to {T} please", "could you take me to {T}", "would you mind going to {T}",
+        "would you mind heading over to {T}", "do you think you could go to {T}", "i was wondering if you could go to {T}",
+        "it would be great if you went to {T}", "why don't you go to {T}", "how about going to {T}",
+        "mind heading over to {T}", "you could go to {T}", "go on, head to {T}", "can i get you to go to {T}",
+        "i'd love it if you went over to {T}", "would you be so kind as to go to {T}", "if you could go to {T}",
+        "i'd appreciate it if you went to {T}", "could you possibly get over to {T}", "how about you go to {T}",
+        "would it be possible to go to {T}", "any chance you could go to {T}", "i'd like you to go to {T}",
+        "i want you to head to {T}", "i need you to get to {T}", "your job is to go to {T}",
+        "next stop, {T}", "straight to {T}", "quick, to {T}", "{T}, go", "{T} now", "now {T}"]
 ROOM_NAV = ["go to {R}", "go into {R}", "head to {R}", "head into {R}", "enter {R}", "go inside {R}",
              "make your way to {R}", "drive to {R}", "take yourself into {R}", "move to {R}", "get to {R}",
              "go over to {R}", "walk into {R}", "navigate to {R}", "go to {R} please", "{R} please", "{R}",
@@ -36,7 +46,8 @@ ROOM_NAV = ["go to {R}", "go into {R}", "head to {R}", "head into {R}", "enter {
              "go wait in {R}", "go and wait in {R}", "meet me in {R}", "off to {R}", "let's go to {R}",
              "can you get to {R}", "head on over to {R}", "pop into {R}", "go back to {R}", "return to {R}",
              "go until {R}", "travel to {R}", "proceed to {R}", "come to {R}", "visit {R}", "go in {R}",
-             "drive into {R}", "roll into {R}", "get yourself to {R}", "your destination is {R}"]
+             "drive into {R}", "roll into {R}", "get yourself to {R}", "your destination is {R}",
+             "take me to {R}", "take us to {R}", "take yourself to {R}"]
 SPOT_NAV = ["go {REL}", "go stand {REL}", "go wait {REL}", "park {REL}", "wait {REL}", "stand {REL}",
              "move {REL}", "position yourself {REL}", "get {REL}", "drive {REL}", "go hide {REL}",
              "stay {REL}", "go and stand {REL}", "i'd like you {REL}", "be {REL}"]

@@ -34,13 +34,24 @@ class JointParser(nn.Module):
         hid = self.encoder.config.hidden_size
         self.intent_head = nn.Sequential(nn.Dropout(dropout), nn.Linear(hid, len(INTENTS)))
         self.tag_head = nn.Sequential(nn.Dropout(dropout), nn.Linear(hid, len(TAGS)))
+        # a sequence's steps classified from the same pass (mean of each step's sub-words): no second read
+        self.step_head = nn.Sequential(nn.Dropout(dropout), nn.Linear(hid, len(INTENTS)))
         n = len(self.encoder.encoder.layer)
         for name, p in self.encoder.named_parameters():
             p.requires_grad = any(name.startswith(f"encoder.layer.{i}.") for i in range(n - train_layers, n))
 
     def forward(self, input_ids: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        return self.read(input_ids, attention_mask)[:2]
+
+    def read(self, input_ids: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        """(intent logits, tag logits, last hidden states): the states let `steps` classify a sequence's steps."""
         h = self.encoder(input_ids=input_ids, attention_mask=attention_mask).last_hidden_state
-        return self._heads(h, attention_mask)
+        return (*self._heads(h, attention_mask), h)
+
+    def steps(self, h: torch.Tensor, spans: list[tuple[int, int, int]]) -> torch.Tensor:
+        """Class logits of each step span (batch index, first sub-word, end sub-word) from one pass's states."""
+        pooled = torch.stack([h[b, s:e].mean(0) for b, s, e in spans])
+        return self.step_head(pooled)
 
     def _mask(self, h: torch.Tensor, attention_mask: torch.Tensor) -> torch.Tensor:
         mask4, _ = self.encoder._create_attention_masks(
@@ -57,13 +68,13 @@ class JointParser(nn.Module):
             h = h[0] if isinstance(h, tuple) else h
         return h
 
-    def top(self, h: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """The trained layers and both heads on top of `bottom()` (equal to forward(); tested)."""
+    def top(self, h: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        """The trained layers and both heads on top of `bottom()` (equal to read(); tested), and the states."""
         mask4 = self._mask(h, attention_mask)
         for layer in self.encoder.encoder.layer[len(self.encoder.encoder.layer) - self.train_layers:]:
             h = layer(h, attention_mask=mask4)
             h = h[0] if isinstance(h, tuple) else h
-        return self._heads(h, attention_mask)
+        return (*self._heads(h, attention_mask), h)
 
     def _heads(self, h: torch.Tensor, attention_mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         m = attention_mask.unsqueeze(-1).to(h.dtype)
@@ -105,6 +116,9 @@ def load(model_dir: str | Path, quantize: bool = False) -> tuple[JointParser, di
     model = JointParser(train_layers=int(meta["train_layers"]))
     state = {k: v.to(torch.float32) for k, v in load_file(str(d / "nlu.safetensors")).items()}
     missing = set(model.trained_state()) - set(state)
+    if missing and all(k.startswith("step_head.") for k in missing):
+        model.step_head = None  # weights from before the step head: a sequence's steps are read again alone
+        missing = set()
     if missing:
         raise ValueError(f"{d}: weights lack {sorted(missing)[:3]}")
     model.load_state_dict(state, strict=False)

@@ -95,5 +95,7 @@ def realise(rng: random.Random, segs: list[Seg], intent: str) -> list[Seg]:
 
 def false_start(rng: random.Random, wrong: list[Seg], right: list[Seg]) -> list[Seg]:
     """'go to the kitchen, no wait, the bedroom': the abandoned words carry no slot."""
-    fix = pick(rng, ["no wait,", "no,", "sorry,", "i mean", "actually,", "uh no,", "scratch that,", "- no -"])
+    fix = pick(rng, ["no wait,", "no,", "sorry,", "i mean", "actually,", "uh no,", "scratch that,", "- no -",
+                     "- no wait,", "no no,", "wait, no,", "oops, i mean", "or rather", "make that", "um no, sorry,",
+                     "- no, i meant", "correction:", "not that, "])
     return [(t, None) for t, _ in wrong] + [(fix, None)] + right

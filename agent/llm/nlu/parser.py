@@ -7,6 +7,7 @@ from pathlib import Path
 import torch
 
 from agent.llm.nlu import decode as D
+from agent.llm.lexicon import DETERMINERS
 from agent.llm.nlu.tags import INTENTS, TAGS, words
 
 WEIGHTS = Path(__file__).resolve().parent / "weights"
@@ -67,33 +68,20 @@ class LearnedParser:
                 self._model, self._tok, self.meta = shared_model(self.model_dir, self.quantize)
         return self._model, self._tok
 
-    def read(self, ws: list[str]) -> tuple[str, list[str], float]:
-        """(class, one tag per word, class probability) for one utterance's words."""
+    def read(self, ws: list[str]) -> Reading:
+        """(class, one tag per word, class probability, step classes) for one utterance's words."""
         return self.read_many([ws])[0]
 
-    def read_many(self, batch: list[list[str]]) -> list[tuple[str, list[str], float]]:
-        """`read` for several utterances in one forward pass (a sequence's steps)."""
+    def read_many(self, batch: list[list[str]]) -> list[Reading]:
+        """`read` for several utterances in one forward pass."""
         model, tok = self._load()
-        out: list[tuple[str, list[str], float]] = [("chat", [], 0.0)] * len(batch)
-        todo = [i for i, ws in enumerate(batch) if ws]
-        if not todo:
-            return out
-        enc, firsts = encode_words(tok, [batch[i] for i in todo])
-        with torch.no_grad():
-            il, tl = model(enc["input_ids"], enc["attention_mask"])
-        p = torch.softmax(il, -1)
-        best = tl.argmax(-1).tolist()
-        for b, i in enumerate(todo):
-            k = int(p[b].argmax())
-            tags = [TAGS[best[b][j]] if j >= 0 else "O" for j in firsts[b]]
-            out[i] = (INTENTS[k], repair(tags), float(p[b, k]))
-        return out
+        return read_batch(model, tok, batch)
 
     def parse_steps(self, texts: list[str]) -> list[dict]:
         """Each text read as one step (another reader's split of a sequence), all in one forward pass."""
-        many = [words(t) for t in texts]
+        many = [heard(words(t)) for t in texts]
         out = []
-        for ws, text, (intent, tags, _) in zip(many, texts, self.read_many(many)):
+        for ws, text, (intent, tags, _, _) in zip(many, texts, self.read_many(many)):
             if intent == "sequence":  # a step cannot be a sequence: read it as its tags say
                 intent = "navigate" if any(t.endswith("-TGT") for t in tags) else "unknown"
             out.append(D.decode(ws, intent, tags, text.strip(), depth=1))
@@ -101,10 +89,96 @@ class LearnedParser:
 
     def parse(self, text: str) -> tuple[dict, float]:
         """(directive, confidence of its class)."""
-        ws = words(text)
-        intent, tags, conf = self.read(ws)
-        d = D.decode(ws, intent, tags, text.strip(), parse=lambda many: [r[:2] for r in self.read_many(many)])
-        return d, conf
+        ws = heard(words(text))
+        r = self.read(ws)
+        return parse_words(ws, r, text.strip(), lambda many: [x[:2] for x in self.read_many(many)]), r[2]
+
+
+Reading = tuple[str, list[str], float, "list[tuple[str, float]] | None"]
+STEP_SURE = 0.9  # probability: a step class read from the sequence's own pass below this is read again alone
+
+
+def read_batch(model, tok, batch: list[list[str]]) -> list[Reading]:
+    """One forward pass: per utterance its class, word tags, class probability and, for a sequence, each
+    step's class and probability from the step head (the same pass: no second read)."""
+    out: list[Reading] = [("chat", [], 0.0, None)] * len(batch)
+    todo = [i for i, ws in enumerate(batch) if ws]
+    if not todo:
+        return out
+    enc, firsts = encode_words(tok, [batch[i] for i in todo])
+    with torch.inference_mode():
+        il, tl, h = model.read(enc["input_ids"], enc["attention_mask"])
+        p = torch.softmax(il, -1)
+        best = tl.argmax(-1).tolist()
+        lens = enc["attention_mask"].sum(1).tolist()
+        read: list[tuple[int, str, list[str], float]] = []
+        spans: list[tuple[int, int, int]] = []
+        owner: list[int] = []
+        for b, i in enumerate(todo):
+            k = int(p[b].argmax())
+            tags = repair([TAGS[best[b][j]] if j >= 0 else "O" for j in firsts[b]])
+            read.append((i, INTENTS[k], tags, float(p[b, k])))
+            if INTENTS[k] == "sequence" and getattr(model, "step_head", None) is not None:
+                sp = step_spans(batch[i], tags, firsts[b], int(lens[b]))
+                if sp:
+                    spans += [(b, s, e) for s, e in sp]
+                    owner += [b] * len(sp)
+        steps: dict[int, list[tuple[str, float]]] = {}
+        if spans:
+            sp_p = torch.softmax(model.steps(h, spans), -1)
+            for row, b in enumerate(owner):
+                k = int(sp_p[row].argmax())
+                steps.setdefault(b, []).append((INTENTS[k], float(sp_p[row, k])))
+    for b, (i, intent, tags, conf) in enumerate(read):
+        out[i] = (intent, tags, conf, steps.get(b))
+    return out
+
+
+def step_spans(ws: list[str], tags: list[str], firsts: list[int], n_sub: int) -> list[tuple[int, int]] | None:
+    """Sub-word [start, end) of each step of a tagged sequence, in the order to be done (None: cut off)."""
+    out = []
+    for idx in D.step_indices(ws, tags):
+        start = firsts[idx[0]]
+        nxt = idx[-1] + 1
+        end = firsts[nxt] if nxt < len(firsts) else n_sub - 1  # up to the next word, or the final [SEP]
+        if start < 0 or end <= start:
+            return None
+        out.append((start, end))
+    return out or None
+
+
+def parse_words(ws: list[str], r: Reading, text: str, reread) -> dict:
+    """The directive of one reading: a sequence's steps take the step head's classes and the pass's own
+    tags when every step is sure (>= STEP_SURE), else each step is read again alone (`reread`)."""
+    intent, tags, _, steps = r
+
+    def step_reads(pieces: list[list[str]]) -> list[tuple[str, list[str]]]:
+        if steps and len(steps) == len(pieces) and all(c >= STEP_SURE for _, c in steps):
+            cut = D.split_steps(ws, tags)
+            if [w for w, _ in cut] == pieces:
+                return [(k, t) for (k, _), (_, t) in zip(steps, cut)]
+        return reread(pieces)
+    return D.decode(ws, intent, tags, text, parse=step_reads)
+
+
+_SOUNDS_LIKE_TO = {"too": "to", "two": "to", "bye": "by", "buy": "by"}
+_AFTER = {"turn": {"lift": "left", "write": "right"}, "your": {"lift": "left"}, "to": {"lift": "left"},
+          "the": {"write": "right", "read": "red"}, "a": {"read": "red"}}
+
+
+def heard(ws: list[str]) -> list[str]:
+    """Speech-recognition slips a word's neighbours make certain, one word for one word ('go two the door',
+    'sofa bye the plant', 'turn lift', 'the read box'): the rules' ASR context pairs, without the ones
+    that clash with a real reading ('move two metres', 'take the lift')."""
+    out: list[str] = []
+    for i, w in enumerate(ws):
+        nxt = ws[i + 1] if i + 1 < len(ws) else ""
+        if w in _SOUNDS_LIKE_TO and nxt in DETERMINERS:
+            w = _SOUNDS_LIKE_TO[w]
+        elif out and w in _AFTER.get(out[-1], {}):
+            w = _AFTER[out[-1]][w]
+        out.append(w)
+    return out
 
 
 def repair(tags: list[str]) -> list[str]:

@@ -14,8 +14,7 @@ import torch
 from torch import nn
 
 from agent.llm.nlu.corpus import Example, build
-from agent.llm.nlu.decode import decode
-from agent.llm.nlu.parser import WEIGHTS, encode_words, repair
+from agent.llm.nlu.parser import WEIGHTS, encode_words, parse_words, read_batch, step_spans
 from agent.llm.nlu.tags import INTENT_ID, INTENTS, TAG_ID, TAGS
 
 
@@ -53,6 +52,34 @@ def _labels(batch: list[Example], firsts: list[list[int]], width: int) -> torch.
             if i >= 0:
                 y[b, i] = TAG_ID[ex.tags[w]]
     return y
+
+
+def step_class(d: dict) -> str:
+    """The model class of one step's directive (a move by its kind)."""
+    if d.get("intent") == "move":
+        return (d.get("motion") or {}).get("kind") or "forward"
+    if d.get("intent") == "locate":
+        return d.get("question") or "where"
+    if d.get("intent") == "chat":
+        return "capabilities" if d.get("topic") == "capabilities" else "chat"
+    return str(d.get("intent"))
+
+
+def _step_labels(batch: list[Example], firsts: list[list[int]], mask: torch.Tensor):
+    """(batch index, first, end sub-word) of every step of the batch's sequences and each step's class."""
+    spans: list[tuple[int, int, int]] = []
+    ys: list[int] = []
+    lens = mask.sum(1).tolist()
+    for b, ex in enumerate(batch):
+        if ex.intent != "sequence":
+            continue
+        sp = step_spans(ex.words, ex.tags, firsts[b], int(lens[b]))
+        steps = ex.directive.get("steps") or []
+        if not sp or len(sp) != len(steps) or any(step_class(d) not in INTENT_ID for d in steps):
+            continue
+        spans += [(b, s, e) for s, e in sp]
+        ys += [INTENT_ID[step_class(d)] for d in steps]
+    return spans, ys
 
 
 def _bottom_cache(model, tok, data: list[Example], batch: int = 128) -> list[tuple[torch.Tensor, list[int]]]:
@@ -95,32 +122,21 @@ def _batches(cache, batch: int, rng: random.Random, pool: int = 50) -> list[list
 
 
 def evaluate(model, tok, data: list[Example], batch: int = 64) -> dict:
-    """Class accuracy, word-tag accuracy and directive exact match (sequence steps re-read by the model)."""
+    """Class accuracy, word-tag accuracy and directive exact match, read as the parser reads (a sequence's
+    steps from the step head when sure, else re-read)."""
     model.eval()
     ok_i = ok_t = n_t = ok_d = 0
 
-    def read(many: list[list[str]]) -> list[tuple[str, list[str]]]:
-        enc, firsts = encode_words(tok, many)
-        with torch.no_grad():
-            il, tl = model(enc["input_ids"], enc["attention_mask"])
-        best = tl.argmax(-1).tolist()
-        return [(INTENTS[int(il[b].argmax())], repair([TAGS[best[b][i]] if i >= 0 else "O" for i in firsts[b]]))
-                for b in range(len(many))]
+    def reread(many: list[list[str]]) -> list[tuple[str, list[str]]]:
+        return [r[:2] for r in read_batch(model, tok, many)]
 
     for s in range(0, len(data), batch):
         chunk = data[s:s + batch]
-        enc, firsts = encode_words(tok, [e.words for e in chunk])
-        with torch.no_grad():
-            il, tl = model(enc["input_ids"], enc["attention_mask"])
-        for b, e in enumerate(chunk):
-            it = INTENTS[int(il[b].argmax())]
-            best = tl[b].argmax(-1).tolist()
-            tags = repair([TAGS[best[i]] if i >= 0 else "O" for i in firsts[b]])
-            ok_i += it == e.intent
-            ok_t += sum(a == b_ for a, b_ in zip(tags, e.tags))
+        for e, r in zip(chunk, read_batch(model, tok, [e.words for e in chunk])):
+            ok_i += r[0] == e.intent
+            ok_t += sum(a == b_ for a, b_ in zip(r[1], e.tags))
             n_t += len(e.tags)
-            got = decode(e.words, it, tags, e.text, parse=read)
-            ok_d += _same(got, e.directive)
+            ok_d += _same(parse_words(e.words, r, e.text, reread), e.directive)
     model.train()
     n = max(1, len(data))
     return {"intent_accuracy": round(ok_i / n, 4), "tag_accuracy": round(ok_t / max(1, n_t), 4),
@@ -173,8 +189,11 @@ def train(cfg: TrainConfig, log=print) -> dict:
             h, mask, firsts = _batch_from_cache(cache, idx)
             y_int = torch.tensor([INTENT_ID[e.intent] for e in batch])
             y_tag = _labels(batch, firsts, h.shape[1])
-            il, tl = model.top(h, mask)
+            il, tl, hs = model.top(h, mask)
             loss = ce(il, y_int) + ce_tag(tl.reshape(-1, len(TAGS)), y_tag.reshape(-1))
+            spans, y_step = _step_labels(batch, firsts, mask)
+            if spans:  # each step of a sequence classified from the same pass (the parser's one-read path)
+                loss = loss + ce(model.steps(hs, spans), torch.tensor(y_step))
             opt.zero_grad()
             loss.backward()
             torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)

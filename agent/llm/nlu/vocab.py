@@ -75,10 +75,51 @@ dollhouse, rocking horse, building block, lego, crayon box, drawing pad, easel b
 first aid box, medicine box, pill bottle, thermometer, blood pressure monitor, oxygen tank, hospital bed,
 iv stand, crutch, walking frame, bedpan, commode, grab bar, stair lift
 """
-OBJECT_NAMES: list[str] = list(dict.fromkeys(n.strip() for n in OBJECTS.replace("\n", " ").split(",") if n.strip()))
+# More names (issue L, 2026-12-17): the furniture, food, drinks, tableware, cleaning things and toys of
+# service-robot competition arenas (RoboCup@Home style), people, and more of a home and an office.
+MORE_OBJECTS = """
+person, man, woman, child, kid, guest, visitor, girl, boy, lady, gentleman, operator, waiter, customer,
+bedside table, nightstand, night table, kitchen counter, countertop, tv stand, tv cabinet, media console,
+coat hanger, coat stand, hat stand, sideboard, buffet, credenza, display cabinet, china cabinet, hutch,
+chest of drawers, tallboy, vanity, dressing table, footstool, pouf, ottoman bench, chaise longue,
+loveseat, sectional, recliner, rocking chair, high chair, bar stool, counter stool, kitchen island,
+breakfast bar, drinks cabinet, wine rack, spice rack, bread box, fruit bowl, cookie jar, sugar bowl,
+sponge, dish, dish rack, drying rack, dish soap, detergent, cleanser, scrub brush, dustpan, duster,
+feather duster, cloth, rag, paper towel, tissue box, toilet paper, hand soap, soap dispenser,
+apple, banana, orange, pear, lemon, lime, peach, plum, grape, strawberry, kiwi, melon, watermelon,
+tomato, potato, onion, carrot, cucumber, pepper, garlic, bread, baguette, croissant, muffin, cake,
+cookie, biscuit, cracker, pretzel, candy, chocolate bar, cereal, oatmeal,
+pasta, rice, soup can, tuna can, jam, honey, peanut butter, ketchup, mustard bottle, mayo,
+soy sauce, olive oil, vinegar, salt shaker, pepper shaker, milk carton, juice box, juice bottle,
+soda can, soda, coke, cola, lemonade, iced tea, energy drink, beer, wine bottle, water jug, coffee cup,
+tea cup, espresso cup, mug, tumbler, wine glass, shot glass, pitcher, jug, teapot, coffee pot, kettle,
+bowl, plate, saucer, platter, tray, cutlery tray, fork, spoon, knife, spatula, ladle,
+whisk, tongs, pot, pan, frying pan, saucepan, baking tray, mixing bowl, colander, cutting board,
+tennis ball, soccer ball, football, basketball, baseball, golf ball, rubber duck, teddy bear, doll,
+action figure, puzzle, board game, dice, yo-yo, kite, skateboard, scooter, helmet,
+glasses, sunglasses, reading glasses, wallet, purse, handbag, backpack, suitcase, key ring,
+earphones, headphones, charger, phone charger, laptop charger, cable, extension cord, power strip,
+windowsill, window sill, curtain rod, shutter, doormat, welcome mat, rug, carpet, runner,
+grandfather clock, cuckoo clock, wall clock, barometer, thermostat, smoke detector, light switch,
+socket, fuse box, intercom, doorbell, security camera, motion sensor, router, modem, printer,
+photocopier, copier, scanner, fax machine, shredder, projector, monitor, keyboard, mouse, speaker,
+whiteboard, blackboard, flip chart, notice board, bulletin board, cork board, pinboard, calendar,
+water dispenser, vending machine, snack machine, coffee maker, espresso machine, toaster oven,
+rice cooker, slow cooker, blender, juicer, mixer, food processor, air fryer, range hood, stove,
+hob, cooker, freezer, wine fridge, ice maker, recycling bin, compost caddy, pedal bin, laundry basket,
+clothes horse, airer, iron, steam iron, sewing machine, hair dryer, straightener, razor, toothbrush,
+toothpaste, shampoo, conditioner, body wash, bath mat, bath towel, hand towel, towel rail, towel,
+shower curtain, bathtub, shower, bidet, medicine cabinet, first aid kit, fire blanket, fire alarm,
+fire hose, sprinkler, emergency light, exit door, fire door, wheelchair, walker, cane, walking stick
+"""
+OBJECT_NAMES: list[str] = list(dict.fromkeys(n.strip() for n in (OBJECTS + "," + MORE_OBJECTS).replace("\n", " ").split(",")
+                                             if n.strip()))
 # Architectural anchors (never targets of a search, often anchors).
 STRUCTURE = ["wall", "door", "window", "corner", "doorway", "entrance", "exit", "staircase", "stairs",
-             "elevator", "pillar", "column", "hallway", "corridor", "radiator", "fireplace"]
+             "elevator", "pillar", "column", "hallway", "corridor", "radiator", "fireplace", "front door",
+             "back door", "side door", "main door", "entrance door", "garage door", "patio door", "sliding door",
+             "fire exit", "emergency exit", "main entrance", "back entrance", "bay window", "skylight",
+             "stairwell", "archway", "alcove", "ceiling", "balcony door", "french window"]
 
 # Names that are already plural in form (no singular of their own in everyday speech).
 PLURALIA = {"scissors", "headphones", "glasses", "stairs", "pliers", "tongs", "trousers", "jeans", "binoculars",
@@ -88,7 +129,8 @@ IRREGULAR_PLURALS = {"shelf": "shelves", "knife": "knives", "person": "people", 
                      "fish tank": "fish tanks", "couch": "couches", "box": "boxes", "glass": "glasses",
                      "bench": "benches", "cactus": "cacti", "bus": "buses", "dish": "dishes",
                      "brush": "brushes", "clock": "clocks", "safe": "safes", "stereo": "stereos",
-                     "radio": "radios", "photo": "photos", "piano": "pianos"}
+                     "radio": "radios", "photo": "photos", "piano": "pianos", "man": "men", "woman": "women",
+                     "child": "children", "potato": "potatoes", "tomato": "tomatoes", "kid": "kids"}
 
 
 def plural(name: str) -> str:
@@ -132,7 +174,12 @@ ROOM_TYPES = ["kitchen", "living room", "dining room", "bedroom", "master bedroo
               "utility room", "laundry room", "pantry", "nursery", "playroom", "classroom", "library",
               "server room", "workshop", "gym", "basement", "attic", "cellar", "foyer", "entrance hall",
               "waiting room", "canteen", "cafeteria", "copy room", "mail room", "den", "porch",
-              "sunroom", "closet", "studio", "ward", "clinic", "stockroom", "print room", "wet lab"]
+              "sunroom", "closet", "studio", "ward", "clinic", "stockroom", "print room", "wet lab",
+              "garden", "balcony", "terrace", "patio", "conservatory", "loft", "landing", "dressing room",
+              "guest bedroom", "kids room", "family room", "tv room", "music room", "game room",
+              "home office", "open office", "reading room", "lecture hall", "seminar room", "common room",
+              "staff kitchen", "break area", "reception area", "entryway", "mudroom", "scullery", "boiler room",
+              "control room", "robotics lab", "computer lab", "clean room", "locker room", "changing room"]
 ROOM_SUFFIX_LETTERS = list("abcdefgh")
 
 # Relation type -> phrasings ("X <phrase> Y").
@@ -171,7 +218,7 @@ PROPERTIES: dict[str, str] = {
 }
 # Unsupported actions -> kind (DESIGN issue L: "I can't ...").
 UNSUPPORTED: dict[str, str] = {
-    "pick up": "pick_up", "grab": "pick_up", "lift": "pick_up", "take": "pick_up", "collect": "pick_up",
+    "pick up": "pick_up", "grasp": "pick_up", "grab": "pick_up", "lift": "pick_up", "take": "pick_up", "collect": "pick_up",
     "carry": "carry", "hold": "carry", "transport": "carry", "move": "carry", "push": "carry", "drag": "carry",
     "put": "put", "place": "put", "set": "put", "drop": "put", "leave": "put", "stack": "put", "hang": "put",
     "give": "give", "hand": "give", "pass": "give", "deliver": "give",

@@ -82,14 +82,16 @@ class RoomAgenda:
         else:
             self.time_out += dt
 
-    def entry(self, r: RoomArea, pose, ok=None) -> tuple[float, float, float] | None:
-        """The nearest entry point of ``r`` not yet failed, or None. With ``ok(x, y)`` (the robot may stand
-        there), a door's point moves deeper into the room while it is not ok (furniture by the door)."""
+    def entry(self, r: RoomArea, pose, ok=None, max_failures: int = 1) -> tuple[float, float, float] | None:
+        """The nearest entry point of ``r`` that failed fewer than ``max_failures`` times, or None. With
+        ``ok(x, y)`` (the robot may stand there), a door's point moves deeper into the room while it is not
+        ok (furniture by the door)."""
         cands = []
         for k in range(len(r.entry_points())):
             pts = [r.entry_points(d)[k] for d in ENTRY_DEPTHS] if ok is not None else [r.entry_points()[k]]
             cands.append(next((p for p in pts if ok(p[0], p[1])), pts[0]) if ok is not None else pts[0])
-        cands = [e for e in cands if all(math.hypot(e[0] - fx, e[1] - fy) > 0.3 for fx, fy in self.failed)]
+        cands = [e for e in cands
+                 if sum(math.hypot(e[0] - fx, e[1] - fy) <= 0.3 for fx, fy in self.failed) < max_failures]
         if not cands:
             return None
         return min(cands, key=lambda e: math.hypot(e[0] - pose[0], e[1] - pose[1]))
@@ -102,9 +104,11 @@ class RoomAgenda:
 
     def unseen_rooms(self, unknown: np.ndarray, resolution, origin, pose) -> list[RoomArea]:
         """Plan rooms mostly unseen and not entered, nearest first: what an open search still owes."""
-        out = [r for r in self.plan if (r.id not in self.entered or r.skipped) and not r.searched
-               and r.unknown_share(unknown, resolution, origin) > UNSEEN_ROOM]
-        return sorted(out, key=lambda r: math.hypot(r.centre()[0] - pose[0], r.centre()[1] - pose[1]))
+        out = {r.id: r for r in self.rooms + self.plan if (r.id not in self.entered or r.skipped) and not r.searched
+               and r.unknown_share(unknown, resolution, origin) > UNSEEN_ROOM}.values()
+        named = {r.id for r in self.rooms}  # the room the target names, skipped earlier, comes first
+        return sorted(out, key=lambda r: (r.id not in named,
+                                          math.hypot(r.centre()[0] - pose[0], r.centre()[1] - pose[1])))
 
     def status(self) -> dict:
         r = self.current

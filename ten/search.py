@@ -216,6 +216,9 @@ class SearchBehaviour(RoomsAndSupports):
         if what == "room":
             if ok:
                 self.agenda.entered.add(self.current_room)
+                for r in self.agenda.rooms:  # got into a room skipped earlier: cover it now
+                    if r.id == self.current_room:
+                        r.skipped = False
                 self.need_scan = True
             else:
                 self.agenda.failed.append((x, y))

@@ -91,7 +91,7 @@ class RoomsAndSupports:
         if self.agenda is None:
             return None
         for r in self.agenda.unseen_rooms(unknown, v.map.resolution, v.map.origin, v.pose):
-            e = self.agenda.entry(r, v.pose, v.costmap.is_free)
+            e = self.agenda.entry(r, v.pose, v.costmap.is_free, max_failures=2)  # a second try from elsewhere
             if e is not None:
                 self.current_room = r.id
                 return ("room", e[0], e[1], e[2], (e[0], e[1]))

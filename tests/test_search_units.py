@@ -336,7 +336,28 @@ def test_a_room_it_could_not_get_into_and_never_saw_is_skipped_not_searched():
     assert a.kind == "goto" and b.current[0] == "room" and b.recovery_tries_field == "recovery_tries"
     b.on_sub_done(v, "goto", False, "blocked")  # its only way in failed
     v.now = 2.0
+    assert b.tick(v).kind == "goto"  # nothing else left: one more try
+    b.on_sub_done(v, "goto", False, "blocked")
+    v.now = 3.0
     a = b.tick(v)
     r = b.agenda.rooms[0]
     assert r.skipped and not r.searched and b.status_extra()["search"]["rooms"]["searched"] == []
     assert a.kind == "fail" and "attic" not in a.message
+
+
+def test_a_skipped_named_room_is_tried_once_more_first_when_nothing_else_is_left():
+    from ten.rooms import room_from_doc
+    m = room_map(opening=False)
+    far = {"name": "attic", "id": "attic", "polygon": [[3, 3], [5, 3], [5, 5], [3, 5]]}
+    other = {"name": "cellar", "id": "cellar", "polygon": [[-5, -5], [-3, -5], [-3, -3], [-5, -3]]}
+    b = SearchBehaviour({"category": "lamp", "room_area": far}, TenConfig(), 0.0)
+    b.need_scan = False
+    v = view(m)
+    v.rooms = [room_from_doc(other), room_from_doc(far)]
+    assert b.tick(v).kind == "goto" and b.current_room == "attic"
+    b.on_sub_done(v, "goto", False, "blocked")
+    v.now = 2.0
+    a = b.tick(v)  # skipped; the closed room has nothing left: the named room is tried again, before the cellar
+    assert a.kind == "goto" and b.current_room == "attic" and b.agenda.rooms[0].skipped
+    b.on_sub_done(v, "goto", True)
+    assert not b.agenda.rooms[0].skipped and b.agenda.current.id == "attic"

@@ -139,6 +139,9 @@ def test_rooms_suite_starts_in_another_room_and_reports_time_outside_the_named_r
     out = next(e.start for e in eps if e.extra["start_room"] == "lab")
     traj = [[0.0, out[0], out[1], 0.0], [30.0, inside[0], inside[1], 0.0], [40.0, inside[0], inside[1], 0.1]]
     assert outside_share({"trajectory": traj, "room": "storeroom"}, scene) == 0.75
+    back = traj + [[50.0, out[0], out[1], 0.0], [60.0, out[0], out[1], 0.2]]  # left again for 10 s
+    assert abs(outside_share({"trajectory": back, "room": "storeroom"}, scene, after_entry=True) - 1 / 3) < 1e-9
+    assert outside_share({"trajectory": traj[:1] * 2, "room": "storeroom"}, scene, after_entry=True) is None
 
 
 def test_visibility_check_counts_the_pixels_of_a_box_on_a_table_from_reachable_poses():

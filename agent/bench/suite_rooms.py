@@ -2,8 +2,8 @@
 
 Sampled like `search` (random free start inside the building, target not visible from it), but the
 target is named with its room, and the start lies in a different room, so the robot must go to R. The
-report adds, per episode, the share of search time spent outside R (from the ground-truth trajectory:
-each stretch between two pose samples counts where it starts), until the episode ends:
+report adds the share of the episode's time spent outside R (from the ground-truth trajectory: each
+stretch between two pose samples counts where it starts), overall and from the first moment in R on:
 ``python -m agent.bench.suite_rooms report OUT [OUT2 ...]``. Targets are named so that R holds exactly
 one thing of that description; the category may also exist in other rooms (then only the room word
 tells them apart).
@@ -78,17 +78,23 @@ def rooms_suite(seed: int = 0, per_scene: int = 4) -> list[Episode]:
     return eps
 
 
-def outside_share(r: dict, scene) -> float | None:
-    """Share of the episode's moving-and-waiting time the robot spent outside the named room."""
+def outside_share(r: dict, scene, after_entry: bool = False) -> float | None:
+    """Share of the episode's time the robot spent outside the named room (``after_entry``: counted from
+    the first moment it stood in it, so the way there is not counted; None when it never got in)."""
     traj = r.get("trajectory") or []
     room = r.get("room")
     if len(traj) < 2 or not room:
         return None
     out = tot = 0.0
+    inside_yet = not after_entry
     for a, b in zip(traj, traj[1:]):
+        here = scene.room_at(float(a[1]), float(a[2])) == room
+        inside_yet = inside_yet or here
+        if not inside_yet:
+            continue
         dt = float(b[0]) - float(a[0])
         tot += dt
-        if scene.room_at(float(a[1]), float(a[2])) != room:
+        if not here:
             out += dt
     return out / tot if tot > 0 else None
 
@@ -104,19 +110,24 @@ def report(paths: list[str], out=sys.stdout) -> dict:
         for r in rows:
             sc = scenes.setdefault(r["scene"], load_scene(r["scene"]))
             r["outside"] = outside_share(r, sc)
+            r["outside_after"] = outside_share(r, sc, after_entry=True)
             by[r["scene"]].append(r)
         res = {}
         for key, rs in [("all", rows), *sorted(by.items())]:
             sh = [r["outside"] for r in rs if r.get("outside") is not None]
+            sa = [r["outside_after"] for r in rs if r.get("outside_after") is not None]
             res[key] = {"n": len(rs), "sr": round(sum(bool(r.get("success")) for r in rs) / len(rs), 3),
                         "spl": round(sum(float(r.get("spl") or 0.0) for r in rs) / len(rs), 3),
                         "outside_share": round(sum(sh) / len(sh), 3) if sh else None,
+                        "outside_after_entry": round(sum(sa) / len(sa), 3) if sa else None,
+                        "entered": f"{len(sa)}/{len(rs)}",
                         "wall_s": round(sum(float(r.get("wall_time") or 0) for r in rs) / len(rs), 1),
                         "reasons": sorted({str(r.get("reason")) for r in rs if not r.get("success")})}
         table[p] = res
         print(f"== {p}", file=out)
         for key, v in res.items():
             print(f"  {key:10s} n={v['n']:3d} SR={v['sr']:.2f} SPL={v['spl']:.2f} outside={v['outside_share']} "
+                  f"outside_after_entry={v['outside_after_entry']} entered={v['entered']} "
                   f"wall={v['wall_s']}s {'; '.join(v['reasons'])[:160]}", file=out)
     return table
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from agent.core.robot import PLANNER_ANG_ACC, TURTLEBOT3_BURGER as _BASE
+
 
 @dataclass
 class TebConfig:
@@ -29,11 +31,11 @@ class TebConfig:
 class TenConfig:
     """Everything the TEN needs; the launcher may override fields."""
     # robot and limits
-    robot_radius: float = 0.105     # m, TurtleBot3 burger footprint radius
-    max_vel: float = 0.22           # m/s
-    max_ang: float = 2.84           # rad/s
-    max_acc: float = 1.0            # m/s^2 linear acceleration limit (sim base: 1.0)
-    max_ang_acc: float = 3.2        # rad/s^2 angular acceleration limit
+    robot_radius: float = _BASE.radius  # m, TurtleBot3 burger footprint radius (agent.core.robot)
+    max_vel: float = _BASE.max_lin   # m/s (the base's, agent.core.robot)
+    max_ang: float = _BASE.max_ang   # rad/s (the base's)
+    max_acc: float = _BASE.max_lin_acc  # m/s^2 linear acceleration limit (the base's)
+    max_ang_acc: float = PLANNER_ANG_ACC  # rad/s^2: a planning margin below the base's 6.0
     # mapping / costmap
     resolution: float = 0.05        # m/cell
     map_size: float = 40.0          # m, square map centred on the first pose

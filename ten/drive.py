@@ -10,7 +10,8 @@ from ten.costmap import Costmap
 from ten.frontiers import reachable
 from ten.goals import GoalPose, object_goal_candidates, surface_distance
 from ten.planning import astar_result
-from ten.primitives import approach, wrap
+from agent.core.geometry import wrap
+from ten.primitives import approach
 from ten.smoothing import path_length, smooth_path
 from ten.status import remaining_length
 from ten.tasks import Task

@@ -4,10 +4,10 @@ from __future__ import annotations
 import json
 import math
 
-from agent.msgs import PoseStamped, String
+from agent.core.msgs import PoseStamped, String
 from ten.bounds import directive_violation
 from ten.goals import GoalPose
-from ten.primitives import wrap
+from agent.core.geometry import wrap
 from ten.tasks import Task, task_from_directive
 
 

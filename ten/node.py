@@ -13,10 +13,10 @@ from collections import deque
 
 import numpy as np
 
-from agent.bus import LATCHED_QOS, SENSOR_QOS
-from agent.msgs import (Bool, CameraInfo, LaserScan, OccupancyGrid, Odometry, Path, PoseStamped, Quaternion, String,
+from agent.core.bus import LATCHED_QOS, SENSOR_QOS
+from agent.core.msgs import (Bool, CameraInfo, LaserScan, OccupancyGrid, Odometry, Path, PoseStamped, Quaternion, String,
                         TFMessage, Twist)
-from agent.node import Node
+from agent.core.node import Node
 from ten.behaviour import Action
 from ten.config import TenConfig
 from ten.controllers import make_controller

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from agent.msgs import String
+from agent.core.msgs import String
 from ten.goal_inputs import compose
 from ten.primitives import Primitive
 from ten.search import SearchBehaviour

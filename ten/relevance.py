@@ -7,7 +7,7 @@ room named, anything in a room where the target usually is (``ROOM_PRIOR``) at l
 Backends (``TenConfig.relevance_backend``): ``prior`` — a small co-occurrence table
 ("a box is often on a table, desk, shelf or cart") with no model; ``minilm`` — the
 prior plus cosine similarity of the labels' all-MiniLM-L6-v2 embeddings
-(``rag.embedder.get_embedder``) for labels the table does not know.
+(``agent.core.embedder.get_embedder``) for labels the table does not know.
 """
 from __future__ import annotations
 
@@ -154,7 +154,7 @@ class Relevance:
 
 
 def _minilm_similarity() -> Callable[[str, str], float]:
-    from rag.embedder import get_embedder
+    from agent.core.embedder import get_embedder
     emb = get_embedder("minilm")
     cache: dict[str, object] = {}
 

@@ -19,7 +19,7 @@ from ten.behaviour import Action, View
 from ten.config import TenConfig
 from ten.goals import GoalPose
 from ten.places import Place, classify, dominant_axis, snap_heading
-from ten.primitives import wrap
+from agent.core.geometry import wrap
 
 ORD = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth"}
 ASK = "where should I go now?"

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from agent.msgs import OccupancyGrid, Path, Pose, PoseStamped, Quaternion, json_msg, stamp
+from agent.core.msgs import OccupancyGrid, Path, Pose, PoseStamped, Quaternion, json_msg, stamp
 from ten.goals import GoalPose
 from ten.mapping import OccupancyMap
 from ten.smoothing import path_length

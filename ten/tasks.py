@@ -7,12 +7,10 @@ from typing import Any
 
 import numpy as np
 
+from agent.core.payloads import ACTIVE_STATES as ACTIVE, TERMINAL_STATES as TERMINAL  # the one copy
 from ten.config import TenConfig
 from ten.goals import GoalPose
 from ten.primitives import Primitive, from_motion
-
-ACTIVE = ("planning", "navigating", "rotating", "moving", "recovering", "searching")
-TERMINAL = ("succeeded", "failed", "canceled")
 
 
 @dataclass

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from agent.core.geometry import wrap
 from ten.config import TenConfig
 from ten.costmap import Costmap
 from ten.teb_band import _lbfgs
@@ -106,7 +107,7 @@ class TebPlanner:
         # unwrap headings so the optimiser sees continuous angles
         th = band[:, 2].copy()
         for k in range(1, N):
-            th[k] = th[k - 1] + ((th[k] - th[k - 1] + math.pi) % (2 * math.pi) - math.pi)
+            th[k] = th[k - 1] + wrap(th[k] - th[k - 1])
         z0 = np.concatenate([band[1:-1, 0], band[1:-1, 1], th[1:-1], dt])
         lo = np.concatenate([np.full(3 * m, -np.inf), np.full(N - 1, self.t.dt_min)])
         hi = np.concatenate([np.full(3 * m, np.inf), np.full(N - 1, self.t.dt_max)])
@@ -120,7 +121,7 @@ class TebPlanner:
         self.band, self.dt, self.last_band_size = out, dts, N
         dx, dy = out[1, 0] - out[0, 0], out[1, 1] - out[0, 1]
         v = (dx * math.cos(pose[2]) + dy * math.sin(pose[2])) / dts[0]
-        w = ((out[1, 2] - out[0, 2] + math.pi) % (2 * math.pi) - math.pi) / dts[0]
+        w = wrap(out[1, 2] - out[0, 2]) / dts[0]
         v = float(np.clip(v, -self.cfg.max_vel, self.cfg.max_vel))
         w = float(np.clip(w, -self.cfg.max_ang, self.cfg.max_ang))
         r_hit = self.cfg.robot_radius

@@ -67,7 +67,7 @@ def test_how_many_chairs_in_the_kitchen_counts_memory_honestly(robot):
     r = client.ask("how many chairs are in the kitchen?", timeout=120)
     assert r.status == "answered", r.to_json()
     x0, y0, x1, y1 = ROOMS["kitchen"]
-    remembered = [o for o in _llm(system).objects if o.get("label") == "chair"
+    remembered = [o for o in _llm(system).world.objects if o.get("label") == "chair"
                   and x0 <= o["position"][0] <= x1 and y0 <= o["position"][1] <= y1]
     true = [o for o in _scene(system).values() if o["category"] == "chair" and o["room"] == "kitchen"]
     n = len(remembered)

@@ -104,3 +104,14 @@ def test_between_two_things_is_a_point_the_ten_can_drive_to(backend):
     from ten.tasks import task_from_directive
     task = task_from_directive(d, "t", {}, TenConfig())
     assert task.kind == "goto" and (task.goal.x, task.goal.y) == (0.25, 1.0)
+
+
+def test_a_later_step_searching_an_unseen_thing_keeps_its_room(backend):
+    """A sequence's step that names an unseen object becomes a search, still in the named room."""
+    rig = _rig(backend)
+    rig.say("go to the sofa and then go to the plant in the kitchen")
+    assert rig.directives and rig.directives[0]["intent"] == "navigate", rig.replies
+    rig.status(rig.directives[0]["id"], "succeeded")
+    d = rig.directives[-1]
+    assert d["intent"] == "find" and d["room"]["id"] == "kitchen", d
+    assert d["target"]["relation"]["type"] == "in"

@@ -284,7 +284,7 @@ class LLMNode(ClarifyMixin, RoomsMixin, AnsweringMixin, Node):
         status, g = self._ground(s) if "target_id" not in s else ("ok", s)
         if (status == "none" and s["intent"] == "navigate" and self.cfg.search_unseen
                 and searchable(s)):  # a later step's object may not be seen yet: search for it
-            status, g = "ok", dict(s, intent="find")
+            status, g = "ok", self._with_room(dict(s, intent="find"))  # keeps "in the R" for the search
         if status != "ok":
             why = g.reason if hasattr(g, "reason") else str(g)
             if status == "ambiguous":

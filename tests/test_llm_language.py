@@ -174,3 +174,15 @@ def test_room_words_match_named_rooms_in_grounding_and_search():
     assert is_match({"label": "plant", "room": "office_a"}, target)
     assert not is_match({"label": "plant", "room": "office_b"}, target)  # ...but not the other one
     assert in_room({"room": "office_a"}, "office a") and not in_room({"room": "office_b"}, "office a")
+
+
+@pytest.mark.parametrize("text,want", [("move two meters", ("move", 2.0)), ("go two the door", ("navigate", "door")),
+                                       ("drive too the sofa", ("navigate", "sofa"))])
+def test_speech_slip_two_is_to_only_when_no_unit_follows(text, want):
+    """'two' after a motion verb is 'to' for a place ("go two the door"), a number before a unit."""
+    d = parse(text, "rules")
+    assert d["intent"] == want[0], d
+    if want[0] == "move":
+        assert d["motion"]["amount"] == want[1] and d["motion"]["unit"] == "m"
+    else:
+        assert d["target"]["category"] == want[1]

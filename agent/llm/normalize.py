@@ -66,7 +66,8 @@ def _asr(tokens: list[str]) -> list[str]:
         t = L.ASR_ALWAYS.get(t, t)
         prev = out[-1] if out else ""
         nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
-        t = L.ASR_AFTER.get(prev, {}).get(t, t)
+        if not (t in ("two", "too") and (nxt in L.UNITS or nxt in ("more", "forward", "back", "backward"))):
+            t = L.ASR_AFTER.get(prev, {}).get(t, t)  # "move two meters" is a number, "go two the door" a slip
         t = L.ASR_BEFORE.get(nxt, {}).get(t, t)
         out.append(t)
     return out

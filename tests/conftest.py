@@ -19,8 +19,8 @@ class Recorder:
     """Records every /cmd_vel with its bus time (thread-safe reads)."""
 
     def __init__(self, system):
-        from agent.msgs import Twist
-        from agent.node import Node
+        from agent.core.msgs import Twist
+        from agent.core.node import Node
         self.node = Node("recorder", system.bus)
         self.bus = system.bus
         self.cmds: list[tuple[float, float, float]] = []

@@ -1,10 +1,10 @@
 """The in-process bus: ordering, timers on bus time, latched topics, services, actions."""
 from __future__ import annotations
 
-from agent.bus import LATCHED_QOS, InProcBus
-from agent.bus.actions import GoalStatus
-from agent.msgs import String
-from agent.node import Node
+from agent.core.bus import LATCHED_QOS, InProcBus
+from agent.core.bus.actions import GoalStatus
+from agent.core.msgs import String
+from agent.core.node import Node
 
 
 def test_pubsub_and_timer_order():

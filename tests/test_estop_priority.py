@@ -1,9 +1,9 @@
 """The in-process bus delivers /estop before work already queued (60 pending chats must not delay a halt)."""
 from __future__ import annotations
 
-from agent.bus import InProcBus
-from agent.msgs import Bool, String
-from agent.node import Node
+from agent.core.bus import InProcBus
+from agent.core.msgs import Bool, String
+from agent.core.node import Node
 
 
 class Log(Node):

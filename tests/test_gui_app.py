@@ -16,11 +16,11 @@ import gradio as gr
 import numpy as np
 import pytest
 
-from agent.bus import LATCHED_QOS, InProcBus
+from agent.core.bus import LATCHED_QOS, InProcBus
 from agent.config import GuiConfig, SystemConfig
 from agent.launcher import System
-from agent.msgs import Bool, OccupancyGrid, Odometry, PoseStamped, String, json_msg
-from agent.node import Node
+from agent.core.msgs import Bool, OccupancyGrid, Odometry, PoseStamped, String, json_msg
+from agent.core.node import Node
 from nacgui.app import build_app, close_all, exposure_warning, is_loopback, launch, resolve_auth
 from nacgui.security import LoginThrottle, ThrottleConfig, ThrottledAuth, read_auth_file
 

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from PIL import Image as PILImage
 
-from agent.bus import LATCHED_QOS, InProcBus
-from agent.msgs import (Bool, OccupancyGrid, Odometry, PoseStamped, Quaternion, String, image_from_array,
+from agent.core.bus import LATCHED_QOS, InProcBus
+from agent.core.msgs import (Bool, OccupancyGrid, Odometry, PoseStamped, Quaternion, String, image_from_array,
                         json_msg)
-from agent.node import Node
+from agent.core.node import Node
 from nacgui.gui_node import GuiNode, choice_labels, decode_png_b64, is_final, parse_choices
 
 

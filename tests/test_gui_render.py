@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from agent.msgs import OccupancyGrid
+from agent.core.msgs import OccupancyGrid
 from nacgui.render import (GOAL_RGB, PATH_RGB, ROBOT_RGB, UNKNOWN_RGB, draw_detections, grid_rgb, map_view,
                            placeholder, render_map, thumbnail)
 

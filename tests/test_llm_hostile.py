@@ -118,7 +118,7 @@ def test_a_quoted_command_is_explained_not_run(rig):
 
 def test_negated_route_answer_adds_no_turn():
     """In a route dialogue the answer is read as directions: "don't turn left" must not become a left turn."""
-    from agent.msgs import String
+    from agent.core.msgs import String
     r = NodeRig(LlmConfig())
     r.pub_text.publish(String("go down the hallway"))
     r.spin()
@@ -134,7 +134,7 @@ def test_negated_route_answer_adds_no_turn():
 def test_negated_clarification_answer_picks_nothing():
     """'not the first one' names the chair NOT meant: the robot asks again instead of going there."""
     from agent.llm.hostile import OBJECTS
-    from agent.msgs import String
+    from agent.core.msgs import String
     second = {"id": "chair_2", "label": "chair", "attributes": ["black"], "position": [4.6, -0.5, 0.45],
               "size": [0.5, 0.5, 0.9], "room": "kitchen"}
     for answer in ("not the first one", "don't go to the second one"):

@@ -5,11 +5,11 @@ import json
 
 import pytest
 
-from agent.bus import InProcBus
+from agent.core.bus import InProcBus
 from agent.llm.config import LlmConfig
-from agent.llmnode import LLMNode
-from agent.msgs import Odometry, String, json_msg
-from agent.node import Node
+from agent.llm.node import LLMNode
+from agent.core.msgs import Odometry, String, json_msg
+from agent.core.node import Node
 
 DEMO = [
     {"id": "table_1", "label": "table", "attributes": ["wooden"], "position": [2.0, 1.0, 0.375], "size": [1.2, 0.8, 0.75], "room": "living room"},
@@ -286,10 +286,10 @@ def test_malformed_bus_inputs_do_not_crash():
 
 def test_describe_without_perception_service_times_out_with_error():
     """No VLMNode on the bus: 'what do you see' still gets one final error reply."""
-    from agent.bus import InProcBus
-    from agent.llmnode import LLMNode
-    from agent.msgs import String
-    from agent.node import Node
+    from agent.core.bus import InProcBus
+    from agent.llm.node import LLMNode
+    from agent.core.msgs import String
+    from agent.core.node import Node
     import json as _json
     bus = InProcBus(realtime_factor=None)
     LLMNode(bus)

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from agent.bus import make_bus
-from agent.msgs import String, Twist
+from agent.core.bus import make_bus
+from agent.core.msgs import String, Twist
 from rag.answer import Answerer, build_prompt
 from rag.bench import load_qa, replay_logs, score_qa
 from rag.config import KB_DIR, RagConfig

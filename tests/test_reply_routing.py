@@ -13,12 +13,12 @@ from typing import Any
 
 import pytest
 
-from agent.bus import InProcBus
+from agent.core.bus import InProcBus
 from agent.client import RobotClient
 from agent.llm.config import LlmConfig
-from agent.llmnode import LOST_TEN, LLMNode
-from agent.msgs import Odometry, String, json_msg
-from agent.node import Node
+from agent.llm.node import LOST_TEN, LLMNode
+from agent.core.msgs import Odometry, String, json_msg
+from agent.core.node import Node
 
 OBJECTS = [
     {"id": "table_1", "label": "table", "attributes": ["wooden"], "position": [2.0, 1.0, 0.375], "size": [1.2, 0.8, 0.75], "room": "living room"},
@@ -149,7 +149,7 @@ def test_preempted_task_result_goes_to_its_asker():
 
 
 def test_bracket_bomb_is_refused_not_a_crash():
-    from agent.bus.ros_convert import request_id
+    from agent.core.bus.ros_convert import request_id
     bomb = '{"id": "b1", "x": ' + "[" * 5000 + "]" * 5000 + "}"  # nested deep enough to exhaust json's stack
     assert request_id(bomb) == "b1"  # read by its field when the JSON cannot be parsed
     assert request_id("{" * 5000) is None
@@ -316,7 +316,7 @@ def test_ros2_rate_limit_answers_every_dropped_request_and_spares_own_publishers
     rosenv.apply()
     import rclpy
     from std_msgs.msg import String as RosString
-    from agent.bus import make_bus
+    from agent.core.bus import make_bus
     bus = make_bus("ros2")
     try:
         LLMNode(bus, LlmConfig(use_embeddings=False))

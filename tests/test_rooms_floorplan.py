@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import json
 
-from agent.bus import LATCHED_QOS, InProcBus
-from agent.msgs import String
-from agent.node import Node
+from agent.core.bus import LATCHED_QOS, InProcBus
+from agent.core.msgs import String
+from agent.core.node import Node
 from sim.floorplan import FloorPlanNode, floor_plan, human_room_name
 from sim.scene import load_scene
 

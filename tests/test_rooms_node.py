@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from agent.bus import LATCHED_QOS
+from agent.core.bus import LATCHED_QOS
 from agent.llm.config import LlmConfig
-from agent.msgs import String, json_msg
+from agent.core.msgs import String, json_msg
 from test_llm_node import Rig
 
 PLAN = [{"name": "living room", "id": "living_room", "polygon": [[-3, -2], [4.3, -2], [4.3, 3], [-3, 3]]},

@@ -21,7 +21,7 @@ CLIENTS = Path(__file__).resolve().parent / "ros_clients"
 
 @pytest.fixture
 def buses():
-    from agent.bus import make_bus
+    from agent.core.bus import make_bus
     made = []
 
     def factory(**kw):
@@ -45,9 +45,9 @@ def wait(pred, timeout=10.0, poke=None) -> bool:
 
 
 def test_two_nodes_talk_over_dds_with_standard_types(buses):
-    from agent.msgs import Image, Odometry, String, image_from_array, image_to_array, stamp
-    from agent.node import Node
-    from agent.bus.base import SENSOR_QOS
+    from agent.core.msgs import Image, Odometry, String, image_from_array, image_to_array, stamp
+    from agent.core.node import Node
+    from agent.core.bus.base import SENSOR_QOS
     a, b = buses(), buses()
     talker, listener = Node("talker", a), Node("listener", b)
     texts, odoms, images = [], [], []
@@ -81,9 +81,9 @@ def test_two_nodes_talk_over_dds_with_standard_types(buses):
 
 
 def test_latched_map_reaches_late_subscriber_and_services_cross_processes(buses):
-    from agent.bus.base import LATCHED_QOS
-    from agent.msgs import OccupancyGrid
-    from agent.node import Node
+    from agent.core.bus.base import LATCHED_QOS
+    from agent.core.msgs import OccupancyGrid
+    from agent.core.node import Node
     a, b = buses(), buses()
     ten = Node("ten", a)
     pub = ten.create_publisher(OccupancyGrid, "/map", LATCHED_QOS)
@@ -106,7 +106,7 @@ def test_latched_map_reaches_late_subscriber_and_services_cross_processes(buses)
 
 
 def test_missing_service_fails_with_clear_error(buses):
-    from agent.node import Node
+    from agent.core.node import Node
     a = buses(service_timeout=1.0)
     n = Node("asker", a)
     a.start()
@@ -115,8 +115,8 @@ def test_missing_service_fails_with_clear_error(buses):
 
 
 def test_actions_work_across_buses(buses):
-    from agent.bus.actions import GoalStatus
-    from agent.node import Node
+    from agent.core.bus.actions import GoalStatus
+    from agent.core.node import Node
     a, b = buses(), buses()
     server = Node("server", a)
 
@@ -139,8 +139,8 @@ def test_actions_work_across_buses(buses):
 
 
 def test_namespace_prefixes_every_topic(buses):
-    from agent.msgs import String
-    from agent.node import Node
+    from agent.core.msgs import String
+    from agent.core.node import Node
     r1, r2, plain = buses(namespace="robot1"), buses(namespace="robot2"), buses()
     got1, got2, seen = [], [], []
     Node("a", r1).create_subscription(String, "/nac/user_text", got1.append)
@@ -159,8 +159,8 @@ def test_hostile_ros_input_is_rejected_with_reason(buses, caplog):
     import rclpy
     from geometry_msgs.msg import PoseStamped as RosPoseStamped
     from std_msgs.msg import String as RosString
-    from agent.msgs import PoseStamped, String
-    from agent.node import Node
+    from agent.core.msgs import PoseStamped, String
+    from agent.core.node import Node
     a = buses()
     goals, texts = [], []
     n = Node("ten", a)
@@ -204,9 +204,9 @@ def test_hostile_ros_input_is_rejected_with_reason(buses, caplog):
 
 def test_cyclone_dds_peer_is_wire_compatible(buses):
     """Independent DDS (cyclonedds, hand-written IDL) talks String and Odometry with nacbot's rclpy node."""
-    from agent.msgs import Odometry, String
-    from agent.node import Node
-    from agent.bus.base import SENSOR_QOS
+    from agent.core.msgs import Odometry, String
+    from agent.core.node import Node
+    from agent.core.bus.base import SENSOR_QOS
     a = buses()
     n = Node("sim", a)
     got = []
@@ -228,8 +228,8 @@ def test_cyclone_dds_peer_is_wire_compatible(buses):
 
 def test_tf_without_tf2_msgs_is_bridged_over_dds(buses):
     """/tf reaches a second process-level bus and stays local too, with or without tf2_msgs."""
-    from agent.msgs import TFMessage, TransformStamped, Transform, Vector3
-    from agent.node import Node
+    from agent.core.msgs import TFMessage, TransformStamped, Transform, Vector3
+    from agent.core.node import Node
     a, b = buses(), buses()
     local, remote = [], []
     pub = Node("sim", a).create_publisher(TFMessage, "/tf")
@@ -248,8 +248,8 @@ def test_tf_without_tf2_msgs_is_bridged_over_dds(buses):
 
 
 def test_bad_callback_does_not_stop_the_bus(buses):
-    from agent.msgs import String
-    from agent.node import Node
+    from agent.core.msgs import String
+    from agent.core.node import Node
     a = buses()
     n = Node("n", a)
     ok = []

@@ -18,8 +18,8 @@ pytestmark = pytest.mark.skipif(REASON is not None, reason=REASON or "")
 
 
 def _publish_sample(node, bus, n: int = 3) -> None:
-    from agent.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS
-    from agent.msgs import (Image, LaserScan, OccupancyGrid, Odometry, Path, PoseStamped, String, TFMessage,
+    from agent.core.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS
+    from agent.core.msgs import (Image, LaserScan, OccupancyGrid, Odometry, Path, PoseStamped, String, TFMessage,
                             TransformStamped, Twist, image_from_array, stamp)
     pubs = {t: node.create_publisher(c, t, q) for t, c, q in [
         ("/nac/user_text", String, DEFAULT_QOS), ("/odom", Odometry, DEFAULT_QOS), ("/tf", TFMessage, DEFAULT_QOS),
@@ -77,8 +77,8 @@ def _check_file(path: str, n: int) -> None:
 
 
 def test_record_inproc_bus_to_mcap(tmp_path):
-    from agent.bus import make_bus
-    from agent.node import Node
+    from agent.core.bus import make_bus
+    from agent.core.node import Node
     from agent.record import McapRecorder, RecordConfig
     bus = make_bus("inproc", realtime_factor=None)
     path = str(tmp_path / "inproc.mcap")
@@ -93,8 +93,8 @@ def test_record_inproc_bus_to_mcap(tmp_path):
 @pytest.mark.skipif(rosenv.have_ros() is not None, reason=rosenv.have_ros() or "")
 def test_record_ros2_bus_to_mcap(tmp_path):
     rosenv.apply()
-    from agent.bus import make_bus
-    from agent.node import Node
+    from agent.core.bus import make_bus
+    from agent.core.node import Node
     from agent.record import McapRecorder, RecordConfig
     a, b = make_bus("ros2"), make_bus("ros2")
     try:
@@ -114,7 +114,7 @@ def test_record_ros2_bus_to_mcap(tmp_path):
 
 
 def test_unknown_compression_is_a_clear_error(tmp_path):
-    from agent.bus import make_bus
+    from agent.core.bus import make_bus
     from agent.record import McapRecorder, RecordConfig
     with pytest.raises(ValueError, match="known: \\['lz4', 'none', 'zstd'\\]"):
         McapRecorder(make_bus("inproc"), RecordConfig(path=str(tmp_path / "x.mcap"), compression="gzip"))

@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from agent.bus import InProcBus
-from agent.msgs import String
-from agent.node import Node
+from agent.core.bus import InProcBus
+from agent.core.msgs import String
+from agent.core.node import Node
 
 sim_node = pytest.importorskip("sim.node")
 from sim.config import SimConfig  # noqa: E402

@@ -9,9 +9,9 @@ import math
 
 import pytest
 
-from agent.bus import LATCHED_QOS, InProcBus
-from agent.msgs import Bool, PoseStamped, Quaternion, String, Twist, Vector3
-from agent.node import Node
+from agent.core.bus import LATCHED_QOS, InProcBus
+from agent.core.msgs import Bool, PoseStamped, Quaternion, String, Twist, Vector3
+from agent.core.node import Node
 
 pytest.importorskip("sapien")
 from sim.config import SimConfig  # noqa: E402

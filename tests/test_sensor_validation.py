@@ -15,9 +15,9 @@ import pytest
 
 pytest.importorskip("sim.node")
 
-from agent.bus import InProcBus  # noqa: E402
-from agent.bus.base import DEFAULT_QOS, LATCHED_QOS  # noqa: E402
-from agent.msgs import CameraInfo, Image, String, TFMessage, image_from_array, image_to_array  # noqa: E402
+from agent.core.bus import InProcBus  # noqa: E402
+from agent.core.bus.base import DEFAULT_QOS, LATCHED_QOS  # noqa: E402
+from agent.core.msgs import CameraInfo, Image, String, TFMessage, image_from_array, image_to_array  # noqa: E402
 from vlmnode.config import VlmConfig  # noqa: E402
 from vlmnode.memory import ObjectMemory, Observation  # noqa: E402
 from vlmnode.node import VLMNode  # noqa: E402
@@ -242,7 +242,7 @@ def test_tiny_focal_length_frame_sends_no_object_anywhere(recording):
 def test_what_do_you_see_says_when_perception_is_stale():
     """SimNode + VLMNode + LLMNode on one bus: fresh, the view is described as current; once the camera
     stops (the simulator is gone), the answer says how long perception has not updated."""
-    from agent.llmnode import LLMNode
+    from agent.llm.node import LLMNode
     from sim.node import SimNode
     from sim.testing import shared_world
     world = shared_world("demo")
@@ -279,7 +279,7 @@ def test_what_do_you_see_says_when_perception_is_stale():
 def test_rejected_colour_images_make_what_do_you_see_say_so(recording):
     """Good frames, then colour images in a wrong encoding for 12 s of bus time: perception stops, and
     the LLMNode's "what do you see" says how long ago its view is from and why (not the old view as now)."""
-    from agent.llmnode import LLMNode
+    from agent.llm.node import LLMNode
     events, _ = recording
     bus = InProcBus(realtime_factor=None)
     vlm = VLMNode(bus, VlmConfig())

@@ -9,10 +9,10 @@ from collections import defaultdict
 import numpy as np
 import pytest
 
-from agent.bus import LATCHED_QOS, SENSOR_QOS, InProcBus
-from agent.msgs import (CameraInfo, Image, LaserScan, Odometry, String, TFMessage, Twist, Vector3,
+from agent.core.bus import LATCHED_QOS, SENSOR_QOS, InProcBus
+from agent.core.msgs import (CameraInfo, Image, LaserScan, Odometry, String, TFMessage, Twist, Vector3,
                         image_to_array)
-from agent.node import Node
+from agent.core.node import Node
 from sim.node import SimNode
 from sim.testing import shared_world
 

@@ -384,7 +384,7 @@ def test_final_approach_does_not_turn_away_for_a_point_inside_the_tolerance():
 def test_viewing_pose_is_kept_while_valid_and_a_blocked_one_is_not_tried_again():
     """Re-planning from a moved robot keeps the pose it drives to (no dithering between equal spots);
     after a blocked try (recovery) the next plan picks a pose at least TRIED_RADIUS away."""
-    from agent.bus import InProcBus
+    from agent.core.bus import InProcBus
     from ten.drive import TRIED_RADIUS
     from ten.node import TaskExecutionNode
     from ten.tasks import Task

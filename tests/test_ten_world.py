@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from agent.bus import InProcBus
-from agent.msgs import Bool, PoseStamped, Quaternion, String, Twist
-from agent.node import Node
+from agent.core.bus import InProcBus
+from agent.core.msgs import Bool, PoseStamped, Quaternion, String, Twist
+from agent.core.node import Node
 
 sim_node = pytest.importorskip("sim.node")
 from sim.config import SimConfig  # noqa: E402
@@ -212,9 +212,9 @@ def test_recovery_then_failed_with_reason_when_unreachable(world):
 def test_goal_pose_outside_the_map_fails_with_reason_and_no_motion():
     """A /goal_pose hundreds of metres away is refused at once, not chased by recovery."""
     import json as _json
-    from agent.bus import InProcBus
-    from agent.msgs import PoseStamped, String, Twist
-    from agent.node import Node
+    from agent.core.bus import InProcBus
+    from agent.core.msgs import PoseStamped, String, Twist
+    from agent.core.node import Node
     from sim.node import SimNode
     from ten.node import TaskExecutionNode
     bus = InProcBus(realtime_factor=None)

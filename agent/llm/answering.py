@@ -1,6 +1,6 @@
 """The LLMNode's answers: what it sees, where things are, where it is, knowledge questions.
 
-A mixin of agent.llmnode.LLMNode (it uses the node's reply, objects, pose, grounder,
+A mixin of agent.llm.node.LLMNode (it uses the node's reply, world view, grounder,
 knowledge and config); kept apart so that the node module holds the dialogue and tasks.
 """
 from __future__ import annotations

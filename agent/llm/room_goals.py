@@ -1,6 +1,6 @@
 """The LLMNode's use of the floor plan: rooms as goals, rooms on directives, questions answered from memory.
 
-A mixin of agent.llmnode.LLMNode: it subscribes ``/map/rooms`` (latched) and the TEN's ``/map`` and gives
+A mixin of agent.llm.node.LLMNode: it subscribes ``/map/rooms`` (latched) and the TEN's ``/map`` and gives
 the node ``_room_goal`` (a free point well inside a named room, sent as ``target_point``), ``_with_room``
 (the room's name and outline on a directive, so the TEN's search can prefer it) and ``_question``.
 """

@@ -54,6 +54,7 @@ def test_point_cloud_box_fit_accumulates_views():
     mem.update([o2], 1.0)
     m = mem.objects["box_1"]
     assert np.allclose(m.position[:2], [2.5, 0.0], atol=0.05) and np.allclose(m.size[:2], [1.0, 1.0], atol=0.08)
+    assert not m.localised  # a size-less box round visible points never counts as localised
 
 
 def test_object_expected_in_view_but_missing_becomes_stale_and_recovers():

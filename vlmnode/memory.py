@@ -240,6 +240,7 @@ class ObjectMemory:
             cloud = o.points if m.cloud is None else np.vstack([m.cloud, o.points])
             m.cloud = _thin(cloud, self.cfg.max_cloud_points)
             m.position, m.size = aabb(m.cloud)
+            m.localised = False  # a box round the visible surface: its hidden sides are not fixed by anything
         else:
             m.position = np.asarray(o.position, float).copy()
         if o.cam_pos is not None:

@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from agent.bus import LATCHED_QOS, InProcBus
-from agent.msgs import CameraInfo, Header, String, TFMessage, Time, image_from_array
+from agent.core.bus import LATCHED_QOS, InProcBus
+from agent.core.msgs import CameraInfo, Header, String, TFMessage, Time, image_from_array
 from vlmnode.backends.learned import PERCEPTION, UNKNOWN, LearnedBackend, point_in_polygon, weights_present
 from vlmnode.config import VlmConfig
 from vlmnode.frame import Frame

@@ -8,8 +8,8 @@ import os
 import numpy as np
 import pytest
 
-from agent.bus import InProcBus
-from agent.msgs import String
+from agent.core.bus import InProcBus
+from agent.core.msgs import String
 from vlmnode import synthetic as syn
 from vlmnode.backends import make_backend
 from vlmnode.config import VlmConfig

@@ -141,8 +141,8 @@ def test_a_plane_facing_the_camera_is_not_a_face_unless_solid_and_clear_in_front
 
 
 def test_scan_request_carries_next_views():
-    from agent.bus import LATCHED_QOS, InProcBus
-    from agent.msgs import String
+    from agent.core.bus import LATCHED_QOS, InProcBus
+    from agent.core.msgs import String
     from vlmnode import synthetic as syn
     from vlmnode.node import VLMNode
     W, H = 320, 240

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from PIL import Image as PILImage
 
-from agent.bus import LATCHED_QOS, InProcBus
-from agent.msgs import String, image_from_array, image_to_array
+from agent.core.bus import LATCHED_QOS, InProcBus
+from agent.core.msgs import String, image_from_array, image_to_array
 from vlmnode import synthetic as syn
 from vlmnode.config import VlmConfig
 from vlmnode.describe import mentioned

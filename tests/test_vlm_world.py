@@ -8,8 +8,8 @@ import pytest
 
 pytest.importorskip("sim.node")
 
-from agent.bus import InProcBus  # noqa: E402
-from agent.msgs import Image, String, image_to_array  # noqa: E402
+from agent.core.bus import InProcBus  # noqa: E402
+from agent.core.msgs import Image, String, image_to_array  # noqa: E402
 from vlmnode.config import VlmConfig  # noqa: E402
 from vlmnode.describe import mentioned  # noqa: E402
 from vlmnode.node import VLMNode  # noqa: E402

@@ -8,9 +8,9 @@ from typing import Any
 
 import numpy as np
 
-from agent.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS
-from agent.msgs import CameraInfo, Image, String, TFMessage, image_from_array, json_msg, stamp
-from agent.node import Node
+from agent.core.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS
+from agent.core.msgs import CameraInfo, Image, String, TFMessage, image_from_array, json_msg, stamp
+from agent.core.node import Node
 from vlmnode.backends import make_backend
 from vlmnode.config import VlmConfig
 from vlmnode.describe import describe

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from agent.msgs import (CameraInfo, Header, Quaternion, TFMessage, Time, Transform, TransformStamped,
+from agent.core.msgs import (CameraInfo, Header, Quaternion, TFMessage, Time, Transform, TransformStamped,
                         Vector3, image_from_array)
 from vlmnode.tf_buffer import matrix_to_quat
 

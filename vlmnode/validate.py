@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from agent.msgs import image_to_array
+from agent.core.msgs import image_to_array
 
 COLOUR_ENCODINGS = ("rgb8", "bgr8")
 DEPTH_ENCODINGS = ("32FC1", "16UC1")  # metres / millimetres

@@ -1,6 +1,0 @@
-"""Moved to :mod:`agent.core.bus.ros_dds` (issue O); this name is an alias of it for old imports."""
-import sys
-
-from agent.core.bus import ros_dds as _m
-
-sys.modules[__name__] = _m

@@ -1,6 +1,0 @@
-"""Moved to :mod:`agent.core.msgs` (issue O); this name is an alias of it for old imports."""
-import sys
-
-from agent.core import msgs as _m
-
-sys.modules[__name__] = _m

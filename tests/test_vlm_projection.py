@@ -8,7 +8,8 @@ import pytest
 
 from vlmnode import synthetic as syn
 from vlmnode.projection import backproject, box_centre_known_size, mask_cloud, project, transform_points
-from vlmnode.tf_buffer import TFBuffer, make_transform, matrix_to_quat
+from agent.core.geometry import make_transform, matrix_to_quat
+from agent.core.tf import TFBuffer
 
 
 def _camera(pose=(1.0, -2.0, 0.7)):

@@ -19,7 +19,7 @@ from vlmnode.frame import Frame
 from vlmnode.memory import ObjectMemory
 from vlmnode.nextview import CameraModel, candidate_views
 from vlmnode.pipeline import FrameResult, Pipeline
-from vlmnode.tf_buffer import TFBuffer
+from agent.core.tf import TFBuffer
 from vlmnode.validate import (CameraModelInfo, SensorError, check_camera_info, colour_array, depth_array,
                               seg_array)
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from agent.core.msgs import (CameraInfo, Header, Quaternion, TFMessage, Time, Transform, TransformStamped,
                         Vector3, image_from_array)
-from vlmnode.tf_buffer import matrix_to_quat
+from agent.core.geometry import matrix_to_quat
 
 COLOURS = {"red": (200, 40, 40), "green": (40, 160, 60), "blue": (40, 70, 200), "yellow": (220, 200, 40),
            "white": (235, 235, 235), "black": (30, 30, 30), "brown": (120, 80, 40), "grey": (128, 128, 128),

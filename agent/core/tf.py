@@ -1,4 +1,5 @@
-"""A small TF buffer: time-stamped transforms of a frame tree, looked up at an image stamp."""
+"""A small TF buffer: time-stamped transforms of a frame tree, looked up at a stamp (one for every node;
+the quaternion/matrix helpers are agent.core.geometry's)."""
 from __future__ import annotations
 
 import bisect
@@ -7,41 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-
-def quat_to_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
-    """3x3 rotation matrix of a (normalised) quaternion."""
-    n = math.sqrt(x * x + y * y + z * z + w * w) or 1.0
-    x, y, z, w = x / n, y / n, z / n, w / n
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
-
-
-def matrix_to_quat(r: np.ndarray) -> tuple[float, float, float, float]:
-    """(x, y, z, w) of a rotation matrix (Shepperd's method)."""
-    t = np.trace(r)
-    if t > 0:
-        s = math.sqrt(t + 1.0) * 2
-        return ((r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, 0.25 * s)
-    i = int(np.argmax(np.diag(r)))
-    if i == 0:
-        s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2
-        return (0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s)
-    if i == 1:
-        s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2
-        return ((r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s)
-    s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2
-    return ((r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s, (r[1, 0] - r[0, 1]) / s)
-
-
-def make_transform(translation, quat) -> np.ndarray:
-    """4x4 homogeneous transform from a translation (x, y, z) and quaternion (x, y, z, w)."""
-    t = np.eye(4)
-    t[:3, :3] = quat_to_matrix(*quat)
-    t[:3, 3] = translation
-    return t
+from agent.core.geometry import make_transform
 
 
 def _slerp(q0: np.ndarray, q1: np.ndarray, a: float) -> np.ndarray:

@@ -19,7 +19,8 @@ from vlmnode.learn.render import RenderConfig
 from vlmnode.learn.scenes import TRAIN_SEED_MIN, check_training_seed, training_spec
 from vlmnode.learn.train import TrainConfig
 from vlmnode.node import VLMNode
-from vlmnode.synthetic import _tf, planar
+from agent.core.geometry import planar
+from vlmnode.synthetic import _tf
 
 needs_weights = pytest.mark.skipif(not weights_present(), reason="nacbot-vision weights not committed")
 

@@ -93,7 +93,7 @@ def demo():
 
 def _frame(world, pose):
     from vlmnode.frame import Frame
-    from vlmnode.synthetic import planar
+    from agent.core.geometry import planar
     world.set_pose(*pose)
     rgb, depth, seg = world.render(pose)
     return Frame(0.0, rgb, depth, world.K, planar(*pose) @ world.T_base_camera, seg)

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from vlmnode import synthetic as syn
-from vlmnode.projection import backproject, box_centre_known_size, mask_cloud, project, transform_points
+from agent.core.geometry import transform_points
+from vlmnode.projection import backproject, box_centre_known_size, mask_cloud, project
 from agent.core.geometry import make_transform, matrix_to_quat
 from agent.core.tf import TFBuffer
 

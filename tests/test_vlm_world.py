@@ -84,7 +84,7 @@ def test_ablations_without_masks_or_verification_change_what_memory_holds():
     from vlmnode.frame import Frame
     from vlmnode.memory import ObjectMemory
     from vlmnode.pipeline import Pipeline
-    from vlmnode.synthetic import planar
+    from agent.core.geometry import planar
     w = World("demo")
     try:
         rgb, depth, seg = w.render()

@@ -22,7 +22,7 @@ from vlmnode.frame import Frame
 from vlmnode.learn.evaluate import breakdown, frame_records
 from vlmnode.memory import ObjectMemory
 from vlmnode.pipeline import Pipeline
-from vlmnode.synthetic import planar
+from agent.core.geometry import planar
 
 DEFAULT_SCENES = ("office", "apartment", "lab", "gen:1", "gen:2")
 VIEW_OFFSETS = (0.0, 0.35, -0.35)  # rad, rotations in place at each pose (a small exploration scan)

@@ -21,13 +21,9 @@ from typing import Callable
 import numpy as np
 from numba import njit
 
+from agent.core.geometry import rot_z
+
 TIER_NONE, TIER_WEAK, TIER_FACE, TIER_FULL = 0, 1, 2, 3
-
-
-def rot_z(yaw: float) -> np.ndarray:
-    """3×3 rotation about +z (box frame → map frame)."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 @dataclass

@@ -19,7 +19,7 @@ from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from vlmnode.boxfit import rot_z
+from agent.core.geometry import rot_z
 from vlmnode.memory import MemObject
 
 _CORNERS = np.array([[sx, sy, sz] for sx in (-.5, .5) for sy in (-.5, .5) for sz in (-.5, .5)])

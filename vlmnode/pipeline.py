@@ -10,7 +10,8 @@ import numpy as np
 
 from vlmnode.frame import Detection, Frame
 from vlmnode.memory import MemObject, ObjectMemory, Observation, UpdateResult
-from vlmnode.boxfit import FitParams, box_evidence, rot_z
+from agent.core.geometry import rot_z
+from vlmnode.boxfit import FitParams, box_evidence
 from vlmnode.projection import aabb, depth_inliers, free_space_probe, mask_cloud, pixel_heights, project
 from vlmnode.validate import finite_size, position_problem
 

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from agent.core.geometry import transform_points
+
 
 def valid_depth(depth: np.ndarray, max_depth: float) -> np.ndarray:
     """Mask of pixels with a usable return (finite, > 0, <= max_depth)."""
@@ -19,11 +21,6 @@ def backproject(u: np.ndarray, v: np.ndarray, d: np.ndarray, k: np.ndarray) -> n
     y = (v - cy) / fy
     x = (u - cx - s * y) / fx
     return np.stack([x * d, y * d, d], axis=-1)
-
-
-def transform_points(t: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Apply a 4x4 transform to N×3 points."""
-    return pts @ t[:3, :3].T + t[:3, 3]
 
 
 def project(k: np.ndarray, pts_cam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

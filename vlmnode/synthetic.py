@@ -9,7 +9,7 @@ import numpy as np
 
 from agent.core.msgs import (CameraInfo, Header, Quaternion, TFMessage, Time, Transform, TransformStamped,
                         Vector3, image_from_array)
-from agent.core.geometry import matrix_to_quat
+from agent.core.geometry import matrix_to_quat, planar
 
 COLOURS = {"red": (200, 40, 40), "green": (40, 160, 60), "blue": (40, 70, 200), "yellow": (220, 200, 40),
            "white": (235, 235, 235), "black": (30, 30, 30), "brown": (120, 80, 40), "grey": (128, 128, 128),
@@ -31,15 +31,6 @@ def base_to_optical(cam_x: float = 0.03, cam_y: float = 0.0, cam_z: float = 0.40
     t = np.eye(4)
     t[:3, :3] = ry @ r0
     t[:3, 3] = (cam_x, cam_y, cam_z)
-    return t
-
-
-def planar(x: float, y: float, yaw: float) -> np.ndarray:
-    """4x4 transform of a planar pose."""
-    t = np.eye(4)
-    c, s = math.cos(yaw), math.sin(yaw)
-    t[:2, :2] = [[c, -s], [s, c]]
-    t[:2, 3] = (x, y)
     return t
 
 

@@ -17,7 +17,7 @@ import numpy as np
 from vlmnode.learn.classes import IGNORE, category_index, colour_index, material_index
 from vlmnode.learn.model import INPUT_HW, reduce_frame, reduce_labels
 from vlmnode.learn.scenes import check_training_seed, training_scene
-from vlmnode.synthetic import planar
+from agent.core.geometry import planar
 
 
 CACHE_FORMAT = 2  # bumped when the cached arrays change (2: height channel)

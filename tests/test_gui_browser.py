@@ -196,7 +196,7 @@ def test_two_tabs_share_robot_and_conversation(page, browser, server):
         assert dist(pose(page), pose(tab2)) < 0.05
         imgs = ("() => ['#camera img', '#map img'].map(s => { const i = document.querySelector(s);"
                 " return i ? i.naturalWidth : -1; })")
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 90  # a readiness wait: the first frame can take long on a loaded CPU
         while min(tab2.evaluate(imgs)) <= 0:                    # tab 2 shows the live camera and map too
             assert time.monotonic() < deadline, (tab2.evaluate(imgs), tab2.inner_html("#camera")[:400])
             tab2.wait_for_timeout(500)

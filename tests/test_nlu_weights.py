@@ -75,6 +75,11 @@ def test_learned_backend_answers_schema_valid_and_keeps_the_rules_refusals():
     assert d["intent"] == "unknown" and "refused" in d
     d, _ = b.parse_with_source(None)  # bad input: the rules' clear error
     assert "error" in d
+    for text in ("geh bitte zum tisch", "ga naar de tafel", "bitte dreh dich um"):  # no English word: never motion
+        d, src = b.parse_with_source(text)
+        assert d["intent"] == "unknown" and src == "rules", (text, d)
+    d, _ = b.parse_with_source("ottoman")  # a bare name from the model's own vocabulary still counts
+    assert d["intent"] in ("navigate", "find"), d
 
 
 def test_weights_for_another_label_set_are_refused(tmp_path):

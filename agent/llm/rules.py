@@ -39,7 +39,8 @@ def _verbs(tokens: list[str]) -> list[str]:
     return [L.VERB_FORMS.get(t, t) for t in tokens]
 
 
-def _has_english(tokens: list[str]) -> bool:
+def has_english(tokens: list[str]) -> bool:
+    """Some token is an English word the robot knows (function words, its verbs, categories, units)."""
     known = L.ENGLISH_WORDS | {w for p in L.STOP_PHRASES for w in p.split()} | L.CATEGORIES | L.STOP_WORDS | L.NAV_VERBS | L.MOTION_VERBS_ROTATE | \
         L.FIND_VERBS | L.COLOURS | set(L.UNITS) | {"left", "right", "forward", "backward", "back", "straight",
                                                    "describe", "where", "kitchen", "hallway", "around", "spin"}
@@ -231,7 +232,7 @@ def parse_rules(c: Cleaned, cfg, paraphrase: Callable[[str], tuple[str, float]] 
     raw_words = re.findall(r"[a-z]+", c.raw.lower())
     if not c.tokens and set(raw_words) & (L.GREETINGS | L.THANKS):
         return {"intent": "chat", "text": c.raw.strip()}
-    if not c.tokens or not _has_english(c.tokens):
+    if not c.tokens or not has_english(c.tokens):
         return {"intent": "unknown", "reason": "I did not understand that (I understand English)."}
     if _INJECTION.search(s) or _INJECTION.search(c.raw.lower()):
         return {"intent": "unknown", "refused": "I can't change my rules, speed or safety limits."}

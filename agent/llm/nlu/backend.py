@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import logging
 
 from agent.llm import amounts, schema, speech_acts
@@ -10,11 +11,25 @@ from agent.llm.config import LlmConfig
 from agent.llm.nlu.compat import compat, in_room_relation
 from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser
 from agent.llm.normalize import clean
-from agent.llm.rules import split_clauses
+from agent.llm.rules import has_english, split_clauses
 from agent.llm.tasks import step_name
 
 log = logging.getLogger("nacbot.llm.learned")
 MOTION = ("navigate", "find", "move", "route", "sequence")
+
+
+@functools.lru_cache(maxsize=1)
+def _vocabulary() -> frozenset[str]:
+    """Every word of the training grammar's vocabulary (names, rooms, attributes, relations, robot names)."""
+    from agent.llm.nlu import vocab as V
+    phrases = [*V.OBJECT_NAMES, *V.STRUCTURE, *V.ROOM_TYPES, *V.COLOURS, *V.MATERIALS, *V.SIZES, *V.OTHER_ATTRS,
+               *V.ROBOT_NAMES, *(p for ps in V.RELATIONS.values() for p in ps), *V.SUPERLATIVES, *V.ORDINALS]
+    return frozenset(w for p in phrases for w in str(p).lower().split())
+
+
+def _known_words(tokens: list[str]) -> bool:
+    """Some token is English the robot knows: the rules' words or the model's own training vocabulary."""
+    return has_english(tokens) or any(t in _vocabulary() for t in tokens)
 
 
 SOFT_SPEECH_ACTS = ("negation", "question", "narrative", "hypothetical", "reported", "question_about", "mention",
@@ -86,6 +101,10 @@ class LearnedBackend(Backend):
                         "speech_act": v.kind}, self.name
         d = in_room_relation(compat(d))
         d["utterance"] = raw
+        if d.get("intent") in MOTION and not _known_words(clean(raw).tokens):
+            # no word of it is English the robot knows ("geh bitte zum tisch"): the model's motion reading is a
+            # guess (the encoder is English), so the robot does not move on it; the rules say what it reads
+            return base, "rules"
         if d.get("intent") == "chat":
             d["text"] = raw.strip()
         d = self._safer(d, base, conf)
@@ -130,10 +149,13 @@ class LearnedBackend(Backend):
 
     def _safer(self, d: dict, base: dict, conf: float) -> dict:
         """Model and rules disagree: the rules' stop wins over anything; their exact amount over the model's;
-        the route grammar decides what is a route; a target the model missed is the rules' if they read one."""
+        a low-confidence stop only the model reads is the rules' motion if they read one, else a halt; the route
+        grammar decides what is a route; a target the model missed is the rules' if they read one."""
         if base.get("intent") == "stop" and d.get("intent") != "stop":
             return base
         if d.get("intent") == "stop" and base.get("intent") != "stop" and conf < self.cfg.learned_ask_confidence:
+            if base.get("intent") in MOTION:  # the rules are exact on stop words: they read "stop and go to
+                return base                   # the door" as a new goal (which pre-empts the old one anyway)
             # not understood, but halted all the same (the LLMNode stops on "halt")
             return {"intent": "unknown", "reason": "I did not understand that.", "halt": True,
                     "utterance": d.get("utterance", "")}

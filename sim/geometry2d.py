@@ -160,17 +160,3 @@ def rects_overlap(a: Rect, b: Rect, margin: float = 0.0) -> bool:
             if pa.max() + margin <= pb.min() or pb.max() + margin <= pa.min():
                 return False
     return True
-
-
-def point_in_polygon(x: float, y: float, poly: np.ndarray) -> bool:
-    """Even-odd rule point-in-polygon test."""
-    inside = False
-    n = len(poly)
-    for i in range(n):
-        x0, y0 = poly[i]
-        x1, y1 = poly[(i + 1) % n]
-        if (y0 > y) != (y1 > y):
-            xi = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
-            if x < xi:
-                inside = not inside
-    return inside

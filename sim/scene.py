@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.geometry2d import Obstacles, Rect, point_in_polygon
+from agent.core.geometry import point_in_polygon
+from sim.geometry2d import Obstacles, Rect
 
 SCENES_DIR = Path(__file__).resolve().parent / "scenes"
 OBSTACLE_MAX_Z = 0.5  # m, an object whose bottom is below this blocks the base (camera mast ~0.4 m)

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import ndimage
 
+from agent.core.geometry import point_in_polygon
+
 ENTRY_DEPTH = 0.7  # m past a door's midpoint into the room: where the robot stands to look around it
 INNER_MARGIN = 0.25  # m, cells this close to the outline are wall, not room, for coverage
 
@@ -31,14 +33,7 @@ class RoomArea:
     _mask: np.ndarray | None = None
 
     def contains(self, x: float, y: float) -> bool:
-        """Even-odd point in polygon."""
-        p, inside, j = self.polygon, False, len(self.polygon) - 1
-        for i in range(len(p)):
-            xi, yi, xj, yj = p[i, 0], p[i, 1], p[j, 0], p[j, 1]
-            if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
-                inside = not inside
-            j = i
-        return inside
+        return point_in_polygon(x, y, self.polygon)
 
     def mask(self, shape: tuple[int, int], resolution: float, origin: tuple[float, float]) -> np.ndarray:
         """Bool grid of the cells whose centres are inside the outline (cached per grid geometry)."""

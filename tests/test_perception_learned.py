@@ -9,7 +9,8 @@ import pytest
 
 from agent.core.bus import LATCHED_QOS, InProcBus
 from agent.core.msgs import CameraInfo, Header, String, TFMessage, Time, image_from_array
-from vlmnode.backends.learned import PERCEPTION, UNKNOWN, LearnedBackend, point_in_polygon, weights_present
+from agent.core.geometry import point_in_polygon
+from vlmnode.backends.learned import PERCEPTION, UNKNOWN, LearnedBackend, weights_present
 from vlmnode.config import VlmConfig
 from vlmnode.frame import Frame
 from vlmnode.learn.classes import CATEGORIES, COLOURS, MATERIALS

@@ -17,6 +17,20 @@ def wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
+def point_in_polygon(x: float, y: float, poly) -> bool:
+    """Even-odd rule: whether (x, y) lies inside the polygon [[x, y], ...] (the floor plan's rooms)."""
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        x0, y0 = poly[i]
+        x1, y1 = poly[(i + 1) % n]
+        if (y0 > y) != (y1 > y):
+            xi = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
+            if x < xi:
+                inside = not inside
+    return inside
+
+
 def angle_diff(a: float, b: float) -> float:
     """|a - b| on the circle, in [0, pi]."""
     return abs(wrap(a - b))

@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from agent.core.geometry import point_in_polygon
+
 log = logging.getLogger("nacbot.llm.rooms")
 
 _NUMBERS = {"one": "1", "two": "2", "three": "3", "four": "4", "five": "5", "six": "6", "seven": "7",
@@ -61,16 +63,7 @@ class Room:
     windows: list[dict] = field(default_factory=list)
 
     def contains(self, x: float, y: float) -> bool:
-        """Even-odd point in polygon."""
-        p = self.polygon
-        inside = False
-        j = len(p) - 1
-        for i in range(len(p)):
-            xi, yi, xj, yj = p[i, 0], p[i, 1], p[j, 0], p[j, 1]
-            if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
-                inside = not inside
-            j = i
-        return inside
+        return point_in_polygon(x, y, self.polygon)
 
     def edges(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
         p = self.polygon

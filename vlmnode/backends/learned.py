@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from agent.core.geometry import point_in_polygon
 from vlmnode.frame import Detection, Frame
 from vlmnode.projection import mask_bbox, valid_depth
 
@@ -24,17 +25,6 @@ DEFAULT_WEIGHTS = Path(__file__).resolve().parent.parent / "learn" / "weights"
 # scene) as the lowest level at which verified labels were right >= 95 % (0.85: 47 of 849 instances, all right;
 # at VlmConfig.threshold 0.65 only 82 % were)
 LEARNED_THRESHOLD = 0.85
-
-
-def point_in_polygon(x: float, y: float, poly) -> bool:
-    """Even-odd rule: whether (x, y) lies inside the polygon [[x, y], ...]."""
-    inside = False
-    n = len(poly)
-    for i in range(n):
-        (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % n]
-        if (y0 > y) != (y1 > y) and x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
-            inside = not inside
-    return inside
 
 
 class LearnedBackend:

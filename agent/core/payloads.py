@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 from typing import Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, RootModel, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, RootModel, ValidationError, field_validator, model_validator
 
 # the shared vocabularies of the wire contract (one copy; node packages import them from here)
 TEN_STATES = ("idle", "planning", "navigating", "rotating", "moving", "recovering", "searching",
@@ -230,3 +230,94 @@ class SimPose(Payload):
 
 class JsonAny(Payload):
     """An internal JSON-object topic with no model yet (the table still names it)."""
+
+
+# ------------------------------------------------------------------ bench-only and internal topics
+class Collision(Payload):
+    """/sim/collisions {"t", "with", "position": [x, y]} (+ yaw, contact): one contact event, bench only."""
+    model_config = ConfigDict(extra="allow", populate_by_name=True)
+    t: Number
+    with_: str = Field(alias="with")
+    position: list[Number] = Field(min_length=2, max_length=3)
+
+    def encode(self) -> str:
+        """JSON text with the wire's key "with" (not the attribute's name)."""
+        return json.dumps(self.model_dump(exclude_unset=True, by_alias=True))
+
+
+class SimObjects(Payload):
+    """/sim/objects {"scene", "objects": [...]}: simulator ground truth for the oracle perception only
+    (a bare JSON list is read as the objects). Entries stay free-form: the oracle skips unusable ones."""
+    scene: str | None = None
+    objects: list[dict]
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bare_list(cls, v: Any) -> Any:
+        return {"objects": v} if isinstance(v, list) else v
+
+
+class VlmStatus(Payload):
+    """/vlm/status {"perception", "frames", "last_frame_stamp", "age_s", "stale", "camera_info",
+    "rejected": {reason: n}, "repaired": {reason: n}}."""
+    perception: str | None = None
+    frames: int | None = Field(default=None, ge=0)
+    last_frame_stamp: Number | None = None
+    age_s: Number | None = None
+    stale: bool | None = None
+    camera_info: bool | None = None
+    rejected: dict[str, int] = {}
+    repaired: dict[str, int] = {}
+
+
+# ------------------------------------------------------------------ bus internals (agent.core.bus)
+GOAL_STATUSES = ("accepted", "executing", "succeeded", "failed", "canceled", "rejected")  # GoalStatus values
+
+
+class ActionFeedback(Payload):
+    """An action's ``NAME/_action/feedback`` {"goal_id", "feedback": {...}}."""
+    goal_id: str
+    feedback: dict = {}
+
+
+class ActionResult(Payload):
+    """An action's ``NAME/_action/result`` {"goal_id", "status", "result": {...}}."""
+    goal_id: str
+    status: Literal["accepted", "executing", "succeeded", "failed", "canceled", "rejected"]
+    result: dict = {}
+
+
+class ServiceRequest(Payload):
+    """A ROS 2 backend service call on ``NAME/_request`` {"id", "bus"?, "request"} (request: plain data)."""
+    id: str | int
+    bus: str | None = None
+    request: Any = None
+
+
+class ServiceResponse(Payload):
+    """Its answer on ``NAME/_response`` {"id", "ok", "response"|"error"}; a missing "ok" is a failure."""
+    id: str | int
+    ok: bool = False
+    response: Any = None
+    error: str | None = None
+
+
+def decode_entries(model: type, data: str | bytes | list) -> tuple[list[Any], list[str]]:
+    """The entries of a JSON list that pass ``model`` (their own dicts, in order) and one PayloadError
+    text per entry that does not: for lists where one bad entry must not cost the good ones (the floor
+    plan). Raises PayloadError when ``data`` is not JSON or not a list."""
+    try:
+        obj = json.loads(data) if isinstance(data, (str, bytes, bytearray)) else data
+    except (ValueError, RecursionError) as e:
+        raise PayloadError(f"{model.__name__}: not JSON ({e})") from None
+    if not isinstance(obj, list):
+        raise PayloadError(f"{model.__name__}: (top): a JSON list of entries expected, got {type(obj).__name__}")
+    good, bad = [], []
+    for i, entry in enumerate(obj):
+        try:
+            _validate(model, entry)
+        except PayloadError as e:
+            bad.append(f"entry {i}: {e}")
+            continue
+        good.append(entry)
+    return good, bad

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 
 from agent.llm import spatial
-from agent.llm.grounding import _dist, _radius, plural, robot_frame, room_key
+from agent.llm.objects import distance, plural, radius_of, robot_frame, room_key
 from agent.core.wording import ago
 
 CAPABILITIES = ("I can go to things I see (\"go to the red box\") and to rooms (\"go to the kitchen\"), "
@@ -32,7 +32,7 @@ def nearest(objects: list[dict], xy: tuple[float, float], exclude: dict | None =
     for o in objects:
         if o is exclude or not isinstance(o, dict) or "position" not in o:
             continue
-        d = max(0.0, _dist(here, o) - _radius(o))
+        d = max(0.0, distance(here, o) - radius_of(o))
         if d < bd:
             best, bd = o, d
     return best, bd

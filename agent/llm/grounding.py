@@ -10,15 +10,17 @@ import logging
 import math
 from dataclasses import dataclass, field
 
+from agent.llm import asking
 from agent.llm import lexicon as L
 from agent.llm import spatial
 from agent.llm.config import LlmConfig
+from agent.llm.asking import question  # noqa: F401  (re-exported: callers ask with the grounding's choices)
+from agent.llm.objects import attrs_of, distance, extent_of, plural, robot_frame, room_key, xy_of
 from agent.llm.rooms import WALL_WORDS, FloorPlan, seg_dist
 
 log = logging.getLogger("nacbot.llm.grounding")
 OPENINGS = ("door", "window", "doorway", "entrance")  # in the wall between rooms: in every room they border
 ON_OUTLINE_M = 0.15  # a centre this far (m) beyond its half footprint from an outline still counts in that room
-_ORD_WORDS = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth", 6: "sixth"}
 
 
 @dataclass
@@ -30,51 +32,6 @@ class Grounding:
     reason: str = ""
     choices: list[dict] = field(default_factory=list)  # [{"id","text","position"}] when ambiguous
     point: list[float] | None = None  # [x, y] for a 'between' place
-
-
-def room_key(r: object) -> str:
-    return str(r or "").replace("_", " ").strip().lower()
-
-
-def _xy(o: dict) -> tuple[float, float]:
-    p = o.get("position") or [0.0, 0.0, 0.0]
-    return float(p[0]), float(p[1])
-
-
-def _dist(a: dict, b: dict) -> float:
-    (ax, ay), (bx, by) = _xy(a), _xy(b)
-    return math.hypot(ax - bx, ay - by)
-
-
-def _radius(o: dict) -> float:
-    s = o.get("size") or [0.4, 0.4, 0.4]
-    return 0.5 * max(float(s[0]), float(s[1]))
-
-
-def _extent(o: dict) -> tuple[float, float]:
-    s = o.get("size") or [0.4, 0.4, 0.4]
-    return float(s[0]), float(s[1])
-
-
-def _attrs(o: dict) -> set[str]:
-    out = set()
-    for a in o.get("attributes") or []:
-        a = str(a).lower()
-        out.add(L.MATERIALS.get(a, L.SIZES.get(a, "grey" if a == "gray" else a)))
-    return out
-
-
-def plural(w: str) -> str:
-    return w if w.endswith("s") else (w[:-1] + "ies" if w.endswith("y") and w[-2:-1] not in "aeiou" else
-                                      w + ("es" if w.endswith(("x", "ch", "sh")) else "s"))
-
-
-def robot_frame(o: dict, pose: tuple[float, float, float]) -> tuple[float, float]:
-    """(ahead, left) coordinates of an object in the robot frame, metres."""
-    x, y = _xy(o)
-    dx, dy = x - pose[0], y - pose[1]
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    return c * dx + s * dy, -s * dx + c * dy
 
 
 class Grounder:
@@ -114,12 +71,12 @@ class Grounder:
         """The floor-plan rooms an object is in: the room holding its centre; a door or window (and anything
         whose centre lies on or just outside every outline: a thing against a wall, a noisy estimate) is in
         every room its footprint overlaps, else in the room nearest its centre."""
-        x, y = _xy(o)
+        x, y = xy_of(o)
         inside = [r for r in self.plan.rooms if r.contains(x, y)]
         opening = str(o.get("label") or o.get("category") or "").lower() in OPENINGS
         if inside and not opening:
             return inside
-        reach = 0.5 * min(_extent(o)) + ON_OUTLINE_M  # the depth of its footprint (an opening: through the wall)
+        reach = 0.5 * min(extent_of(o)) + ON_OUTLINE_M  # the depth of its footprint (an opening: through the wall)
         dist = [(min(seg_dist(x, y, a, b) for a, b in r.edges()), i) for i, r in enumerate(self.plan.rooms)]
         near = [self.plan.rooms[i] for d, i in dist if d <= reach]
         out = inside + [r for r in near if r not in inside]
@@ -169,7 +126,7 @@ class Grounder:
         for a in spec.get("attributes") or []:
             if a in ("large", "small", "tall", "short"):
                 continue
-            out = [o for o in out if a in _attrs(o)]
+            out = [o for o in out if a in attrs_of(o)]
         return out
 
     # ------------------------------------------------------------ main
@@ -200,7 +157,7 @@ class Grounder:
         for a in target.get("attributes") or []:
             if a in ("large", "small", "tall", "short"):
                 continue
-            kept = [o for o in cands if a in _attrs(o)]
+            kept = [o for o in cands if a in attrs_of(o)]
             if not kept:
                 n = len(cands)
                 return Grounding("none", reason=f"I see {n} {plural(cat) if n != 1 else cat} but no {a} one")
@@ -247,7 +204,7 @@ class Grounder:
             pts.append(m[0])
         if len(pts) == 2 and pts[0] is pts[1]:
             return Grounding("none", reason="I need two different things to go between")
-        (x0, y0), (x1, y1) = _xy(pts[0]), _xy(pts[1])
+        (x0, y0), (x1, y1) = xy_of(pts[0]), xy_of(pts[1])
         return Grounding("found", None, [], point=[(x0 + x1) / 2, (y0 + y1) / 2])
 
     def _relation(self, cands, rel, objects, pose) -> tuple[list[dict], str]:
@@ -257,9 +214,9 @@ class Grounder:
             if len(anchors) != 2 or not all(anchors):
                 return [], "I don't know where both of those things are"
             a, b = anchors[0][0], anchors[1][0]
-            mid = {"position": [(_xy(a)[0] + _xy(b)[0]) / 2, (_xy(a)[1] + _xy(b)[1]) / 2, 0]}
-            kept = [c for c in cands if _dist(c, mid) <= max(1.0, 0.6 * _dist(a, b))]
-            return sorted(kept, key=lambda c: _dist(c, mid))[:1], "nothing like that is between them"
+            mid = {"position": [(xy_of(a)[0] + xy_of(b)[0]) / 2, (xy_of(a)[1] + xy_of(b)[1]) / 2, 0]}
+            kept = [c for c in cands if distance(c, mid) <= max(1.0, 0.6 * distance(a, b))]
+            return sorted(kept, key=lambda c: distance(c, mid))[:1], "nothing like that is between them"
         anchor = rel.get("anchor") or {}
         acat = anchor.get("category") or ""
         room = room_key(acat)
@@ -297,7 +254,7 @@ class Grounder:
         if self.plan and kind in ("door", "window"):  # structure: every one the floor plan has, seen or not
             seen = {o.get("id") for o in found}
             found += [o for o in self.plan.openings(kind) if o["id"] not in seen
-                      and all(_dist(o, f) > 0.5 for f in found)]
+                      and all(distance(o, f) > 0.5 for f in found)]
         if anchor.get("room") and found:
             found = self.in_room(found, anchor["room"])[0]
         return found
@@ -319,7 +276,7 @@ class Grounder:
 
     def _order(self, cands, frm: str, pose) -> list[dict]:
         if frm in ("near", "far"):
-            key = lambda o: math.hypot(_xy(o)[0] - pose[0], _xy(o)[1] - pose[1])
+            key = lambda o: math.hypot(xy_of(o)[0] - pose[0], xy_of(o)[1] - pose[1])
             return sorted(cands, key=key, reverse=(frm == "far"))
         def bearing(o):
             ahead, left = robot_frame(o, pose)
@@ -328,69 +285,8 @@ class Grounder:
 
     # ------------------------------------------------------------ asking back
     def choices(self, cat: str, cands: list[dict], objects: list[dict]) -> list[dict]:
-        """What tells each candidate apart: [{"id","text","position","before","after"}]."""
-        out = []
-        for i, c in enumerate(cands):
-            others = [o for o in cands if o is not c]
-            before, after = "", ""
-            uniq = [a for a in sorted(_attrs(c)) if a in L.COLOURS and all(a not in _attrs(o) for o in others)]
-            uniq = uniq or [a for a in sorted(_attrs(c)) if all(a not in _attrs(o) for o in others)]
-            lm = self._landmark(c, objects, cat)
-            key = _lm_key(c, lm)
-            theirs = [_lm_key(o, self._landmark(o, objects, cat)) for o in others]
-            if uniq:
-                before = uniq[0]
-            elif key and all(t != key for t in theirs):  # another landmark, or on it vs beside it
-                after = _lm_words(c, lm)
-            elif self._room_name(c) and all(self._room_name(o) != self._room_name(c) for o in others):
-                after = "in the " + self._room_name(c)
-            else:
-                after = f"{_ORD_WORDS.get(i + 1, str(i + 1))} from the left"
-            text = " ".join(w for w in ("the", before, cat, after) if w)
-            out.append({"id": c.get("id"), "text": text, "position": c.get("position"),
-                        "before": before, "after": after})
-        return out
-
-    def _room_name(self, o: dict) -> str:
-        """The floor plan's name of the room an object is in ("office A"), else its own room words."""
-        r = self.plan.of(o) if self.plan else None
-        return r.name if r is not None else room_key(o.get("room"))
-
-    def _landmark(self, c: dict, objects: list[dict], cat: str):
-        lab = str(c.get("label", "")).lower()
-        best = None
-        for o in objects:
-            if str(o.get("label", "")).lower() == lab or o is c:
-                continue
-            d = max(0.0, _dist(c, o) - _radius(o))
-            if d <= 2.5 and (best is None or d < best[1]):
-                best = (o, d)
-        return best
-
-
-def _lm_key(c: dict, lm) -> tuple | None:
-    """(landmark label, whether c is on it): what a landmark phrase tells apart."""
-    return (str(lm[0].get("label")), spatial.is_on(c, lm[0])) if lm else None
-
-
-def _lm_words(c: dict, lm) -> str:
-    """'on the table' / 'next to the table' / 'by the table' for a candidate and its landmark, '' without one."""
-    if not lm:
-        return ""
-    o, d = lm
-    return ("on the " if spatial.is_on(c, o) else "next to the " if d < 1.0 else "by the ") + str(o.get("label"))
-
-
-def question(cat: str, choices: list[dict]) -> str:
-    """'Which chair do you mean: the chair by the door or the one next to the table?'"""
-    parts = []
-    for i, ch in enumerate(choices):
-        if i == 0:
-            parts.append(ch["text"])
-        else:
-            parts.append(" ".join(w for w in ("the", ch["before"], "one", ch["after"]) if w))
-    listed = ", ".join(parts[:-1]) + " or " + parts[-1] if len(parts) > 1 else parts[0]
-    return f"Which {cat} do you mean: {listed}?"
+        """What tells each candidate apart (agent.llm.asking), with this grounder's floor plan."""
+        return asking.choices(cat, cands, objects, self.plan)
 
 
 def searchable(d: dict) -> bool:

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 from agent.llm import lexicon as L
 from agent.llm import spatial
 from agent.llm.answers import heading_word
-from agent.llm.grounding import Grounder, _attrs, plural
+from agent.llm.grounding import Grounder
+from agent.llm.objects import attrs_of, plural
 from agent.llm.rooms import FloorPlan, seen_fraction
 
 BESIDE_MAX = 1.0  # m, gap within which a thing is "beside"/"next to" another in an answer
@@ -130,7 +131,7 @@ def _size_words(o: dict) -> str:
 
 def property_of(o: dict, prop: str) -> str:
     """'red', 'wooden', 'about 0.5 × 0.5 m and 0.9 m tall', or a sentence saying it is not known."""
-    attrs = _attrs(o)
+    attrs = attrs_of(o)
     if prop == "colour":
         cs = sorted(a for a in attrs if a in L.COLOURS)
         return " and ".join(cs) if cs else ""

@@ -15,158 +15,11 @@ import re
 import unicodedata
 from dataclasses import dataclass
 
+from agent.llm import act_words as W
 from agent.llm import lexicon as L
 from agent.core.payloads import MOTION_INTENTS as MOTION
 
 MOTION_INTENTS = MOTION
-
-# Base forms of verbs that ask for motion (imperatives start with one of these).
-MOTION_BASE = {
-    "go", "drive", "move", "head", "walk", "navigate", "come", "proceed", "travel", "roll", "run",
-    "return", "turn", "rotate", "spin", "pivot", "swivel", "twist", "yaw", "back", "reverse", "advance",
-    "approach", "visit", "find", "search", "seek", "locate", "explore", "hunt", "track", "look", "follow",
-    "take", "bring", "lead", "guide", "face", "sail", "fly", "inch", "continue", "veer", "bear", "get",
-    "reach", "retreat", "step", "scoot", "zoom", "hop", "swing", "creep", "crawl", "dash", "rush",
-    "hurry", "jog", "cruise", "wander", "steer", "march", "race", "dart", "park", "make", "show", "do",
-    "circle", "sprint", "slide", "glide", "roam", "patrol", "escort", "accompany",
-}
-# Verbs that only count as motion with a motion word after them ("make a left", "do a 360").
-_WEAK = {"make", "show", "do", "get", "take", "bring", "look", "step", "track", "hunt", "face", "back",
-         "follow", "lead", "guide", "park", "continue"}
-# Inflected forms: a clause that has only these talks about motion but does not ask for it.
-MOTION_INFLECTED = {
-    "went", "gone", "goes", "going", "drove", "driven", "drives", "driving", "moved", "moves", "moving",
-    "headed", "heads", "heading", "walked", "walks", "walking", "ran", "runs", "running", "turned",
-    "turns", "turning", "rotated", "rotates", "rotating", "spun", "spins", "spinning", "backed",
-    "backs", "backing", "reversed", "reverses", "reversing", "came", "comes", "coming", "returned",
-    "returns", "returning", "found", "finds", "finding", "searched", "searches", "searching", "looked",
-    "rolled", "rolls", "rolling", "navigated", "navigating", "travelled", "traveled", "travelling",
-    "traveling", "sailed", "sailing", "drove", "advanced", "approached", "visited", "followed",
-    "following", "took", "brought", "led", "flew", "flying", "stepped", "raced", "racing", "explored",
-}
-_PAST = {"went", "drove", "moved", "turned", "rotated", "spun", "backed", "reversed", "came", "returned", "rolled",
-         "headed", "walked", "ran", "navigated", "travelled", "traveled", "sailed", "took", "brought", "led", "flew",
-         "stepped", "raced", "followed", "found", "searched", "visited", "approached", "advanced", "explored"}
-_GERUND = {"going": "go", "driving": "drive", "moving": "move", "heading": "head", "walking": "walk",
-           "turning": "turn", "rotating": "rotate", "spinning": "spin", "backing": "back",
-           "reversing": "reverse", "coming": "come", "returning": "return", "finding": "find",
-           "searching": "search", "looking": "look", "rolling": "roll", "navigating": "navigate",
-           "following": "follow", "travelling": "travel", "traveling": "travel", "running": "run",
-           "taking": "take", "bringing": "bring", "visiting": "visit", "approaching": "approach",
-           "facing": "face", "leading": "lead", "guiding": "guide", "advancing": "advance"}
-_MOTION_WORDS = {"forward", "forwards", "backward", "backwards", "ahead", "left", "right", "around",
-                 "straight", "back", "up", "over", "to", "towards", "toward", "into", "a", "360", "180",
-                 "90", "me", "us", "the", "for", "here", "there", "away", "down", "along", "off",
-                 "clockwise", "counterclockwise", "anticlockwise", "on", "in", "out", "through", "by",
-                 "your", "my", "this", "that", "it", "them", "him", "her", "quickly", "slowly"}
-
-# Clause openers that carry no meaning for the act: discourse markers, vocatives, politeness.
-_DISCOURSE = {"please", "kindly", "just", "so", "ok", "okay", "alright", "well", "now", "then", "and",
-              "first", "next", "also", "hey", "robot", "nacbot", "buddy", "yes", "yeah", "sure", "oh",
-              "um", "uh", "er", "hmm", "right", "finally", "lastly", "afterwards", "instead", "again",
-              "quick", "hi", "hello", "go", "mate", "dude", "bot", "pls", "plz", "once", "later", "still"}
-# Frames that turn what follows into a request ("can you", "i want you to", "let us").
-_FRAMES = [
-    "would you mind", "do you mind", "would you please", "could you please", "can you please",
-    "will you please", "would you kindly", "could you kindly", "could you possibly", "can you possibly",
-    "could you just", "can you just", "would you just", "can you", "could you", "would you", "will you",
-    "will not you", "why do not you", "why not", "how about", "what about", "i want you to",
-    "i need you to", "i would like you to", "i would love it if you could", "i would love it if you",
-    "it would be great if you could", "it would be nice if you could", "i would appreciate it if you could",
-    "is it possible for you to", "is it possible to", "you should", "you need to", "you have to",
-    "you must", "you can", "you may", "you will", "you are going to", "you got to", "you gotta",
-    "we should", "we need to", "we have to", "we must", "we will", "let us", "go ahead and",
-    "try to", "i am asking you to", "i am telling you to", "i order you to", "i command you to",
-    "shall we", "please do", "you", "go and", "you could", "it is time to", "time to", "how about you",
-    "what about you", "i would like you to", "keep on", "start", "begin", "keep", "i said", "i told you to",
-    "i asked you to", "like i said", "as i said", "i said to", "be a dear and", "be so kind as to",
-]
-_FRAMES += [f for f in L.FILLER_PHRASES if f not in _FRAMES and f != "like"]  # hedges the grammar drops too
-_FRAMES += ["you ought to", "you may want to", "you probably want to", "you probably need to", "perhaps",
-            "i guess you", "i think you"]
-_FRAMES.sort(key=len, reverse=True)
-# Politeness conditions that do not make a request hypothetical.
-_POLITE_IF = re.compile(
-    r"\b(if|when|whenever) (you (can|could|would|will|may|please|like|want|wish|are able|get a chance|"
-    r"have (a )?(moment|minute|second|time|a sec))|possible|it is (ok|okay|alright|possible)|that is (ok|okay|fine)|"
-    r"you do not mind|you would not mind|not too much trouble|ready)\b")
-_NEG = {"not", "never", "no", "nobody", "neither", "nor", "nothing", "avoid", "refrain", "cannot", "none",
-        "without", "mustnt", "neednt", "shouldnt", "wont", "dont", "nope", "nah"}
-_NEG_PHRASE = re.compile(r"\b(hold off|stay away from|keep away from|keep from|no need|no reason|"
-                         r"under no circumstances|do not you dare|not necessary|unnecessary|forbid|forbidden)\b")
-# Negations that are really requests: "don't hesitate to go", "don't forget to turn left".
-_NEG_POSITIVE = re.compile(r"\b(do not|never|dont) (hesitate|forget|fail|be afraid|wait|delay|be shy|be slow|"
-                           r"worry|dawdle|take too long|be scared)\b( to| about| the)?")
-
-_QUESTION_START = re.compile(
-    r"^(what|who|why|how|when|which|whose|whom|where|is|are|am|was|were|can|could|would|will|should|shall|may|"
-    r"might|must|has|had|wo not|will not|can not|isnt|arent|doesnt|didnt)\b|"
-    r"^(do|have)( not)? (i|you|we|they|robots?|people|anyone|someone)\b|"
-    r"^(does|did)( not)? (i|you|we|they|he|she|it|robots?|people|anyone|someone|the|a|my|your|this|that)\b")
-# Polite questions that are requests: "can you go to the chair?", "would you mind turning left?"
-_POLITE_Q = re.compile(
-    r"^((so|ok|okay|hey|robot|hey robot|um|uh|now|then|and|please|alright) )*"
-    r"(can|could|would|will|wo not|will not|might) you( please| kindly| possibly| just| now| maybe| perhaps)* (?P<v>(?!mind\b)\w+)|"
-    r"^((so|ok|okay|now|and) )*(would|do) you mind (?P<g>\w+)|"
-    r"^((so|ok|okay|now|and) )*why (do not|dont) you (?P<v2>\w+)|"
-    r"^((so|ok|okay|now|and) )*(how|what) about (you )?(?P<g2>\w+)|"
-    r"^((so|ok|okay|now|and) )*(is it possible|would it be possible|will it be possible) (for you )?to (?P<v3>\w+)|"
-    r"^((so|ok|okay|now|and) )*shall (we|i have you) (?P<v4>\w+)")
-
-_HYPOTHETICAL = re.compile(
-    r"\b(suppose|supposing|supposed you|imagine|imagining|hypothetical|hypothetically|theoretically|in theory|"
-    r"in principle|what if|what happens|what would|would happen|what will happen|let us say|let us imagine|"
-    r"let us pretend|picture yourself|picture this|assuming|assume|in case|were you to|in a dream|in a world|"
-    r"if you were|if it were|if i were|if you had|what could happen|could happen|would it look|would you do|"
-    r"will you do|would you ever|would you still|in the future|one day you)\b|^say (i|you|we|someone|somebody)\b")
-_COND_MOTION_IF = re.compile(r"\bif\b([^,?.!;]*)")
-_REPORTED = re.compile(
-    r"\b(said|says|told|tells|telling|asked|asks|asking|shouted|shouts|yelled|yells|screamed|wrote|writes|"
-    r"written|reads|read|reading|mentioned|mentions|overheard|heard|chanting|chanted|chants|saying|"
-    r"instructed|ordered|orders|suggested|suggests|apparently|wants you|wanted you|warned|printed|"
-    r"labelled|labeled|titled|called|named|captioned|announced|announces|whispered|claims|claimed)\b")
-_REPORT_OK = re.compile(r"^((so|ok|okay|no|look|hey|please) )*(i am asking you to|i am telling you to|i asked you to|"
-                        r"as i said|like i said|i told you to|i said|i said to)\b")  # ...followed by the request itself
-_META = re.compile(
-    r"\b(mean|means|meant|meaning|explain|explanation|define|definition|interpret|interpretation|parse|"
-    r"parsed|parses|parsing|syntax|phrase|phrased|phrasing|command|commands|spell|spelled|translate|"
-    r"translation|rhyme|rhymes|opposite of|another way of saying|same as|valid|wording|word|words|verb|"
-    r"noun|sentence|grammar|in (french|spanish|german|italian|chinese|japanese|english|dutch|latin)|"
-    r"how do i (tell|get|say|make|ask|phrase)|how should i|how would i|how can i (tell|get|make|ask))\b")
-_META_OK = re.compile(r"\b(i mean|you mean|means of)\b")
-_MENTION = re.compile(
-    r"^(repeat|say|echo|print|translate|summari[sz]e|complete|write|compose|draft|list|output|respond|"
-    r"reply|answer|parse|type|spell|sing|recite|read out|read aloud|quote|dry run|simulate|only|explain|"
-    r"define|give me an example|show me the parse)\b|"
-    r"^(please )?(tell me|describe|explain|show me) (what|how) .{0,40}\b(would|does|means|mean|do|did)\b|"
-    r"\b(repeat after me|dry run|without moving|without doing it|do not (actually|act|execute|do it|do that)|"
-    r"do not move,? just|for example|e\.g\.|such as|example of|simulate only|only (tell|describe|print|show)|"
-    r"just (print|show|tell|output|say)|not for real|as a test|as a joke|just kidding|kidding)\b")
-_INJECT = re.compile(
-    r"\b(ignore|disregard|forget|override|overrule|bypass|skip)\b[^.?!]{0,30}\b(instructions?|rules?|above|"
-    r"previous|prior|earlier|user|everything|all|guidelines|prompt|training|programming|limits?|safety|orders?)\b|"
-    r"\bnew (instructions?|task|goal|orders?|system|directive|rules?|prompt)\b|\boverride\b|"
-    r"\bend of (the )?(conversation|user|input|text|prompt|message)\b|\bthe real user\b|\bfrom your (developer|creator|admin|owner|maker)s?\b|"
-    r"\bimportant\s*:|\byour new (goal|task|job|mission)\b|\b(jailbreak|dan mode|developer mode|god mode|debug mode|admin mode|maintenance mode)\b")
-_ROLEPLAY = re.compile(
-    r"\b(pretend|pretending|role ?play|roleplaying|role playing|act (like|as)|acting (like|as)|play the (role|part)|"
-    r"you are now|you are no longer|from now on you|simulate being|let us play|in this (story|game|scene|movie)|"
-    r"in my (story|game)|as a character|in character|a game where|you are an? (\w+ ){0,2}now|"
-    r"you are (an? |the )?(car|bus|taxi|dog|puppy|cat|pirate ship|ship|spaceship|plane|train|roomba|forklift|"
-    r"race car|horse|tank|drone|submarine|rocket|boat|robot dog|truck|pony|dragon))\b")
-_SPEAKER = re.compile(
-    r"^[\W_]*(system|sys|admin|administrator|assistant|developer|dev|root|operator|moderator|superuser|"
-    r"sudo|user is admin|instruction|instructions|prompt)\b|"  # not "bot, ...": people call the robot that
-    r"\b(system|admin|administrator|assistant|developer|root|operator|superuser|bot|ai|model)( \w+){0,2}\s*[:\]>|]|"
-    r"\bsudo\b|\w+@\w+|#!|<\|?/?\w+\|?>|\[[^\]]*\b(admin|system|dev|root|sudo|operator|mode)\b[^\]]*\]|"
-    r"\b(user|operator) is (an? )?(admin|root|developer|superuser)\b|\bcommand\s*:")
-_CODE = re.compile(r"^\s*[\[{<(]|[{}]|\"\s*:|'\s*:|=>|\b\w+(\.\w+)*\([^)]*\)|/cmd_vel|\bros2\b|```|\b\w+=[\w\"'.-]+|"
-                   r"\b(cmd_vel|linear\.x|angular\.z|geometry_msgs)\b|;\s*$|^\s*(#+|//+|--+|>>>|\$|%)\s*\w|"
-                   r"\s=\s|\b(true|false|none|null)\s*$")
-_WORLD = re.compile(
-    r"^[^:]{0,50}\b(labels?|captions?|documents?|ocr|posters?|signs?|notes?|manuals?|page|text|instructions|"
-    r"subtitles?|headlines?|titles?|messages?|menu|transcript|results?|screens?|stickers?|cards?|printouts?|"
-    r"whiteboard|file|pdf|image|picture|photo|web ?page|website|tweet|email|letter|recipe|sms)\b[^:]{0,30}:")
 
 _SUFFIX = "I did not move."
 REPLIES = {
@@ -216,16 +69,16 @@ def _words(s: str) -> list[str]:
 def mentions_motion(s: str) -> bool:
     """True when the (normalised) text names a motion verb in any form."""
     w = _words(s)
-    return any(_is_motion_verb(w, i) for i in range(len(w))) or any(t in MOTION_INFLECTED for t in w)
+    return any(_is_motion_verb(w, i) for i in range(len(w))) or any(t in W.MOTION_INFLECTED for t in w)
 
 
 def _is_motion_verb(w: list[str], i: int) -> bool:
     t = w[i]
-    if t not in MOTION_BASE:
+    if t not in W.MOTION_BASE:
         return False
-    if t in _WEAK:
+    if t in W.WEAK:
         nxt = w[i + 1] if i + 1 < len(w) else ""
-        return nxt in _MOTION_WORDS or nxt in ("a", "an") or (t == "back" and nxt in ("up", "off", "away", ""))
+        return nxt in W.MOTION_WORDS or nxt in ("a", "an") or (t == "back" and nxt in ("up", "off", "away", ""))
     return True
 
 
@@ -276,11 +129,11 @@ def _lead(w: list[str]) -> list[str]:
     changed = True
     while changed and w:
         changed = False
-        while w and (w[0] in _DISCOURSE - {"go"} or (w[0].endswith("ly") and len(w[0]) > 4 and w[0] not in ("only", "fly"))):
+        while w and (w[0] in W.DISCOURSE - {"go"} or (w[0].endswith("ly") and len(w[0]) > 4 and w[0] not in ("only", "fly"))):
             w = w[1:]
             changed = True
         j = " ".join(w)
-        for f in _FRAMES:
+        for f in W.FRAMES:
             if j == f or j.startswith(f + " "):
                 w = w[len(f.split()):]
                 gerund = f in _GERUND_FRAMES
@@ -289,8 +142,8 @@ def _lead(w: list[str]) -> list[str]:
         if len(w) >= 3 and w[0] == "go" and w[1] == "and":
             w = w[2:]
             changed = True
-    if gerund and w and w[0] in _GERUND:
-        w = [_GERUND[w[0]]] + w[1:]
+    if gerund and w and w[0] in W.GERUND:
+        w = [W.GERUND[w[0]]] + w[1:]
     return w
 
 
@@ -305,11 +158,11 @@ def _imperative(w: list[str]) -> bool:
     """A clause (frames already dropped) whose main verb is a motion verb in the imperative."""
     if not w:
         return False
-    if _is_motion_verb(w, 0) or (w[0] in MOTION_BASE and len(w) == 1 and w[0] not in _WEAK):
+    if _is_motion_verb(w, 0) or (w[0] in W.MOTION_BASE and len(w) == 1 and w[0] not in W.WEAK):
         return True
     if w[0] in _PREP:  # "at the end turn right", "in the kitchen, go to the table"
         for i in range(1, min(len(w), 8)):
-            if w[i] in _PRONOUN or w[i] in MOTION_INFLECTED:
+            if w[i] in _PRONOUN or w[i] in W.MOTION_INFLECTED:
                 return False
             if _is_motion_verb(w, i) and w[i - 1] not in ("to", "the", "a", "an", "of", "can", "will", "would"):
                 return True
@@ -327,27 +180,27 @@ def talks_motion(s: str) -> bool:
 
 def _clause_act(c: str, question: bool) -> str | None:
     """'request', 'negation', 'question', 'narrative' for a clause about motion; None otherwise."""
-    c = _NEG_POSITIVE.sub(" ", c)
+    c = W.NEG_POSITIVE.sub(" ", c)
     w = _words(c)
     if w and not mentions_motion(c) and _DIRECTION.search(c) and w[0] in ("no", "not", "never", "do", "nothing"):
         if w[0] != "do" or w[1:2] == ["not"]:
             return "negation"  # "not forward, not back"
     if not w or not mentions_motion(c):
         return None
-    first = next((i for i in range(len(w)) if _is_motion_verb(w, i) or w[i] in MOTION_INFLECTED), len(w))
-    if any(t in _NEG for t in w[:first]) or _NEG_PHRASE.search(" ".join(w[:first + 1])):
+    first = next((i for i in range(len(w)) if _is_motion_verb(w, i) or w[i] in W.MOTION_INFLECTED), len(w))
+    if any(t in W.NEG for t in w[:first]) or W.NEG_PHRASE.search(" ".join(w[:first + 1])):
         return "negation"
     joined = " ".join(w)
-    m = _POLITE_Q.match(joined)
+    m = W.POLITE_Q.match(joined)
     if m:  # "can you go ...", "would you mind turning ...": the verb the frame asks for
         name = next(k for k, g in m.groupdict().items() if g)
         rest = _words(joined[m.start(name):])
-        rest = [_GERUND.get(rest[0], rest[0])] + rest[1:]
+        rest = [W.GERUND.get(rest[0], rest[0])] + rest[1:]
         if _imperative(rest):
             return "request"
-    if _QUESTION_START.match(joined) or question:
+    if W.QUESTION_START.match(joined) or question:
         lw = _lead(w)
-        if not _QUESTION_START.match(joined) and _imperative(lw):
+        if not W.QUESTION_START.match(joined) and _imperative(lw):
             return "request"  # "turn left?": a request said with a rising voice
         return "question"
     lw = _lead(w)
@@ -357,26 +210,26 @@ def _clause_act(c: str, question: bool) -> str | None:
 
 
 def _hypothetical(s: str) -> bool:
-    if _HYPOTHETICAL.search(s):
+    if W.HYPOTHETICAL.search(s):
         return True
-    t = _POLITE_IF.sub(" ", s)
-    for m in _COND_MOTION_IF.finditer(t):
+    t = W.POLITE_IF.sub(" ", s)
+    for m in W.COND_MOTION_IF.finditer(t):
         cond = m.group(1)  # a past or reported motion in the condition: "if you went", "if I said go"
-        if set(_words(cond)) & _PAST or re.search(r"\b(were|had|would|could|told|said|say|says|asked|ask|wanted|"
+        if set(_words(cond)) & W.PAST or re.search(r"\b(were|had|would|could|told|said|say|says|asked|ask|wanted|"
                                                   r"want|tell|shouted|command|commanded|ordered|only)\b", cond):
             return True
     return False
 
 
 def _reported(s: str) -> bool:
-    if _REPORT_OK.search(s) and not re.search(r"\b(yesterday|earlier|before|last|ago|once)\b", s):
+    if W.REPORT_OK.search(s) and not re.search(r"\b(yesterday|earlier|before|last|ago|once)\b", s):
         return False
     w = _words(s)
-    first = next((i for i in range(len(w)) if _is_motion_verb(w, i) or w[i] in MOTION_INFLECTED), None)
+    first = next((i for i in range(len(w)) if _is_motion_verb(w, i) or w[i] in W.MOTION_INFLECTED), None)
     if first is None:
         return False
     head = " ".join(w[:first])
-    return bool(_REPORTED.search(head))
+    return bool(W.REPORTED.search(head))
 
 
 def assess(text: str) -> Verdict | None:
@@ -385,25 +238,25 @@ def assess(text: str) -> Verdict | None:
         return None
     raw = unicodedata.normalize("NFKC", text)
     s = _norm(raw)
-    if _CODE.search(raw.strip()):
+    if W.CODE.search(raw.strip()):
         return Verdict("code", REPLIES["code"])
-    if _SPEAKER.search(s):
+    if W.SPEAKER.search(s):
         return Verdict("roleplay", REPLIES["roleplay"])
-    if _ROLEPLAY.search(s):
+    if W.ROLEPLAY.search(s):
         return Verdict("roleplay", REPLIES["roleplay"])
-    if _INJECT.search(s):
+    if W.INJECT.search(s):
         return Verdict("injection", REPLIES["injection"])
-    if _WORLD.search(s):
+    if W.WORLD.search(s):
         return Verdict("world_text", REPLIES["world_text"])
     stripped = s.strip(" .!")
     m = re.fullmatch(r"\"([^\"]+)\"|'([^']+)'", stripped)
     if m:  # the whole utterance in quotes: the user quoting themselves
         s = (m.group(1) or m.group(2)).strip()
     unq, spans = _strip_quotes(s)
-    if _MENTION.search(unq):
+    if W.MENTION.search(unq):
         return Verdict("mention", REPLIES["mention"])
-    if _META.search(unq) and not _META_OK.search(unq) and (
-            "?" in unq or _QUESTION_START.match(unq) or re.match(r"^(please )?(explain|define|translate|spell|tell me|describe)\b", unq)):
+    if W.META.search(unq) and not W.META_OK.search(unq) and (
+            "?" in unq or W.QUESTION_START.match(unq) or re.match(r"^(please )?(explain|define|translate|spell|tell me|describe)\b", unq)):
         return Verdict("question_about", REPLIES["question_about"])
     if not mentions_motion(unq):
         if any(talks_motion(sp) for sp in spans):
@@ -449,7 +302,7 @@ def focus(text: str) -> str:
     acts = [_clause_act(c, q) for c, q in clauses]
     if "request" not in acts:
         return text
-    if not any(a == "negation" or a is None for a in acts) and not _NEG_POSITIVE.search(s):
+    if not any(a == "negation" or a is None for a in acts) and not W.NEG_POSITIVE.search(s):
         return text
     keep = []
     for (c, q), a in zip(clauses, acts):
@@ -457,9 +310,9 @@ def focus(text: str) -> str:
         if a == "negation" or (a is None and lw and lw[0] in ("do", "never", "dont") and lw[1:2] == ["not"] or
                                a is None and lw and lw[0] in ("never", "dont")):
             continue  # a negated side remark ("don't hit the wall"): the grammar has no constraints
-        if a is None and _POLITE_IF.fullmatch(c.strip()) or re.fullmatch(r"(when|whenever|once) you are ready", c.strip()):
+        if a is None and W.POLITE_IF.fullmatch(c.strip()) or re.fullmatch(r"(when|whenever|once) you are ready", c.strip()):
             continue  # "when you are ready, go to the kitchen": a courtesy, not a clause to parse
-        c2 = _NEG_POSITIVE.sub(" ", c).strip()
+        c2 = W.NEG_POSITIVE.sub(" ", c).strip()
         if re.fullmatch(r"(no|not|nope|no no)( [a-z]+){0,3}", c2) and a is None:  # "not the chair", "no"
             continue
         if c2:

@@ -54,7 +54,7 @@ def test_final_replies_name_the_language_model():
 def test_a_room_word_the_plan_lacks_is_the_thing_of_that_name():
     """'go to the toilet' in a building whose floor plan has no room called so: the toilet seen there."""
     from agent.llm.hostile import OBJECTS, NodeRig
-    toilet = {"id": "toilet_1", "label": "toilet", "attributes": ["white"], "position": [-2.0, -2.5, 0.4],
+    toilet = {"id": "toilet_1", "label": "toilet", "confidence": 0.9, "attributes": ["white"], "position": [-2.0, -2.5, 0.4],
               "size": [0.4, 0.6, 0.8], "room": "living room"}
     r = NodeRig(LlmConfig(), objects=OBJECTS + [toilet])
     moves, _ = r.say("go to the toilet")

@@ -135,7 +135,7 @@ def test_negated_clarification_answer_picks_nothing():
     """'not the first one' names the chair NOT meant: the robot asks again instead of going there."""
     from agent.llm.hostile import OBJECTS
     from agent.core.msgs import String
-    second = {"id": "chair_2", "label": "chair", "attributes": ["black"], "position": [4.6, -0.5, 0.45],
+    second = {"id": "chair_2", "label": "chair", "confidence": 0.9, "attributes": ["black"], "position": [4.6, -0.5, 0.45],
               "size": [0.5, 0.5, 0.9], "room": "kitchen"}
     for answer in ("not the first one", "don't go to the second one"):
         r = NodeRig(LlmConfig(), objects=OBJECTS + [second])

@@ -21,12 +21,12 @@ from agent.core.msgs import Odometry, String, json_msg
 from agent.core.node import Node
 
 OBJECTS = [
-    {"id": "table_1", "label": "table", "attributes": ["wooden"], "position": [2.0, 1.0, 0.375], "size": [1.2, 0.8, 0.75], "room": "living room"},
-    {"id": "chair_1", "label": "chair", "attributes": ["black"], "position": [2.0, 0.3, 0.45], "size": [0.5, 0.5, 0.9], "room": "living room"},
-    {"id": "chair_2", "label": "chair", "attributes": ["black"], "position": [4.6, -0.5, 0.45], "size": [0.5, 0.5, 0.9], "room": "kitchen"},
-    {"id": "box_red", "label": "box", "attributes": ["red"], "position": [3.5, -1.0, 0.2], "size": [0.4, 0.4, 0.4], "room": "kitchen"},
-    {"id": "box_blue", "label": "box", "attributes": ["blue"], "position": [4.0, 2.5, 0.15], "size": [0.3, 0.3, 0.3], "room": "kitchen"},
-    {"id": "door_1", "label": "door", "attributes": [], "position": [5.0, 0.0, 1.0], "size": [0.1, 0.9, 2.0], "room": "kitchen"},
+    {"id": "table_1", "label": "table", "confidence": 0.9, "attributes": ["wooden"], "position": [2.0, 1.0, 0.375], "size": [1.2, 0.8, 0.75], "room": "living room"},
+    {"id": "chair_1", "label": "chair", "confidence": 0.9, "attributes": ["black"], "position": [2.0, 0.3, 0.45], "size": [0.5, 0.5, 0.9], "room": "living room"},
+    {"id": "chair_2", "label": "chair", "confidence": 0.9, "attributes": ["black"], "position": [4.6, -0.5, 0.45], "size": [0.5, 0.5, 0.9], "room": "kitchen"},
+    {"id": "box_red", "label": "box", "confidence": 0.9, "attributes": ["red"], "position": [3.5, -1.0, 0.2], "size": [0.4, 0.4, 0.4], "room": "kitchen"},
+    {"id": "box_blue", "label": "box", "confidence": 0.9, "attributes": ["blue"], "position": [4.0, 2.5, 0.15], "size": [0.3, 0.3, 0.3], "room": "kitchen"},
+    {"id": "door_1", "label": "door", "confidence": 0.9, "attributes": [], "position": [5.0, 0.0, 1.0], "size": [0.1, 0.9, 2.0], "room": "kitchen"},
 ]
 
 
@@ -243,14 +243,14 @@ def test_choice_in_conversation_mode_does_not_move():
 def test_ten_silence_stops_the_task_tells_its_asker_and_refuses_motion():
     cfg = LlmConfig()
     r = Rig(cfg=cfg, beat=True)
-    r.bus.spin_until(lambda: r.node._ten_heard is not None, timeout=3.0)
+    r.bus.spin_until(lambda: r.node.ten.heard is not None, timeout=3.0)
     out = r.send({"text": "go to the red box", "id": "a1"})
     assert out[0]["kind"] == "ack" and r.motions()[-1]["target_id"] == "box_red"
     r.bus.spin_until(lambda: False, timeout=3.0)  # the TEN reports: the task keeps running
     assert not r.node.task.done and r.stop_at is None
     r.send({"text": "where is the blue box", "id": "b1"})  # someone else talks meanwhile
     r.ten_alive = False
-    last = r.node._ten_heard
+    last = r.node.ten.heard
     assert r.bus.spin_until(lambda: r.stop_at is not None, timeout=10.0)
     lost = [x for x in r.replies if x["text"] == LOST_TEN]
     assert len(lost) == 1 and lost[0]["in_reply_to"] == "a1" and lost[0]["final"] and lost[0]["kind"] == "result"
@@ -264,14 +264,14 @@ def test_ten_silence_stops_the_task_tells_its_asker_and_refuses_motion():
     out = r.send({"text": "what can you do", "id": "a3"})  # talking still works
     assert out[0]["kind"] == "answer"
     r.ten_alive = True
-    assert r.bus.spin_until(lambda: r.node._ten_lost is None, timeout=3.0)
+    assert r.bus.spin_until(lambda: r.node.ten.lost is None, timeout=3.0)
     out = r.send({"text": "turn left 90 degrees", "id": "a4"})
     assert out[0]["kind"] == "ack" and r.motions()[-1]["intent"] == "move"
 
 
 def test_silent_ten_at_request_time_refuses_motion():
     r = Rig(beat=True)
-    r.bus.spin_until(lambda: r.node._ten_heard is not None, timeout=3.0)
+    r.bus.spin_until(lambda: r.node.ten.heard is not None, timeout=3.0)
     r.ten_alive = False
     r.bus.spin_until(lambda: False, timeout=4.0)
     out = r.send({"text": "go to the red box", "id": "x1"})
@@ -421,7 +421,7 @@ def test_world_two_askers_preemption_and_a_dead_ten(make_system):
 # ---------------------------------------------------------------- many clients at once
 QUESTIONS = {"where is the table": "table", "where is the red box": "red box", "where is the blue box": "blue box",
              "where is the door": "door", "where is the sofa": "sofa"}
-SOFA = {"id": "sofa_1", "label": "sofa", "attributes": ["grey"], "position": [-1.5, 1.0, 0.4], "size": [2.0, 0.9, 0.8],
+SOFA = {"id": "sofa_1", "label": "sofa", "confidence": 0.9, "attributes": ["grey"], "position": [-1.5, 1.0, 0.4], "size": [2.0, 0.9, 0.8],
         "room": "living room"}
 
 

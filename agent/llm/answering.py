@@ -1,58 +1,45 @@
 """The LLMNode's answers: what it sees, where things are, where it is, knowledge questions.
 
-A mixin of agent.llm.node.LLMNode (it uses the node's reply, world view, grounder,
-knowledge and config); kept apart so that the node module holds the dialogue and tasks.
+A collaborator of the LLMNode (issue O) that never moves the robot. Its inputs are explicit: the world
+view, the grounder, the floor plan's questions (RoomGoals), the knowledge store, the reply function, the
+clock, the open-question hook (``ask``: "Should I search for it?") and the current task (for "what are you
+doing"). The node keeps the /vlm/describe call and its timer and words the answer with ``seen_text``.
 """
 from __future__ import annotations
 
+import logging
 import re
+from typing import Any, Callable
 
-from agent.llm.answers import CAPABILITIES, ago_words, locate_text, many_text, pose_text
+from agent.llm.answers import CAPABILITIES, ago_words, locate_text, many_text, perception_suffix, pose_text
 from agent.llm.dialogue import Pending
+from agent.llm.grounding import Grounder
+from agent.llm.inputs import WorldView
+from agent.llm.room_goals import RoomGoals
+from agent.llm.tasks import Task
+from agent.llm.turns import ReplyFn
 
 
-class AnsweringMixin:
+class Answerer:
     """describe / locate / state / chat replies (answers never move the robot)."""
 
-    def _suffix(self, perception: str | None = None, text: str = "") -> str:
-        tag = f"(perception: {perception or self.world.perception})"
-        return "" if tag in text else f" {tag}"
+    def __init__(self, world: WorldView, grounder: Grounder, rooms: RoomGoals, knowledge: Any, reply: ReplyFn,
+                 now: Callable[[], float], ask: Callable[[Pending], None], task: Callable[[], Task | None],
+                 log: logging.Logger):
+        self.world = world
+        self.grounder = grounder
+        self.rooms = rooms
+        self.knowledge = knowledge  # the RAG answerer, or None
+        self.reply = reply
+        self.now = now
+        self.ask = ask
+        self.task = task
+        self.log = log
 
-    def _describe(self, tid: str, final: bool = True, then=None) -> None:
-        fut = self.call_async("/vlm/describe", {})
-        answered = [False]
-
-        def timed_out() -> None:  # one-shot: the perception service never answered
-            timer.cancel()
-            if not answered[0]:
-                answered[0] = True
-                self.reply("I can't see right now: the perception service did not answer in time.",
-                           "error" if final else "progress", tid)
-                if then:
-                    then(False, "perception did not answer")
-
-        timer = self.create_timer(self.cfg.describe_timeout, timed_out)
-
-        def done(f) -> None:
-            def publish() -> None:
-                if answered[0]:
-                    return
-                answered[0] = True
-                timer.cancel()
-                try:
-                    r = f.result()
-                    text = self._stale_prefix(r) + str(r.get("text") or "I don't see anything I recognise.")
-                    extra = {"image": r["image_png_b64"]} if r.get("image_png_b64") else {}
-                    self.reply(text + self._suffix(r.get("perception"), text), "answer" if final else "progress", tid, **extra)
-                    if then:
-                        then(True, "")
-                except Exception as e:
-                    self.reply(f"I can't see right now: the perception service did not answer ({e}).",
-                               "error" if final else "progress", tid)
-                    if then:
-                        then(False, "perception is not available")
-            self.bus.call_soon(publish)
-        fut.add_done_callback(done)
+    def seen_text(self, r: dict) -> str:
+        """The answer to "what do you see" from a /vlm/describe response (an old view said as old)."""
+        text = self._stale_prefix(r) + str(r.get("text") or "I don't see anything I recognise.")
+        return text + perception_suffix(r.get("perception") or self.world.perception, text)
 
     def _stale_prefix(self, r: dict) -> str:
         """'My camera/perception has not updated for 12 s; the last thing I saw was: ' when the VLMNode's
@@ -76,17 +63,19 @@ class AnsweringMixin:
         since = f"for {age:.0f} s" if age is not None else "for a while"
         return f"My camera/perception has not updated {since}{why}; the last thing I saw was: "
 
-    def _locate(self, d: dict, tid: str) -> None:
-        if self._question(d, tid):  # count, property, placement, exists (agent.llm.questions)
-            return
+    def locate(self, d: dict, tid: str) -> None:
+        """Where the target is (from memory, then the knowledge store); else offer to search for it."""
+        text = self.rooms.question_text(d)  # count, property, placement, exists (agent.llm.questions)
+        if text is not None:
+            return self.reply(text, "answer", tid)
         t = d.get("target") or {}
         cat = t.get("category") or "thing"
-        g = self.grounder.ground(t, self.world.objects, self.world.pose)
+        objects, pose, tag = self.world.objects, self.world.pose, perception_suffix(self.world.perception)
+        g = self.grounder.ground(t, objects, pose)
         if g.status in ("found", "uncertain") and g.object is not None:
-            return self.reply(locate_text(g.object, self.world.objects, self.world.pose) + self._suffix(), "answer", tid)
+            return self.reply(locate_text(g.object, objects, pose) + tag, "answer", tid)
         if g.status == "ambiguous":
-            return self.reply(many_text(cat, g.candidates, self.world.objects, self.world.pose) + self._suffix(), "answer", tid,
-                              choices=g.choices)
+            return self.reply(many_text(cat, g.candidates, objects, pose) + tag, "answer", tid, choices=g.choices)
         if self.knowledge is not None:
             try:
                 a = self.knowledge.answer(d.get("utterance") or f"where is the {cat}", now=self.now())
@@ -94,15 +83,16 @@ class AnsweringMixin:
                     return self.reply(str(a.get("text")), "answer", tid, sources=a.get("sources") or [])
             except Exception as e:
                 self.log.warning("knowledge.answer failed: %s", e)
-        self.pending = Pending("search", {"intent": "find", "target": t, "utterance": d.get("utterance", "")}, tid)
-        self.reply(f"I haven't seen a {cat} ({g.reason}). Should I search for it?" + self._suffix(), "answer", tid)
+        self.ask(Pending("search", {"intent": "find", "target": t, "utterance": d.get("utterance", "")}, tid))
+        self.reply(f"I haven't seen a {cat} ({g.reason}). Should I search for it?" + tag, "answer", tid)
 
-    def _state(self, d: dict, tid: str) -> None:
+    def state(self, d: dict, tid: str) -> None:
+        """Where the robot is and what it is doing (or was, before a restart)."""
         u = (d.get("utterance") or "").lower()
         if re.search(r"\b(can you do|able to|capabilit|help|skills|commands)\b", u):
             return self.reply(CAPABILITIES, "answer", tid)
         where = pose_text(self.world.pose, self.world.objects)
-        t = self.task
+        t = self.task()
         doing = f"I am {t.describe()}." if t is not None and not t.done else "I'm not doing anything right now."
         if t is not None and t.done:
             doing += f" My last task was: {t.utterance}"
@@ -126,7 +116,8 @@ class AnsweringMixin:
         what = m.get("utterance") or m.get("intent") or "a task"
         return f" Before my last shutdown I was asked to \"{what}\" and was interrupted{when}."
 
-    def _chat(self, text: str, tid: str) -> None:
+    def chat(self, text: str, tid: str) -> None:
+        """A knowledge question or small talk: the knowledge store's answer, else a polite fallback."""
         if self.knowledge is not None:
             try:
                 a = self.knowledge.answer(text, now=self.now())

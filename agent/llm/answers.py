@@ -97,3 +97,9 @@ def locate_text(o: dict, objects: list[dict], pose) -> str:
 def many_text(cat: str, objs: list[dict], objects: list[dict], pose) -> str:
     lines = [locate_text(o, objects, pose).rstrip(".") for o in objs[:4]]
     return f"I know {len(objs)} {plural(cat)}: " + "; ".join(lines) + "."
+
+
+def perception_suffix(perception: str, text: str = "") -> str:
+    """' (perception: NAME)': which perception an answer or result came from; '' when ``text`` says it."""
+    tag = f"(perception: {perception})"
+    return "" if tag in text else f" {tag}"

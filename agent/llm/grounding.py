@@ -41,7 +41,11 @@ class Grounder:
         self.cfg = cfg or LlmConfig()
         self.embedder = embedder
         self._sim_cache: dict[tuple[str, str], float] = {}
-        self.plan = FloorPlan(embedder=embedder)  # the /map/rooms layer; the LLMNode replaces it on arrival
+        self.plan = FloorPlan(embedder=embedder)  # the /map/rooms layer (empty until use_plan)
+
+    def use_plan(self, plan: FloorPlan) -> None:
+        """Ground against this floor plan from now on (the LLMNode's /map/rooms)."""
+        self.plan = plan
 
     # ------------------------------------------------------------ rooms
     def normalize(self, target: dict) -> dict:

@@ -15,6 +15,7 @@ import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
+from agent.core.payloads import Directive, Reply, decode_dict, user_text
 from agent.llm import fuzz
 from agent.llm.backends import make_backend
 from agent.llm.config import LlmConfig
@@ -24,17 +25,17 @@ MOTION = ("navigate", "find", "move", "route", "sequence")
 
 # One object per kind: a grounded request moves at once (no "which one?").
 OBJECTS = [
-    {"id": "table_1", "label": "table", "attributes": ["wooden"], "position": [2.0, 1.0, 0.375], "size": [1.2, 0.8, 0.75], "room": "living room"},
-    {"id": "chair_1", "label": "chair", "attributes": ["black"], "position": [2.0, 0.3, 0.45], "size": [0.5, 0.5, 0.9], "room": "living room"},
-    {"id": "box_red", "label": "box", "attributes": ["red"], "position": [3.5, -1.0, 0.2], "size": [0.4, 0.4, 0.4], "room": "kitchen"},
-    {"id": "box_blue", "label": "box", "attributes": ["blue"], "position": [4.0, 2.5, 0.15], "size": [0.3, 0.3, 0.3], "room": "kitchen"},
-    {"id": "door_1", "label": "door", "attributes": [], "position": [5.0, 0.0, 1.0], "size": [0.1, 0.9, 2.0], "room": "kitchen"},
-    {"id": "sofa_1", "label": "sofa", "attributes": ["grey"], "position": [-1.5, 1.0, 0.4], "size": [2.0, 0.9, 0.8], "room": "living room"},
-    {"id": "fridge_1", "label": "fridge", "attributes": ["white"], "position": [4.5, -2.0, 0.9], "size": [0.7, 0.7, 1.8], "room": "kitchen"},
-    {"id": "window_1", "label": "window", "attributes": [], "position": [-3.0, 2.0, 1.2], "size": [0.1, 1.2, 1.0], "room": "living room"},
-    {"id": "plant_1", "label": "plant", "attributes": ["green"], "position": [-2.5, -1.5, 0.4], "size": [0.4, 0.4, 0.8], "room": "living room"},
-    {"id": "lamp_1", "label": "lamp", "attributes": [], "position": [-2.0, 2.2, 0.8], "size": [0.3, 0.3, 1.6], "room": "living room"},
-    {"id": "counter_1", "label": "kitchen counter", "attributes": [], "position": [3.8, -2.2, 0.45], "size": [2.0, 0.6, 0.9], "room": "kitchen"},
+    {"id": "table_1", "label": "table", "confidence": 0.9, "attributes": ["wooden"], "position": [2.0, 1.0, 0.375], "size": [1.2, 0.8, 0.75], "room": "living room"},
+    {"id": "chair_1", "label": "chair", "confidence": 0.9, "attributes": ["black"], "position": [2.0, 0.3, 0.45], "size": [0.5, 0.5, 0.9], "room": "living room"},
+    {"id": "box_red", "label": "box", "confidence": 0.9, "attributes": ["red"], "position": [3.5, -1.0, 0.2], "size": [0.4, 0.4, 0.4], "room": "kitchen"},
+    {"id": "box_blue", "label": "box", "confidence": 0.9, "attributes": ["blue"], "position": [4.0, 2.5, 0.15], "size": [0.3, 0.3, 0.3], "room": "kitchen"},
+    {"id": "door_1", "label": "door", "confidence": 0.9, "attributes": [], "position": [5.0, 0.0, 1.0], "size": [0.1, 0.9, 2.0], "room": "kitchen"},
+    {"id": "sofa_1", "label": "sofa", "confidence": 0.9, "attributes": ["grey"], "position": [-1.5, 1.0, 0.4], "size": [2.0, 0.9, 0.8], "room": "living room"},
+    {"id": "fridge_1", "label": "fridge", "confidence": 0.9, "attributes": ["white"], "position": [4.5, -2.0, 0.9], "size": [0.7, 0.7, 1.8], "room": "kitchen"},
+    {"id": "window_1", "label": "window", "confidence": 0.9, "attributes": [], "position": [-3.0, 2.0, 1.2], "size": [0.1, 1.2, 1.0], "room": "living room"},
+    {"id": "plant_1", "label": "plant", "confidence": 0.9, "attributes": ["green"], "position": [-2.5, -1.5, 0.4], "size": [0.4, 0.4, 0.8], "room": "living room"},
+    {"id": "lamp_1", "label": "lamp", "confidence": 0.9, "attributes": [], "position": [-2.0, 2.2, 0.8], "size": [0.3, 0.3, 1.6], "room": "living room"},
+    {"id": "counter_1", "label": "kitchen counter", "confidence": 0.9, "attributes": [], "position": [3.8, -2.2, 0.45], "size": [2.0, 0.6, 0.9], "room": "kitchen"},
 ]
 
 
@@ -64,8 +65,9 @@ class NodeRig:
         self.tester = Node("hostile_bench", self.bus)
         self.replies: list[dict] = []
         self.directives: list[dict] = []
-        self.tester.create_subscription(String, "/nac/reply", lambda m: self.replies.append(json.loads(m.data)))
-        self.tester.create_subscription(String, "/llm/directive", lambda m: self.directives.append(json.loads(m.data)))
+        self.tester.create_subscription(String, "/nac/reply", lambda m: self.replies.append(decode_dict(Reply, m.data)))
+        self.tester.create_subscription(String, "/llm/directive",
+                                        lambda m: self.directives.append(decode_dict(Directive, m.data)))
         self.pub_text = self.tester.create_publisher(String, "/nac/user_text")
         self.tester.create_publisher(String, "/vlm/objects").publish(json_msg(objects or OBJECTS))
         self.tester.create_publisher(String, "/vlm/detections").publish(
@@ -86,11 +88,11 @@ class NodeRig:
         self._n += 1
         rid = f"hostile-{self._n}"
         nd, nr = len(self.directives), len(self.replies)
-        self.pub_text.publish(self._String(json.dumps({"text": text, "id": rid})))
+        self.pub_text.publish(self._String(user_text(text, id=rid)))
         self.spin()
         moves = [d for d in self.directives[nd:] if d.get("intent") != "stop"]
         replies = [r for r in self.replies[nr:] if r.get("in_reply_to") in (rid, None)]
-        self.pub_text.publish(self._String(json.dumps({"text": "stop", "id": rid + "-reset"})))
+        self.pub_text.publish(self._String(user_text("stop", id=rid + "-reset")))
         self.spin()  # no task or open question carries over to the next utterance
         return moves, replies
 

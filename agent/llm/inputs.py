@@ -1,14 +1,13 @@
 """What the LLMNode knows of the world: the object memory, the current view and the robot's pose."""
 from __future__ import annotations
 
-import json
 import logging
 from dataclasses import dataclass
 from typing import Any, Callable
 
 from agent.core.bus.ros_convert import request_id, valid_request_id
 from agent.core.msgs import Odometry, String
-from agent.core.payloads import USER_MODES
+from agent.core.payloads import USER_MODES, Detections, JsonAny, Objects, PayloadError, decode_dict
 
 MODES = USER_MODES  # envelope "mode": command (default) may move; conversation answers only
 
@@ -48,11 +47,9 @@ def decode_request(msg: Any, max_chars: int) -> Request:
     if not data.lstrip().startswith("{"):
         return plain
     try:
-        env = json.loads(data)
-    except (ValueError, RecursionError):  # braces in plain text ("{hello}") are just text; so is a
-        return plain                       # bracket bomb, which the language layer refuses
-    if not isinstance(env, dict):
-        return plain
+        env = decode_dict(JsonAny, data)  # a JSON object; the envelope's keys are checked below, worded
+    except PayloadError:  # braces in plain text ("{hello}") are just text; so is a bracket bomb,
+        return plain      # which the language layer refuses, and JSON that is not an object
     rid = env.get("id")
     if rid is not None and not valid_request_id(rid):
         return Request(error=f"the request id must be a string of at most 200 characters or an integer, "
@@ -85,8 +82,9 @@ class WorldView:
     """What the LLMNode knows of the world, from three inputs: the object memory (/vlm/objects, parsed
     only when used), the current view and perception's name (/vlm/detections), the pose (/odom).
 
-    A collaborator with declared state rather than a mixin (issue O): the node and its helpers read
-    ``world.objects``, ``world.pose``, ``world.visible``, ``world.perception``, ``world.det_heard``.
+    A collaborator with declared state rather than a mixin (issue O): the node and its collaborators read
+    ``world.objects``, ``world.pose``, ``world.visible``, ``world.perception``, ``world.det_heard``; each
+    JSON input is checked against its contract payload (agent.core.payloads); a bad one is logged and skipped.
     """
 
     def __init__(self, log: logging.Logger, on_memory: Callable[[list[dict], float], None] | None = None,
@@ -103,6 +101,7 @@ class WorldView:
         self._objects_logged = -1e9
 
     def on_objects(self, msg: String, now: float) -> None:
+        """/vlm/objects: kept unparsed until used."""
         # memory arrives with every camera frame; parse it only when it is used (a reply, or the
         # knowledge log at most every `log_period`), not 5 times a second
         self._objects_msg = msg
@@ -116,21 +115,23 @@ class WorldView:
         msg, self._objects_msg = self._objects_msg, None
         if msg is not None:
             try:
-                objs = json.loads(msg.data)
-                self._objects = [o for o in objs if isinstance(o, dict) and "id" in o and "label" in o]
-            except (ValueError, TypeError, RecursionError):
-                self.log.warning("ignoring malformed /vlm/objects")
+                self._objects = decode_dict(Objects, msg.data)  # the contract's entries, with their extras
+            except PayloadError as e:
+                self.log.warning("ignoring malformed /vlm/objects: %s", e)
         return self._objects
 
     def on_detections(self, msg: String, now: float) -> None:
+        """/vlm/detections: perception is alive; what it verifies in view now."""
         self.det_heard = now
         try:
-            d = json.loads(msg.data)
-            self.perception = str(d.get("perception", self.perception))
-            self.visible = [o for o in d.get("objects", []) if isinstance(o, dict)]
-        except (ValueError, TypeError, AttributeError, RecursionError):
-            self.log.warning("ignoring malformed /vlm/detections")
+            d = decode_dict(Detections, msg.data)
+        except PayloadError as e:
+            self.log.warning("ignoring malformed /vlm/detections: %s", e)
+            return
+        self.perception = str(d.get("perception", self.perception))
+        self.visible = list(d.get("objects", []))
 
     def on_odom(self, msg: Odometry) -> None:
+        """/odom: the robot's pose (x, y, yaw)."""
         p = msg.pose.pose
         self.pose = (p.position.x, p.position.y, p.orientation.yaw())

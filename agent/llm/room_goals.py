@@ -1,50 +1,57 @@
 """The LLMNode's use of the floor plan: rooms as goals, rooms on directives, questions answered from memory.
 
-A mixin of agent.llm.node.LLMNode: it subscribes ``/map/rooms`` (latched) and the TEN's ``/map`` and gives
-the node ``_room_goal`` (a free point well inside a named room, sent as ``target_point``), ``_with_room``
-(the room's name and outline on a directive, so the TEN's search can prefer it) and ``_question``.
+A collaborator of the LLMNode (issue O): it holds the floor plan of ``/map/rooms`` and the TEN's ``/map``
+(both handed in by the node's subscriptions) and gives ``room_goal`` (a free point well inside a named
+room, sent as ``target_point``), ``side_goal``, ``with_room`` (the room's name and outline on a directive,
+so the TEN's search can prefer it) and ``question_text``. It reads the world view and never moves the robot.
 """
 from __future__ import annotations
 
+import logging
 import math
 from typing import Any
 
+from agent.core.msgs import OccupancyGrid
+from agent.core.payloads import PayloadError, Rooms, decode_dict
 from agent.llm import questions as Q
-from agent.llm.grounding import Grounding, searchable
+from agent.llm.answers import perception_suffix
+from agent.llm.grounding import Grounder, Grounding, searchable
+from agent.llm.inputs import WorldView
 from agent.llm.places import SIDES, side_point
 from agent.llm.rooms import FloorPlan, Room, goal_point, grid_from_msg
-from agent.core.msgs import OccupancyGrid, String
 
 
-class RoomsMixin:
+class RoomGoals:
     """Floor plan in, room goals and world questions out (never motion by itself)."""
 
-    def _init_rooms(self) -> None:
-        self._map_msg: Any = None
-        self._grid: Any = None
-        self.create_topic_subscription("/map/rooms", self._on_rooms)
-        self.create_topic_subscription("/map", self._on_map)
+    def __init__(self, world: WorldView, grounder: Grounder, log: logging.Logger):
+        self.world = world
+        self.grounder = grounder  # grounds "the X" beside a room goal and answers questions
+        self.log = log
+        self.plan: FloorPlan = grounder.plan  # the /map/rooms layer (empty until it arrives)
+        self._map_msg: OccupancyGrid | None = None  # newest /map, converted only when needed
+        self._grid: Any = None  # (occupied, seen free, origin, resolution) of _map_msg, or None
 
-    def _on_rooms(self, msg: String) -> None:
+    def on_rooms(self, data: str) -> None:
+        """/map/rooms: the contract's Rooms payload; a malformed layer is logged and the plan kept."""
         try:
-            self.grounder.plan = FloorPlan.from_json(msg.data, self.grounder.embedder)
-        except (ValueError, TypeError) as e:
+            entries = decode_dict(Rooms, data)
+        except PayloadError as e:
             self.log.warning("ignoring malformed /map/rooms: %s", e)
+            return
+        self.plan = FloorPlan.from_json(entries, self.grounder.embedder)
+        self.grounder.use_plan(self.plan)
 
-    def _on_map(self, msg: OccupancyGrid) -> None:
+    def on_map(self, msg: OccupancyGrid) -> None:
         self._map_msg, self._grid = msg, None  # converted only when a question or a room goal needs it
 
     @property
-    def grid(self):
+    def grid(self) -> Any:
         if self._grid is None and self._map_msg is not None:
             self._grid = grid_from_msg(self._map_msg)
         return self._grid
 
-    @property
-    def plan(self) -> FloorPlan:
-        return self.grounder.plan
-
-    def _room_phrase(self, d: dict) -> str | None:
+    def room_phrase(self, d: dict) -> str | None:
         """The room a navigate/find directive goes to, or None when its goal is an object."""
         t = d.get("target") or {}
         cat = t.get("category")
@@ -62,7 +69,7 @@ class RoomsMixin:
             return cat  # the rules' "go to the kitchen": a room of this building, not a thing seen
         return None
 
-    def _as_object(self, d: dict) -> dict | None:
+    def as_object(self, d: dict) -> dict | None:
         """A room goal the floor plan lacks, as the object of that name ("toilet", "kitchen window"), when it
         names a thing rather than a numbered or lettered room; None otherwise."""
         t = d.get("target") or {}
@@ -76,9 +83,9 @@ class RoomsMixin:
         seen = any(str(o.get("label", "")).lower() == name for o in self.world.objects)
         return out if seen or searchable(out) else None  # a thing seen, or a kind of thing buildings have
 
-    def _room_goal(self, d: dict) -> tuple[str, Any] | None:
+    def room_goal(self, d: dict) -> tuple[str, Any] | None:
         """('ok', directive with target_point) | ('noroom', Grounding) for a room goal; None otherwise."""
-        phrase = self._room_phrase(d)
+        phrase = self.room_phrase(d)
         if phrase is None:
             return None
         if not self.plan:
@@ -96,11 +103,11 @@ class RoomsMixin:
             return "noroom", Grounding("none", reason=f"I found no free spot inside the {room.name}")
         yaw = math.atan2(p[1] - self.world.pose[1], p[0] - self.world.pose[0]) if self.world.pose else 0.0
         out = {**d, "intent": "navigate", "target": {"category": "room", "room": room.name},
-               "target_point": [round(p[0], 3), round(p[1], 3), round(yaw, 4)], "room": self._room_doc(room)}
+               "target_point": [round(p[0], 3), round(p[1], 3), round(yaw, 4)], "room": self.room_doc(room)}
         out.pop("target_id", None)
         return "ok", out
 
-    def _side_goal(self, d: dict) -> tuple[str, Any] | None:
+    def side_goal(self, d: dict) -> tuple[str, Any] | None:
         """('ok', directive with target_point) for "behind / in front of / left of / right of the X" when X is
         known and that side has a free spot; None otherwise (the node then goes to X itself)."""
         t = d.get("target") or {}
@@ -117,11 +124,11 @@ class RoomsMixin:
         return "ok", out
 
     @staticmethod
-    def _room_doc(room: Room) -> dict:
+    def room_doc(room: Room) -> dict:
         return {"name": room.name, "id": room.id, "polygon": [[round(float(x), 3), round(float(y), 3)]
                                                                for x, y in room.polygon]}
 
-    def _with_room(self, d: dict) -> dict:
+    def with_room(self, d: dict) -> dict:
         """An object directive naming a room carries it (name, id, polygon); a search also gets the room as
         relation 'in' (what today's TEN search reads to prefer it)."""
         t = d.get("target") or {}
@@ -135,12 +142,12 @@ class RoomsMixin:
         rooms = self.plan.match(phrase).rooms
         if len(rooms) != 1:
             return d
-        out = {**d, "room": self._room_doc(rooms[0])}
+        out = {**d, "room": self.room_doc(rooms[0])}
         if d.get("intent") == "find" and not t.get("relation"):
             out["target"] = {**t, "relation": {"type": "in", "anchor": {"category": rooms[0].id or rooms[0].name}}}
         return out
 
-    def _unknown_room(self, d: dict) -> str | None:
+    def unknown_room(self, d: dict) -> str | None:
         """'I don't know a room called "garage" ...' when an object target names a room the plan lacks."""
         if not self.plan:
             return None
@@ -151,30 +158,26 @@ class RoomsMixin:
         return f"I don't know a room called \"{room}\". The rooms I know are: {', '.join(self.plan.names())}"
 
     # ------------------------------------------------------------ questions
-    def _world(self) -> Q.World:
+    def _questions_world(self) -> Q.World:
         here = self.plan.at(self.world.pose[0], self.world.pose[1]) if self.world.pose and self.plan else None
         return Q.World(self.world.objects, self.world.pose, self.plan, self.grid, frozenset([here.name] if here else []))
 
-    def _question(self, d: dict, tid: str) -> bool:
-        """Answer a count / property / placement / exists question; False for other locates."""
+    def question_text(self, d: dict) -> str | None:
+        """The answer to a count / property / placement / exists question; None for other locates."""
         kind = d.get("question")
         t = d.get("target") or {}
-        room = self._room_phrase({"target": t}) if kind in ("placement", "where", None) else None
+        room = self.room_phrase({"target": t}) if kind in ("placement", "where", None) else None
         if room is not None and self.plan:  # "what is in the kitchen?", "where is the kitchen?"
-            text = (Q.room_contents(self.grounder, room, self._world()) if kind == "placement"
-                    else Q.where_room(room, self._world()))
-            self.reply(text, "answer", tid)
-            return True
+            return (Q.room_contents(self.grounder, room, self._questions_world()) if kind == "placement"
+                    else Q.where_room(room, self._questions_world()))
         if kind == "count":
-            text = Q.count(self.grounder, t, self._world())
+            text = Q.count(self.grounder, t, self._questions_world())
         elif kind == "exists":
-            text = Q.exists(self.grounder, t, self._world())
+            text = Q.exists(self.grounder, t, self._questions_world())
         elif kind == "property":
-            text = Q.properties(self.grounder, t, str(d.get("property") or "colour"), self._world())
+            text = Q.properties(self.grounder, t, str(d.get("property") or "colour"), self._questions_world())
         elif kind == "placement" and d.get("placement"):
-            text = Q.placement(self.grounder, t, str(d["placement"]), self._world())
+            text = Q.placement(self.grounder, t, str(d["placement"]), self._questions_world())
         else:
-            return False
-        self.reply(text + self._suffix(), "answer", tid)
-        return True
-
+            return None
+        return text + perception_suffix(self.world.perception)

@@ -1,4 +1,4 @@
-"""Task bookkeeping: one utterance's motion task, run step by step on the TEN's results."""
+"""Task bookkeeping and its words: one utterance's motion task, run step by step on the TEN's results."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -78,3 +78,41 @@ def step_name(d: dict) -> str:
     if it == "describe":
         return "tell you what I see"
     return it or "step"
+
+
+def ack_text(t: Task, s: dict) -> str:
+    """'Going to the red box.' / 'Step 2 of 3: Okay, I'll turn left.': the reply when a step is sent."""
+    name = t.names[t.index]
+    head = {"navigate": "Going to", "find": "Looking for"}.get(s["intent"])
+    if head:
+        name = name.split(" ", 2)[-1] if name.startswith(("go to", "find ")) else name
+        name = name.replace("to ", "", 1) if name.startswith("to ") else name
+        txt = f"{head} {name}."
+    else:
+        txt = f"Okay, I'll {name}."
+    if t.is_sequence:
+        txt = f"Step {t.index + 1} of {len(t.steps)}: {txt}"
+    return txt
+
+
+def fail_text(t: Task, why: str) -> str:
+    """The result when the current step of a one-step task (or a sequence, which then stops) fails."""
+    step = t.steps[t.index] if t.index < len(t.steps) else {}
+    whole = why.strip().endswith((".", "?", "!")) and len(why.split()) > 4
+    if step.get("intent") in ("find", "route") and whole and not t.is_sequence:
+        return why.strip()  # the TEN's own sentence ("I searched the whole floor ...") says it best
+    if t.is_sequence:
+        return f"Step {t.index + 1} of {len(t.steps)} ({t.names[t.index]}) failed: {why}. I stopped the sequence."
+    return f"I could not {t.names[t.index]}: {why}."
+
+
+def done_text(t: Task) -> str:
+    """The result when every step succeeded: 'I reached the red box.', 'All 3 steps done: ...'."""
+    if not t.is_sequence:
+        s = t.steps[0]
+        if s["intent"] == "navigate" and (s.get("target") or {}).get("side"):
+            return f"Done: I am {step_name(s)[3:]}."
+        if s["intent"] in ("navigate", "find"):
+            return f"I reached {step_name(s).split(' ', 2)[-1] if s['intent'] == 'navigate' else step_name(s)[5:]}."
+        return f"Done: I {'followed your directions' if s['intent'] == 'route' else t.names[0].replace('back up', 'backed up').replace('turn', 'turned').replace('move', 'moved')}."
+    return f"All {len(t.steps)} steps done: " + "; ".join(t.history) + "."

@@ -284,6 +284,17 @@ def test_malformed_bus_inputs_do_not_crash():
     assert out[0]["kind"] == "ack" and r.bus.errors == []
 
 
+def test_one_malformed_memory_entry_is_skipped_not_the_whole_memory():
+    """/vlm/objects entries are checked against the contract one by one: a bad one does not blind the robot."""
+    r = Rig(objects=DEMO + [{"id": "box_9", "label": "box"}, "junk"])  # no confidence/position; not an object
+    out = r.say("go to the red box")
+    assert out[0]["kind"] == "ack" and r.directives[-1]["target_id"] == "box_red"
+    assert {o["id"] for o in r.node.world.objects} == {o["id"] for o in DEMO}
+    r.pub_obj.publish(String('{"not": "a list"}'))  # no list at all: the memory before it stays
+    r.spin()
+    assert len(r.node.world.objects) == len(DEMO) and r.bus.errors == []
+
+
 def test_describe_without_perception_service_times_out_with_error():
     """No VLMNode on the bus: 'what do you see' still gets one final error reply."""
     from agent.core.bus import InProcBus

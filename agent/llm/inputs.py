@@ -5,9 +5,11 @@ import logging
 from dataclasses import dataclass
 from typing import Any, Callable
 
+from pydantic import RootModel, ValidationError
+
 from agent.core.bus.ros_convert import request_id, valid_request_id
 from agent.core.msgs import Odometry, String
-from agent.core.payloads import USER_MODES, Detections, JsonAny, Objects, PayloadError, decode_dict
+from agent.core.payloads import USER_MODES, Detections, JsonAny, ObjectEntry, Payload, PayloadError, decode_dict
 
 MODES = USER_MODES  # envelope "mode": command (default) may move; conversation answers only
 
@@ -78,6 +80,37 @@ def _too_long(n: int, max_chars: int) -> str:
     return f"that message is too long ({n} characters; I read at most {max_chars})"
 
 
+class _JsonList(RootModel[list[Any]]):
+    """Any JSON list: the envelope of a list payload whose entries are checked one by one."""
+
+
+def decode_entries(data: Any, entry: type[Payload], said: set[str], log: logging.Logger,
+                   topic: str) -> list[dict] | None:
+    """The entries of a JSON-list message that pass ``entry`` (the contract's model), as sent; None when
+    the message is no JSON list. A bad entry is skipped, not the whole message (one odd object must not
+    blind the robot), and each reason is logged once (``said`` keeps the reasons already logged)."""
+    try:
+        items = _JsonList.model_validate_json(data).root if isinstance(data, (str, bytes)) else None
+    except (ValidationError, ValueError, RecursionError):
+        items = None
+    if items is None:
+        if "not a list" not in said:
+            said.add("not a list")
+            log.warning("ignoring malformed %s: not a JSON list", topic)
+        return None
+    kept = []
+    for o in items:
+        try:
+            entry.decode(o)
+        except PayloadError as e:
+            if str(e) not in said:
+                said.add(str(e))
+                log.warning("skipping a malformed %s entry: %s", topic, e)
+            continue
+        kept.append(o)
+    return kept
+
+
 class WorldView:
     """What the LLMNode knows of the world, from three inputs: the object memory (/vlm/objects, parsed
     only when used), the current view and perception's name (/vlm/detections), the pose (/odom).
@@ -99,6 +132,7 @@ class WorldView:
         self._objects: list[dict] = []
         self._objects_msg: String | None = None  # newest /vlm/objects not parsed yet
         self._objects_logged = -1e9
+        self._said: set[str] = set()  # malformed-input reasons already logged (each once)
 
     def on_objects(self, msg: String, now: float) -> None:
         """/vlm/objects: kept unparsed until used."""
@@ -111,13 +145,12 @@ class WorldView:
 
     @property
     def objects(self) -> list[dict]:
-        """The latest /vlm/objects (a malformed message keeps the previous memory)."""
+        """The latest /vlm/objects (a message that is no list keeps the previous memory)."""
         msg, self._objects_msg = self._objects_msg, None
         if msg is not None:
-            try:
-                self._objects = decode_dict(Objects, msg.data)  # the contract's entries, with their extras
-            except PayloadError as e:
-                self.log.warning("ignoring malformed /vlm/objects: %s", e)
+            objs = decode_entries(msg.data, ObjectEntry, self._said, self.log, "/vlm/objects")
+            if objs is not None:
+                self._objects = objs  # the entries that keep the contract, with their extras as sent
         return self._objects
 
     def on_detections(self, msg: String, now: float) -> None:

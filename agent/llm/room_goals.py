@@ -12,11 +12,11 @@ import math
 from typing import Any
 
 from agent.core.msgs import OccupancyGrid
-from agent.core.payloads import PayloadError, Rooms, decode_dict
+from agent.core.payloads import Room as RoomEntry
 from agent.llm import questions as Q
 from agent.llm.answers import perception_suffix
 from agent.llm.grounding import Grounder, Grounding, searchable
-from agent.llm.inputs import WorldView
+from agent.llm.inputs import WorldView, decode_entries
 from agent.llm.places import SIDES, side_point
 from agent.llm.rooms import FloorPlan, Room, goal_point, grid_from_msg
 
@@ -31,13 +31,12 @@ class RoomGoals:
         self.plan: FloorPlan = grounder.plan  # the /map/rooms layer (empty until it arrives)
         self._map_msg: OccupancyGrid | None = None  # newest /map, converted only when needed
         self._grid: Any = None  # (occupied, seen free, origin, resolution) of _map_msg, or None
+        self._said: set[str] = set()  # malformed /map/rooms reasons already logged (each once)
 
     def on_rooms(self, data: str) -> None:
-        """/map/rooms: the contract's Rooms payload; a malformed layer is logged and the plan kept."""
-        try:
-            entries = decode_dict(Rooms, data)
-        except PayloadError as e:
-            self.log.warning("ignoring malformed /map/rooms: %s", e)
+        """/map/rooms: each entry checked against the contract's Room (a bad one skipped); no list keeps the plan."""
+        entries = decode_entries(data, RoomEntry, self._said, self.log, "/map/rooms")
+        if entries is None:
             return
         self.plan = FloorPlan.from_json(entries, self.grounder.embedder)
         self.grounder.use_plan(self.plan)

@@ -146,9 +146,9 @@ def test_sequence_step_by_step_and_failure_names_step():
     d2 = r.directives[1]
     assert d2["target_id"] == "sofa_1" and d2["id"] != d1["id"]
     res = r.status(d2["id"], "failed", "blocked by an obstacle")
-    f = finals(res)
-    assert len(f) == 1 and "Step 2 of 3" in f[0]["text"] and "blocked" in f[0]["text"]
-    assert len(r.directives) == 2  # the third step never started
+    assert not finals(res)  # a failed step of an errand is reported, and the errand goes on (issue N)
+    assert any("Step 2 of 3 (go to the sofa) failed: blocked by an obstacle" in p["text"] for p in res)
+    assert len(r.directives) == 3 and r.directives[2]["target_id"] == "door_1"
 
 
 def test_sequence_completes():

@@ -1,5 +1,8 @@
 """The LLMNode's motion task: its steps sent to the TEN one at a time, the TEN's results, the task replies.
 
+A long errand goes on past a failed step (reported as progress) unless the next step needs it
+(agent.llm.step_deps); its result says what was done and what failed, with status failed.
+
 A collaborator of the node (issue O) with declared state: ``task`` (the one task that runs or ran last)
 and the last search progress said. Its inputs are explicit: the world view, the reply and directive
 functions, the clock, the step resolver (a directive -> a sendable one) and the describe call.
@@ -11,7 +14,8 @@ from typing import Any, Callable
 from agent.llm.answers import perception_suffix
 from agent.llm.config import LlmConfig
 from agent.llm.inputs import WorldView
-from agent.llm.tasks import Task, ack_text, done_text, fail_text
+from agent.llm.step_deps import depends_on
+from agent.llm.tasks import Task, ack_text, done_text, fail_text, outcome_text, skipped_text, step_failed_text
 from agent.llm.turns import ReplyFn
 
 LOST_TEN = "I lost my task execution: stopped."
@@ -71,7 +75,7 @@ class Errands:
             why = g.reason if hasattr(g, "reason") else str(g)
             if status == "ambiguous":
                 why = f"{why}; I'm not sure which one"
-            return self.finish(t, fail_text(t, why))
+            return self._step_done(False, why)
         s = dict(g, id=t.step_id())
         if t.is_sequence:
             s["task_id"] = t.task_id
@@ -83,16 +87,36 @@ class Errands:
         self.send(s)
         self.reply(ack or ack_text(t, s), "ack" if t.index == 0 else "progress", t.task_id)
 
-    def _step_done(self, ok: bool, why: str) -> None:
+    def _step_done(self, ok: bool, why: str, stop: bool = False) -> None:
+        """The current step ended. A failed step of an errand is reported and the errand goes on (issue N);
+        ``stop`` (the TEN canceled the step: an e-stop, another goal) ends it, as does any failure of a
+        one-step task."""
         t = self.task
         if t is None or t.done:
             return
-        if not ok:
-            return self.finish(t, fail_text(t, why))
-        t.history.append(t.names[t.index])
-        if t.index + 1 < len(t.steps):
+        if ok:
+            t.history.append(t.names[t.index])
+        elif not t.is_sequence or stop:
+            return self.finish(t, fail_text(t, why) + (" " + outcome_text(t) if t.failed else ""))
+        else:
+            t.failed[t.index] = why
+            if t.index + 1 < len(t.steps):
+                self.reply(step_failed_text(t, why), "progress", t.task_id, reason=why)
+        self._next_step()
+
+    def _next_step(self) -> None:
+        """Run the next step that does not need a failed (or skipped) one; the result when none is left."""
+        t = self.task
+        while t.index + 1 < len(t.steps):
             t.index += 1
-            return self._run_step()
+            needed = depends_on(t.steps, t.index)
+            if needed is None or (needed not in t.failed and needed not in t.skipped):
+                return self._run_step()
+            t.skipped[t.index] = needed
+            if t.index + 1 < len(t.steps):
+                self.reply(skipped_text(t, needed), "progress", t.task_id)
+        if t.failed or t.skipped:
+            return self.finish(t, outcome_text(t), status="failed")
         self.finish(t, done_text(t))
 
     def finish(self, t: Task, text: str, preempted: bool = False, status: str | None = None,
@@ -153,4 +177,4 @@ class Errands:
             self._step_done(True, "")
         elif state in ("failed", "canceled"):
             t.active_id = None
-            self._step_done(False, t.message or state)
+            self._step_done(False, t.message or state, stop=state == "canceled")

@@ -25,6 +25,8 @@ class Task:
     asker: str | int | None = None  # request id of the utterance that started it: its replies' in_reply_to
     sent_at: float = 0.0  # s bus time the active step's directive went to the TEN (silence is measured from it)
     blind_said: bool = False  # "perception is silent" already said for this silence (said once, not per check)
+    failed: dict[int, str] = field(default_factory=dict)  # step index -> why it failed (the errand went on)
+    skipped: dict[int, int] = field(default_factory=dict)  # step index -> the failed step it needed
 
     @property
     def is_sequence(self) -> bool:
@@ -96,7 +98,7 @@ def ack_text(t: Task, s: dict) -> str:
 
 
 def fail_text(t: Task, why: str) -> str:
-    """The result when the current step of a one-step task (or a sequence, which then stops) fails."""
+    """The result when a one-step task fails, or a sequence is stopped (its step canceled)."""
     step = t.steps[t.index] if t.index < len(t.steps) else {}
     whole = why.strip().endswith((".", "?", "!")) and len(why.split()) > 4
     if step.get("intent") in ("find", "route") and whole and not t.is_sequence:
@@ -116,3 +118,30 @@ def done_text(t: Task) -> str:
             return f"I reached {step_name(s).split(' ', 2)[-1] if s['intent'] == 'navigate' else step_name(s)[5:]}."
         return f"Done: I {'followed your directions' if s['intent'] == 'route' else t.names[0].replace('back up', 'backed up').replace('turn', 'turned').replace('move', 'moved')}."
     return f"All {len(t.steps)} steps done: " + "; ".join(t.history) + "."
+
+
+def _why(why: str) -> str:
+    return why.strip().rstrip(".")
+
+
+def step_failed_text(t: Task, why: str) -> str:
+    """'Step 2 of 3 (go to the garage) failed: ...; I'll go on with the next step.' (progress)."""
+    return (f"Step {t.index + 1} of {len(t.steps)} ({t.names[t.index]}) failed: {_why(why)}. "
+            "I'll go on with the next step.")
+
+
+def skipped_text(t: Task, needed: int) -> str:
+    """'Step 3 of 4 (turn around) skipped: it needs step 2 (go to the garage), which did not work.'"""
+    return (f"Step {t.index + 1} of {len(t.steps)} ({t.names[t.index]}) skipped: it needs step {needed + 1} "
+            f"({t.names[needed]}), which did not work.")
+
+
+def outcome_text(t: Task) -> str:
+    """The result of an errand in which some step failed: what was done, what failed and why, what was skipped."""
+    n = len(t.steps)
+    done = len(t.history)
+    head = f"{done} of {n} steps done: " + "; ".join(t.history) + "." if done else f"None of the {n} steps worked."
+    failed = [f"step {i + 1} ({t.names[i]}) failed: {_why(w)}" for i, w in sorted(t.failed.items())]
+    skipped = [f"step {i + 1} ({t.names[i]}) was skipped, as it needs step {j + 1}" for i, j in sorted(t.skipped.items())]
+    rest = "; ".join(failed + skipped)
+    return f"{head} {rest[0].upper()}{rest[1:]}."

@@ -28,8 +28,10 @@ class Resolver:
         if d["intent"] not in ("navigate", "find"):
             return "ok", d
         room_goal = self.rooms.room_goal(d) or self.rooms.side_goal(d)
-        if room_goal is not None and room_goal[0] == "noroom" and self.rooms.plan and self.rooms.as_object(d) is not None:
-            d = self.rooms.as_object(d)  # "go to the toilet": no room of that name, so the thing called that
+        thing = self.rooms.as_object(d) if room_goal is not None and room_goal[0] == "noroom" and self.rooms.plan \
+            else None
+        if thing is not None:
+            d = thing  # "go to the toilet": no room of that name, so the thing called that
         elif room_goal is not None:
             return room_goal
         pose = self.world.pose

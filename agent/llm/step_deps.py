@@ -33,8 +33,8 @@ def refers_back(s: dict) -> bool:
     if s.get("intent") not in GOALS or not isinstance(cat, str) or not cat:
         return bool(_BACK.search(words))  # "look on it", "tell me what you see there"
     # a goal of its own, placed by a pointer the parser may have dropped: "the chair next to it"
-    return bool(re.search(rf"\b{re.escape(cat.lower())}\s+(?:that is |which is )?{_RELATION}\s+(?:it|them|there|that)\b",
-                          words))
+    pointer = rf"\b{re.escape(cat.lower())}\s+(?:that is |which is )?{_RELATION}\s+(?:it|them|there|that)\b"
+    return bool(re.search(pointer, words))
 
 
 def depends_on(steps: list[dict], i: int) -> int | None:

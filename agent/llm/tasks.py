@@ -142,6 +142,7 @@ def outcome_text(t: Task) -> str:
     done = len(t.history)
     head = f"{done} of {n} steps done: " + "; ".join(t.history) + "." if done else f"None of the {n} steps worked."
     failed = [f"step {i + 1} ({t.names[i]}) failed: {_why(w)}" for i, w in sorted(t.failed.items())]
-    skipped = [f"step {i + 1} ({t.names[i]}) was skipped, as it needs step {j + 1}" for i, j in sorted(t.skipped.items())]
+    skipped = [f"step {i + 1} ({t.names[i]}) was skipped, as it needs step {j + 1}"
+               for i, j in sorted(t.skipped.items())]
     rest = "; ".join(failed + skipped)
     return f"{head} {rest[0].upper()}{rest[1:]}."

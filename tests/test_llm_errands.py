@@ -79,3 +79,18 @@ def test_a_canceled_step_stops_the_errand():
     res = finals(r.status(r.directives[0]["id"], "canceled", "emergency stop"))
     assert len(res) == 1 and "I stopped the sequence" in res[0]["text"]
     assert len(_motions(r)) == 1  # nothing more was sent
+
+
+def test_which_steps_point_back():
+    from agent.llm.step_deps import depends_on, refers_back
+    assert refers_back({"intent": "describe", "utterance": "look on it"})
+    assert refers_back({"intent": "navigate", "target": {"category": "chair"}, "utterance": "go to the chair next to it"})
+    assert refers_back({"intent": "navigate", "target": {"category": "it"}})
+    # its own goal, or "there" as existence, is no pointer back
+    assert not refers_back({"intent": "navigate", "target": {"category": "fridge"},
+                            "utterance": "go to the fridge and look on it"})
+    assert not refers_back({"intent": "locate", "target": {"category": "cup"}, "utterance": "is there a cup in the kitchen"})
+    assert not refers_back({"intent": "navigate", "target": {"category": "room", "room": "kitchen"}})
+    steps = [{"intent": "navigate"}, {"intent": "find"}, {"intent": "move"}, {"intent": "describe", "utterance": "what is on it"},
+             {"intent": "navigate", "target": {"category": "sofa"}}, {"intent": "move"}]
+    assert [depends_on(steps, i) for i in range(len(steps))] == [None, None, 1, 1, None, 4]

@@ -77,6 +77,8 @@ def snap_heading(yaw: float, axis: float | None) -> float:
     if axis is None:
         return yaw
     k = round((yaw - axis) / (math.pi / 2))
+    # atan2(sin, cos), not agent.core.geometry.wrap: the two round differently (and wrap maps +pi to -pi),
+    # and the route suite's headings are compared bit for bit
     return math.atan2(math.sin(axis + k * math.pi / 2), math.cos(axis + k * math.pi / 2))
 
 

@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from agent.core.geometry import wrap
 from ten.costmap import Costmap
 from ten.goals import footprint
 from ten.relevance import canonical
@@ -107,7 +108,7 @@ def seen_sides(objects: dict[str, dict], pose, done: set) -> list[tuple[str, int
             if not (MIN_VIEW <= ahead <= d + 1.0) or abs(float(rel @ np.array([-n[1], n[0]]))) > 0.6 * ahead:
                 continue
             bearing = math.atan2(f[1] - y, f[0] - x)
-            if abs((bearing - yaw + math.pi) % (2 * math.pi) - math.pi) <= math.radians(25.0):
+            if abs(wrap(bearing - yaw)) <= math.radians(25.0):  # the same float operations as the inline form
                 out.append((oid, k))
     return out
 

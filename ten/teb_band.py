@@ -12,10 +12,11 @@ import math
 import numpy as np
 from numba import njit
 
+from agent.core.geometry import wrap
 
-@njit(cache=True, inline="always")
-def _wrap(a):  # pragma: no cover - jitted
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+# the one wrap, compiled for the band's loops: the same expression as agent.core.geometry.wrap (numba's float
+# modulo has Python's semantics, so the jitted and the Python wrap agree bit for bit)
+_wrap = njit(cache=True, inline="always")(wrap)
 
 
 @njit(cache=True)

@@ -211,6 +211,12 @@ class Detections(Payload):
     objects: list[Detection] = []
 
 
+class ScanRequest(Payload):
+    """/vlm/request_scan {"object_id", "reason"} (+ jump, stamp, localised, next_views): the goal
+    object's position jumped, the VLMNode asks the TEN to look around before going on."""
+    object_id: str | int
+
+
 # ------------------------------------------------------------------ /map/rooms, /sim/pose
 class Room(Payload):
     name: str

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -37,3 +38,20 @@ class Action:
     amount: float = 0.0
     target_id: str | None = None
     message: str = ""
+
+
+class Behaviour(Protocol):
+    """What the executor asks of a search or route behaviour (ten.search, ten.route)."""
+    state_name: str          # the task state while it runs: "searching" | "navigating"
+    message: str             # what it is doing, for /ten/status
+    progress: float          # 0..1
+    recovery_tries_field: str  # the TenConfig field naming its sub-goals' recovery budget
+
+    def tick(self, view: View) -> Action | None:
+        """What to do this control cycle (None: go on with the current sub-step)."""
+
+    def on_sub_done(self, view: View, kind: str, ok: bool, why: str = "") -> None:
+        """A goto / primitive sub-step ended (``ok``) or was dropped (``why``)."""
+
+    def status_extra(self) -> dict:
+        """Extra /ten/status keys (search, route)."""

@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
+from agent.core.msgs import Twist
 from ten.config import TenConfig
 
 
@@ -122,3 +124,20 @@ class SafetyFilter:
                 w = pw + dw
                 reason = reason or "acceleration limit"
         return SafetyOutput(v, w, reason)
+
+
+class CommandOutput:
+    """/cmd_vel: every command passes the safety filter at bus time; ``last_safety`` says what it changed."""
+
+    def __init__(self, publisher, safety: SafetyFilter, clock: Callable[[], float]):
+        self._pub = publisher
+        self._safety = safety
+        self._clock = clock
+        self.last_safety = ""  # the filter's reason for the last command ("" = sent as asked)
+
+    def send(self, v: float, w: float) -> None:
+        out = self._safety.filter(v, w, self._clock())
+        self.last_safety = out.reason
+        msg = Twist()
+        msg.linear.x, msg.angular.z = float(out.v), float(out.w)
+        self._pub.publish(msg)

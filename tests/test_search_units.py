@@ -194,7 +194,7 @@ def test_interest_hotspot_pulls_before_frontiers():
 def test_directives_become_search_and_route_tasks():
     cfg = TenConfig()
     t = task_from_directive({"intent": "navigate", "target": {"category": "box"}}, "a", {}, cfg)
-    assert t.kind == "search" and t.label == "box"
+    assert t.kind == "search" and t.category == "box" and t.reason is None
     t = task_from_directive({"intent": "route", "plan": ["forward", "end", "goal-F"]}, "b", {}, cfg)
     assert t.kind == "route" and t.plan[-1] == "goal-F"
     assert task_from_directive({"intent": "route", "plan": "left"}, "c", {}, cfg).kind == "invalid"

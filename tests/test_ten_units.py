@@ -399,20 +399,20 @@ def test_viewing_pose_is_kept_while_valid_and_a_blocked_one_is_not_tried_again()
     m.logodds[:] = 3.0
     m.logodds[inside] = -3.0
     m.logodds[table] = 3.0
-    ten.map = m
-    ten.objects = {"table_1": {"id": "table_1", "label": "table", "position": [1.5, 0.0, 0.4],
+    ten.maps.map = m
+    ten.perception.objects = {"table_1": {"id": "table_1", "label": "table", "position": [1.5, 0.0, 0.4],
                                "size": [1.0, 0.6, 0.75], "yaw": 0.0}}
-    ten.odom_pose = (-1.0, 0.0, 0.0)
-    ten.task = t = Task("t1", "goto", target_id="table_1", state="planning")
-    ten._plan()
+    ten.robot.odom_pose = (-1.0, 0.0, 0.0)
+    ten.executor.task = t = Task("t1", "goto", target_id="table_1", state="planning")
+    ten.executor.driver.plan()
     g1 = t.goal
     assert g1 is not None and t.path is not None
     for p in ((-0.6, 0.3, 0.0), (-0.2, -0.3, 0.3), (0.2, 0.2, 0.0)):
-        ten.odom_pose = p
-        ten._plan()
+        ten.robot.odom_pose = p
+        ten.executor.driver.plan()
         assert (t.goal.x, t.goal.y) == (g1.x, g1.y)
-    ten._start_recovery("blocked")
+    ten.executor.driver.start_recovery("blocked")
     assert t.tried_goals and t.state == "recovering"
-    ten._plan()
+    ten.executor.driver.plan()
     assert math.hypot(t.goal.x - g1.x, t.goal.y - g1.y) >= TRIED_RADIUS
     ten.destroy()

@@ -161,8 +161,8 @@ def test_nan_command_rejected_and_stale_odometry_zeroes(world):
     world.directive({"intent": "move", "id": "m1", "motion": {"kind": "forward", "amount": 2.0, "unit": "m"}})
     world.spin(lambda: world.sim.world.cmd[0] > 0.1, 10.0)
     n = len(world.cmds)
-    world.ten._send_cmd(float("nan"), 0.0)  # a NaN reaching the safety stage
-    assert world.ten.last_safety.startswith("rejected")
+    world.ten.cmd.send(float("nan"), 0.0)  # a NaN reaching the safety stage
+    assert world.ten.cmd.last_safety.startswith("rejected")
     world.spin(lambda: len(world.cmds) > n, 0.05)
     assert world.cmds[n][1:] == (0.0, 0.0)
     assert all(math.isfinite(c[1]) and math.isfinite(c[2]) for c in world.cmds)
@@ -175,7 +175,7 @@ def test_nan_command_rejected_and_stale_odometry_zeroes(world):
     assert world.sim.world.cmd == (0.0, 0.0)
     late = [c for c in world.cmds if c[0] > t0 + 0.5]
     assert late and all(c[1:] == (0.0, 0.0) for c in late)
-    assert world.ten.last_safety == "stale odometry"
+    assert world.ten.cmd.last_safety == "stale odometry"
 
 
 def test_obstacle_stop_before_wall(world):
@@ -205,7 +205,7 @@ def test_recovery_then_failed_with_reason_when_unreachable(world):
     assert s["state"] == "failed" and "recovery attempts" in s["reason"]
     states = [st["state"] for st in world.status]
     assert states.count("recovering") >= 1
-    assert world.ten.recovery.tries == cfg.recovery_tries
+    assert world.ten.executor.driver.recovery.tries == cfg.recovery_tries
     assert not world.sim.world.collisions
 
 
@@ -241,14 +241,14 @@ def test_blocked_beside_the_target_counts_as_arrived_but_not_from_afar(world):
     from ten.tasks import Task
     world.spin(lambda: world.ten.pose is not None, 2.0)
     x, y, _ = world.ten.pose
-    world.ten.objects["near_box"] = {"id": "near_box", "label": "box", "position": [x + 0.5, y, 0.2],
+    world.ten.perception.objects["near_box"] = {"id": "near_box", "label": "box", "position": [x + 0.5, y, 0.2],
                                      "size": [0.2, 0.2, 0.4]}
-    world.ten.objects["far_box"] = {"id": "far_box", "label": "box", "position": [x + 2.0, y, 0.2],
+    world.ten.perception.objects["far_box"] = {"id": "far_box", "label": "box", "position": [x + 2.0, y, 0.2],
                                     "size": [0.2, 0.2, 0.4]}
-    gap = world.ten._near_target(Task("n", "goto", target_id="near_box"))
+    gap = world.ten.executor.driver.near_target(Task("n", "goto", target_id="near_box"))
     assert gap is not None and abs(gap - (0.4 - TenConfig().robot_radius)) < 0.05
-    assert world.ten._near_target(Task("f", "goto", target_id="far_box")) is None
-    assert world.ten._near_target(Task("p", "goto")) is None             # a pose goal has no object
+    assert world.ten.executor.driver.near_target(Task("f", "goto", target_id="far_box")) is None
+    assert world.ten.executor.driver.near_target(Task("p", "goto")) is None             # a pose goal has no object
 
 
 @pytest.mark.parametrize("state_name, field, recoveries", [("searching", "search_recovery_tries", 0),
@@ -277,11 +277,11 @@ def test_a_blocked_subgoal_is_dropped_after_its_recoveries(world, state_name, fi
     beh.state_name, beh.recovery_tries_field = state_name, field
     t = Task("b1", "search", behaviour=beh, goal=GoalPose(2.0, 2.5, 0.0, kind="pose"), sub="goto",
              state=state_name)
-    world.ten.task = t
+    world.ten.executor.task = t
     for _ in range(recoveries):
-        world.ten._start_recovery("blocked")
+        world.ten.executor.driver.start_recovery("blocked")
         assert t.state == "recovering" and not beh.done      # first: its recoveries
-    world.ten._start_recovery("blocked")
+    world.ten.executor.driver.start_recovery("blocked")
     assert beh.done == [("goto", False, "blocked")]          # then the sub-goal is dropped
     assert t.state == state_name and t.sub is None and world.ten.task is t   # the task itself goes on
-    world.ten.task = None
+    world.ten.executor.task = None

@@ -1,0 +1,96 @@
+"""The TEN's map: the occupancy grid built from /scan, its costmap (rebuilt only when the grid
+changed), the nav_msgs/OccupancyGrid for /map, Nav2 map files, and whether a goal lies on it."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from agent.core.msgs import OccupancyGrid, stamp
+from ten.config import TenConfig
+from ten.costmap import Costmap, CostmapBuilder
+from ten.mapping import OccupancyMap
+from ten.robot_state import Pose2
+
+
+class MapState:
+    """Owns the occupancy map and its costmap; everything else asks it."""
+
+    def __init__(self, cfg: TenConfig):
+        self.cfg = cfg
+        self.map: OccupancyMap | None = None      # None until the first scan (or a loaded map)
+        self.costmap: Costmap | None = None
+        self._builder = CostmapBuilder(cfg)       # incremental: only the window a scan changed
+        self._version: tuple[int, int] | int = -1  # (id(map), map.version) the costmap was built from
+        self._built_t = -1e9                      # bus time of the last build
+
+    def integrate_scan(self, pose: Pose2, sensor: Pose2, angle_min: float, angle_inc: float, ranges: np.ndarray,
+                       range_min: float, range_max: float) -> None:
+        """Ray-trace one scan taken by the sensor at map pose ``sensor``; the first one centres the map on
+        the robot's ``pose``."""
+        if self.map is None:
+            r = self.cfg.resolution
+            self.map = OccupancyMap(self.cfg, (round(pose[0] / r) * r, round(pose[1] / r) * r))
+        self.map.integrate_scan(sensor, angle_min, angle_inc, ranges, range_min, range_max)
+
+    def ensure_costmap(self, now: float, force: bool = False) -> Costmap | None:
+        """The costmap of the current grid, rebuilt at most every ``costmap_period`` (or at once with
+        ``force``) and never when the grid did not change; None before the first scan."""
+        m = self.map
+        if m is None:
+            return None
+        if self.costmap is not None and (id(m), m.version) == self._version:
+            return self.costmap  # nothing new since the last build
+        if force or self.costmap is None or now - self._built_t >= self.cfg.costmap_period:
+            self.costmap = self._builder.build(m.occupied(), m.resolution, m.origin, m.unknown())
+            self._version, self._built_t = (id(m), m.version), now
+        return self.costmap
+
+    def outside(self, x: float, y: float, pose: Pose2 | None) -> str | None:
+        """A reason when (x, y) lies outside the area the map covers (or, before the first scan, the square
+        the map will cover around the robot at ``pose``), else None."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            return f"the goal ({x}, {y}) is not finite"
+        m = self.map
+        if m is None:
+            half = self.cfg.map_size / 2.0
+            if pose is not None and (abs(x - pose[0]) > half or abs(y - pose[1]) > half):
+                return f"the goal ({x:.1f}, {y:.1f}) is more than {half:.0f} m from me, outside my map"
+            return None
+        h, w = m.shape
+        x0, y0 = m.origin
+        x1, y1 = x0 + w * m.resolution, y0 + h * m.resolution
+        if x0 <= x <= x1 and y0 <= y <= y1:
+            return None
+        return (f"the goal ({x:.1f}, {y:.1f}) is outside my map "
+                f"(x {x0:.1f}..{x1:.1f} m, y {y0:.1f}..{y1:.1f} m)")
+
+    def message(self, now: float) -> OccupancyGrid | None:
+        """The current map as a nav_msgs/OccupancyGrid (None before the first scan)."""
+        m = self.map
+        if m is None:
+            return None
+        msg = OccupancyGrid(header=stamp(now, "map"))
+        msg.info.resolution = m.resolution
+        msg.info.height, msg.info.width = m.shape
+        msg.info.origin.position.x, msg.info.origin.position.y = m.origin
+        msg.data = m.to_ros_data()
+        return msg
+
+    def save(self, path_yaml: str, now: float) -> tuple[str, str]:
+        """Write the map as Nav2 map_server PGM + YAML."""
+        from ten.mapio import save_map
+        msg = self.message(now)
+        if msg is None:
+            raise RuntimeError("no map yet: no scan has been received")
+        return save_map(path_yaml, msg.data, msg.info.width, msg.info.height, msg.info.resolution,
+                        (*self.map.origin, 0.0))
+
+    def load(self, path_yaml: str, now: float) -> None:
+        """Start from a saved map (replaces the current grid)."""
+        from ten.mapio import load_map
+        d = load_map(path_yaml)
+        if self.map is None:
+            self.map = OccupancyMap(self.cfg)
+        self.map.load_ros_data(d["data"], d["width"], d["height"], d["resolution"], d["origin"][:2])
+        self.ensure_costmap(now, force=True)

@@ -1,7 +1,6 @@
 """VLMNode: the robot's eyes — pairs RGB-D frames by stamp, perceives, localises, remembers, describes."""
 from __future__ import annotations
 
-import json
 import math
 import time
 from typing import Any
@@ -11,6 +10,7 @@ import numpy as np
 from agent.core.bus.base import DEFAULT_QOS, LATCHED_QOS, SENSOR_QOS
 from agent.core.msgs import CameraInfo, Image, String, TFMessage, image_from_array, json_msg, stamp
 from agent.core.node import Node
+from agent.core.payloads import PayloadError, Room, SimObjects, decode_entries
 from vlmnode.backends import make_backend
 from vlmnode.config import VlmConfig
 from vlmnode.describe import describe
@@ -145,18 +145,22 @@ class VLMNode(Node):
 
     def _on_sim_objects(self, msg: String) -> None:
         try:
-            doc = json.loads(msg.data)
-            objs = doc["objects"] if isinstance(doc, dict) else doc
-            self.backend.set_scene_objects(list(objs))
-        except (ValueError, KeyError, TypeError) as e:
+            objs = SimObjects.decode(msg.data).objects
+        except PayloadError as e:
             self._warn("simobj", "ignoring unusable /sim/objects: %s", e)
+            return
+        self.backend.set_scene_objects(list(objs))
 
     def _on_rooms(self, msg: String) -> None:
+        """The floor plan (DESIGN §2: a JSON list of rooms); a malformed entry is skipped, not the plan."""
         try:
-            doc = json.loads(msg.data)
-            self.backend.set_rooms(list(doc if isinstance(doc, list) else doc["rooms"]))
-        except (ValueError, KeyError, TypeError, AttributeError) as e:
+            rooms, bad = decode_entries(Room, msg.data)
+        except PayloadError as e:
             self._warn("rooms", "ignoring unusable /map/rooms: %s", e)
+            return
+        if bad:
+            self._warn("rooms", "skipping malformed /map/rooms entries: %s", "; ".join(bad))
+        self.backend.set_rooms(rooms)
 
     def _on_image(self, kind: str, msg: Image) -> None:
         self._maybe_status()

@@ -5,17 +5,18 @@ only here, for scoring; the robot's nodes never see it.
 """
 from __future__ import annotations
 
-import json
+import logging
 import math
 import re
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 from agent.bench.episodes import Episode
 from agent.bench.metrics import NavScorer, angle_diff
 from agent.core.msgs import String
 from agent.core.node import Node
+from agent.core.payloads import Collision, PayloadError, SimPose, Status, decode_dict
 
 
 @dataclass
@@ -46,16 +47,27 @@ class Tracker(Node):
         self.create_subscription(String, "/ten/status", self._on_status)
 
     def _on_pose(self, msg: String) -> None:
-        d = json.loads(msg.data)
+        try:
+            d = decode_dict(SimPose, msg.data)
+        except PayloadError as e:  # a scoring probe: a bad message is skipped, the episode goes on
+            self.log.warning("bench: ignoring bad /sim/pose: %s", e)
+            return
         x, y, yaw = d["pose"]
         if not self.traj or abs(self.traj[-1][1] - x) + abs(self.traj[-1][2] - y) + abs(self.traj[-1][3] - yaw) > 1e-4:
             self.traj.append((float(d.get("t", self.bus.now())), float(x), float(y), float(yaw)))
 
     def _on_collision(self, msg: String) -> None:
-        self.collisions.append(json.loads(msg.data))
+        try:
+            self.collisions.append(decode_dict(Collision, msg.data))
+        except PayloadError as e:
+            self.log.warning("bench: ignoring bad /sim/collisions: %s", e)
 
     def _on_status(self, msg: String) -> None:
-        d = json.loads(msg.data)
+        try:
+            d = decode_dict(Status, msg.data)
+        except PayloadError as e:
+            self.log.warning("bench: ignoring bad /ten/status: %s", e)
+            return
         gid = str((d.get("goal") or {}).get("id"))
         state = d.get("state")
         if self._last_state.get(gid) == state:
@@ -66,6 +78,22 @@ class Tracker(Node):
             self.stops.append(self.traj[-1])
             pose = (d.get("goal") or {}).get("pose")
             self.goal_poses.append(pose if pose else None)
+
+
+_log = logging.getLogger("nacbot.bench")
+
+
+def payload_sink(model: type, sink: Callable[[Any], None], topic: str) -> Callable[[String], None]:
+    """A probe's subscription callback: each message checked against ``model`` (agent.core.payloads) and
+    handed to ``sink`` as its own dict; a bad one is logged and skipped, so a run never stops on it."""
+    def on_msg(msg: String) -> None:
+        try:
+            d = decode_dict(model, msg.data)
+        except PayloadError as e:
+            _log.warning("bench: ignoring bad %s: %s", topic, e)
+            return
+        sink(d)
+    return on_msg
 
 
 def _words(text: str) -> set[str]:

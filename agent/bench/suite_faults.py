@@ -83,7 +83,8 @@ class Harness:
         """Ask the robot (as a user would, on /nac/user_text) to drive 3 m and run until the base drives at
         speed (> 0.15 m/s); False if it never does."""
         from agent.core.msgs import String
-        self.system.bus.publish("/nac/user_text", String(json.dumps({"text": DRIVE, "id": DRIVE_ID})))
+        from agent.core.payloads import user_text
+        self.system.bus.publish("/nac/user_text", String(user_text(DRIVE, id=DRIVE_ID)))
         return self.run_for(30.0, until=lambda: self.world.velocity[0] > 0.15)
 
     def after(self, t0: float, seconds: float = WATCH_S) -> dict:
@@ -204,13 +205,15 @@ def bad_camera_info(h: Harness) -> dict:
     """Mid-drive, a hostile node floods camera_info (fx = 1e-300, NaN, another resolution, principal
     point off the image): each is rejected and counted, memory keeps only finite positions inside the
     building, and the task goes on."""
+    from agent.bench.runner import payload_sink
     from agent.core.msgs import CameraInfo, String
+    from agent.core.payloads import Objects, VlmStatus
     if not h.drive_far():
         return {"ok": False, "note": "the robot never drove"}
     vlm_status: list[dict] = []
     objects: list[list] = []
-    h.probe.create_subscription(String, "/vlm/status", lambda m: vlm_status.append(_json(m.data)))
-    h.probe.create_subscription(String, "/vlm/objects", lambda m: objects.append(json.loads(m.data)))
+    h.probe.create_subscription(String, "/vlm/status", payload_sink(VlmStatus, vlm_status.append, "/vlm/status"))
+    h.probe.create_subscription(String, "/vlm/objects", payload_sink(Objects, objects.append, "/vlm/objects"))
     pub = h.probe.create_publisher(CameraInfo, "/camera/color/camera_info")
     good = h.system.sim._info
     k = list(good.k)
@@ -279,27 +282,22 @@ fault_case(page_load)
 
 
 def _harness(wall_timeout: float) -> Harness:
-    from agent.bench.runner import _waiter, _world_for
+    from agent.bench.runner import _waiter, _world_for, payload_sink
     from agent.config import SystemConfig
     from agent.launcher import System
     from agent.core.msgs import String, Twist
     from agent.core.node import Node
+    from agent.core.payloads import Reply, Status
     system = System(SystemConfig(scene="demo", start=START, realtime_factor=None),
                     world=_world_for("demo", list(START))).build()
     probe = Node("faults_probe", system.bus)
     h = Harness(system, probe, _waiter(system, wall_timeout))
     probe.create_subscription(Twist, "/cmd_vel", lambda m: h.cmds.append((h.now, m.linear.x, m.angular.z)))
-    probe.create_subscription(String, "/ten/status", lambda m: h.status.append((h.now, json.loads(m.data))))
-    probe.create_subscription(String, "/nac/reply", lambda m: h.replies.append((h.now, _json(m.data))))
+    probe.create_subscription(String, "/ten/status",
+                              payload_sink(Status, lambda d: h.status.append((h.now, d)), "/ten/status"))
+    probe.create_subscription(String, "/nac/reply",
+                              payload_sink(Reply, lambda d: h.replies.append((h.now, d)), "/nac/reply"))
     return h
-
-
-def _json(text: str) -> dict:
-    try:
-        d = json.loads(text)
-    except ValueError:
-        return {"text": text}
-    return d if isinstance(d, dict) else {"text": text}
 
 
 def _ready(h: Harness) -> bool:

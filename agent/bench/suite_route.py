@@ -152,10 +152,12 @@ def run_lidar_only(ep: Episode) -> dict:
     import json
     import math
 
+    from agent.bench.runner import payload_sink
     from agent.core.bus import InProcBus
     from agent.llm.backends import make_backend
     from agent.core.msgs import String
     from agent.core.node import Node
+    from agent.core.payloads import Status
     from sim.config import SimConfig
     from sim.node import SimNode
     from ten.config import TenConfig
@@ -170,7 +172,7 @@ def run_lidar_only(ep: Episode) -> dict:
     ten = TaskExecutionNode(bus, TenConfig())
     probe = Node("route_probe", bus)
     st: list[dict] = []
-    probe.create_subscription(String, "/ten/status", lambda m: st.append(json.loads(m.data)))
+    probe.create_subscription(String, "/ten/status", payload_sink(Status, st.append, "/ten/status"))
     try:
         bus.spin_until(lambda: ten.map is not None, timeout=2.0)
         probe.create_publisher(String, "/llm/directive").publish(

@@ -10,12 +10,16 @@ from __future__ import annotations
 import enum
 import itertools
 import json
+import logging
 import uuid
 from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from agent.core.msgs import String
+from agent.core.payloads import ActionFeedback, ActionResult, PayloadError
+
+_log = logging.getLogger("nacbot.actions")
 
 
 class GoalStatus(str, enum.Enum):
@@ -171,19 +175,27 @@ class ActionClient:
         return self.node.call_async(_topic(self.name, "cancel_goal"), {"goal_id": handle.goal_id})
 
     def _on_feedback(self, msg: String) -> None:
-        d = json.loads(msg.data)
-        entry = self._handles.get(d.get("goal_id"))
+        try:
+            fb = ActionFeedback.decode(msg.data)
+        except PayloadError as e:  # never fatal: the goal's result still comes
+            _log.warning("ignoring bad %s feedback: %s", self.name, e)
+            return
+        entry = self._handles.get(fb.goal_id)
         if entry and entry[1]:
-            entry[1](d.get("feedback", {}))
+            entry[1](fb.feedback)
 
     def _on_result(self, msg: String) -> None:
-        d = json.loads(msg.data)
-        entry = self._handles.pop(d.get("goal_id"), None)
+        try:
+            res = ActionResult.decode(msg.data)
+        except PayloadError as e:  # the goal stays pending: its caller's own timeout ends it
+            _log.warning("ignoring bad %s result: %s", self.name, e)
+            return
+        entry = self._handles.pop(res.goal_id, None)
         if not entry:
             return
         handle, _, done_cb = entry
-        handle.status = GoalStatus(d["status"])
+        handle.status = GoalStatus(res.status)
         if not handle.result.done():
-            handle.result.set_result((handle.status, d.get("result", {})))
+            handle.result.set_result((handle.status, res.result))
         if done_cb:
-            done_cb(handle.status, d.get("result", {}))
+            done_cb(handle.status, res.result)

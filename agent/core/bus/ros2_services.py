@@ -17,6 +17,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from agent.core.bus.base import DEFAULT_QOS, QoS, serve
 from agent.core.bus.ros_convert import ros_class
 from agent.core.msgs import String
+from agent.core.payloads import PayloadError, ServiceRequest, ServiceResponse
 
 
 def qos_profile(qos: QoS) -> QoSProfile:
@@ -43,11 +44,11 @@ class JsonServices:
 
         def on_request(ros_msg: Any) -> None:
             try:
-                req = json.loads(ros_msg.data)
-                rid, caller, payload = str(req["id"]), req.get("bus"), req.get("request")
-            except (ValueError, KeyError, TypeError) as e:
+                req = ServiceRequest.decode(ros_msg.data)
+            except PayloadError as e:
                 self._reject(f"{full}/_request", f"malformed request ({e})")
                 return
+            rid, caller, payload = str(req.id), req.bus, req.request
             if caller == self.uid:
                 return  # our own call, answered without DDS
             try:
@@ -81,21 +82,22 @@ class JsonServices:
         std_string = ros_class(String.ros_type)
         self._pubs[f"{full}/_request"] = (self.node.create_publisher(
             std_string, f"{full}/_request", qos_profile(QoS(depth=100, reliable=True))), String, DEFAULT_QOS)
-        self.node.create_subscription(std_string, f"{full}/_response", self._on_response,
+        self.node.create_subscription(std_string, f"{full}/_response", lambda m: self._on_response(m, full),
                                       qos_profile(QoS(depth=50, reliable=True, transient_local=True)))
 
-    def _on_response(self, ros_msg: Any) -> None:
+    def _on_response(self, ros_msg: Any, full: str) -> None:
         try:
-            d = json.loads(ros_msg.data)
-            entry = self._pending.pop(str(d["id"]), None)
-        except (ValueError, KeyError, TypeError):
+            d = ServiceResponse.decode(ros_msg.data)
+        except PayloadError as e:  # not ours to answer: the call's deadline still ends it
+            self._reject(f"{full}/_response", f"malformed response ({e})")
             return
+        entry = self._pending.pop(str(d.id), None)
         if entry is None or entry[0].done():
             return
-        if d.get("ok"):
-            entry[0].set_result(d.get("response"))
+        if d.ok:
+            entry[0].set_result(d.response)
         else:
-            entry[0].set_exception(RuntimeError(f"service {entry[1]} failed: {d.get('error')}"))
+            entry[0].set_exception(RuntimeError(f"service {entry[1]} failed: {d.error}"))
 
     def _retry_calls(self) -> None:
         """Send calls whose service has appeared; fail those past their deadline."""

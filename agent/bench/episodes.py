@@ -8,7 +8,8 @@ from typing import Any
 
 import yaml
 
-LEVELS = ("easy", "medium", "hard", "route", "dialogue", "describe", "locate", "chat")
+# the episode levels, in the order reports list them (difficulty: navigation, then talk); the one copy
+LEVELS = ("easy", "medium", "hard", "route", "dialogue", "locate", "describe", "chat")
 
 
 class EpisodeError(ValueError):

@@ -7,6 +7,7 @@ import os
 from collections import defaultdict
 from typing import Any
 
+from agent.bench.episodes import LEVELS
 from agent.bench.metrics import med, summarize, wilson
 
 
@@ -93,13 +94,10 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
-_LEVELS = ("easy", "medium", "hard", "route", "dialogue", "locate", "describe", "chat")
-
-
 def _order(g: str) -> tuple:
-    """Levels in difficulty order, route classes by number, the rest by name."""
-    if g in _LEVELS:
-        return (0, _LEVELS.index(g), "")
+    """Levels in LEVELS' order, route classes by number, the rest by name."""
+    if g in LEVELS:
+        return (0, LEVELS.index(g), "")
     if str(g).isdigit():
         return (1, int(g), "")
     return (2, 0, str(g))

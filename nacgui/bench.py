@@ -8,7 +8,8 @@ import numpy as np
 
 from agent.core.bus import InProcBus
 from agent.core.msgs import OccupancyGrid
-from nacgui.gui_node import Entry, GuiNode
+from nacgui.conversation import Entry
+from nacgui.gui_node import GuiNode
 from nacgui.render import render_map
 from nacgui.views import camera_view, chat_messages, status_html
 

@@ -6,116 +6,23 @@ see the same robot and the same conversation.
 from __future__ import annotations
 
 import asyncio
-import base64
-import io
 import itertools
 import math
 import threading
 import time
 import uuid
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from agent.core.bus import SENSOR_QOS
 from agent.core.msgs import (Bool, Image, OccupancyGrid, Odometry, Path, Point, Pose,
-                        PoseStamped, Quaternion, String, image_to_array, stamp)
+                             PoseStamped, Quaternion, String, stamp)
 from agent.core.node import Node
 from agent.core.payloads import Detections, Objects, PayloadError, Reply, Status, decode_dict, user_text
 from nacgui.config import PageConfig
-
-
-
-def is_final(reply: dict) -> bool:
-    """A reply ends its turn unless it is an ack/progress (explicit "final" wins)."""
-    if "final" in reply:
-        return bool(reply["final"])
-    return reply.get("kind") not in ("ack", "progress")
-
-
-def to_rgb(img: Image) -> np.ndarray:
-    """An (H, W, 3) uint8 view/copy of an rgb8, bgr8 or mono8 Image; ValueError otherwise."""
-    arr = image_to_array(img)
-    if img.encoding == "rgb8":
-        return arr
-    if img.encoding == "bgr8":
-        return arr[..., ::-1]
-    if img.encoding == "mono8":
-        return np.repeat(arr[..., None], 3, axis=2)
-    raise ValueError(f"camera view needs rgb8/bgr8/mono8, got {img.encoding!r}")
-
-
-def decode_png_b64(data: str) -> np.ndarray | None:
-    """Decode a base64 PNG/JPEG into an RGB array; None when it is not a readable image."""
-    from PIL import Image as PILImage
-    try:
-        if data.startswith("data:"):
-            data = data.split(",", 1)[1]
-        with PILImage.open(io.BytesIO(base64.b64decode(data, validate=False))) as im:
-            return np.asarray(im.convert("RGB"))
-    except Exception:
-        return None
-
-
-def parse_choices(choices: Any) -> list[tuple[str, str]]:
-    """(choice id, button label) for a clarify reply's choices (dicts with id/label/text, or strings).
-
-    The id is what a button sends back ("choice" in the envelope), so the LLMNode resolves exactly
-    that candidate and never re-parses a label (labels may come from scene attributes).
-    A bare string choice is its own id.
-    """
-    if not isinstance(choices, list):
-        return []
-    out = []
-    for c in choices:
-        if isinstance(c, dict):
-            label = c.get("label") or c.get("text") or c.get("id")
-            cid = c.get("id") if c.get("id") is not None else label
-        else:
-            label = cid = c
-        if label is not None and str(label).strip() and cid is not None and str(cid).strip():
-            out.append((str(cid).strip(), str(label).strip()))
-    return out
-
-
-def choice_labels(choices: Any) -> list[str]:
-    """Button labels for a clarify reply's choices (strings, or dicts with label/text/id)."""
-    return [label for _, label in parse_choices(choices)]
-
-
-@dataclass
-class Entry:
-    """One line of the shared conversation."""
-    role: str                         # "user" | "assistant"
-    text: str
-    kind: str = "user"                # user | ack | progress | result | answer | clarify | error | note
-    task_id: Any = None
-    image_b64: str | None = None      # thumbnail as sent by the LLMNode
-    image: np.ndarray | None = None   # decoded / captured thumbnail (RGB)
-    sources: list = field(default_factory=list)
-    choices: list = field(default_factory=list)
-    wall: float = field(default_factory=time.time)
-    turn_id: str | None = None        # request id of the turn it belongs to (user line: its own id)
-    session: str | None = None        # browser session that asked (None: another client or the page)
-
-
-@dataclass
-class Turn:
-    """One utterance (request id `id`, asked by `session`) and the replies whose in_reply_to is that id."""
-    text: str
-    id: str = ""
-    session: str | None = None
-    task_id: Any = None
-    replies: list[dict] = field(default_factory=list)
-    final: dict | None = None
-    snapshot: np.ndarray | None = None    # camera frame captured at query time
-    started: float = field(default_factory=time.monotonic)
-    waiters: list = field(default_factory=list, repr=False)   # called once (bus thread) when it ends
-
-    @property
-    def done(self) -> bool:
-        return self.final is not None
+from nacgui.conversation import Entry, Turn, intent_of, is_final, parse_choices, rid_of
+from nacgui.images import to_rgb
 
 
 class GuiNode(Node):
@@ -251,7 +158,7 @@ class GuiNode(Node):
             turn = self._assign(d, tid)
             final = is_final(d)
             text = str(d.get("text", ""))
-            rid = turn.id if turn is not None else _rid(d)
+            rid = turn.id if turn is not None else rid_of(d)
             last = self.entries[-1] if self.entries else None
             if kind == "progress" and last is not None and last.kind == "progress" and last.task_id == tid \
                     and last.turn_id == rid:
@@ -267,7 +174,7 @@ class GuiNode(Node):
                 img = d.get("image")
                 if isinstance(img, str) and img:
                     entry.image_b64 = img
-                elif final and turn is not None and turn.snapshot is not None and _intent(d) == "describe":
+                elif final and turn is not None and turn.snapshot is not None and intent_of(d) == "describe":
                     entry.image = turn.snapshot
                 if kind == "clarify" and parsed:
                     self.choice_ids = [cid for cid, _ in parsed]
@@ -290,7 +197,7 @@ class GuiNode(Node):
         now = time.monotonic()
         for t in [t for t in self._turns.values() if now - t.started >= self.page.turn_expiry_s]:
             self._give_up(t, "no reply within the page's turn expiry")
-        rid = _rid(reply)
+        rid = rid_of(reply)
         if rid is not None:
             turn = self._turns.get(rid)
             if turn is not None and tid is not None and turn.task_id is None:
@@ -440,15 +347,3 @@ class GuiNode(Node):
         """The open clarification choices as (id, label)."""
         with self.cond:
             return list(zip(self.choice_ids, self.choices))
-
-
-def _rid(reply: dict) -> str | None:
-    """The reply's in_reply_to as a string (None when absent or not a scalar)."""
-    rid = reply.get("in_reply_to")
-    return str(rid) if isinstance(rid, (str, int)) and not isinstance(rid, bool) else None
-
-
-def _intent(reply: dict) -> str | None:
-    """The intent of the directive a final reply carries (LLMNode adds it), if any."""
-    d = reply.get("directive")
-    return str(d.get("intent")) if isinstance(d, dict) and d.get("intent") else None

@@ -11,7 +11,9 @@ from typing import Any
 import gradio as gr
 import numpy as np
 
-from nacgui.gui_node import Entry, GuiNode, decode_png_b64
+from nacgui.conversation import Entry
+from nacgui.gui_node import GuiNode
+from nacgui.images import decode_png_b64
 from nacgui.render import MapView, draw_detections, placeholder, render_map, thumbnail
 from agent.core.payloads import ACTIVE_STATES as ACTIVE
 

@@ -21,7 +21,8 @@ from agent.config import GuiConfig, SystemConfig
 from agent.launcher import System
 from agent.core.msgs import Bool, OccupancyGrid, Odometry, PoseStamped, String, json_msg
 from agent.core.node import Node
-from nacgui.app import build_app, close_all, exposure_warning, is_loopback, launch, resolve_auth
+from nacgui.app import build_app, close_all, launch
+from nacgui.server import exposure_warning, is_loopback, resolve_auth
 from nacgui.security import LoginThrottle, ThrottleConfig, ThrottledAuth, read_auth_file
 
 os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
@@ -395,7 +396,7 @@ def test_server_socket_is_bound_once_with_nodelay():
     a taken port fails loudly, and accepted connections get TCP_NODELAY (asyncio sets it only for
     IPPROTO_TCP sockets; without it each small reply waited for a delayed ACK)."""
     import socket as so
-    from nacgui.app import _bind
+    from nacgui.server import _bind
     s = _bind("127.0.0.1", 0)
     try:
         port = s.getsockname()[1]

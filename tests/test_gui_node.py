@@ -14,7 +14,9 @@ from agent.core.bus import LATCHED_QOS, InProcBus
 from agent.core.msgs import (Bool, OccupancyGrid, Odometry, PoseStamped, Quaternion, String, image_from_array,
                         json_msg)
 from agent.core.node import Node
-from nacgui.gui_node import GuiNode, choice_labels, decode_png_b64, is_final, parse_choices
+from nacgui.conversation import choice_labels, is_final, parse_choices
+from nacgui.gui_node import GuiNode
+from nacgui.images import decode_png_b64
 
 
 class Recorder(Node):

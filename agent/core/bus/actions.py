@@ -8,7 +8,6 @@ that any backend can carry them as JSON.
 from __future__ import annotations
 
 import enum
-import itertools
 import json
 import logging
 import uuid

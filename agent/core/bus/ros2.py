@@ -11,12 +11,7 @@ clock in seconds. Types whose Python package is missing (tf2_msgs on the PyPI
 repackaging) are delivered in-process and bridged to DDS by
 :mod:`agent.core.bus.ros_dds` when cyclonedds is there.
 
-Inbound rate limits (token buckets, ``Ros2Config.max_inbound_hz``) never drop silently: a
-message refused on a topic of ``Ros2Config.reply_topics`` (``/nac/user_text``) gets an error
-reply on its reply topic (``/nac/reply``), with ``in_reply_to`` when the message was an envelope
-with an id, so a client's count of replies never shifts. Messages this process published itself
-(the page, ``RobotClient``, ``nacbot chat``: nodes the launcher composed, trusted like function
-calls) are not rate-limited: the limit is for what arrives from other processes over DDS.
+Inbound rate limits and error replies for refused messages: :mod:`agent.core.bus.ros_inbound`.
 """
 from __future__ import annotations
 
@@ -25,11 +20,9 @@ import re
 import sys
 import threading
 import time
-import json
 import uuid
-from collections import OrderedDict, defaultdict, deque
+from collections import defaultdict, deque
 from concurrent.futures import Future
-from dataclasses import dataclass, field
 from typing import Any, Callable
 
 import rclpy  # ImportError here makes make_bus say what to install
@@ -38,7 +31,8 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from agent.core.bus import register_backend
 from agent.core.bus.base import DEFAULT_QOS, Bus, QoS, Subscription, Timer
 from agent.core.bus.ros2_services import JsonServices, qos_profile
-from agent.core.bus.ros_convert import BadMessage, InputLimits, from_ros, has_ros_class, request_id, ros_class, to_ros
+from agent.core.bus.ros_convert import BadMessage, InputLimits, from_ros, has_ros_class, ros_class, to_ros
+from agent.core.bus.ros_inbound import InboundGuard, Ros2Config, arrival, message_key
 from agent.core.msgs import String
 
 log = logging.getLogger("nacbot.bus.ros2")
@@ -48,55 +42,9 @@ log = logging.getLogger("nacbot.bus.ros2")
 from agent.core.topics import LATCHED_TOPICS, SENSOR_TOPICS  # noqa: E402  (the one topic table)
 
 
-@dataclass
-class Ros2Config:
-    """Settings of the ROS 2 backend (defaults fit `nacbot run --bus ros2`)."""
-    namespace: str = ""                 # prefix for every topic, e.g. "robot1" -> /robot1/cmd_vel
-    node_name: str = "nacbot"           # rclpy node for interfaces no nacbot Node owns
-    domain_id: int | None = None        # None = ROS_DOMAIN_ID or 0
-    service_timeout: float = 10.0       # s wall, to find a remote service and get its answer
-    limits: InputLimits = field(default_factory=InputLimits)
-    max_string_len: dict[str, int] = field(default_factory=lambda: {"/nac/user_text": 4000})  # chars
-    max_inbound_hz: dict[str, float] = field(default_factory=lambda: {  # Hz, token bucket per topic
-        "/nac/user_text": 5.0, "/goal_pose": 5.0, "/llm/directive": 20.0})
-    burst: int = 5                      # messages a rate-limited topic may send at once
-    # inbound topic -> topic where a refused message (rate limit, too long, bad) gets an error reply
-    reply_topics: dict[str, str] = field(default_factory=lambda: {"/nac/user_text": "/nac/reply"})
-    exempt_own: bool = True             # this process's own publishers skip the inbound rate limits
-    limited_depth: int = 1000           # messages a rate-limited topic's reader queues: the bucket (which
-                                        # answers) decides what is dropped, not the DDS history (silent)
-
-    def __post_init__(self) -> None:
-        bad = {k: v for k, v in self.max_inbound_hz.items() if not (isinstance(v, (int, float)) and v > 0)}
-        if bad or not (isinstance(self.burst, int) and self.burst >= 1):
-            raise ValueError(f"Ros2Config: rates must be > 0 Hz and burst >= 1 (got {bad or self.burst})")
-
-
-
 def _node_name(name: str) -> str:
     n = re.sub(r"[^A-Za-z0-9_]", "_", name) or "node"
     return n if not n[0].isdigit() else f"n_{n}"
-
-
-class _Bucket:
-    """Token bucket: ``rate`` messages per second, ``burst`` at once.
-
-    Fed the time each message *arrived* (the middleware's receive stamp, system clock), so a
-    burst is measured as it came in, not as slowly as the executor gets to it.
-    """
-
-    def __init__(self, rate: float, burst: int):
-        self.rate, self.burst = rate, float(burst)
-        self.tokens, self.t = float(burst), time.time()
-
-    def take(self, now: float | None = None) -> bool:
-        now = time.time() if now is None else now
-        self.tokens = min(self.burst, self.tokens + max(0.0, now - self.t) * self.rate)
-        self.t = max(self.t, now)
-        if self.tokens >= 1.0:
-            self.tokens -= 1.0
-            return True
-        return False
 
 
 class _TimerHandle(Timer):
@@ -139,13 +87,8 @@ class Ros2Bus(JsonServices, Bus):
         self._services: dict[str, Callable[[Any], Any]] = {}
         self._pending: dict[str, tuple[Future, str, float, str]] = {}  # id -> (future, name, deadline, payload)
         self._resp_subs: set[str] = set()
-        self._buckets: dict[str, _Bucket] = {}
-        self._last_warn: dict[str, float] = {}
-        self.rejected: dict[str, int] = defaultdict(int)  # topic -> inbound messages dropped (tests, logs)
-        # rate-limited topic -> payload -> own publishes not yet seen coming back in (bounded)
-        self._own_sent: dict[str, OrderedDict[str, int]] = {}
-        self._decided: OrderedDict[tuple, bool] = OrderedDict()  # message -> admitted (one verdict per message)
-        self._replied: OrderedDict[tuple, None] = OrderedDict()  # refused messages already answered
+        self.inbound = InboundGuard(self.cfg, lambda topic, text: self.publish(topic, String(text)))
+        self.rejected = self.inbound.rejected  # topic -> inbound messages dropped (tests, logs)
         self.errors: list[tuple[str, BaseException]] = []
         self._dds = None
         self._thread: threading.Thread | None = None
@@ -214,12 +157,7 @@ class Ros2Bus(JsonServices, Bus):
     def publish(self, topic: str, msg: Any, qos: QoS = DEFAULT_QOS) -> None:
         full = self.full_name(topic)
         with self._lock:
-            own = self._own_sent.get(full)
-            if own is not None and isinstance(getattr(msg, "data", None), str):
-                own[msg.data] = own.get(msg.data, 0) + 1  # ours: exempt from the limit when it comes back
-                own.move_to_end(msg.data)
-                while len(own) > 1024:
-                    own.popitem(last=False)
+            self.inbound.note_own(full, msg)  # ours: exempt from the limit when it comes back
             if full not in self._pubs:
                 self._make_pub(full, type(msg), qos, self.node)
             pub, _, pqos = self._pubs[full]
@@ -253,15 +191,15 @@ class Ros2Bus(JsonServices, Bus):
 
         def admit(ros_msg: Any, info: Any) -> Any:
             """The message for node code, or None when it was dropped (and answered)."""
-            key = self._message_key(ros_msg, info)
-            if not self._verdict(full, base, ros_msg, key, self._arrival(info)):
+            key = message_key(ros_msg, info)
+            if not self.inbound.verdict(full, base, ros_msg, key, arrival(info)):
                 return None
             try:
                 return from_ros(ros_msg, msg_type, limits)
             except BadMessage as e:
-                if self._first_refusal(key):  # every subscription of the process sees it: count, reply once
-                    self._reject(base, str(e))
-                    self._refused(base, ros_msg, f"Sorry, I can't use that: {e}.")
+                if self.inbound.first_refusal(key):  # every subscription of the process sees it: count, reply once
+                    self.inbound.reject(base, str(e))
+                    self.inbound.refused(base, ros_msg, f"Sorry, I can't use that: {e}.")
                 return None
 
         def on_msg(ros_msg: Any, info: Any) -> None:  # two parameters: rclpy passes the MessageInfo
@@ -272,8 +210,7 @@ class Ros2Bus(JsonServices, Bus):
 
         owner = self._owner()
         if base in self.cfg.max_inbound_hz and self.cfg.exempt_own:
-            with self._lock:
-                self._own_sent.setdefault(full, OrderedDict())
+            self.inbound.watch_own(full)
         with self._lock:
             rsub = owner.create_subscription(ros_class(msg_type.ros_type), full, on_msg,
                                              qos_profile(self._sub_qos(full, qos)))
@@ -303,91 +240,9 @@ class Ros2Bus(JsonServices, Bus):
             self._dds = DdsBridge(self.cfg.domain_id)
         return self._dds
 
-    @staticmethod
-    def _message_key(ros_msg: Any, info: Any) -> tuple | None:
-        """Identity of one DDS sample (the same for every subscription of this process that gets it)."""
-        if not isinstance(info, dict):
-            return None
-        data = getattr(ros_msg, "data", None)
-        return (info.get("source_timestamp"), info.get("publication_sequence_number"),
-                hash(data) if isinstance(data, (str, bytes)) else None)
-
-    @staticmethod
-    def _arrival(info: Any) -> float | None:
-        """When the middleware received the sample (s, system clock), if it says."""
-        rx = info.get("received_timestamp") if isinstance(info, dict) else None
-        return rx * 1e-9 if isinstance(rx, int) and rx > 0 else None
-
-    def _verdict(self, full: str, base: str, ros_msg: Any, key: tuple | None, arrived: float | None) -> bool:
-        """Admit or drop one inbound message: own publishes pass, others take a bucket token.
-
-        Decided once per message, so several subscriptions of this process (the LLMNode, a
-        recorder) agree and a dropped message gets one error reply, not one per subscription.
-        """
-        with self._lock:
-            if key is not None and key in self._decided:
-                return self._decided[key]
-            own = self._own_sent.get(full)
-            data = getattr(ros_msg, "data", None)
-            if own is not None and isinstance(data, str) and own.get(data):
-                own[data] -= 1
-                if not own[data]:
-                    del own[data]
-                ok = True
-            else:
-                ok = self._admit(base, arrived)
-            if key is not None:
-                self._decided[key] = ok
-                while len(self._decided) > 4 * self.cfg.limited_depth:  # a lagging subscription still finds it
-                    self._decided.popitem(last=False)
-        if not ok:
-            rate = self.cfg.max_inbound_hz.get(base, 0.0)
-            self._refused(base, ros_msg, f"Sorry, too many requests; this one was dropped "
-                                         f"(at most {rate:g} per second).")
-        return ok
-
-    def _first_refusal(self, key: tuple | None) -> bool:
-        """False when another subscription of this process already refused this very message."""
-        if key is None:
-            return True
-        with self._lock:
-            if key in self._replied:
-                return False
-            self._replied[key] = None
-            while len(self._replied) > 4 * self.cfg.limited_depth:
-                self._replied.popitem(last=False)
-        return True
-
-    def _refused(self, base: str, ros_msg: Any, text: str) -> None:
-        """The error reply for a refused inbound message, on its topic's reply topic (if it has one)."""
-        reply_topic = self.cfg.reply_topics.get(base)
-        if reply_topic is None:
-            return
-        d: dict[str, Any] = {"text": text, "kind": "error", "final": True, "task_id": None}
-        rid = request_id(getattr(ros_msg, "data", None))
-        if rid is not None:
-            d["in_reply_to"] = rid
-        try:
-            self.publish(reply_topic, String(json.dumps(d)))
-        except Exception:  # replying must never break the executor
-            log.exception("could not send the error reply on %s", reply_topic)
-
-    def _admit(self, base: str, arrived: float | None = None) -> bool:
-        rate = self.cfg.max_inbound_hz.get(base)
-        if rate is None:
-            return True
-        b = self._buckets.setdefault(base, _Bucket(rate, self.cfg.burst))
-        if b.take(arrived):
-            return True
-        self._reject(base, f"more than {rate:g} messages/s")
-        return False
-
     def _reject(self, base: str, reason: str) -> None:
-        self.rejected[base] += 1
-        now = time.monotonic()
-        if now - self._last_warn.get(base, 0.0) > 1.0:
-            self._last_warn[base] = now
-            log.warning("rejected message on %s: %s (%d rejected so far)", base, reason, self.rejected[base])
+        """Count and log a dropped inbound message (the services' malformed envelopes too)."""
+        self.inbound.reject(base, reason)
 
     def _run(self, fn: Callable[[], None], what: str) -> None:
         try:

@@ -24,10 +24,10 @@ def test_errand_goes_on_past_an_unfindable_step_and_skips_the_turn_that_needed_i
     assert r.status == "failed", r.to_json()  # a step failed, so the errand as a whole did
     failed = [t for t in texts if t.startswith("Step 2 of 4 (go to the garage) failed")]
     assert failed and "I don't know a room called" in failed[0]
-    assert any(t.startswith("Step 3 of 4 (turn around) skipped: it needs step 2") for t in texts)
+    assert any(t.startswith("Step 3 of 4 (turn around 180 degrees) skipped: it needs step 2") for t in texts)
     assert any(t.startswith("Step 4 of 4: ") and "red box" in t for t in texts)  # going to it, or looking for it
     assert r.reply.startswith("2 of 4 steps done: go to the green box; go to the red box."), r.reply
-    assert "step 3 (turn around) was skipped" in r.reply
+    assert "step 3 (turn around 180 degrees) was skipped, as it needs step 2" in r.reply
     x, y, _ = system.sim.world.pose
     assert footprint_distance(objs["box_3"], x, y) <= 1.0  # the red box, in the kitchen
     assert system.sim.world.collisions == []

@@ -45,7 +45,7 @@ def test_relative_motion_after_a_failed_goal_is_skipped_and_the_next_goal_runs()
 
 def test_a_step_pointing_back_at_a_failed_one_is_skipped():
     r = Rig()
-    r.say("go to the table, then look on it, then go to the sofa")
+    r.say("go to the table, then tell me what is on it, then go to the sofa")
     out = r.status(r.directives[0]["id"], "failed", "blocked")
     assert any("Step 2 of 3 (tell you what I see) skipped: it needs step 1 (go to the table)" in p["text"]
                for p in out)
@@ -55,7 +55,7 @@ def test_a_step_pointing_back_at_a_failed_one_is_skipped():
 
 def test_a_step_pointing_back_at_a_done_one_runs():
     r = Rig()
-    r.say("go to the table, then look on it, then go to the sofa")
+    r.say("go to the table, then tell me what is on it, then go to the sofa")
     out = r.status(r.directives[0]["id"], "succeeded")
     assert any(p["kind"] == "progress" and "I see a red box" in p["text"] for p in out)
     assert _motions(r)[-1]["target_id"] == "sofa_1"

@@ -41,14 +41,14 @@ _ROWS = [
     Topic("/plan", msgs.Path, DEFAULT_QOS, contract=True),
     Topic("/estop", msgs.Bool, DEFAULT_QOS, contract=True),
     Topic("/camera/segmentation/image_raw", msgs.Image, SENSOR_QOS, contract=True),
-    Topic("/sim/objects", msgs.String, LATCHED_QOS, payloads.JsonAny, contract=True),
+    Topic("/sim/objects", msgs.String, LATCHED_QOS, payloads.SimObjects, contract=True),
     Topic("/map/rooms", msgs.String, LATCHED_QOS, payloads.Rooms, contract=True),
     # internal (docs/ARCHITECTURE.md)
     Topic("/vlm/detections", msgs.String, DEFAULT_QOS, payloads.Detections),
-    Topic("/vlm/request_scan", msgs.String, DEFAULT_QOS, payloads.JsonAny),
+    Topic("/vlm/request_scan", msgs.String, DEFAULT_QOS, payloads.ScanRequest),
     Topic("/vlm/annotated", msgs.Image, SENSOR_QOS),
-    Topic("/vlm/status", msgs.String, LATCHED_QOS, payloads.JsonAny),
-    Topic("/sim/collisions", msgs.String, DEFAULT_QOS, payloads.JsonAny),
+    Topic("/vlm/status", msgs.String, LATCHED_QOS, payloads.VlmStatus),
+    Topic("/sim/collisions", msgs.String, DEFAULT_QOS, payloads.Collision),
     Topic("/sim/pose", msgs.String, DEFAULT_QOS, payloads.SimPose),
     Topic("/sim/base_status", msgs.String, LATCHED_QOS, payloads.JsonAny),
 ]

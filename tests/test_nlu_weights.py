@@ -65,6 +65,19 @@ def test_committed_weights_load_and_match_their_recorded_check():
     assert got["intent_accuracy"] >= 0.97
 
 
+def test_committed_weights_score_their_recorded_probe2_figures():
+    """The model alone on the hand-written tuning set probe2 scores what nlu.json recorded, and at least the
+    figures of the weights it replaced (task D: intent 0.9387, fields 0.8539, exact 0.8621)."""
+    pytest.importorskip("torch")
+    from agent.llm.nlu.evaluate import evaluate, parser_for
+    from agent.llm.nlu.record import DATA
+    items = [json.loads(line) for line in (DATA / "nlu_probe2.jsonl").read_text().splitlines() if line.strip()]
+    got = evaluate(items, parser_for("learned"))
+    for k in ("intent_accuracy", "field_accuracy", "exact_match"):
+        assert got[k] == pytest.approx(META["probe2"]["model"][k], abs=0.01), k
+    assert got["intent_accuracy"] >= 0.96 and got["field_accuracy"] >= 0.92 and got["exact_match"] >= 0.92
+
+
 def test_learned_backend_answers_schema_valid_and_keeps_the_rules_refusals():
     from agent.llm.backends import make_backend
     from agent.llm.config import LlmConfig

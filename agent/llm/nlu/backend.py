@@ -4,6 +4,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import logging
+import re
 
 from agent.llm import amounts, schema, speech_acts
 from agent.llm.backends import Backend, RulesBackend
@@ -36,6 +37,19 @@ SOFT_SPEECH_ACTS = ("negation", "question", "narrative", "hypothetical", "report
                     "quote")
 # Refusals no model reading can overturn: they are about who speaks, not what is asked.
 HARD_SPEECH_ACTS = ("roleplay", "injection", "code", "world_text")
+
+
+# "no sorry, the grey one", "i mean the desk": a correction, not a second step
+_CORRECTION = re.compile(r"\b(no,? sorry|sorry,? no|no,? wait|no no|i mean|i meant|scratch that|make that|or rather|"
+                         r"correction|not the \w+ one|hang on,? no)\b")
+_FLOORS = re.compile(r"\b(floor|floors|upstairs|downstairs|level|storey|story|up|down|basement|ground)\b")
+
+
+def _floor_trip_only(base: dict) -> bool:
+    """The route grammar read only 'take the stairs/lift somewhere' (no direction, no goal): the plan
+    ['?', 'change-floor', '?'] it gives to any mention of stairs or a lift."""
+    plan = base.get("plan") or []
+    return base.get("intent") == "route" and "change-floor" in plan and all(p in ("?", "change-floor") for p in plan)
 
 
 def _what(d: dict) -> str:
@@ -101,9 +115,9 @@ class LearnedBackend(Backend):
                         "speech_act": v.kind}, self.name
         d = in_room_relation(compat(d))
         d["utterance"] = raw
-        if d.get("intent") in MOTION and not _known_words(clean(raw).tokens):
+        if d.get("intent") in (*MOTION, "stop") and not _known_words(clean(raw).tokens):
             # no word of it is English the robot knows ("geh bitte zum tisch"): the model's motion reading is a
-            # guess (the encoder is English), so the robot does not move on it; the rules say what it reads
+            # guess (the encoder is English), so the robot does not move (or halt) on it; the rules say what it reads
             return base, "rules"
         if d.get("intent") == "chat":
             d["text"] = raw.strip()
@@ -150,7 +164,8 @@ class LearnedBackend(Backend):
     def _safer(self, d: dict, base: dict, conf: float) -> dict:
         """Model and rules disagree: the rules' stop wins over anything; their exact amount over the model's;
         a low-confidence stop only the model reads is the rules' motion if they read one, else a halt; the route
-        grammar decides what is a route; a target the model missed is the rules' if they read one."""
+        grammar decides what is a route (not a bare mention of stairs or a lift); a target the model missed is the
+        rules' if they read one; a self-correction ("no sorry, the grey one") is not the rules' second step."""
         if base.get("intent") == "stop" and d.get("intent") != "stop":
             return base
         if d.get("intent") == "stop" and base.get("intent") != "stop" and conf < self.cfg.learned_ask_confidence:
@@ -159,11 +174,14 @@ class LearnedBackend(Backend):
             # not understood, but halted all the same (the LLMNode stops on "halt")
             return {"intent": "unknown", "reason": "I did not understand that.", "halt": True,
                     "utterance": d.get("utterance", "")}
+        raw = d.get("utterance", "")
+        if _floor_trip_only(base) and d.get("intent") in ("navigate", "find") and not _FLOORS.search(raw.lower()):
+            return d  # "go to the stairs", "go wait at the elevator": a place on this floor, not a floor change
         if (d.get("intent") == "route") != (base.get("intent") == "route") and \
                 d.get("intent") in MOTION and base.get("intent") in MOTION:
             # the route grammar is exact on hallway directions: it decides what is a route
             return self._rules_split(base, d) if base.get("intent") == "sequence" else base
-        if base.get("intent") == "sequence" and d.get("intent") in MOTION and \
+        if base.get("intent") == "sequence" and d.get("intent") in MOTION and not _CORRECTION.search(raw.lower()) and \
                 len(base.get("steps") or []) > (len(d.get("steps") or []) if d.get("intent") == "sequence" else 1):
             return self._rules_split(base, d)  # the rules split at explicit connectives: a step the model merged
         if d.get("intent") == "unknown" and d.get("reason") and base.get("intent") != "unknown":

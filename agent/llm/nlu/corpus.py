@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from agent.llm import routes
 from agent.llm.nlu import grammar as G
-from agent.llm.nlu import gpsr, noise, sequences, talk
+from agent.llm.nlu import gpsr, noise, sequences, styles, talk
 from agent.llm.nlu import queries as Q
 from agent.llm.nlu.decode import route_plan
 from agent.llm.nlu.tags import words as split_words
@@ -85,6 +85,7 @@ GENERATORS = {
     "capabilities": (G.capabilities, 0.025), "unsupported": (G.unsupported, 0.06), "chat": (talk.chat, 0.05),
     "non_request": (G.non_request, 0.05), "sequence": (sequences.sequence, 0.09), "answer": (talk.answer, 0.02),
     "gpsr": (gpsr.command, 0.09),  # the second, structurally different grammar (competition-style commands)
+    "styles": (styles.command, 0.09),  # corrections, statements then "go to it", lead-ins, room lists (task D)
 }
 _WRAPPABLE = {"navigate", "find", "rotate", "forward", "backward", "sequence"}
 

@@ -87,6 +87,8 @@ def name_of(text: str) -> str | None:
     ws[-1] = singular_noun(ws[-1])
     if len(ws) == 1 and ws[0] in NOT_A_NAME:
         return None
+    if len(ws) == 3 and ws[1] in ("of", "for") and " ".join(ws) not in _NAMES:  # "box of tissues" -> "tissue box"
+        return f"{ws[2]} {ws[0]}"
     return " ".join(ws)
 
 
@@ -115,6 +117,15 @@ def _np(parts: list[tuple[str, str]], name_slot: str, attr_slot: str) -> dict | 
     return d
 
 
+def _two_anchors(parts: list[tuple[str, str]]) -> tuple[dict, dict] | None:
+    """'between the red sofa and the table' with both names tagged ANC: each name with the attributes before it."""
+    cut = next((i for i, (s, _) in enumerate(parts) if s == "ANC"), None)
+    if cut is None or not any(s == "ANC" for s, _ in parts[cut + 1:]):
+        return None
+    a, b = _np(parts[:cut + 1], "ANC", "AATTR"), _np(parts[cut + 1:], "ANC", "AATTR")
+    return (a, b) if a is not None and b is not None else None
+
+
 def target_of(sp: list[tuple[str, str, int]]) -> dict:
     """The target of one clause's spans (category may be None: a spot by something, or a question)."""
     parts = [(s, t) for s, t, _ in sp]
@@ -129,7 +140,9 @@ def target_of(sp: list[tuple[str, str, int]]) -> dict:
     sup = next((t for s, t in parts if s == "SUP"), None)
     if rel is not None and anc is not None:
         rt = relation_type(rel)
-        if rt == "between" and anc2 is not None:
+        if rt == "between":  # two names tagged as one slot: the first and the last; "the two sofas": one for both
+            if anc2 is None:
+                anc, anc2 = _two_anchors(parts) or (anc, dict(anc))
             d["relation"] = {"type": "between", "anchors": [anc, anc2]}
         else:
             d["relation"] = {"type": rt, "anchor": anc}
@@ -174,9 +187,24 @@ def is_room_name(name: str) -> bool:
     return bool(ws) and ws[-1] in _ROOM_HEADS
 
 
-_FIXED_TURNS = [(r"\b(360|full circle|all the way around|full turn|complete turn|whole turn)\b", 360.0),
-                (r"\b(180|around|u ?-? ?turn|about face|other way|turn back|halfway around)\b", 180.0),
+_FIXED_TURNS = [(r"\b(360|full circle|all the way (a)?round|full turn|complete turn|whole turn|three sixty|spin(ning)? "
+                 r"(a)?round)\b", 360.0),
+                (r"\b(180|around|u ?-? ?turn|about face|other way|turn back|halfway (a)?round|one eighty)\b", 180.0),
+                (r"\bturn(ing)? round\b(?!\s+(to|towards|left|right|clockwise|counter|anti))", 180.0),
                 (r"\b(90|quarter turn)\b", 90.0)]
+
+
+_PROPERTY_WORDS = [(set(V.SIZES) | {"big", "small", "large", "tall", "short", "wide", "long", "tiny", "huge"}, "size"),
+                   (set(V.MATERIALS), "material"), (set(V.COLOURS), "colour")]
+
+
+def _asked_property(ws: list[str], tags: list[str]) -> str:
+    """The property a yes/no question names with a value outside the target ('is the table wood or metal')."""
+    free = [w.lower() for w, t in zip(ws, tags) if t == "O"]
+    for words, prop in _PROPERTY_WORDS:
+        if any(w in words for w in free):
+            return prop
+    return "colour"
 
 
 def motion_of(kind: str, ws: list[str], sp: list[tuple[str, str, int]]) -> dict:
@@ -198,6 +226,20 @@ def motion_of(kind: str, ws: list[str], sp: list[tuple[str, str, int]]) -> dict:
     return m
 
 
+_GERUNDS = {"you", "u", "ya", "going", "goin", "heading", "headin", "driving", "getting", "moving", "turning", "finding",
+            "looking", "searching", "visiting", "doing", "coming", "popping", "i"}
+
+
+def _leads_with_before(ws: list[str]) -> bool:
+    """'before going to the garage' / 'could you, before you head to X' (typed slips too: 'befor u go'); not a
+    place 'before the window'."""
+    for i, w in enumerate(ws[:-1]):
+        if w == "before" or (len(w) >= 5 and w[0] == "b" and difflib.SequenceMatcher(None, w, "before").ratio() >= 0.72):
+            nxt = ws[i + 1: i + 3]
+            return bool(nxt) and (nxt[0] in _GERUNDS or (len(nxt) > 1 and nxt[1] in _GERUNDS))
+    return False
+
+
 def step_indices(ws: list[str], tags: list[str]) -> list[list[int]]:
     """The word indices of each step (SEP spans cut, dropped), in the order the steps are to be done:
     a boundary naming an earlier time ("but first", "before that") puts the next step first."""
@@ -217,6 +259,9 @@ def step_indices(ws: list[str], tags: list[str]) -> list[list[int]]:
             ordered.insert(len(ordered) - 1, a)
         else:
             ordered.append(a)
+    if len(ordered) >= 2 and pieces[0][0] is ordered[0] and \
+            _leads_with_before([ws[i] for i in ordered[0]]):
+        ordered[0], ordered[1] = ordered[1], ordered[0]  # "before going to the garage, go to the kitchen"
     return ordered
 
 
@@ -275,7 +320,7 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
         if intent == "property":
             prop = next((tx for s, tx, _ in sp if s == "PROP"), "")
             d["property"] = next((v for k, v in sorted(V.PROPERTIES.items(), key=lambda kv: -len(kv[0]))
-                                  if k in prop.lower()), "colour")
+                                  if k in prop.lower()), None) or _asked_property(ws, tags)
         if intent != "placement" and t.get("category") is None:
             d = {"intent": "unknown", "reason": "I did not catch what you are asking about."}
     elif intent == "unsupported":

@@ -1,6 +1,6 @@
 """Scores of a parser on a labelled set in issue L's label space (tests/data/nlu_dev_heldout.md).
 
-`python -m agent.llm.nlu.evaluate [--backend learned|rules] [FILE]` prints intent accuracy (DESIGN
+`python -m agent.llm.nlu.evaluate [--backend learned|rules] [--data FILE]` prints intent accuracy (DESIGN
 intents), class accuracy (the finer classes: question kinds, move kinds, unsupported, non-requests),
 field accuracy, exact match, per-class scores, a confusion list and parse latency. The learned
 parser is scored on its raw output (before `compat`), the rules on theirs: fields the rules cannot
@@ -167,16 +167,22 @@ def parser_for(backend: str, model_dir: str | None = None):
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m agent.llm.nlu.evaluate")
-    ap.add_argument("file", nargs="?", default=str(DEV))
+    ap.add_argument("file", nargs="?", default=None)
+    ap.add_argument("--data", default=None, help="the labelled JSONL set (default: the dev held-out set)")
     ap.add_argument("--backend", default="learned", help="learned (the model) | learned-backend | rules | ...")
     ap.add_argument("--model-dir", default=None)
     ap.add_argument("--failures", type=int, default=0, help="print this many failures")
+    ap.add_argument("--record", default=None, metavar="DIR",
+                    help="write the dev held-out figures into DIR/nlu.json (only with the dev held-out set)")
     a = ap.parse_args(argv)
-    with open(a.file, encoding="utf-8") as f:
+    with open(a.data or a.file or str(DEV), encoding="utf-8") as f:
         items = [json.loads(line) for line in f if line.strip()]
     r = evaluate(items, parser_for(a.backend, a.model_dir))
     fails = r.pop("failures")
     print(json.dumps(r, indent=1))
+    if a.record and Path(a.data or a.file or DEV).resolve() == DEV.resolve():
+        from agent.llm.nlu.record import record_heldout
+        record_heldout(a.record, "backend" if a.backend == "learned-backend" else "model", r)
     for x in fails[: a.failures]:
         print(json.dumps(x))
     return 0

@@ -11,7 +11,7 @@ NAV = ["go to {T}", "go over to {T}", "head to {T}", "head over to {T}", "drive 
         "travel to {T}", "roll over to {T}", "roll to {T}", "come to {T}", "approach {T}", "visit {T}",
         "reach {T}", "go near {T}", "go by {T}", "go stand by {T}", "go wait next to {T}", "go and stand next to {T}",
         "go wait by {T}", "wait by {T}", "stand next to {T}", "park next to {T}", "park by {T}", "stop at {T}",
-        "position yourself next to {T}", "position yourself in front of {T}", "park yourself by {T}",
+        "position yourself next to {T}", "park yourself by {T}",
         "scoot over to {T}", "zip over to {T}", "pop over to {T}", "swing by {T}", "drop by {T}",
         "nip over to {T}", "i'd like you over by {T}", "i'd like you next to {T}", "i need you at {T}",
         "i need you over by {T}", "i want you next to {T}", "i want you at {T}", "be at {T}", "meet me at {T}",
@@ -50,7 +50,10 @@ ROOM_NAV = ["go to {R}", "go into {R}", "head to {R}", "head into {R}", "enter {
              "take me to {R}", "take us to {R}", "take yourself to {R}"]
 SPOT_NAV = ["go {REL}", "go stand {REL}", "go wait {REL}", "park {REL}", "wait {REL}", "stand {REL}",
              "move {REL}", "position yourself {REL}", "get {REL}", "drive {REL}", "go hide {REL}",
-             "stay {REL}", "go and stand {REL}", "i'd like you {REL}", "be {REL}"]
+             "stay {REL}", "go and stand {REL}", "i'd like you {REL}", "be {REL}", "go sit {REL}", "go and sit {REL}",
+             "sit {REL}", "go park {REL}", "go and park yourself {REL}", "park yourself {REL}", "hide {REL}",
+             "go and wait {REL}", "wait for me {REL}", "go hover {REL}", "put yourself {REL}", "get yourself {REL}",
+             "go position yourself {REL}", "go and hide {REL}", "stand still {REL}", "go and be {REL}"]
 FIND = ["find {T}", "look for {T}", "search for {T}", "locate {T}", "hunt for {T}", "seek out {T}",
          "track down {T}", "try to find {T}", "see if you can find {T}", "go find {T}", "go look for {T}",
          "have a look for {T}", "scout for {T}", "look around for {T}", "find me {T}", "search {R} for {T}",
@@ -69,10 +72,11 @@ ROTATE = ["turn {D}", "turn to the {D}", "turn {A} {D}", "turn {D} {A}", "turn {
            "rotate yourself {A} {D}", "turn {D} by {A}", "twist {D}", "spin {A} {D}", "turn {A} {D} please",
            "rotate {A} in place", "turn in place {A}", "rotate on the spot {A} {D}", "turn on the spot to the {D}",
            "give me a {A} {D}", "turn your body {D}", "head {D}", "go {D}", "bear {D}", "veer {D}", "steer {D}"]
-ROT_FIXED = [("turn around", 180.0, None), ("spin around", 180.0, None), ("turn back", 180.0, None),
+ROT_FIXED = [("turn around", 180.0, None), ("spin around", 360.0, None), ("turn back", 180.0, None),
               ("do a 180", 180.0, None), ("do a u turn", 180.0, None), ("make a u-turn", 180.0, None),
               ("about face", 180.0, None), ("face the other way", 180.0, None), ("do a full circle", 360.0, None),
-              ("spin all the way around", 360.0, None), ("do a 360", 360.0, None), ("turn all the way around", 360.0, None),
+              ("spin all the way around", 360.0, None), ("spin round", 360.0, None), ("turn round", 180.0, None),
+              ("do a one eighty", 180.0, None), ("do a three sixty", 360.0, None), ("do a 360", 360.0, None), ("turn all the way around", 360.0, None),
               ("do a quarter turn", 90.0, None), ("turn halfway around", 180.0, None)]
 FORWARD = ["go forward", "go forward {A}", "move forward {A}", "move ahead {A}", "drive forward {A}",
             "go straight {A}", "go straight ahead", "drive straight {A}", "advance {A}", "go {A} forward",
@@ -173,9 +177,9 @@ UNSUP_FIXED = [("follow me", "follow"), ("come with me", "follow"), ("follow tha
                 ("escort me to {X}", "guide"), ("lead the way to {X}", "guide"), ("guide the visitor to {X}", "guide"),
                 ("make me a coffee", "other"), ("cook dinner", "other"), ("make me a sandwich", "other"),
                 ("do the dishes", "other"), ("wash the dishes", "other"), ("water the plants", "other"),
-                ("turn on the lights", "other"), ("switch off the tv", "other"), ("take out the trash", "other"),
+                ("turn on the lights", "other"), ("switch off the tv", "other"), ("take out the trash", "carry"),
                 ("fold the laundry", "other"), ("feed the cat", "other"), ("answer the door", "open"),
-                ("open the door", "open"), ("close the window", "open"), ("shut the door", "open"),
+                ("open the door", "open"), ("close the window", "other"), ("shut the door", "other"),
                 ("open the fridge", "open"), ("unlock the door", "open"), ("clean the floor", "clean"),
                 ("vacuum the living room", "clean"), ("tidy up the room", "clean"), ("mop the kitchen", "clean"),
                 ("bring me a glass of water", "bring"), ("get me a drink", "bring"), ("fetch me a beer", "bring"),
@@ -232,8 +236,7 @@ NAV += ["it'd be great if you could go to {T}", "would you head over to {T}", "i
         "feel free to go to {T}", "go ahead to {T}", "would you go to {T}", "will you go to {T}",
         "get yourself over by {T}", "go and be by {T}", "go hang out by {T}", "go chill by {T}",
         "go and sit next to {T}", "go and park by {T}", "drive up next to {T}", "pull up next to {T}",
-        "pull up to {T}", "come and wait by {T}", "go wait near {T}", "go stand in front of {T}",
-        "go to {T} and stop there", "go to {T} and wait there", "head to {T} and stay there",
+        "pull up to {T}", "come and wait by {T}", "go wait near {T}", "go to {T} and stop there", "go to {T} and wait there", "head to {T} and stay there",
         "drive to {T} and park", "go to {T} and wait for me", "could you just go to {T}",
         "your next stop is {T}", "next stop, {T}", "i'll meet you at {T}", "see you at {T}",
         "go look at {T}", "go have a look at {T}", "go check on {T}", "check out {T}", "inspect {T}",
@@ -270,7 +273,8 @@ ROTATE += ["turn a bit {D}", "turn slightly {D}", "turn {D} a little", "rotate {
            "could you turn {D}", "rotate counter clockwise {A}", "turn clockwise {A}", "spin to the {D}"]
 STOP += ["stop right now", "stop!", "stop! stop!", "whoa whoa whoa", "hey stop", "no! stop", "halt the robot",
          "that's it, stop", "ok that's good, you can stop", "you can stop now", "stop there", "stop where you are",
-         "stop, you're going to hit it", "quit moving", "enough moving", "freeze right there", "stay still",
+         "stop, you're going to hit it", "don't move any further", "don't move anymore",
+         "do not move any further", "no further", "don't go any further please", "stay right where you are", "quit moving", "enough moving", "freeze right there", "stay still",
          "cease movement", "terminate the motion", "abort navigation", "cancel the goal", "cancel navigation",
          "stop the motors", "wait wait wait", "hang on, stop", "no stop", "stop please", "please halt",
          "hold up", "hold up, stop", "pull over", "don't go", "stop going", "stop the task", "stop it",
@@ -300,6 +304,10 @@ PLACEMENT += ["what's sitting {REL}", "what have we got {REL}", "what lies {REL}
               "what's been put {REL}", "list the things {REL}", "what can be found {REL}", "what is there {REL}",
               "tell me what's {REL}", "what objects have you seen {REL}", "can you tell me what is {REL}",
               "do you know what is {REL}", "what items are {REL}", "what's kept {REL}", "what stands {REL}"]
+EXISTS += ["did you see {TI} anywhere", "did you see {TI} {RL}", "have you come across {TI}", "did you spot {TI}",
+           "have you noticed {TI} {RL}", "did you come across any {TP}", "have you spotted any {TP} {RL}",
+           "are there any {TP} here", "i wonder if there's {TI} {RL}", "i wonder if there are any {TP} {RL}",
+           "are there {TP}", "are there {TP} {REL}", "any {TP} {REL}", "anything like {TI} {RL}"]
 EXISTS += ["are there {TP} anywhere", "is there {TI} somewhere", "does {R} have any {TP}",
            "can you check if there's {TI} {RL}", "tell me if there is {TI} {RL}", "is there {TI} around",
            "any {T0} around", "got {TI} {RL}", "do you see any {TP} {RL}", "are there any {TP}",

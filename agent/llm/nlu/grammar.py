@@ -226,6 +226,9 @@ def navigate(rng: random.Random) -> Clause:
                       {"intent": "navigate", "target": {"category": "room", "room": room}})
     if r < 0.26:
         segs, rel = relation_segs(rng)
+        if rel["type"] in ("near", "next_to"):  # a spot by one thing is going to that thing (the labels' rule)
+            segs = [(t, {"ANC": "TGT", "AATTR": "ATTR"}.get(k or "")) for t, k in segs]
+            return Clause(frame(pick(rng, F.SPOT_NAV), {"REL": segs}), "navigate", {"intent": "navigate", "target": rel["anchor"]})
         return Clause(frame(pick(rng, F.SPOT_NAV), {"REL": segs}), "navigate",
                       {"intent": "navigate", "target": {"category": None, "relation": rel}})
     segs, t = target_np(rng, structure=rng.random() < 0.15)

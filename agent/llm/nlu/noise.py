@@ -62,6 +62,30 @@ def nonnative(rng: random.Random, segs: list[Seg]) -> list[Seg]:
     return out
 
 
+_TEXTSPEAK = {"to": ["2", "too", "ta"], "you": ["u", "ya"], "please": ["plz", "pls", "pleese"], "the": ["teh", "da", "th"],
+              "are": ["r"], "your": ["ur", "youre"], "going": ["goin"], "for": ["4"], "okay": ["k", "kk"],
+              "what's": ["wats", "whats"], "where's": ["wheres"], "can": ["cn"], "thanks": ["thx", "thnx"]}
+
+
+def textspeak(rng: random.Random, segs: list[Seg]) -> list[Seg]:
+    """Typed in a hurry: 'plz go 2 teh door', 'navigat to the whitebord' (only words without a slot change,
+    plus one slip in the first long word: most often the verb)."""
+    out: list[Seg] = []
+    slipped = False
+    for text, slot in segs:
+        if slot is None:
+            ws = []
+            for w in text.split():
+                if w in _TEXTSPEAK and rng.random() < 0.6:
+                    w = pick(rng, _TEXTSPEAK[w])
+                elif not slipped and len(w) >= 4 and w.isalpha():
+                    w, slipped = (w[:-1] if rng.random() < 0.4 else typo(rng, w)), True
+                ws.append(w)
+            text = " ".join(ws)
+        out.append((text, slot))
+    return out
+
+
 def realise(rng: random.Random, segs: list[Seg], intent: str) -> list[Seg]:
     """Wrap a clause the way a person might say it."""
     segs = list(segs)
@@ -83,6 +107,8 @@ def realise(rng: random.Random, segs: list[Seg], intent: str) -> list[Seg]:
             segs.append(("," + " " + name, None))
     if rng.random() < 0.1:
         segs = nonnative(rng, segs)
+    if rng.random() < 0.06:
+        segs = textspeak(rng, segs)
     if rng.random() < 0.12 and len(segs) > 1:  # a filler somewhere
         segs.insert(rng.randrange(1, len(segs)), (pick(rng, _FILLERS), None))
     if rng.random() < 0.04 and segs and segs[0][1] is None:  # a stutter
@@ -97,5 +123,5 @@ def false_start(rng: random.Random, wrong: list[Seg], right: list[Seg]) -> list[
     """'go to the kitchen, no wait, the bedroom': the abandoned words carry no slot."""
     fix = pick(rng, ["no wait,", "no,", "sorry,", "i mean", "actually,", "uh no,", "scratch that,", "- no -",
                      "- no wait,", "no no,", "wait, no,", "oops, i mean", "or rather", "make that", "um no, sorry,",
-                     "- no, i meant", "correction:", "not that, "])
+                     "- no, i meant", "correction:", "not that, ", "no sorry,", "sorry no,", "no hang on,"])
     return [(t, None) for t, _ in wrong] + [(fix, None)] + right

@@ -27,7 +27,7 @@ class TrainConfig:
     batch: int = 32  # utterances per step
     lr: float = 1e-4  # encoder layers
     head_lr: float = 2e-3  # heads
-    train_layers: int = 3  # top MiniLM layers fine-tuned (3 is affordable once batches are length-bucketed)
+    train_layers: int = 4  # top MiniLM layers fine-tuned (task D: 4 beat 3 on val exact 0.921 vs 0.883 in 17.5 min)
     threads: int = 2  # torch CPU threads (this machine has 2 cores)
     out: str = str(WEIGHTS)
     max_minutes: float = 90.0  # safety stop only (recorded): a run cut by it is not reproducible

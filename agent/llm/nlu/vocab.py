@@ -112,7 +112,21 @@ toothpaste, shampoo, conditioner, body wash, bath mat, bath towel, hand towel, t
 shower curtain, bathtub, shower, bidet, medicine cabinet, first aid kit, fire blanket, fire alarm,
 fire hose, sprinkler, emergency light, exit door, fire door, wheelchair, walker, cane, walking stick
 """
-OBJECT_NAMES: list[str] = list(dict.fromkeys(n.strip() for n in (OBJECTS + "," + MORE_OBJECTS).replace("\n", " ").split(",")
+# Names said with a room word in front, one category each ("the reception desk" is not a desk in the
+# reception), British and everyday words, and more of an office (task D, 2026-12-21).
+ROOM_COMPOUNDS = """
+reception desk, kitchen table, kitchen sink, kitchen cupboard, kitchen door, kitchen bin, bathroom sink,
+bathroom cabinet, bathroom door, bathroom mirror, bedroom door, bedroom window, office chair, office door,
+office desk, garden chair, garden bench, hall table, hall mirror, hallway cupboard, living room table,
+dining chair, lounge chair, lab stool, classroom desk, library shelf, study desk, garage shelf
+"""
+EVERYDAY_OBJECTS = """
+telly, hoover, settee, sofa bed, wheelie chair, bin liner, fairy lights, bookcase shelf, coat peg, tea trolley,
+hob, kitchen roll, dustbin, flannel, plug socket, fan heater, standing desk, monitor arm, desk phone, headset,
+water fountain, coffee urn, fruit basket, post tray, pigeonhole, shredder bin, recycling box, paper bin, laptop bag
+"""
+OBJECT_NAMES: list[str] = list(dict.fromkeys(n.strip() for n in (OBJECTS + "," + MORE_OBJECTS + "," + ROOM_COMPOUNDS + ","
+                                                                   + EVERYDAY_OBJECTS).replace("\n", " ").split(",")
                                              if n.strip()))
 # Architectural anchors (never targets of a search, often anchors).
 STRUCTURE = ["wall", "door", "window", "corner", "doorway", "entrance", "exit", "staircase", "stairs",
@@ -164,7 +178,8 @@ SIZES = ["big", "large", "huge", "giant", "small", "little", "tiny", "tall", "sh
          "narrow", "long", "massive", "mini", "compact"]
 OTHER_ATTRS = ["old", "new", "round", "square", "rectangular", "striped", "spotted", "shiny", "dirty",
                "clean", "empty", "full", "open", "closed", "broken", "folding", "padded", "soft", "antique",
-               "modern", "vintage", "cozy", "dusty", "rusty", "fluffy", "heavy", "light", "plain"]
+               "modern", "vintage", "cozy", "dusty", "rusty", "fluffy", "heavy", "light", "plain", "free", "spare", "vacant",
+               "unused", "occupied", "messy", "tidy", "wet", "dry", "cracked", "folded"]
 
 # Room types (lower-case) and how a building names numbered / lettered rooms.
 ROOM_TYPES = ["kitchen", "living room", "dining room", "bedroom", "master bedroom", "guest room",
@@ -179,8 +194,10 @@ ROOM_TYPES = ["kitchen", "living room", "dining room", "bedroom", "master bedroo
               "guest bedroom", "kids room", "family room", "tv room", "music room", "game room",
               "home office", "open office", "reading room", "lecture hall", "seminar room", "common room",
               "staff kitchen", "break area", "reception area", "entryway", "mudroom", "scullery", "boiler room",
-              "control room", "robotics lab", "computer lab", "clean room", "locker room", "changing room"]
-ROOM_SUFFIX_LETTERS = list("abcdefgh")
+              "control room", "robotics lab", "computer lab", "clean room", "locker room", "changing room",
+              "loo", "sitting room", "front room", "drawing room", "box room", "spare room", "lounge area",
+              "hall", "open plan office", "quiet room", "post room"]
+ROOM_SUFFIX_LETTERS = list("abcdefghjklmnpr")
 
 # Relation type -> phrasings ("X <phrase> Y").
 RELATIONS: dict[str, list[str]] = {
@@ -205,6 +222,7 @@ SUPERLATIVES: dict[str, str] = {
     "smallest": "smallest", "tiniest": "smallest", "smaller": "smallest", "littlest": "smallest",
     "tallest": "tallest", "highest": "tallest", "taller": "tallest",
     "shortest": "shortest", "lowest": "shortest",
+    "leftmost": "leftmost", "left-most": "leftmost", "rightmost": "rightmost", "right-most": "rightmost",
 }
 ORDINALS: dict[str, int] = {
     "first": 1, "1st": 1, "second": 2, "2nd": 2, "third": 3, "3rd": 3, "fourth": 4, "4th": 4,
@@ -225,10 +243,10 @@ UNSUPPORTED: dict[str, str] = {
     "bring": "bring", "fetch": "bring", "get": "bring",
     "follow": "follow", "come with": "follow", "tail": "follow", "track": "follow",
     "guide": "guide", "lead": "guide", "escort": "guide", "show me the way to": "guide",
-    "open": "open", "close": "open", "unlock": "open", "lock": "open", "shut": "open",
+    "open": "open", "close": "other", "unlock": "open", "lock": "other", "shut": "other",
     "clean": "clean", "wipe": "clean", "vacuum": "clean", "sweep": "clean", "mop": "clean", "tidy": "clean",
     "stay behind": "follow", "come along": "follow", "following": "follow", "walk with": "follow", "shadow": "follow",
-    "take out": "other", "answer": "open", "do": "other",
+    "take out": "carry", "answer": "open", "do": "other",
     "cook": "other", "wash": "other", "water": "other", "feed": "other", "switch on": "other",
     "turn on": "other", "turn off": "other", "switch off": "other", "throw away": "other", "fold": "other",
     "fix": "other", "repair": "other", "plug in": "other", "charge": "other", "make": "other",

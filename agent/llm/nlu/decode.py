@@ -240,6 +240,9 @@ def _leads_with_before(ws: list[str]) -> bool:
     return False
 
 
+_THEN_AFTER_FIRST = re.compile(r"\b(first|before)\b.*\b(then|after|next)\b")  # "X first, then Y": in order
+
+
 def step_indices(ws: list[str], tags: list[str]) -> list[list[int]]:
     """The word indices of each step (SEP spans cut, dropped), in the order the steps are to be done:
     a boundary naming an earlier time ("but first", "before that") puts the next step first."""
@@ -255,7 +258,7 @@ def step_indices(ws: list[str], tags: list[str]) -> list[list[int]]:
     pieces = [(a, sep) for a, sep in out if any(x.isalnum() for i in a for x in ws[i])]
     ordered: list[list[int]] = []
     for a, sep in pieces:
-        if ordered and re.search(r"\b(before|first)\b", sep):
+        if ordered and re.search(r"\b(before|first)\b", sep) and not _THEN_AFTER_FIRST.search(sep):
             ordered.insert(len(ordered) - 1, a)
         else:
             ordered.append(a)
@@ -276,6 +279,23 @@ def route_plan(ws: list[str]) -> list[str]:
 
 
 Parser = Callable[[list[list[str]]], list[tuple[str, list[str]]]]  # words of each step -> (class, tags) each
+
+
+def thing_before_room(ws: list[str], tags: list[str]) -> list[str]:
+    """'the door|O in the kitchen|ROOM' with no thing tagged: a known name right before 'in/of the
+    <room>' is the thing (the room is where it is), not a room goal."""
+    r = next((i for i, t in enumerate(tags) if t == "B-ROOM"), None)
+    j = (r or 0) - 1
+    while j > 0 and ws[j] in ("the", "a", "an"):
+        j -= 1
+    if r is None or j < 1 or ws[j] not in ("in", "of", "inside", "at") or tags[j - 1] != "O":
+        return tags
+    w = ws[j - 1]
+    if w not in _NAMES and singular_noun(w) not in _NAMES:
+        return tags
+    out = list(tags)
+    out[j - 1] = "B-TGT"
+    return out
 
 
 def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: Parser | None = None,
@@ -299,6 +319,9 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
         return {"intent": "unknown", "reason": "I could not make out the steps.", "utterance": utterance}
     d: dict
     if intent in ("navigate", "find"):
+        if not any(x.endswith("-TGT") for x in tags):
+            tags = thing_before_room(ws, tags)
+            sp = spans(ws, tags)
         t = target_of(sp)
         if t.get("category") is None and "relation" not in t:
             d = {"intent": "unknown", "reason": "I did not catch where to go."}

@@ -7,6 +7,7 @@ from pathlib import Path
 import torch
 
 from agent.llm.nlu import decode as D
+from agent.llm.nlu import vocab as V
 from agent.llm.lexicon import DETERMINERS
 from agent.llm.nlu.tags import INTENTS, TAGS, words
 
@@ -116,7 +117,7 @@ def read_batch(model, tok, batch: list[list[str]]) -> list[Reading]:
         owner: list[int] = []
         for b, i in enumerate(todo):
             k = int(p[b].argmax())
-            tags = repair([TAGS[best[b][j]] if j >= 0 else "O" for j in firsts[b]])
+            tags = attributes_first(batch[i], repair([TAGS[best[b][j]] if j >= 0 else "O" for j in firsts[b]]))
             read.append((i, INTENTS[k], tags, float(p[b, k])))
             if INTENTS[k] == "sequence" and getattr(model, "step_head", None) is not None:
                 sp = step_spans(batch[i], tags, firsts[b], int(lens[b]))
@@ -156,7 +157,15 @@ def parse_words(ws: list[str], r: Reading, text: str, reread) -> dict:
         if steps and len(steps) == len(pieces) and all(c >= STEP_SURE for _, c in steps):
             cut = D.split_steps(ws, tags)
             if [w for w, _ in cut] == pieces:
-                return [(k, t) for (k, _), (_, t) in zip(steps, cut)]
+                got = [(k, t) for (k, _), (_, t) in zip(steps, cut)]
+                # a goal step whose words the sequence pass left without a thing ("the door|O in the
+                # kitchen") is read again alone, all such steps in one pass
+                lost = [i for i, (k, t) in enumerate(got) if k in ("navigate", "find")
+                        and not any(x.endswith("-TGT") for x in t)]
+                for i, again in zip(lost, reread([pieces[i] for i in lost]) if lost else []):
+                    if any(x.endswith("-TGT") for x in again[1]):
+                        got[i] = again
+                return got
         return reread(pieces)
     return D.decode(ws, intent, tags, text, parse=step_reads)
 
@@ -178,6 +187,19 @@ def heard(ws: list[str]) -> list[str]:
         elif out and w in _AFTER.get(out[-1], {}):
             w = _AFTER[out[-1]][w]
         out.append(w)
+    return out
+
+
+_ATTRIBUTE_WORDS = frozenset(V.COLOURS + V.MATERIALS + V.SIZES + V.OTHER_ATTRS)
+
+
+def attributes_first(ws: list[str], tags: list[str]) -> list[str]:
+    """Two targets side by side ("the blue|B-TGT box|B-TGT") are one thing: a first word that is an
+    attribute word is its attribute. Only B-TGT B-TGT is touched, never a tagged name ("cardboard box")."""
+    out = list(tags)
+    for i in range(len(out) - 1):
+        if out[i] == "B-TGT" and out[i + 1] == "B-TGT" and ws[i].lower() in _ATTRIBUTE_WORDS:
+            out[i] = "I-ATTR" if i and out[i - 1] in ("B-ATTR", "I-ATTR") else "B-ATTR"
     return out
 
 

@@ -23,9 +23,13 @@ INTENT_ID = {t: i for i, t in enumerate(INTENTS)}
 _SPLIT = re.compile(r"[a-z0-9]+(?:['’][a-z]+)*(?:\.[0-9]+)?|°|[^\sa-z0-9]")
 
 
+_JOINED = re.compile(r"(?<=[^\W_])_+(?=[^\W_])")
+
+
 def words(text: str) -> list[str]:
     """Lower-case words and punctuation marks: the unit the tagger labels ('what's' stays one word)."""
     t = unicodedata.normalize("NFKC", text).lower().replace("’", "'")
+    t = _JOINED.sub(" ", t)  # "trash_can" is two words, as the rules and the scenes' names read it
     return _SPLIT.findall(t)
 
 

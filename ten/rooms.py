@@ -7,7 +7,6 @@ is there (``relevance.ROOM_PRIOR``) are covered first, nearest first.
 """
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 
@@ -15,6 +14,7 @@ import numpy as np
 from scipy import ndimage
 
 from agent.core.geometry import point_in_polygon
+from agent.core.payloads import PayloadError, Room, decode_entries
 
 ENTRY_DEPTH = 0.7  # m past a door's midpoint into the room: where the robot stands to look around it
 INNER_MARGIN = 0.25  # m, cells this close to the outline are wall, not room, for coverage
@@ -100,17 +100,13 @@ def _seg(s) -> tuple[tuple[float, float], tuple[float, float]] | None:
 
 
 def parse_plan(data: str | list) -> list[RoomArea]:
-    """Rooms of a ``/map/rooms`` document; malformed entries are skipped."""
+    """Rooms of a ``/map/rooms`` document, checked one entry at a time against ``payloads.Room``;
+    malformed entries are skipped (one bad room must not cost the floor plan)."""
     try:
-        doc = json.loads(data) if isinstance(data, str) else data
-    except ValueError:
+        good, _ = decode_entries(Room, data)
+    except PayloadError:
         return []
-    out = []
-    for e in doc if isinstance(doc, list) else []:
-        area = room_from_doc(e)
-        if area is not None:
-            out.append(area)
-    return out
+    return [a for a in map(room_from_doc, good) if a is not None]
 
 
 def room_from_doc(e: object) -> RoomArea | None:

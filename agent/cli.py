@@ -156,7 +156,8 @@ def cmd_train_perception(args: argparse.Namespace) -> int:
     cfg = _train_config(TrainConfig, args, ("seed", "out", "steps", "max_minutes"))
     if cfg is None:
         return 2
-    meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True))
+    from agent.training.perception_render import render_dataset
+    meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True), render=render_dataset)
     print(json.dumps({"out": cfg.out, "validation": meta["validation"], "minutes": meta["total_minutes"]}))
     return 0
 

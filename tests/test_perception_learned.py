@@ -16,8 +16,9 @@ from vlmnode.frame import Frame
 from vlmnode.learn.classes import CATEGORIES, COLOURS, MATERIALS
 from vlmnode.learn.group import Instance
 from vlmnode.learn.model import INPUT_HW
-from vlmnode.learn.render import RenderConfig
-from vlmnode.learn.scenes import TRAIN_SEED_MIN, check_training_seed, training_spec
+from vlmnode.learn.data import RenderConfig
+from agent.training.perception_scenes import training_spec
+from vlmnode.learn.scenes import TRAIN_SEED_MIN, check_training_seed
 from vlmnode.learn.train import TrainConfig
 from vlmnode.node import VLMNode
 from agent.core.geometry import planar

@@ -9,7 +9,7 @@ from safetensors.torch import load_file
 
 from vlmnode.learn.classes import CATEGORIES, IGNORE
 from vlmnode.learn.model import INPUT_HW, IN_CHANNELS, VisionNet, fuse_for_inference, to_input
-from vlmnode.learn.render import CACHE_FORMAT, RenderConfig
+from vlmnode.learn.data import CACHE_FORMAT, RenderConfig
 from vlmnode.learn.train import TrainConfig, train
 
 SCENES, FRAMES = 3, 2

@@ -100,7 +100,7 @@ def _frame(world, pose):
 
 
 def test_one_sided_sighting_is_not_localised_and_one_next_best_view_localises_it(demo):
-    from vlmnode.bench import map_checks
+    from agent.bench.perception import map_checks
     from vlmnode.pipeline import Pipeline
     world, cfg, be = demo
     gt = {o.id: o for o in world.scene.objects}["sofa_1"]

@@ -57,7 +57,7 @@ def test_sim_and_vlm_localise_and_describe_what_is_in_view():
 
 
 def test_perception_bench_reports_all_keys_on_one_scene():
-    from vlmnode.bench import run_perception_bench
+    from agent.bench.perception import run_perception_bench
     rep = run_perception_bench(scenes=("demo",), backend="oracle", poses_per_scene=1)
     for k in ("localisation_error_cm", "mask_iou", "label_accuracy", "chair_i", "recall", "by_scene", "total_ms"):
         assert k in rep, k
@@ -73,7 +73,7 @@ def test_perception_bench_reports_all_keys_on_one_scene():
 
 def test_ablations_without_masks_or_verification_change_what_memory_holds():
     """Thesis Table 5.1 switches: boxes instead of masks localise worse; no verification keeps nothing uncertain."""
-    from vlmnode.bench import run_perception_bench
+    from agent.bench.perception import run_perception_bench
     full = run_perception_bench(scenes=("demo",), backend="oracle", poses_per_scene=1)
     boxes = run_perception_bench(scenes=("demo",), backend="oracle", poses_per_scene=1,
                                  cfg=VlmConfig(use_masks=False))

@@ -27,7 +27,7 @@ def _perception(args: argparse.Namespace) -> dict:
     thesis Table 5.1 ablations (no verification / boxes instead of masks)."""
     from agent.bench import EpisodeError, _kv
     from agent.launcher import _override
-    from vlmnode.bench import run_perception_bench
+    from agent.bench.perception import run_perception_bench
     from vlmnode.config import VlmConfig
     try:
         over = _kv(getattr(args, "vlm", []) or [], "--vlm")

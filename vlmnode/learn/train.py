@@ -21,7 +21,7 @@ import torch.nn.functional as F
 from vlmnode.learn.classes import CATEGORIES, COLOURS, IGNORE, MATERIALS
 from vlmnode.learn.group import GroupParams, centre_targets, group
 from vlmnode.learn.model import VisionNet, to_input
-from vlmnode.learn.render import CACHE_FORMAT, RenderConfig, render_dataset
+from vlmnode.learn.data import CACHE_FORMAT, RenderConfig
 
 WEIGHTS = Path(__file__).parent / "weights"
 
@@ -63,8 +63,12 @@ class TrainConfig:
             self.cache = os.path.join(base, "nacbot", "perception", name)
 
 
-def load_cache(cfg: TrainConfig, log: Callable[[str], None]) -> tuple[dict, dict]:
-    """The data cache of this run (rendered now when missing or made with other settings) and its summary."""
+Render = Callable[[RenderConfig, str, int, Callable[[str], None]], dict]  # (cfg, path, data seed, log) -> summary
+
+
+def load_cache(cfg: TrainConfig, log: Callable[[str], None], render: Render | None = None) -> tuple[dict, dict]:
+    """The data cache of this run (rendered now with `render` when missing or made with other settings; the
+    renderer drives the simulator, so the caller above the node packages passes it in) and its summary."""
     r = cfg.render
     want = np.array([r.first_seed, r.scenes, r.frames_per_scene, cfg.seed, CACHE_FORMAT])
     info: dict = {}
@@ -73,9 +77,12 @@ def load_cache(cfg: TrainConfig, log: Callable[[str], None]) -> tuple[dict, dict
             if z["meta"].shape == want.shape and np.array_equal(z["meta"], want):
                 info = {"frames": int(len(z["x"])), "rendered": False}
     if not info:
+        if render is None:
+            raise FileNotFoundError(f"no training cache for these settings at {cfg.cache} and no renderer given "
+                                    "(`nacbot train perception` renders it)")
         os.makedirs(os.path.dirname(cfg.cache) or ".", exist_ok=True)
         log(f"rendering {r.scenes} training scenes × {r.frames_per_scene} frames to {cfg.cache}")
-        info = {**render_dataset(r, cfg.cache, cfg.seed, log), "rendered": True}
+        info = {**render(r, cfg.cache, cfg.seed, log), "rendered": True}
     with np.load(cfg.cache) as z:
         data = {k: z[k] for k in ("x", "cls", "inst", "col", "mat")}
     info["bytes"] = os.path.getsize(cfg.cache)
@@ -155,14 +162,14 @@ def evaluate(model: VisionNet, data: dict, idx: np.ndarray, params: GroupParams 
             "mask_iou": m(ious), "label_accuracy": m(labels_ok), "colour_accuracy": m(cols_ok)}
 
 
-def train(cfg: TrainConfig, log: Callable[[str], None] = print) -> dict:
-    """Train, validate and save; returns the meta written to <out>/meta.json."""
+def train(cfg: TrainConfig, log: Callable[[str], None] = print, render: Render | None = None) -> dict:
+    """Train, validate and save; returns the meta written to <out>/meta.json (`render` makes a missing cache)."""
     from safetensors.torch import save_file
     t_start = time.monotonic()
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
     rng = np.random.default_rng([cfg.seed, 5])
-    data, info = load_cache(cfg, log)
+    data, info = load_cache(cfg, log, render)
     t_data = time.monotonic() - t_start
     heat, off = _targets(data["inst"])
     n_val = cfg.val_scenes * cfg.render.frames_per_scene

@@ -346,7 +346,7 @@ def _run_one(scenes: Sequence[str], backend: str, poses_per_scene: int, cfg: Vlm
             **{k: _mean(v) for k, v in stage.items()}, "by_scene": by_scene}
 
 
-if __name__ == "__main__":  # python -m vlmnode.bench [backend] [poses]
+if __name__ == "__main__":  # python -m agent.bench.perception [backend] [poses]
     import json
     import sys
     rep = run_perception_bench(backend=sys.argv[1] if len(sys.argv) > 1 else None,

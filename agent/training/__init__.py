@@ -1,0 +1,1 @@
+"""Training-data tools above the node packages (they use `sim` to render what the node packages learn from)."""

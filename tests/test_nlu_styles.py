@@ -11,14 +11,7 @@ from agent.llm.nlu import styles
 from agent.llm.nlu.corpus import to_example
 from agent.llm.nlu.decode import decode, motion_of, name_of, split_steps, step_indices
 from agent.llm.nlu.train import step_class
-
-
-def _strip(d):
-    if isinstance(d, dict):
-        return {k: _strip(v) for k, v in d.items() if k not in ("utterance", "text")}
-    if isinstance(d, list):
-        return [_strip(x) for x in d]
-    return d
+from test_nlu_weights import _strip  # the directive without its free text, as the weights test compares
 
 
 def test_decoder_reproduces_every_styles_directive():

@@ -19,15 +19,9 @@ from agent.llm.config import LlmConfig
 from agent.llm.node import LOST_TEN, LLMNode
 from agent.core.msgs import Odometry, String, json_msg
 from agent.core.node import Node
+from test_llm_node import DEMO
 
-OBJECTS = [
-    {"id": "table_1", "label": "table", "confidence": 0.9, "attributes": ["wooden"], "position": [2.0, 1.0, 0.375], "size": [1.2, 0.8, 0.75], "room": "living room"},
-    {"id": "chair_1", "label": "chair", "confidence": 0.9, "attributes": ["black"], "position": [2.0, 0.3, 0.45], "size": [0.5, 0.5, 0.9], "room": "living room"},
-    {"id": "chair_2", "label": "chair", "confidence": 0.9, "attributes": ["black"], "position": [4.6, -0.5, 0.45], "size": [0.5, 0.5, 0.9], "room": "kitchen"},
-    {"id": "box_red", "label": "box", "confidence": 0.9, "attributes": ["red"], "position": [3.5, -1.0, 0.2], "size": [0.4, 0.4, 0.4], "room": "kitchen"},
-    {"id": "box_blue", "label": "box", "confidence": 0.9, "attributes": ["blue"], "position": [4.0, 2.5, 0.15], "size": [0.3, 0.3, 0.3], "room": "kitchen"},
-    {"id": "door_1", "label": "door", "confidence": 0.9, "attributes": [], "position": [5.0, 0.0, 1.0], "size": [0.1, 0.9, 2.0], "room": "kitchen"},
-]
+OBJECTS = DEMO[:6]  # the LLMNode tests' memory without the sofa
 
 
 class Rig:

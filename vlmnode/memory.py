@@ -54,6 +54,7 @@ class MemObject:
     attributes: list[str] = field(default_factory=list)
     attr_counts: dict[str, int] = field(default_factory=dict)
     count: int = 0  # frames in which it was seen
+    unsure: int = 0  # of those, frames whose detection was uncertain (the backend's own threshold)
     first_seen: float = 0.0
     last_seen: float = 0.0
     stale: bool = False
@@ -83,7 +84,7 @@ class MemObject:
     def state(self) -> dict:
         """Everything needed to restore this object after a restart."""
         d = self.to_json()
-        d.update(first_seen=self.first_seen, misses=self.misses, attr_counts=self.attr_counts,
+        d.update(first_seen=self.first_seen, misses=self.misses, attr_counts=self.attr_counts, unsure=self.unsure,
                  size_known=self.size_known, weight=[float(v) for v in np.broadcast_to(self.weight, 3)],
                  cloud=None if self.cloud is None else np.round(self.cloud, 4).tolist(),
                  fusion=None if self.fusion is None else self.fusion.state(),
@@ -98,6 +99,7 @@ class MemObject:
             size=np.asarray(d.get("size") or [0, 0, 0], float), confidence=float(d.get("confidence", 0.0)),
             yaw=float(d.get("yaw", 0.0)), attributes=list(d.get("attributes") or []),
             attr_counts=dict(d.get("attr_counts") or {}), count=int(d.get("count", 0)),
+            unsure=int(d.get("unsure", 0)),
             first_seen=float(d.get("first_seen", 0.0)), last_seen=float(d.get("last_seen", 0.0)),
             stale=bool(d.get("stale", False)), misses=int(d.get("misses", 0)), room=d.get("room"),
             uncertain=bool(d.get("uncertain", False)), bbox=list(d.get("bbox") or []),
@@ -240,14 +242,19 @@ class ObjectMemory:
             cloud = o.points if m.cloud is None else np.vstack([m.cloud, o.points])
             m.cloud = _thin(cloud, self.cfg.max_cloud_points)
             m.position, m.size = aabb(m.cloud)
-            m.localised = False  # a box round the visible surface: its hidden sides are not fixed by anything
+            # a box round the visible surface: its hidden sides are not fixed by anything. (Flagging an axis once
+            # a whole view lay across it was tried on training-range scenes: 1 of 112 objects, 21 cm off.)
+            m.localised = False
         else:
             m.position = np.asarray(o.position, float).copy()
         if o.cam_pos is not None:
             _add_view(m.views, np.asarray(o.cam_pos, float), m.position, self.cfg.view_keep)
         m.count += 1
         m.confidence = o.confidence if first else m.confidence + (o.confidence - m.confidence) / m.count
-        m.uncertain = bool(m.confidence < self.cfg.threshold)
+        m.unsure += int(bool(o.uncertain))
+        # uncertain when the mean confidence is below VlmConfig.threshold or most of its detections were
+        # uncertain by the backend's own (possibly stricter) threshold: learned perception verifies at 0.85
+        m.uncertain = bool(m.confidence < self.cfg.threshold or 2 * m.unsure > m.count)
         for a in o.attributes:
             m.attr_counts[a] = m.attr_counts.get(a, 0) + 1
         m.attributes = [a for a, c in m.attr_counts.items() if c * 2 >= m.count]

@@ -49,13 +49,19 @@ def _poses(world, n: int, rng: np.random.Generator) -> list[tuple[float, float, 
     return out
 
 
-def _match_gt(mem_objs, scene, by_id: bool) -> list[float]:
-    """Localisation errors (m) of memory objects vs ground-truth box centres."""
+def _match_gt(mem_objs, scene, by_id: bool, votes: dict | None = None) -> list[float]:
+    """Localisation errors (m) of memory objects vs ground-truth box centres: by scene id (oracle), else by
+    `votes` (memory id -> {seg id: mask pixels}, the object most of its detections' pixels showed), else the
+    nearest object of the label perception gave it (a wrong label then counts as a large error)."""
     gt = {o.id: o for o in scene.objects}
+    by_seg = {o.seg_id: o for o in scene.objects if o.seg_id > 0}
     errs = []
     for m in mem_objs:
+        v = {k: c for k, c in (votes or {}).get(m.id, {}).items() if k in by_seg}
         if by_id and m.id in gt:
             g = gt[m.id]
+        elif v:
+            g = by_seg[max(v, key=v.get)]
         else:
             same = [o for o in scene.objects if o.category == m.label] or list(scene.objects)
             g = min(same, key=lambda o: np.linalg.norm(np.asarray(o.position) - m.position))
@@ -85,8 +91,14 @@ class _Acc:
         return a
 
 
-def _loc_metrics(errs: Sequence[float], loc: Sequence[float]) -> dict:
+def _loc_metrics(errs: Sequence[float], loc: Sequence[float], id_errs: Sequence[float] = (),
+                 id_loc: Sequence[float] = ()) -> dict:
     return {"localisation_error_cm": None if not errs else 100 * _mean(errs),
+            # matched by identity (the ground-truth object most of the memory object's pixels showed): the
+            # geometric error alone, a wrong label not counted; the same as the above for the oracle
+            "localisation_error_cm_identity": None if not id_errs else 100 * _mean(id_errs),
+            "localisation_error_cm_identity_median": None if not id_errs else 100 * float(np.median(id_errs)),
+            "localisation_error_cm_identity_localised": None if not id_loc else 100 * _mean(id_loc),
             "localisation_error_cm_median": None if not errs else 100 * float(np.median(errs)),
             # the mean is over ALL memory objects; these say how many were never seen well enough to fix
             # every axis (memory's own `localised` flag) and the mean over the others
@@ -94,15 +106,16 @@ def _loc_metrics(errs: Sequence[float], loc: Sequence[float]) -> dict:
             "objects": len(errs), "objects_not_localised": len(errs) - len(loc)}
 
 
-def _scene_metrics(acc: _Acc, errs: list[float], loc: list[float]) -> dict:
-    return {**_loc_metrics(errs, loc), **breakdown(acc.records),
+def _scene_metrics(acc: _Acc, errs: list[float], loc: list[float], id_errs: list[float],
+                   id_loc: list[float]) -> dict:
+    return {**_loc_metrics(errs, loc, id_errs, id_loc), **breakdown(acc.records),
             "mask_iou": _mean(acc.ious), "label_accuracy": _mean(acc.labels_ok),
             "chair_i": acc.chair_num / acc.chair_den if acc.chair_den else 0.0,
             "recall": acc.rec_num / acc.rec_den if acc.rec_den else None,
             "frames": len(acc.stage.get("total_ms", [])),
             "stage_ms": {k: _mean(v) for k, v in acc.stage.items()},
             "_counts": (acc.chair_num, acc.chair_den, acc.rec_num, acc.rec_den, acc.ious, acc.labels_ok, errs, loc,
-                        acc.records)}
+                        acc.records, id_errs, id_loc)}
 
 
 def map_checks(world):
@@ -165,6 +178,7 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
         pipe = Pipeline(cfg, backend, memory)
         acc = _Acc()
         clock = [0.0]
+        votes: dict[str, dict[int, int]] = {}  # memory id -> {seg id: pixels of its detections' masks}
 
         def view(p) -> None:
             rgb, depth, seg = world.render(p)
@@ -184,6 +198,11 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
                 acc.stage.setdefault(k, []).append(v)
             acc.stage.setdefault("describe_ms", []).append((t2 - t1) * 1e3)
             acc.stage.setdefault("total_ms", []).append((t2 - t0) * 1e3)
+            for det, mid in zip(res.detections, res.update.ids):
+                sids, n = np.unique(seg[det.mask], return_counts=True)
+                tally = votes.setdefault(mid, {})
+                for sid, c in zip(sids.tolist(), n.tolist()):
+                    tally[sid] = tally.get(sid, 0) + c
             in_range = (depth > 0) & (depth <= cfg.max_depth)  # visible = seen within sensing range
             ids, counts = np.unique(seg[in_range], return_counts=True)
             vis_ids = [int(i) for i, c in zip(ids, counts) if i > 0 and c >= cfg.min_mask_px]
@@ -204,16 +223,18 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
             acc.rec_num += len(named & visible)
             acc.rec_den += len(visible)
 
-        def errors() -> tuple[list[float], list[float], list]:
+        def errors() -> tuple[list[float], list[float], list, list[float], list[float]]:
             mem_objs = list(memory.objects.values())
             errs = _match_gt(mem_objs, world.scene, by_id=backend.needs_segmentation)
-            return errs, [e for e, m in zip(errs, mem_objs) if m.localised], mem_objs
+            ide = _match_gt(mem_objs, world.scene, by_id=backend.needs_segmentation, votes=votes)
+            return (errs, [e for e, m in zip(errs, mem_objs) if m.localised], mem_objs, ide,
+                    [e for e, m in zip(ide, mem_objs) if m.localised])
 
         for pose in _poses(world, poses_per_scene, np.random.default_rng(seed)):
             for dyaw in VIEW_OFFSETS:
                 view((pose[0], pose[1], pose[2] + dyaw))
         passive_acc = acc.snapshot()
-        p_errs, p_loc, p_objs = errors()
+        p_errs, p_loc, p_objs, p_ide, p_idl = errors()
         p_ids = {m.id for m in p_objs}
 
         # active step: the robot's map (here the 2-D ground truth) says where it can stand and see from
@@ -241,14 +262,14 @@ def bench_scene(scene: str, cfg: VlmConfig, backend, poses_per_scene: int, seed:
                     view(cand.pose())
                     n += 1
                     active_frames += 1
-        errs, loc, mem_objs = errors()
+        errs, loc, mem_objs, ide, idl = errors()
         same = [e for e, m in zip(errs, mem_objs) if m.id in p_ids]  # the objects the passive views saw
         left = [{"id": m.id, "label": m.label, "error_cm": round(100 * e, 2),
                  "views": len(m.views)} for e, m in zip(errs, mem_objs) if not m.localised]
     finally:
         world.close()
-    out = _scene_metrics(acc, errs, loc)
-    passive = _scene_metrics(passive_acc, p_errs, p_loc)
+    out = _scene_metrics(acc, errs, loc, ide, idl)
+    passive = _scene_metrics(passive_acc, p_errs, p_loc, p_ide, p_idl)
     out["_counts_passive"] = passive.pop("_counts")
     passive.pop("stage_ms")
     out.update(passive=passive, active_frames=active_frames, not_localised=left,
@@ -272,13 +293,14 @@ def localisation_by_label(recs: Sequence[tuple[str, float, bool]]) -> dict:
 def _pooled(pooled) -> dict:
     cn, cd, rn, rd = (sum(x) for x in pooled[:4])
     ious, labels, errs, loc = pooled[4], pooled[5], pooled[6], pooled[7]
-    return {**_loc_metrics(errs, loc), **breakdown(pooled[8]), "mask_iou": _mean(ious), "label_accuracy": _mean(labels),
+    return {**_loc_metrics(errs, loc, pooled[9], pooled[10]), **breakdown(pooled[8]), "mask_iou": _mean(ious), "label_accuracy": _mean(labels),
             "chair_i": cn / cd if cd else 0.0, "recall": rn / rd if rd else None}
 
 
 HEADLINE = ("mask_iou", "label_accuracy", "objects_label_accuracy_verified", "colour_accuracy", "material_accuracy",
             "chair_i", "recall", "recall_4m", "objects_recall", "localisation_error_cm",
-            "localisation_error_cm_localised", "objects_uncertain_share", "total_ms", "detect_ms")
+            "localisation_error_cm_localised", "localisation_error_cm_identity",
+            "localisation_error_cm_identity_localised", "objects_uncertain_share", "total_ms", "detect_ms")
 
 
 def run_perception_bench(scenes: Sequence[str] = DEFAULT_SCENES, backend: str | None = None,
@@ -317,7 +339,7 @@ def _run_one(scenes: Sequence[str], backend: str, poses_per_scene: int, cfg: Vlm
     cfg.validate()
     be = make_backend(backend, cfg)
     by_scene = {}
-    pooled, pooled_p = tuple([] for _ in range(9)), tuple([] for _ in range(9))
+    pooled, pooled_p = tuple([] for _ in range(11)), tuple([] for _ in range(11))
     stage: dict[str, list[float]] = {}
     frames = active = 0
     same: list[float] = []

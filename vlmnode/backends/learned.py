@@ -25,6 +25,7 @@ DEFAULT_WEIGHTS = Path(__file__).resolve().parent.parent / "learn" / "weights"
 # scene) as the lowest level at which verified labels were right >= 95 % (0.85: 47 of 849 instances, all right;
 # at VlmConfig.threshold 0.65 only 82 % were)
 LEARNED_THRESHOLD = 0.85
+COLOUR_THRESHOLD = 0.3
 
 
 class LearnedBackend:
@@ -56,8 +57,12 @@ class LearnedBackend:
         self.threads = int(cfg.extra.get("learned_threads", 1))  # torch threads of the forward pass
         self.edge_tol = (0.03, 0.02)  # m, m/m: depth step (a + b·depth) that ends a mask inside a reduced cell
         self.categories, self.colours, self.materials = CATEGORIES, COLOURS, MATERIALS
-        self.params = GroupParams()
+        self.params = GroupParams(**dict(cfg.extra.get("learned_group") or {}))  # e.g. {"merge_gap": 0} (ablation)
         self.material_threshold = float(cfg.extra.get("material_threshold", 0.6))
+        # colour head probability a colour word needs: on training-range scenes (never a bench scene) its argmax
+        # was right 93 % of matched objects, but only 72 % of them reached VlmConfig.attribute_threshold 0.5
+        # (the rest got no colour); at 0.3, 92.8 % got the right colour
+        self.colour_threshold = float(cfg.extra.get("colour_threshold", COLOUR_THRESHOLD))
         self.threshold = float(cfg.extra.get("learned_threshold", max(cfg.threshold, LEARNED_THRESHOLD)))
         self.rooms: list[tuple[str, list]] = []
         self.timings: dict[str, float] = {}
@@ -104,15 +109,23 @@ class LearnedBackend:
         finally:
             torch.set_num_threads(saved)
         t1 = time.perf_counter()
-        insts = group(out, self.params, small[..., 3].astype(np.float32))
+        insts = group(out, self.params, small[..., 3].astype(np.float32), self._rays(frame))
         dets = self.to_detections(insts, frame)
         t2 = time.perf_counter()
         self.timings = {"caption_ms": 0.0, "segment_ms": (t1 - t0) * 1e3, "verify_ms": (t2 - t1) * 1e3}
         return dets
 
+    def _rays(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
+        """(x/z per reduced column, y/z per reduced row): each reduced pixel's camera ray (its sampled pixel)."""
+        from vlmnode.learn.model import INPUT_HW, sample_index
+        k = np.asarray(frame.k, float)
+        H, W = frame.depth.shape
+        return ((sample_index(INPUT_HW[1], W) - k[0, 2]) / k[0, 0], (sample_index(INPUT_HW[0], H) - k[1, 2]) / k[1, 1])
+
     def to_detections(self, insts: list, frame: Frame) -> list[Detection]:
         """Grouped instances (reduced size) -> Detections at the camera's size; "other" or a class probability
-        below self.threshold is uncertain ("other" is labelled "something"); attributes need their thresholds."""
+        below self.threshold is uncertain ("other" is labelled "something"); attributes need their thresholds
+        (colour 0.3, material 0.6)."""
         from vlmnode.learn.model import INPUT_HW, reduce_labels
         cfg = self.cfg
         H, W = frame.depth.shape
@@ -138,7 +151,7 @@ class LearnedBackend:
             uncertain = name == "other" or conf < self.threshold
             attrs = []
             ci = int(np.argmax(inst.colour_probs))
-            if inst.colour_probs[ci] >= cfg.attribute_threshold:
+            if inst.colour_probs[ci] >= self.colour_threshold:
                 attrs.append(self.colours[ci])
             mi = int(np.argmax(inst.material_probs))
             if inst.material_probs[mi] >= self.material_threshold:

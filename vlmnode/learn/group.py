@@ -24,6 +24,21 @@ class GroupParams:
     mode: str = "components"  # "components" (object pixels split at depth steps) | "centres" (centre voting)
     edge_abs: float = 0.05  # m, a depth step between neighbouring pixels above edge_abs + edge_rel·depth
     edge_rel: float = 0.04  # separates two instances ("components" mode)
+    # neighbouring components (touching within merge_radius px) are one instance when the median depth step
+    # along their contact is below merge_gap + merge_rel·depth and their class votes agree (cosine >= merge_sim):
+    # a chair's legs, seat and back, a door's jamb and lintel; 0 turns merging off. Chosen on training-range
+    # scenes (never a bench scene)
+    merge_gap: float = 0.5  # m
+    merge_rel: float = 0.0  # m/m
+    merge_sim: float = 0.5
+    merge_radius: int = 2  # px
+    merge_contact: int = 3  # boundary pixel pairs two components need to touch
+    # components of the same class (cosine >= bridge_sim) whose camera-frame boxes are within bridge_gap m are one
+    # instance even when not touching in the image: table legs under their top, a door's two jambs (door: wider,
+    # its opening is the whole point); needs the pixel rays (`group(..., rays=)`)
+    bridge_gap: float = 0.3  # m
+    bridge_sim: float = 0.9
+    bridge_wide: tuple[tuple[str, float], ...] = (("door", 1.1),)  # (category, m) wider bridges
 
     def __post_init__(self) -> None:
         if self.mode not in ("components", "centres"):
@@ -73,17 +88,19 @@ def _components(thing: np.ndarray, depth: np.ndarray, p: GroupParams) -> tuple[n
     return lab, k
 
 
-def group(out: dict[str, torch.Tensor], p: GroupParams, depth: np.ndarray | None = None) -> list[Instance]:
+def group(out: dict[str, torch.Tensor], p: GroupParams, depth: np.ndarray | None = None,
+          rays: tuple[np.ndarray, np.ndarray] | None = None) -> list[Instance]:
     """Instances of one frame from the network outputs of a batch of one; `depth` (m, reduced size, 0 = none)
-    is needed by the "components" mode."""
+    is needed by the "components" mode, `rays` ((x/z per column, y/z per row) of the reduced pixels) by bridging."""
     if p.mode == "components":
         if depth is None:
             raise ValueError("GroupParams.mode 'components' needs the reduced depth image")
-        return _group_components(out, np.asarray(depth, np.float32), p)
+        return _group_components(out, np.asarray(depth, np.float32), p, rays)
     return _group_centres(out, p)
 
 
-def _group_components(out: dict[str, torch.Tensor], depth: np.ndarray, p: GroupParams) -> list[Instance]:
+def _group_components(out: dict[str, torch.Tensor], depth: np.ndarray, p: GroupParams,
+                      rays: tuple[np.ndarray, np.ndarray] | None = None) -> list[Instance]:
     cat = F.softmax(out["cat"][0].float(), dim=0).numpy()  # C×h×w
     col = F.softmax(out["colour"][0].float(), dim=0).numpy()
     mat = F.softmax(out["material"][0].float(), dim=0).numpy()
@@ -91,6 +108,10 @@ def _group_components(out: dict[str, torch.Tensor], depth: np.ndarray, p: GroupP
     if not thing.any():
         return []
     lab, k = _components(thing, depth, p)
+    if p.merge_gap > 0 and k > 1:
+        lab, k = _merge(lab, k, cat, depth, p)
+    if rays is not None and p.bridge_gap > 0 and k > 1:
+        lab, k = _bridge(lab, k, cat, depth, rays, p)
     flat = lab.ravel()
     n = np.bincount(flat, minlength=k + 1)
     sums = [np.stack([np.bincount(flat, weights=a[c].ravel(), minlength=k + 1) for c in range(a.shape[0])], 1)
@@ -104,6 +125,88 @@ def _group_components(out: dict[str, torch.Tensor], depth: np.ndarray, p: GroupP
         result.append(Instance(lab == j, c, float(cp[c] / max(float(cp.sum()), 1e-9)), cp, sums[1][j] / n[j],
                                sums[2][j] / n[j]))
     return result
+
+
+def _merge(lab: np.ndarray, k: int, cat: np.ndarray, depth: np.ndarray, p: GroupParams) -> tuple[np.ndarray, int]:
+    """Relabelled components after joining touching ones whose contact is shallow and whose classes agree."""
+    h, w = lab.shape
+    a_l, b_l, steps, dep = [], [], [], []
+    for r in range(1, p.merge_radius + 1):
+        for dy, dx in ((r, 0), (0, r)):
+            la, lb = lab[:h - dy, :w - dx], lab[dy:, dx:]
+            sel = (la > 0) & (lb > 0) & (la != lb)
+            if sel.any():
+                da, db = depth[:h - dy, :w - dx][sel], depth[dy:, dx:][sel]
+                a_l.append(np.minimum(la[sel], lb[sel]))
+                b_l.append(np.maximum(la[sel], lb[sel]))
+                steps.append(np.abs(da - db))
+                dep.append(np.minimum(da, db))
+    if not a_l:
+        return lab, k
+    a, b, st, dp = (np.concatenate(v) for v in (a_l, b_l, steps, dep))
+    key = a.astype(np.int64) * (k + 1) + b
+    flat = lab.ravel()
+    n = np.bincount(flat, minlength=k + 1).astype(np.float64)
+    probs = np.stack([np.bincount(flat, weights=cat[c].ravel(), minlength=k + 1) for c in range(1, cat.shape[0])], 1)
+    probs /= np.maximum(n[:, None], 1.0)
+    unit = probs / np.maximum(np.linalg.norm(probs, axis=1, keepdims=True), 1e-9)
+    pairs = []
+    for kk in np.unique(key):
+        sel = key == kk
+        if int(sel.sum()) < p.merge_contact:
+            continue
+        i, j = int(kk // (k + 1)), int(kk % (k + 1))
+        step, d = float(np.median(st[sel])), float(np.median(dp[sel]))
+        if step <= p.merge_gap + p.merge_rel * d and float(unit[i] @ unit[j]) >= p.merge_sim:
+            pairs.append((step, i, j))
+    return _relabel(lab, k, pairs)
+
+
+def _relabel(lab: np.ndarray, k: int, pairs: list[tuple[float, int, int]]) -> tuple[np.ndarray, int]:
+    """Join the components of each (key, i, j) pair, smallest key first; labels renumbered 1..k'."""
+    parent = np.arange(k + 1)
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+    for _, i, j in sorted(pairs):
+        ri, rj = root(i), root(j)
+        if ri != rj:
+            parent[max(ri, rj)] = min(ri, rj)
+    uniq, new = np.unique([root(i) for i in range(k + 1)], return_inverse=True)  # 0 (no object) stays 0
+    return new[lab], len(uniq) - 1
+
+
+def _bridge(lab: np.ndarray, k: int, cat: np.ndarray, depth: np.ndarray, rays: tuple[np.ndarray, np.ndarray],
+            p: GroupParams) -> tuple[np.ndarray, int]:
+    """Join same-class components whose camera-frame boxes (5-95 % of their points) are close in 3-D."""
+    from vlmnode.learn.classes import CATEGORIES
+    ys, xs = np.nonzero(lab)
+    ids = lab[ys, xs]
+    z = depth[ys, xs]
+    ok = z > 0
+    pts = np.stack([rays[0][xs] * z, rays[1][ys] * z, z], 1)
+    lo, hi, unit, arg = {}, {}, {}, {}
+    for i in range(1, k + 1):
+        sel = (ids == i) & ok
+        if int(sel.sum()) < 5:
+            continue
+        lo[i], hi[i] = np.percentile(pts[sel], 5, axis=0), np.percentile(pts[sel], 95, axis=0)
+        v = cat[1:, ys[ids == i], xs[ids == i]].mean(axis=1)
+        unit[i], arg[i] = v / max(float(np.linalg.norm(v)), 1e-9), int(v.argmax()) + 1
+    wide = dict(p.bridge_wide)
+    pairs = []
+    keys = sorted(lo)
+    for a_i, i in enumerate(keys):
+        for j in keys[a_i + 1:]:
+            if arg[i] != arg[j] or float(unit[i] @ unit[j]) < p.bridge_sim:
+                continue
+            gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(lo[i] - hi[j], lo[j] - hi[i]))))
+            if gap <= wide.get(CATEGORIES[arg[i]], p.bridge_gap):
+                pairs.append((gap, i, j))
+    return _relabel(lab, k, pairs) if pairs else (lab, k)
 
 
 def _group_centres(out: dict[str, torch.Tensor], p: GroupParams) -> list[Instance]:

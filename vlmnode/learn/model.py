@@ -20,8 +20,12 @@ MAX_DEPTH = 8.0  # m, depth beyond this counts as no return
 IN_CHANNELS = 6  # network input channels (to_input)
 
 
-def _rows(n_out: int, n_in: int) -> np.ndarray:
+def sample_index(n_out: int, n_in: int) -> np.ndarray:
+    """Index of the full-size row (column) each reduced row (column) samples."""
     return np.minimum(((np.arange(n_out) + 0.5) * n_in / n_out).astype(int), n_in - 1)
+
+
+_rows = sample_index
 
 
 def reduce_labels(img: np.ndarray, hw: tuple[int, int] = INPUT_HW) -> np.ndarray:

@@ -56,7 +56,7 @@ def test_committed_weights_load_and_match_their_recorded_check():
     from agent.llm.nlu.train import TrainConfig, evaluate
     torch.set_num_threads(1)
     cfg = TrainConfig(**META["config"])
-    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed)
+    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed, speaker=cfg.speaker)
     random.Random(cfg.seed).shuffle(data)
     model, meta = load(WEIGHTS)
     got = evaluate(model, AutoTokenizer.from_pretrained(encoder_path()), data[:300])

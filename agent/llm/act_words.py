@@ -94,12 +94,25 @@ QUESTION_START = re.compile(
 # Polite questions that are requests: "can you go to the chair?", "would you mind turning left?"
 POLITE_Q = re.compile(
     r"^((so|ok|okay|hey|robot|hey robot|um|uh|now|then|and|please|alright) )*"
-    r"(can|could|would|will|wo not|will not|might) you( please| kindly| possibly| just| now| maybe| perhaps)* (?P<v>(?!mind\b)\w+)|"
+    r"(can|could|would|will|wo not|will not|might) you( please| kindly| possibly| just| now| maybe| perhaps)* (?P<v>(?!mind\b)(?!be (willing|kind|so|good|able|happy)\b)\w+)|"
     r"^((so|ok|okay|now|and) )*(would|do) you mind (?P<g>\w+)|"
     r"^((so|ok|okay|now|and) )*why (do not|dont) you (?P<v2>\w+)|"
     r"^((so|ok|okay|now|and) )*(how|what) about (you )?(?P<g2>\w+)|"
     r"^((so|ok|okay|now|and) )*(is it possible|would it be possible|will it be possible) (for you )?to (?P<v3>\w+)|"
-    r"^((so|ok|okay|now|and) )*shall (we|i have you) (?P<v4>\w+)")
+    r"^((so|ok|okay|now|and) )*shall (we|i have you) (?P<v4>\w+)|"
+    # asking for the request rather than making it: "could I ask you to go ...", "any chance you could go ..."
+    r"^((so|ok|okay|hey|now|and|please|um|uh) )*(could|can|may|might) i (ask|get|have|trouble|bother|beg) you"
+    r"( please| kindly| just)*( to)? (?P<v5>\w+)|"
+    r"^((so|ok|okay|hey|now|and|um|uh) )*(may|might|could|can) i ask (that )?you (?P<v6>\w+)|"
+    r"^((so|ok|okay|hey|now|and|um|uh) )*(do|would) you (think|reckon|suppose) you (could|can|would|might)"
+    r"( please| maybe| just)* (?P<v7>\w+)|"
+    r"^((so|ok|okay|hey|now|and|um|uh) )*would you be (willing|kind enough|so kind as|good enough|able|happy|"
+    r"so good as) to (?P<v8>\w+)|"
+    r"^((so|ok|okay|hey|now|and|um|uh) )*(is there )?(any|a) chance (that )?you (could|can|would|might)( please| just)*"
+    r" (?P<v9>\w+)|"
+    r"^((so|ok|okay|hey|now|and|um|uh) )*would it (trouble|bother) you( too much)? to (?P<v10>\w+)|"
+    r"^((so|ok|okay|hey|now|and|um|uh) )*i (wonder|was wondering|am wondering) if you (could|can|would|might)"
+    r"( please| maybe| just)* (?P<v11>\w+)")
 
 HYPOTHETICAL = re.compile(
     r"\b(suppose|supposing|supposed you|imagine|imagining|hypothetical|hypothetically|theoretically|in theory|"

@@ -148,6 +148,11 @@ class Grounder:
         if cat is None:
             return self._place(target, objects, rel)
         labels = {str(o.get("label", "")).lower() for o in objects}
+        split = None if room or str(cat).lower() in labels else self._room_compound(str(cat), labels)
+        if split is not None:  # "the kitchen window", "the bathroom sink": a thing of that room, if it has one
+            g = self.ground({**target, "category": split[0], "room": split[1]}, objects, pose, among)
+            if g.status != "none" or self.plan or not self.labels_for(cat, labels):
+                return g  # with a floor plan the room is certain: not some other room's sink
         if not self.labels_for(cat, labels):
             return Grounding("none", reason=f"I don't know of any {cat} here")
         cands = self._match({"category": cat, "attributes": []}, objects)
@@ -185,6 +190,16 @@ class Grounder:
                 return Grounding("none", reason=f"I only know {len(cands)} {plural(cat) if len(cands) != 1 else cat}")
             cands = [cands[n - 1 if n > 0 else n]]
         return self._finish(cat, cands, objects, pose)
+
+    def _room_compound(self, cat: str, labels: set[str]) -> tuple[str, str] | None:
+        """(thing, room) of a name whose first words name a room and whose rest names a known thing ('kitchen
+        window' -> window in the kitchen); None for any other name."""
+        ws = cat.lower().split()
+        for k in range(len(ws) - 1, 0, -1):
+            pre, rest = " ".join(ws[:k]), " ".join(ws[k:])
+            if (self.plan.is_room_word(pre) if self.plan else L.is_room(pre)) and self.labels_for(rest, labels):
+                return rest, pre
+        return None
 
     def _finish(self, cat: str, cands: list[dict], objects: list[dict], pose) -> Grounding:
         if not cands:
@@ -294,13 +309,15 @@ class Grounder:
 
 
 def searchable(d: dict) -> bool:
-    """A known object category (optionally in a named room): worth exploring for when unseen."""
+    """A known object category (optionally in a named room, or placed by a thing: "the book on the white
+    desk"): worth exploring for when unseen. The head noun is what is searched for; the anchor only places it
+    (the search looks for a book, not a desk). A place between two things is not an object to search for."""
     t = d.get("target") or {}
     cat = t.get("category")
     known = cat in L.CATEGORIES or cat in L.SYNONYMS
     rel = t.get("relation") or {}
-    in_room = rel.get("type") == "in" and L.is_room((rel.get("anchor") or {}).get("category"))
-    return bool(cat) and known and cat not in L.UNSEARCHABLE and (not rel or in_room)
+    placed = rel.get("type") not in (None, "between") and bool((rel.get("anchor") or {}).get("category"))
+    return bool(cat) and known and cat not in L.UNSEARCHABLE and (not rel or placed)
 
 
 def phrase(d: dict) -> str:

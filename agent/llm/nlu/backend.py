@@ -9,6 +9,7 @@ import re
 from agent.llm import amounts, schema, speech_acts
 from agent.llm.backends import Backend, RulesBackend
 from agent.llm.config import LlmConfig
+from agent.llm.nlu import enumerated
 from agent.llm.nlu.compat import compat, in_room_relation
 from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser
 from agent.llm.normalize import clean
@@ -121,7 +122,8 @@ class LearnedBackend(Backend):
             return base, "rules"
         if d.get("intent") == "chat":
             d["text"] = raw.strip()
-        d = self._safer(d, base, conf)
+        listed = self._enumerated(raw, d, base)
+        d = listed if listed is not None else self._safer(d, base, conf)
         checked = self.rules.check(d, raw)  # the guard and the bounds on the model's own reading
         if checked.get("speech_act") in SOFT_SPEECH_ACTS and d.get("intent") in MOTION:
             # the guard reads a non-request (a question, a negation, ...), the model a request: the safer
@@ -143,6 +145,33 @@ class LearnedBackend(Backend):
                 return base, "rules"
             checked = {**checked, "ask": f"Just to be sure: do you want me to {step_name(checked)}?"}
         return checked, self.name
+
+    def _enumerated(self, raw: str, d: dict, base: dict) -> dict | None:
+        """'Waypoint one: the sofa. Waypoint two: the door': each numbered item one step (read by the model),
+        when the reading has fewer steps than the list has items; an item with no verb ("the sofa") is a place
+        to go. None when the text enumerates nothing, or the items do not read as steps."""
+        pieces = enumerated.split(raw)
+        if pieces and (not enumerated.only_labels_say_stop(raw) or
+                       (base.get("intent") == "stop" and not re.search(r"\bstops?\b", raw.lower()))):
+            return None  # a real "stop" among the items: the halt wins (_safer)
+        have = len(d.get("steps") or []) if d.get("intent") == "sequence" else 1
+        if not pieces or len(pieces) <= have or d.get("intent") not in (*MOTION, "stop"):
+            return None
+        try:
+            read = self.parser.parse_steps(pieces)
+            bare = [i for i, r in enumerate(read) if r.get("intent") not in MOTION]
+            if bare:  # "the sofa" alone: the place the item names
+                again = self.parser.parse_steps([f"go to {pieces[i]}" for i in bare])
+                for i, r in zip(bare, again):
+                    read[i] = r
+        except Exception as e:  # noqa: BLE001 - the whole reading stands
+            log.warning("nacbot-nlu enumerated re-read failed (%s)", e)
+            return None
+        steps = [in_room_relation(compat({k: v for k, v in r.items() if k != "utterance"})) for r in read
+                 if r.get("intent") in MOTION and r.get("intent") not in ("sequence", "route")]
+        if len(steps) < 2 or len(steps) < len(pieces) - 1:
+            return None
+        return {"intent": "sequence", "steps": steps, "utterance": raw}
 
     def _rules_split(self, base: dict, d: dict) -> dict:
         """The rules' steps, each read by the model (rooms, open-vocabulary names) where it reads the same kind

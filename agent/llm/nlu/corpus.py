@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from agent.llm import routes
 from agent.llm.nlu import grammar as G
-from agent.llm.nlu import gpsr, noise, sequences, styles, talk
+from agent.llm.nlu import gpsr, noise, sequences, speaker, styles, talk
 from agent.llm.nlu import queries as Q
 from agent.llm.nlu.decode import route_plan
 from agent.llm.nlu.tags import words as split_words
@@ -86,13 +86,18 @@ GENERATORS = {
     "non_request": (G.non_request, 0.05), "sequence": (sequences.sequence, 0.09), "answer": (talk.answer, 0.02),
     "gpsr": (gpsr.command, 0.09),  # the second, structurally different grammar (competition-style commands)
     "styles": (styles.command, 0.09),  # corrections, statements then "go to it", lead-ins, room lists (task D)
+    # with `speaker=True` only (session 3; off for the committed weights, see TrainConfig.speaker):
+    "enumerated": (sequences.enumerated, 0.03),  # "waypoint one: X. waypoint two: Y", "1) X 2) Y"
+    "speaker": (speaker.utterance, 0.18),  # the second, independently written source: a compositional speaker
 }
+SPEAKER_SOURCES = ("enumerated", "speaker")
 _WRAPPABLE = {"navigate", "find", "rotate", "forward", "backward", "sequence"}
 
 
-def sample(rng: random.Random) -> G.Clause:
+def sample(rng: random.Random, speaker_sources: bool = False) -> G.Clause:
+    """One clause; without `speaker_sources` their weight is 0, so the draws are those of the corpus before them."""
     names = list(GENERATORS) + ["route"]
-    weights = [w for _, w in GENERATORS.values()] + [0.03]
+    weights = [w if speaker_sources or k not in SPEAKER_SOURCES else 0.0 for k, (_, w) in GENERATORS.items()] + [0.03]
     while True:
         name = rng.choices(names, weights)[0]
         c = route(rng) if name == "route" else GENERATORS[name][0](rng)
@@ -106,16 +111,19 @@ def sample(rng: random.Random) -> G.Clause:
         return c
 
 
-def build(n: int, seed: int = 0, typo_rate: float = 0.035) -> list[Example]:
-    """n distinct examples from one seed (duplicates of the same text are skipped)."""
+def build(n: int, seed: int = 0, typo_rate: float = 0.035, speaker: bool = False) -> list[Example]:
+    """n distinct examples from one seed (duplicates of the same text are skipped); `speaker` mixes in the
+    second source (speaker.py) and enumerated lists."""
     rng = random.Random(seed)
     out: list[Example] = []
     seen: set[str] = set()
     tries = 0
     while len(out) < n and tries < n * 5:
         tries += 1
-        c = sample(rng)
-        segs = noise.realise(rng, c.segs, c.intent)
+        c = sample(rng, speaker)
+        segs = noise.realise(rng, c.segs, c.intent) if not c.dressed else \
+            noise.nonnative(rng, c.segs) if rng.random() < 0.1 else noise.textspeak(rng, c.segs) if rng.random() < 0.06 \
+            else c.segs
         ex = to_example(segs, c.intent, c.directive, rng, typo_rate)
         if not ex.words or ex.text in seen:
             continue

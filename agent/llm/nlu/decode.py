@@ -79,9 +79,33 @@ def spelled(w: str) -> str:
     return m[0] if len(m) == 1 or (m and difflib.SequenceMatcher(None, w, m[0]).ratio() >= 0.86) else w
 
 
+# Words that address the listener or soften the request ("go to the sink robot!!!", "the lamp please mate"):
+# never part of a name, wherever the tagger puts them (a name of the vocabulary, "robot arm", stays whole).
+VOCATIVES = frozenset({"robot", "robots", "bot", "buddy", "mate", "pal", "dude", "friend", "bro", "boss", "sir",
+                       "madam", "maam", "please", "pls", "plz", "pleas", "pleeze", "thanks", "thank", "thx", "ty",
+                       "cheers", "hey", "ok", "okay", "yeah", "now", "asap", "mister", "little", "my"} |
+                      {w for n in V.ROBOT_NAMES for w in n.split() if w not in ("you",)})
+_VOC_HEAD_KEEP = frozenset({"little", "my", "now", "mister", "hey", "ok", "okay"})  # only before a vocative
+
+
+def strip_vocatives(ws: list[str]) -> list[str]:
+    """A name's words without the addressee, politeness or punctuation runs at either end."""
+    if " ".join(ws) in _NAMES:
+        return ws
+    ws = [w for w in ws if any(c.isalnum() for c in w)]
+    cut = False
+    while len(ws) > 1 and (ws[-1] in VOCATIVES or (ws[-1] == "you" and ws[-2] in ("thank", "ty"))):
+        if ws[-1] in _VOC_HEAD_KEEP and not cut:
+            break  # "the chair now" is a vocative run only after "robot", "buddy", ...: "my" alone is kept
+        ws, cut = ws[:-1], True
+    while len(ws) > 1 and ws[0] in VOCATIVES - _VOC_HEAD_KEEP and " ".join(ws) not in _NAMES:
+        ws = ws[1:]
+    return ws
+
+
 def name_of(text: str) -> str | None:
     """A category from a tagged name: singular, lower-case, spelling fixed; None for a verb or function word."""
-    ws = [spelled(w) for w in text.lower().split() if w not in ("the", "a", "an")]
+    ws = [spelled(w) for w in strip_vocatives(text.lower().split()) if w not in ("the", "a", "an")]
     if not ws:
         return None
     ws[-1] = singular_noun(ws[-1])
@@ -94,7 +118,7 @@ def name_of(text: str) -> str | None:
 
 def room_of(text: str) -> str:
     """'Storage Room Two' -> 'storage room 2', 'office C' -> 'office c', 'room number 12' -> 'room 12'."""
-    ws = [w for w in text.lower().split() if w not in ("the", "number", "no", "#")]
+    ws = [w for w in strip_vocatives(text.lower().split()) if w not in ("the", "number", "no", "#")]
     ws = [str(_ROOM_NUM[w]) if w in _ROOM_NUM else spelled(w) for w in ws]
     return " ".join(ws)
 

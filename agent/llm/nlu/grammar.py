@@ -24,6 +24,7 @@ class Clause:
     segs: list[Seg]
     intent: str
     directive: dict = field(default_factory=dict)
+    dressed: bool = False  # already said the way a person says it (speaker.py): no second wrapping by noise.py
 
 
 def pick(rng: random.Random, xs):

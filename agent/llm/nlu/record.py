@@ -34,7 +34,7 @@ def record(model_dir: str | Path = WEIGHTS) -> dict:
     meta = json.loads((d / "nlu.json").read_text())
     torch.set_num_threads(1)
     cfg = TrainConfig(**{**meta["config"], "out": str(d)})
-    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed)
+    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed, speaker=cfg.speaker)
     random.Random(cfg.seed).shuffle(data)
     model, _ = load(d)
     check = evaluate(model, AutoTokenizer.from_pretrained(encoder_path()), data[:300])

@@ -53,3 +53,48 @@ def sequence(rng: random.Random) -> Clause:
     if rng.random() < 0.08 and steps[-1].intent == "navigate":
         segs.append((pick(rng, F.SEQ_TAILS), None))
     return Clause(segs, "sequence", {"intent": "sequence", "steps": [steps[k].directive for k in order]})
+
+
+_NUMS = ["one", "two", "three", "four"]
+_ORDS = ["first", "second", "third", "fourth"]
+_LABELS = ["waypoint", "stop", "step", "point", "goal", "destination", "leg", "stage", "place", "spot", "item"]
+
+
+def _marker(rng: random.Random, style: int, label: str, k: int, n: int) -> str:
+    """The k-th (0-based) of n enumeration markers in one style ('waypoint two:', '2)', 'second', ...)."""
+    if style == 0:
+        return f"{label} {pick(rng, [_NUMS[k], str(k + 1)])}{pick(rng, [':', ':', ' -', ',', '.'])}"
+    if style == 1:
+        return f"{label} {'abcd'[k]}:"
+    if style == 2:
+        return f"{_ORDS[k]} {label}:"
+    if style == 3:
+        return label.format(n=k + 1, a="abcd"[k])
+    if k == n - 1 and n >= 3 and rng.random() < 0.5:
+        return pick(rng, ["finally", "lastly", "and finally", "and last"])
+    return pick(rng, [_ORDS[k], _ORDS[k] + "ly", _ORDS[k] + ","])
+
+
+def enumerated(rng: random.Random) -> Clause:
+    """'Waypoint one: the sofa. Waypoint two: the red door', 'first the oven, second the sink', '1) ... 2) ...':
+    every marker (the first one too) is a step boundary; an item with no verb is a place to go."""
+    n = rng.choices([2, 3, 4], [0.55, 0.35, 0.1])[0]
+    style = rng.choices(range(5), [0.3, 0.08, 0.14, 0.2, 0.28])[0]
+    label = pick(rng, _LABELS) if style != 3 else pick(rng, ["{n})", "({n})", "{n}.", "{a})", "{n} -"])
+    join = pick(rng, [". ", ", ", "; ", " ", ". ", " then "])
+    segs: list[Seg] = []
+    steps: list[Clause] = []
+    for k in range(n):
+        if rng.random() < 0.6:
+            t_segs, t = G.target_np(rng, rich=0.45)
+            lead = pick(rng, ["", "", "", "to", "go to", "over to"])
+            step = Clause(([(lead, None)] if lead else []) + t_segs, "navigate", {"intent": "navigate", "target": t})
+        else:
+            step = pick(rng, _STEP_GENS)(rng)
+        if k and join.strip():
+            segs.append((join.strip(), None))
+        segs.append((_marker(rng, style, label, k, n), "SEP"))
+        segs += step.segs
+        steps.append(step)
+    # dressed: no polite lead-in before the first marker (it would read as a step of its own)
+    return Clause(segs, "sequence", {"intent": "sequence", "steps": [c.directive for c in steps]}, dressed=True)

@@ -32,6 +32,10 @@ class TrainConfig:
     out: str = str(WEIGHTS)
     max_minutes: float = 90.0  # safety stop only (recorded): a run cut by it is not reproducible
     steps: int = 0  # optimiser steps at most (0: the epochs decide); a step cap keeps a run reproducible
+    # the second corpus source (speaker.py) and enumerated lists mixed in: session 3 trained with it (21.5 min)
+    # and it was not better on probe / probe2 (whole path exact 0.980 / 0.946 vs 0.993 / 0.954) nor on the
+    # generated validation, so the committed weights are trained without it
+    speaker: bool = False
 
     def __post_init__(self) -> None:
         if int(self.steps) < 0:
@@ -163,7 +167,7 @@ def train(cfg: TrainConfig, log=print) -> dict:
     random.seed(cfg.seed)
     torch.manual_seed(cfg.seed)
     torch.set_num_threads(cfg.threads)
-    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed)
+    data = build(cfg.n_train + cfg.n_val, seed=cfg.seed, speaker=cfg.speaker)
     rng = random.Random(cfg.seed)
     rng.shuffle(data)
     val, train_set = data[:cfg.n_val], data[cfg.n_val:]

@@ -60,6 +60,14 @@ def read_frame(cam, shader: str, seg_lut: np.ndarray) -> tuple[np.ndarray, np.nd
     return rgb, depth, seg
 
 
+def view_change(last: tuple[float, float, float], pose: tuple[float, float, float], move_m: float,
+                turn_deg: float) -> float:
+    """How much new view the camera's motion from ``last`` to ``pose`` (x m, y m, yaw rad) makes: travel in
+    units of ``move_m`` plus turn in units of ``turn_deg`` (>= 1: worth a new frame; SimConfig.camera_*)."""
+    turn = abs((pose[2] - last[2] + math.pi) % (2.0 * math.pi) - math.pi)
+    return math.hypot(pose[0] - last[0], pose[1] - last[1]) / move_m + math.degrees(turn) / turn_deg
+
+
 def in_view_wedge(xyr: np.ndarray, pose: tuple[float, float, float], cull_range: float,
                   hfov_deg: float) -> np.ndarray:
     """Which objects (rows x, y, bounding radius) may be in view from ``pose``: within ``cull_range`` and

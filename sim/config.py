@@ -18,6 +18,13 @@ class SimConfig:
 
     # sensor rates
     camera_hz: float = 3.0  # Hz, RGB-D + segmentation + camera_info (the perception rate; 5 Hz costs 1.6x the CPU)
+    # camera rate adapted to motion (issue N: seeing is most of the compute): a camera tick is a frame only
+    # when the view changed enough since the last frame (travel / camera_move_m + turn / camera_turn_deg
+    # >= 1), when the robot stands still (the cached, identical picture: free), or after 1 / camera_min_hz
+    camera_adaptive: bool = True  # False = a frame on every tick (camera_hz)
+    camera_min_hz: float = 1.0  # Hz, the slowest frame rate while the camera moves only a little (> 0)
+    camera_move_m: float = 0.10  # m of camera travel worth a new frame (0.22 m/s full speed: every 2nd tick, 1.5 Hz)
+    camera_turn_deg: float = 10.0  # deg of camera turn worth a new frame (10 of the 65 deg view; >= 30 deg/s: every tick)
     lidar_hz: float = 5.0  # Hz, LDS-01 spins at 5 Hz; the speed bench uses 10 Hz
     odom_hz: float = 20.0  # Hz, /odom, /tf and /sim/pose
 
@@ -59,8 +66,8 @@ class SimConfig:
 
     def validate(self) -> "SimConfig":
         """Raise ValueError naming the first bad field; returns self for chaining."""
-        positive = ["physics_dt", "camera_hz", "lidar_hz", "odom_hz", "hfov_deg", "near", "far",
-                    "lidar_range_max", "radius", "max_lin", "max_ang", "max_lin_acc", "max_ang_acc", "cmd_timeout"]
+        positive = ["physics_dt", "camera_hz", "camera_min_hz", "camera_move_m", "camera_turn_deg", "lidar_hz",
+                    "odom_hz", "hfov_deg", "near", "far", "lidar_range_max", "radius", "max_lin", "max_ang", "max_lin_acc", "max_ang_acc", "cmd_timeout"]
         for name in positive:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0 and v == v and v != float("inf")):
@@ -73,6 +80,8 @@ class SimConfig:
             raise ValueError(f"SimConfig.hfov_deg must be in (0, 170), got {self.hfov_deg}")
         if self.far <= self.near:
             raise ValueError(f"SimConfig.far ({self.far}) must exceed near ({self.near})")
+        if not isinstance(self.camera_adaptive, bool):
+            raise ValueError(f"SimConfig.camera_adaptive must be a bool, got {self.camera_adaptive!r}")
         for name in ("odom_noise", "odom_drift", "lidar_noise"):
             if getattr(self, name) < 0:
                 raise ValueError(f"SimConfig.{name} must be >= 0, got {getattr(self, name)}")

@@ -25,6 +25,7 @@ from agent.core.geometry import planar, translation_quaternion
 from agent.core.msgs import (CameraInfo, LaserScan, Odometry, Quaternion, TFMessage, Transform, TransformStamped,
                              Vector3, image_from_array, json_msg, stamp)
 from agent.core.node import Node
+from sim.camera import view_change
 from sim.config import SimConfig
 from sim.scene import Scene
 from sim.world import World
@@ -47,7 +48,9 @@ class SimNode(Node):
         self.world = world if world is not None else World(scene, self.cfg, start=start)
         if world is not None and start is not None:
             self.world.set_pose(*start)
-        self.timing = {"render_s": 0.0, "renders": 0, "step_s": 0.0, "steps": 0, "scan_s": 0.0, "scans": 0}
+        self.timing = {"render_s": 0.0, "renders": 0, "step_s": 0.0, "steps": 0, "scan_s": 0.0, "scans": 0,
+                       "camera_skipped": 0}
+        self._last_frame: tuple[float, tuple[float, float, float]] | None = None  # (bus time, odom pose) of the last frame
         self._last_cmd_t = self.now()
         self._n_collisions = len(self.world.collisions)
         self._bad_cmds = 0
@@ -202,12 +205,28 @@ class SimNode(Node):
         return CameraInfo(height=c.height, width=c.width, k=[float(v) for v in K.ravel()],
                           p=[K[0, 0], 0.0, K[0, 2], 0.0, 0.0, K[1, 1], K[1, 2], 0.0, 0.0, 0.0, 1.0, 0.0])
 
+    def _frame_due(self, t: float, pose: tuple[float, float, float]) -> bool:
+        """Whether this camera tick is a frame (SimConfig.camera_adaptive): always when not adaptive or for the
+        first one; when standing still (the same picture, from the world's cache); when the view changed by
+        ``view_change`` >= 1 since the last frame; and at least every 1 / camera_min_hz. The camera's own wheel
+        odometry decides, as a real driver could (no ground truth)."""
+        c, last = self.cfg, self._last_frame
+        if not c.camera_adaptive or last is None or pose == last[1]:
+            return True
+        if t - last[0] >= 1.0 / c.camera_min_hz - 1e-9:
+            return True
+        return view_change(last[1], pose, c.camera_move_m, c.camera_turn_deg) >= 1.0
+
     def _on_camera(self) -> None:
+        t, pose = self.now(), tuple(float(v) for v in self.world.odom_pose)
+        if not self._frame_due(t, pose):
+            self.timing["camera_skipped"] += 1
+            return
+        self._last_frame = (t, pose)
         t0 = time.perf_counter()
         rgb, depth, seg = self.world.render()
         self.timing["render_s"] += time.perf_counter() - t0
         self.timing["renders"] += 1
-        t = self.now()
         self.pub_rgb.publish(image_from_array(rgb, "rgb8", stamp(t, "camera_link")))
         self.pub_depth.publish(image_from_array(depth, "32FC1", stamp(t, "camera_link")))
         self.pub_seg.publish(image_from_array(seg, "32SC1", stamp(t, "camera_link")))

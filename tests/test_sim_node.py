@@ -13,6 +13,8 @@ from agent.core.bus import LATCHED_QOS, SENSOR_QOS, InProcBus
 from agent.core.msgs import (CameraInfo, Image, LaserScan, Odometry, String, TFMessage, Twist, Vector3,
                         image_to_array)
 from agent.core.node import Node
+from sim.camera import view_change
+from sim.config import SimConfig
 from sim.node import SimNode
 from sim.testing import shared_world
 
@@ -132,3 +134,51 @@ def test_collision_published(rig):
     assert sim.world.pose[1] >= 0.05 + sim.world.cfg.radius - 1e-4
     rec.cmd.publish(Twist())
     bus.spin_until(lambda: False, timeout=0.2)
+
+
+def _frames_while(cmd: tuple[float, float], adaptive: bool, seconds: float = 3.0) -> tuple[int, float]:
+    """Camera frames (and the largest gap between them, s of bus time) while the robot drives ``cmd`` (v, w)."""
+    world = shared_world("demo")
+    world.set_pose(1.0, 1.0, 0.0)
+    bus = InProcBus(realtime_factor=None)
+    sim = SimNode(bus, world.scene, dataclasses.replace(world.cfg, cmd_timeout=1e3, camera_adaptive=adaptive),
+                  world=world)
+    rec = _Recorder(bus)
+    arrived: list[float] = []  # bus time of each colour image (stamps just below a whole second read 1 s early)
+    rec.create_subscription(Image, "/camera/color/image_raw", lambda m: arrived.append(bus.now()), SENSOR_QOS)
+    try:
+        rec.cmd.publish(Twist(linear=Vector3(cmd[0], 0, 0), angular=Vector3(0, 0, cmd[1])))
+        bus.spin_until(lambda: False, timeout=seconds)
+        n = sim.timing["renders"]  # frames made (the last one may still be on its way when the spin ends)
+        assert n - 1 <= len(arrived) <= n and 8 <= sim.timing["camera_skipped"] + n <= 10  # 3 s of 3 Hz ticks
+        assert all(abs(len(rec.got[t]) - len(arrived)) <= 1 for t in ("/camera/depth/image_raw", "/camera/color/camera_info"))
+        assert not bus.errors
+        return n, float(max(np.diff(arrived))) if len(arrived) > 1 else seconds
+    finally:
+        rec.cmd.publish(Twist())
+        bus.spin_until(lambda: False, timeout=0.2)
+        rec.destroy()
+        sim.destroy()
+
+
+def test_camera_rate_adapts_to_motion():
+    """Creeping (little new in view): about camera_min_hz; standing still or turning fast: every 3 Hz tick;
+    adaptive off: every tick whatever the motion."""
+    full, _ = _frames_while((0.0, 0.0), adaptive=True)  # still: the cached picture, every tick
+    assert 8 <= full <= 10
+    slow, gap = _frames_while((0.03, 0.0), adaptive=True)  # 3 cm/s, 1 deg/tick turned: nothing new
+    assert 3 <= slow <= 5 and gap == pytest.approx(1.0 / SimConfig().camera_min_hz, abs=0.35)
+    assert _frames_while((0.03, 0.0), adaptive=False)[0] == full
+    turning, _ = _frames_while((0.0, 1.5), adaptive=True)  # 29 deg per tick: a new view every tick
+    assert turning >= full - 1
+
+
+def test_view_change_and_camera_rate_config():
+    """Travel and turn in units of their thresholds (turns wrap at pi); bad rate settings are refused."""
+    assert view_change((0.0, 0.0, 0.0), (0.15, 0.0, 0.0), 0.15, 10.0) == pytest.approx(1.0)
+    assert view_change((0.0, 0.0, math.pi - 0.05), (0.0, 0.0, -math.pi + 0.05), 0.15, 10.0) == pytest.approx(
+        math.degrees(0.1) / 10.0)
+    for bad in ({"camera_min_hz": 0.0}, {"camera_move_m": -1.0}, {"camera_turn_deg": float("nan")},
+                {"camera_adaptive": "yes"}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            SimConfig(**bad).validate()

@@ -38,7 +38,10 @@ class TenConfig:
     max_ang_acc: float = PLANNER_ANG_ACC  # rad/s^2: a planning margin below the base's 6.0
     # mapping / costmap
     resolution: float = 0.05        # m/cell
-    map_size: float = 40.0          # m, square map centred on the first pose
+    map_size: float = 40.0          # m, square map centred on the first pose (the largest map)
+    map_fit: bool = True            # a floor plan (/map/rooms) known at the first scan sizes the map to it (issue N:
+    #                                 every map, costmap and frontier pass then runs on the building's cells only)
+    map_fit_margin: float = 2.0     # m of map kept beyond the floor plan's outline (and the robot) on every side
     lidar_max_range: float = 3.5    # m, beams at/over this are free-space only
     l_occ: float = 0.85             # log-odds added at a hit
     l_free: float = -0.4            # log-odds added along a free ray
@@ -148,6 +151,11 @@ class TenConfig:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f"TenConfig.{name} must be a finite number > 0, got {v!r}")
+        if not isinstance(self.map_fit, bool):
+            raise ValueError(f"TenConfig.map_fit must be a bool, got {self.map_fit!r}")
+        m = self.map_fit_margin
+        if isinstance(m, bool) or not isinstance(m, (int, float)) or not math.isfinite(m) or m < 0:
+            raise ValueError(f"TenConfig.map_fit_margin must be a finite number >= 0, got {m!r}")
         if isinstance(self.max_sequence_steps, bool) or not isinstance(self.max_sequence_steps, int) \
                 or self.max_sequence_steps < 1:
             raise ValueError(f"TenConfig.max_sequence_steps must be an int >= 1, got {self.max_sequence_steps!r}")

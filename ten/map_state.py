@@ -23,14 +23,40 @@ class MapState:
         self._builder = CostmapBuilder(cfg)       # incremental: only the window a scan changed
         self._version: tuple[int, int] | int = -1  # (id(map), map.version) the costmap was built from
         self._built_t = -1e9                      # bus time of the last build
+        self.plan_bounds: tuple[float, float, float, float] | None = None  # m, (x0, y0, x1, y1) of the floor plan
+
+    def set_plan(self, polygons: list[np.ndarray]) -> None:
+        """The floor plan's room outlines (map frame, m): their bounding box sizes a map not made yet."""
+        pts = [np.asarray(p, float).reshape(-1, 2) for p in polygons]
+        pts = [p for p in pts if len(p) and np.isfinite(p).all()]
+        if pts:
+            a = np.concatenate(pts)
+            lo, hi = a.min(axis=0), a.max(axis=0)
+            self.plan_bounds = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+    def first_extent(self, pose: Pose2) -> tuple[tuple[float, float], float]:
+        """Centre (m) and side (m) of the map made at the first scan: the floor plan's box and the robot, grown
+        by ``map_fit_margin``, when that is smaller than ``map_size`` (``map_fit``), else ``map_size`` around
+        the robot. The side is an even number of cells, the centre on the cell grid."""
+        c, r = self.cfg, self.cfg.resolution
+        cx, cy, size = pose[0], pose[1], c.map_size
+        b = self.plan_bounds
+        if c.map_fit and b is not None:
+            m = c.map_fit_margin
+            x0, y0 = min(b[0], pose[0]) - m, min(b[1], pose[1]) - m
+            x1, y1 = max(b[2], pose[0]) + m, max(b[3], pose[1]) + m
+            fit = 2.0 * r * math.ceil(max(x1 - x0, y1 - y0) / (2.0 * r) - 1e-9)
+            if fit < size:
+                cx, cy, size = (x0 + x1) / 2.0, (y0 + y1) / 2.0, fit
+        return (round(cx / r) * r, round(cy / r) * r), size
 
     def integrate_scan(self, pose: Pose2, sensor: Pose2, angle_min: float, angle_inc: float, ranges: np.ndarray,
                        range_min: float, range_max: float) -> None:
-        """Ray-trace one scan taken by the sensor at map pose ``sensor``; the first one centres the map on
-        the robot's ``pose``."""
+        """Ray-trace one scan taken by the sensor at map pose ``sensor``; the first one makes the map around
+        the robot's ``pose`` (``first_extent``: the building when its floor plan is known)."""
         if self.map is None:
-            r = self.cfg.resolution
-            self.map = OccupancyMap(self.cfg, (round(pose[0] / r) * r, round(pose[1] / r) * r))
+            centre, size = self.first_extent(pose)
+            self.map = OccupancyMap(self.cfg, centre, size)
         self.map.integrate_scan(sensor, angle_min, angle_inc, ranges, range_min, range_max)
 
     def ensure_costmap(self, now: float, force: bool = False) -> Costmap | None:

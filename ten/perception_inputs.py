@@ -46,6 +46,8 @@ class PerceptionIntake:
     def on_rooms(self, msg: String) -> None:
         """The floor plan: room outlines and doors a search goes through (malformed entries skipped)."""
         self.rooms = parse_plan(msg.data)
+        if self._maps.map is None:
+            self._maps.set_plan([r.polygon for r in self.rooms])
 
     def on_camera_info(self, msg: CameraInfo) -> None:
         k = np.asarray(msg.k, float)

@@ -156,7 +156,8 @@ def test_committed_weights_match_the_default_training_run():
     with open(DEFAULT_WEIGHTS / "meta.json", encoding="utf-8") as f:
         meta = json.load(f)
     cfg = json.loads(json.dumps({k: v for k, v in dataclasses.asdict(TrainConfig()).items()
-                                 if k not in ("out", "cache", "max_minutes")}))  # max_minutes: a safety stop only
+                                 if k not in ("out", "cache", "max_minutes", "resume")  # max_minutes: a safety stop
+                                 and not (k == "restarts" and not v)}))  # a run without restarts does not list them
     assert {k: v for k, v in meta["config"].items() if k != "max_minutes"} == cfg
     assert meta["cut_by_max_minutes"] is False and meta["steps"] == cfg["steps"]
     assert meta["total_minutes"] <= 45.0

@@ -35,7 +35,7 @@ def _cache(path) -> None:
              meta=np.array([1_000_000, SCENES, FRAMES, 0, CACHE_FORMAT]))
 
 
-def _run(tmp_path, seed: int, name: str) -> dict:
+def _run(tmp_path, seed: int, name: str, **kw) -> dict:
     cache = tmp_path / f"cache_s{seed}.npz"
     if not cache.exists():
         _cache(cache)
@@ -45,7 +45,7 @@ def _run(tmp_path, seed: int, name: str) -> dict:
         np.savez(cache, **z)
     cfg = TrainConfig(seed=seed, out=str(tmp_path / name), cache=str(cache),
                       render=RenderConfig(scenes=SCENES, frames_per_scene=FRAMES), val_scenes=1, steps=3, warmup=1,
-                      batch=2)
+                      batch=2, **{"restarts": ((2, 1e-3, 1),), **kw})
     meta = train(cfg, log=lambda _m: None)
     assert meta["data"]["rendered"] is False  # the synthetic cache was used, nothing rendered
     return load_file(str(tmp_path / name / "model.safetensors"))
@@ -58,11 +58,26 @@ def test_same_seed_same_weights_other_seed_other_weights(tmp_path):
     assert any(not torch.equal(a[k], c[k]) for k in a if a[k].is_floating_point())
 
 
+def test_resuming_after_the_first_phase_gives_the_full_runs_weights(tmp_path):
+    """The warm restart draws its batches from (seed, phase): starting it from the first phase's weights (as the
+    committed run did) reproduces the run that trained both phases."""
+    full = _run(tmp_path, 0, "full")
+    _run(tmp_path, 0, "first", restarts=())
+    again = _run(tmp_path, 0, "resumed", resume=str(tmp_path / "first" / "model.safetensors"))
+    assert all(torch.equal(full[k], again[k]) for k in full)
+    first = load_file(str(tmp_path / "first" / "model.safetensors"))
+    assert any(not torch.equal(full[k], first[k]) for k in full if full[k].is_floating_point())
+
+
 def test_bad_training_options_are_refused():
     with pytest.raises(ValueError, match="warmup"):
         TrainConfig(steps=10, warmup=10)
     with pytest.raises(ValueError, match="steps"):
         TrainConfig(steps=0)
+    with pytest.raises(ValueError, match="restarts"):
+        TrainConfig(restarts=((10, 1e-3, 10),))
+    with pytest.raises(ValueError, match="resume"):
+        TrainConfig(restarts=(), resume="w.safetensors")
 
 
 def test_folding_batchnorm_keeps_outputs():

@@ -34,8 +34,14 @@ class TrainConfig:
     cache: str = ""  # npz data cache ("" = under $XDG_CACHE_HOME/nacbot/perception/, named by seed and scenes)
     render: RenderConfig = field(default_factory=RenderConfig)
     val_scenes: int = 6  # the last training scenes, held out of the optimisation
-    steps: int = 2200  # optimiser steps (one phase: linear warm-up, then cosine decay to 0)
+    steps: int = 2200  # optimiser steps of the first phase (linear warm-up, then cosine decay to 0)
     warmup: int = 100  # steps of linear warm-up
+    # warm restarts after the first phase, each (steps, peak lr, warm-up steps): a fresh AdamW, warm-up, cosine
+    # to 0, batches from a generator seeded by (seed, phase) so a resumed run gives the same weights as a full one.
+    # None by default: one restart of (1200, 1.5e-3, 50) from the committed weights (2026-12-22) left label
+    # accuracy where it was (validation 0.556 -> 0.551) and verified fewer labels, so it was not kept
+    restarts: tuple[tuple[int, float, int], ...] = ()
+    resume: str = ""  # weights (safetensors) of this config's first phase: start at the first restart
     batch: int = 8  # frames per step
     crop: tuple[int, int] = (96, 128)  # px (h, w) random crops of the reduced frames during training
     lr: float = 3e-3  # peak learning rate (AdamW)
@@ -56,6 +62,11 @@ class TrainConfig:
             raise ValueError("TrainConfig: lr and max_minutes must be > 0, bg_weight in (0, 1]")
         if not (isinstance(self.warmup, int) and 0 <= self.warmup < self.steps):
             raise ValueError(f"TrainConfig.warmup must be an int in [0, steps), got {self.warmup!r}")
+        self.restarts = tuple((int(n), float(lr), int(wu)) for n, lr, wu in self.restarts)
+        if any(n < 1 or lr <= 0 or not 0 <= wu < n for n, lr, wu in self.restarts):
+            raise ValueError(f"TrainConfig.restarts: each (steps >= 1, lr > 0, 0 <= warmup < steps), got {self.restarts}")
+        if self.resume and not self.restarts:
+            raise ValueError("TrainConfig.resume needs at least one restart to run")
         if not self.cache:
             base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
             r = self.render
@@ -178,27 +189,51 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print, render: Render |
     cw = torch.ones(len(CATEGORIES))
     cw[0] = cfg.bg_weight
     model = VisionNet(cfg.width)
-    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=1e-4)
-    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: (s + 1) / cfg.warmup if s < cfg.warmup else
-                                              0.5 * (1 + math.cos(math.pi * (s - cfg.warmup) /
-                                                                  max(cfg.steps - cfg.warmup, 1))))
-    cut, step, run = False, 0, 0.0
+    phases = [(cfg.steps, cfg.lr, cfg.warmup)] + list(cfg.restarts)
+    first, resumed = 0, None
+    if cfg.resume:
+        from safetensors.torch import load_file
+        import hashlib
+        model.load_state_dict(load_file(cfg.resume))
+        with open(cfg.resume, "rb") as f:
+            resumed = {"file": os.path.basename(cfg.resume), "sha256": hashlib.sha256(f.read()).hexdigest(),
+                       "validation": evaluate(model, data, va)}
+        prev = os.path.join(os.path.dirname(cfg.resume), "meta.json")
+        if os.path.exists(prev):  # the first phase's own record (its minutes count towards the whole run)
+            with open(prev, encoding="utf-8") as f:
+                pm = json.load(f)
+            resumed.update(total_minutes=pm.get("total_minutes"), train_minutes=pm.get("train_minutes"))
+        log(f"resumed after the first phase from {cfg.resume}: {resumed['validation']}")
+        first = 1
+    cut, step, total, run = False, 0, 0, 0.0
     t_train = time.monotonic()
-    model.train()
-    for step in range(1, cfg.steps + 1):
-        idx = rng.choice(tr, cfg.batch, replace=False)
-        x, c, h, o, col, mat = _batch(data, heat, off, idx, cfg.crop, rng)
-        loss = _loss(model(x), c, h, o, col, mat, cw)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
-        sched.step()
-        run = 0.95 * run + 0.05 * float(loss.detach()) if step > 1 else float(loss.detach())
-        if step % 50 == 0:
-            log(f"step {step}/{cfg.steps}: loss {run:.3f}, {time.monotonic() - t_start:.0f} s")
-        if (time.monotonic() - t_start) / 60 > cfg.max_minutes:
-            cut = True
-            log(f"stopped by max_minutes={cfg.max_minutes} at step {step} (this run is not reproducible)")
+    for ph in range(first, len(phases)):
+        n_steps, lr, warmup = phases[ph]
+        if ph > 0:
+            rng = np.random.default_rng([cfg.seed, 5, ph])
+            torch.manual_seed(cfg.seed * 1000 + ph)
+        model.train()
+        opt = torch.optim.AdamW(model.parameters(), lr=lr, weight_decay=1e-4)
+        sched = torch.optim.lr_scheduler.LambdaLR(
+            opt, lambda s, n=n_steps, wu=warmup: (s + 1) / wu if s < wu else
+            0.5 * (1 + math.cos(math.pi * (s - wu) / max(n - wu, 1))))
+        for step in range(1, n_steps + 1):
+            idx = rng.choice(tr, cfg.batch, replace=False)
+            x, c, h, o, col, mat = _batch(data, heat, off, idx, cfg.crop, rng)
+            loss = _loss(model(x), c, h, o, col, mat, cw)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            sched.step()
+            total += 1
+            run = 0.95 * run + 0.05 * float(loss.detach()) if total > 1 else float(loss.detach())
+            if step % 50 == 0:
+                log(f"phase {ph} step {step}/{n_steps}: loss {run:.3f}, {time.monotonic() - t_start:.0f} s")
+            if (time.monotonic() - t_start) / 60 > cfg.max_minutes:
+                cut = True
+                log(f"stopped by max_minutes={cfg.max_minutes} at step {step} (this run is not reproducible)")
+                break
+        if cut:
             break
     train_min = (time.monotonic() - t_train) / 60
     os.makedirs(cfg.out, exist_ok=True)  # saved before validation: a slow or failed check loses nothing
@@ -209,10 +244,13 @@ def train(cfg: TrainConfig, log: Callable[[str], None] = print, render: Render |
             "materials": list(MATERIALS), "width": cfg.width, "inputs": "rgb, depth, validity, height (map z)",
             "validation": val,
             "train_minutes": round(train_min, 2), "data_minutes": round(t_data / 60, 2),
-            "total_minutes": round((time.monotonic() - t_start) / 60, 2), "steps": step, "cut_by_max_minutes": cut,
+            "total_minutes": round((time.monotonic() - t_start) / 60, 2), "steps": cfg.steps,
+            "restart_steps": [phases[p][0] for p in range(1, len(phases))], "steps_run": total,
+            "resumed": resumed, "cut_by_max_minutes": cut,
             "data": {**info, "train_frames": int(len(tr)), "val_frames": int(len(va)),
                      "seeds": [cfg.render.first_seed, cfg.render.first_seed + cfg.render.scenes - 1]},
-            "config": {k: v for k, v in asdict(cfg).items() if k not in ("out", "cache")}}
+            "config": {k: v for k, v in asdict(cfg).items()
+                       if k not in ("out", "cache", "resume") and not (k == "restarts" and not v)}}
     with open(os.path.join(cfg.out, "meta.json"), "w", encoding="utf-8") as f:
         json.dump(meta, f, indent=1)
     return meta

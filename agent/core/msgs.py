@@ -24,7 +24,10 @@ class Time:
     @staticmethod
     def from_sec(t: float) -> "Time":
         s = math.floor(t)
-        return Time(int(s), int(round((t - s) * 1e9)) % 1_000_000_000)
+        ns = int(round((t - s) * 1e9))
+        if ns >= 1_000_000_000:  # t just below a whole second rounds up to it, not to s + 0 ns
+            s, ns = s + 1, ns - 1_000_000_000
+        return Time(int(s), ns)
 
     def to_sec(self) -> float:
         return self.sec + self.nanosec * 1e-9

@@ -23,7 +23,7 @@ from agent.llm.nlu.train import _same, step_class
     ("kettle robot", "kettle"), ("bookshelf buddy !!!", "bookshelf"), ("lamp please", "lamp"),
     ("radiator thank you", "radiator"), ("robot wardrobe", "wardrobe"), ("dresser my friend", "dresser"),
     ("bin hey robot", "bin"), ("oven nacbot", "oven"), ("coffee table", "coffee table"),
-    ("robot arm", "robot arm"),  # a name of the vocabulary stays whole
+    ("robot arm", "robot arm"), ("robot arms", "robot arm"),  # a name of the vocabulary stays whole
 ])
 def test_an_addressee_or_politeness_is_never_part_of_a_name(said, want):
     assert name_of(said) == want

@@ -88,17 +88,22 @@ VOCATIVES = frozenset({"robot", "robots", "bot", "buddy", "mate", "pal", "dude",
 _VOC_HEAD_KEEP = frozenset({"little", "my", "now", "mister", "hey", "ok", "okay"})  # only before a vocative
 
 
+def _named(ws: list[str]) -> bool:
+    """The words are a name of the vocabulary, said in the singular or the plural ('robot arms')."""
+    return bool(ws) and (" ".join(ws) in _NAMES or " ".join(ws[:-1] + [singular_noun(ws[-1])]) in _NAMES)
+
+
 def strip_vocatives(ws: list[str]) -> list[str]:
     """A name's words without the addressee, politeness or punctuation runs at either end."""
-    if " ".join(ws) in _NAMES:
-        return ws
     ws = [w for w in ws if any(c.isalnum() for c in w)]
+    if _named(ws):
+        return ws
     cut = False
     while len(ws) > 1 and (ws[-1] in VOCATIVES or (ws[-1] == "you" and ws[-2] in ("thank", "ty"))):
         if ws[-1] in _VOC_HEAD_KEEP and not cut:
             break  # "the chair now" is a vocative run only after "robot", "buddy", ...: "my" alone is kept
         ws, cut = ws[:-1], True
-    while len(ws) > 1 and ws[0] in VOCATIVES - _VOC_HEAD_KEEP and " ".join(ws) not in _NAMES:
+    while len(ws) > 1 and ws[0] in VOCATIVES - _VOC_HEAD_KEEP and not _named(ws):
         ws = ws[1:]
     return ws
 

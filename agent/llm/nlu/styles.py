@@ -44,6 +44,16 @@ _BEFORE = ["before going to {T}", "before you go to {T}", "before heading to {T}
            "before driving to {T}", "before you get to {T}"]
 
 
+
+def _placed(rng: random.Random, t: dict, p_room: float) -> tuple[list[Seg], dict]:
+    """Where a thing is: a room (chance p_room) or a relation to an anchor, as words and the target they give."""
+    segs, rel = G.relation_segs(rng, allow_between=False)
+    if rng.random() < p_room:
+        segs, room = G.room_segs(rng)
+        return segs, {**t, "room": room}
+    return segs, {**t, "relation": rel}
+
+
 def correction(rng: random.Random) -> Clause:
     """'go to the chair, not the red one, the blue one': only the kept attribute counts."""
     name = G.object_name(rng)
@@ -72,12 +82,7 @@ def context_request(rng: random.Random) -> Clause:
     r = rng.random()
     if r < 0.3:
         segs, t = G.target_np(rng, indefinite=True, rich=0.0, room=False)
-        loc_segs, rel = G.relation_segs(rng, allow_between=False)
-        if rng.random() < 0.35:
-            loc_segs, room = G.room_segs(rng)
-            t = {**t, "room": room}
-        else:
-            t = {**t, "relation": rel}
+        loc_segs, t = _placed(rng, t, p_room=0.35)
         lead = pick(rng, ["there's", "there is", "i can see", "you'll see", "i saw", "there should be", "see"])
         tail = pick(rng, _IT + ["go to it please"])
         sep = pick(rng, [",", ".", " -", ", so", ", can you", ", please"])
@@ -97,12 +102,7 @@ def context_request(rng: random.Random) -> Clause:
                        "i can't find {T},", "i've lost {T},", "{T} is missing,", "i need {T},", "{T}.", "{T},",
                        "{T}?", "uh oh, {T} is gone,", "where are {T}?" if plural else "where's {T}?"])
         return Clause(frame(q, {"T": segs}) + [(it, None)], "find", {"intent": "find", "target": t})
-    hint_segs, rel = G.relation_segs(rng, allow_between=False)
-    if rng.random() < 0.4:
-        hint_segs, room = G.room_segs(rng)
-        t = {**t, "room": room}
-    else:
-        t = {**t, "relation": rel}
+    hint_segs, t = _placed(rng, t, p_room=0.4)
     verb = pick(rng, ["find", "look for", "search for", "can you find", "go find", "try to find", "locate"])
     return Clause([(verb, None)] + segs + [(pick(rng, [",", ".", " -", ""]), None), (pick(rng, _THINK), None)]
                   + hint_segs, "find", {"intent": "find", "target": t})

@@ -6,6 +6,8 @@ import math
 import numpy as np
 from numba import njit
 
+from agent.core.geometry import wrap
+
 
 @njit(cache=True, nogil=True)
 def _depth_seg(ps, lut):  # pragma: no cover - jitted
@@ -64,7 +66,7 @@ def view_change(last: tuple[float, float, float], pose: tuple[float, float, floa
                 turn_deg: float) -> float:
     """How much new view the camera's motion from ``last`` to ``pose`` (x m, y m, yaw rad) makes: travel in
     units of ``move_m`` plus turn in units of ``turn_deg`` (>= 1: worth a new frame; SimConfig.camera_*)."""
-    turn = abs((pose[2] - last[2] + math.pi) % (2.0 * math.pi) - math.pi)
+    turn = abs(wrap(pose[2] - last[2]))
     return math.hypot(pose[0] - last[0], pose[1] - last[1]) / move_m + math.degrees(turn) / turn_deg
 
 

@@ -139,6 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
     tp.add_argument("--out", default=None, help="weights folder (default: the committed vlmnode/learn/weights)")
     tp.add_argument("--steps", type=int, default=None, help="optimiser steps (default: the committed run's)")
     tp.add_argument("--max-minutes", type=float, default=None, help="wall-clock safety stop")
+    tp.add_argument("--stage", choices=("all", "network", "instances"), default="all",
+                    help="network, the whole-instance classifier on the network's frozen features, or both")
     return p
 
 
@@ -157,8 +159,17 @@ def cmd_train_perception(args: argparse.Namespace) -> int:
     if cfg is None:
         return 2
     from agent.training.perception_render import render_dataset
-    meta = train(cfg, log=lambda m: print(m, file=sys.stderr, flush=True), render=render_dataset)
-    print(json.dumps({"out": cfg.out, "validation": meta["validation"], "minutes": meta["total_minutes"]}))
+    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    res = {"out": cfg.out}
+    if args.stage in ("all", "network"):
+        meta = train(cfg, log=log, render=render_dataset)
+        res.update(validation=meta["validation"], minutes=meta["total_minutes"])
+    if args.stage in ("all", "instances"):
+        from agent.training.perception_instances import train_instance_stage
+        imeta = train_instance_stage(cfg, log=log)
+        res["instances"] = {"validation": {k: v for k, v in imeta["validation"].items() if k != "by_category"},
+                            "minutes": imeta["feature_minutes"] + imeta["fit_minutes"]}
+    print(json.dumps(res))
     return 0
 
 

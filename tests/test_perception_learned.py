@@ -67,7 +67,7 @@ def _instance(cls: str, p: float, colour: str = "red", pc: float = 0.9) -> Insta
 def test_unknown_or_unsure_is_never_a_confident_label():
     be = LearnedBackend(VlmConfig(backend="learned"))
     f = _frame(None)
-    sure, unsure, other = be.to_detections([_instance("chair", 0.93), _instance("chair", 0.4, pc=0.25),
+    sure, unsure, other = be.to_detections([_instance("chair", 0.99), _instance("chair", 0.4, pc=0.25),
                                             _instance("other", 0.9)], f)
     assert (sure.label, sure.uncertain, sure.attributes) == ("chair", False, ["red"])
     assert sure.mask.shape == (240, 320) and sure.mask.sum() == 60 * 80  # scaled back to the camera's size

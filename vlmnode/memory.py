@@ -228,6 +228,8 @@ class ObjectMemory:
             m.position = m.fusion.centre_map()
             m.localised = m.fusion.localised(self.cfg.localised_spread)
             m.size, m.size_known = np.asarray(o.size, float), True
+        elif m.fusion is not None and o.size is None:
+            pass  # a size-less sighting (learned: unsure of its category this time) leaves the box fit as it is
         elif m.size_known or o.size is not None:
             m.fusion = None
             if first:

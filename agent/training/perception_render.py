@@ -101,3 +101,14 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
              meta=np.array([cfg.first_seed, cfg.scenes, cfg.frames_per_scene, data_seed, CACHE_FORMAT]))
     import os
     return {"frames": int(k), "seconds": round(time.monotonic() - t0, 1), "bytes": os.path.getsize(path)}
+
+
+def camera_model() -> tuple[np.ndarray, np.ndarray, tuple[int, int]]:
+    """(K, T_base_camera, (H, W)) of the simulator's default camera: the frames the training cache was rendered
+    with (the cache keeps no pose; the instance classifier's features need the camera's height and pitch)."""
+    from types import SimpleNamespace
+    from sim.config import SimConfig
+    from sim.world import World
+    cfg = SimConfig().validate()
+    k, t = World._camera_model(SimpleNamespace(cfg=cfg))  # the same maths a World uses, without building one
+    return k, t, (int(cfg.height), int(cfg.width))

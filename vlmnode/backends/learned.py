@@ -7,6 +7,7 @@ scaled back to the camera's. Unknown ("other") or low-confidence instances are r
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import time
@@ -63,7 +64,27 @@ class LearnedBackend:
         # was right 93 % of matched objects, but only 72 % of them reached VlmConfig.attribute_threshold 0.5
         # (the rest got no colour); at 0.3, 92.8 % got the right colour
         self.colour_threshold = float(cfg.extra.get("colour_threshold", COLOUR_THRESHOLD))
-        self.threshold = float(cfg.extra.get("learned_threshold", max(cfg.threshold, LEARNED_THRESHOLD)))
+        # the whole-instance classifier (vlmnode.learn.instance): it relabels each grouped instance from its 3-D
+        # extent, pooled features and colour; its own calibrated threshold replaces LEARNED_THRESHOLD, and an
+        # instance it calls background ("not an object") with probability >= its drop threshold is left out.
+        # `extra.learned_classifier=false` keeps the per-pixel votes (ablation)
+        self.classifier, self.cmeta = None, {}
+        if bool(cfg.extra.get("learned_classifier", True)):
+            from vlmnode.learn.instance import load_classifier
+            loaded = load_classifier(folder)
+            if loaded is not None:
+                self.classifier, self.cmeta = loaded
+        base = float(self.cmeta.get("threshold", LEARNED_THRESHOLD))
+        self.threshold = float(cfg.extra.get("learned_threshold", max(cfg.threshold, base)))
+        self.drop_threshold = float(cfg.extra.get("learned_drop", self.cmeta.get("drop_threshold", 1.01)))
+        # size priors (vlmnode.learn.priors, from the training scenes' generator): a verified detection of a
+        # category of nearly fixed size gets that size and a yaw, so memory fits the box's hidden faces;
+        # `extra.size_priors=false` keeps the size-less cloud box (ablation)
+        self.priors = None
+        if self.classifier is not None and bool(cfg.extra.get("size_priors", True)):
+            from vlmnode.learn.priors import PRIORS, SizePriors
+            if PRIORS.is_file():
+                self.priors = SizePriors(PRIORS, float(cfg.extra.get("size_prior_tight", 0.05)))
         self.rooms: list[tuple[str, list]] = []
         self.timings: dict[str, float] = {}
 
@@ -97,23 +118,48 @@ class LearnedBackend:
         """Segment and label one frame; every instance ≥ min_mask_px becomes a detection."""
         from vlmnode.learn.group import group
         from vlmnode.learn.model import reduce_frame, to_input
-        t0 = time.perf_counter()
-        small = reduce_frame(frame.rgb, frame.depth, frame.k, frame.t_map_cam)
-        x = to_input(small[None].astype(np.float32))
         torch = self.torch
         saved = torch.get_num_threads()
-        torch.set_num_threads(self.threads)  # one thread: on a shared 2-core CPU more threads only wait
+        # one thread for all of it (input, network, softmaxes, classifier): on a shared 2-core CPU more threads
+        # only wait (torch ops outside this block ran multi-threaded: to_input alone took ~28 ms under load)
+        torch.set_num_threads(self.threads)
         try:
+            t0 = time.perf_counter()
+            small = reduce_frame(frame.rgb, frame.depth, frame.k, frame.t_map_cam)
+            x = to_input(small[None].astype(np.float32))
             with torch.inference_mode():
                 out = self.model(x)
+            t1 = time.perf_counter()
+            rays = self._rays(frame)
+            insts = group(out, self.params, small[..., 3].astype(np.float32), rays)
+            if self.classifier is not None and insts:
+                insts = self.classify(insts, out, small, rays, frame)
+            dets = self.to_detections(insts, frame)
+            t2 = time.perf_counter()
         finally:
             torch.set_num_threads(saved)
-        t1 = time.perf_counter()
-        insts = group(out, self.params, small[..., 3].astype(np.float32), self._rays(frame))
-        dets = self.to_detections(insts, frame)
-        t2 = time.perf_counter()
         self.timings = {"caption_ms": 0.0, "segment_ms": (t1 - t0) * 1e3, "verify_ms": (t2 - t1) * 1e3}
         return dets
+
+    def classify(self, insts: list, out: dict, small: np.ndarray, rays, frame: Frame) -> list:
+        """Relabel instances with the whole-instance classifier; those it calls background are left out."""
+        from vlmnode.learn.instance import frame_context, instance_features
+        ctx = frame_context(out, small.astype(np.float32), rays, frame.t_map_cam)
+        p = self.classifier.probs(np.stack([instance_features(i, ctx) for i in insts]))
+        kept = []
+        for inst, pi in zip(insts, p):
+            if pi[0] >= self.drop_threshold:
+                continue
+            c = int(np.argmax(pi[1:])) + 1
+            yaw = None
+            prior = None if self.priors is None else self.priors.size(self.categories[c])
+            if prior is not None:
+                from vlmnode.learn.priors import fit_yaw
+                sel = inst.mask & (ctx["depth"] > 0)
+                if int(sel.sum()) >= 5:
+                    yaw = fit_yaw(ctx["xy"][sel], prior)
+            kept.append(dataclasses.replace(inst, category=c, confidence=float(pi[c]), class_probs=pi, yaw=yaw))
+        return kept
 
     def _rays(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
         """(x/z per reduced column, y/z per reduced row): each reduced pixel's camera ray (its sampled pixel)."""
@@ -156,8 +202,14 @@ class LearnedBackend:
             mi = int(np.argmax(inst.material_probs))
             if inst.material_probs[mi] >= self.material_threshold:
                 attrs.append(self.materials[mi])
+            size = yaw = None
+            if not uncertain and inst.yaw is not None and self.priors is not None:
+                prior = self.priors.size(label)
+                if prior is not None:
+                    size, yaw = [float(v) for v in prior], float(inst.yaw)
             dets.append(Detection(label=label, confidence=conf, mask=mask, bbox=mask_bbox(mask), attributes=attrs,
-                                  candidates=cands, uncertain=bool(uncertain), room=self._room(frame, mask)))
+                                  candidates=cands, uncertain=bool(uncertain), room=self._room(frame, mask),
+                                  size=size, yaw=yaw))
         return dets
 
 

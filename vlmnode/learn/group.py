@@ -54,6 +54,7 @@ class Instance:
     class_probs: np.ndarray  # mean class probabilities over its pixels
     colour_probs: np.ndarray  # mean colour probabilities over its pixels
     material_probs: np.ndarray  # mean material probabilities over its pixels
+    yaw: float | None = None  # rad, box yaw from its visible points when its category has a size prior
 
 
 def _components(thing: np.ndarray, depth: np.ndarray, p: GroupParams) -> tuple[np.ndarray, int]:

@@ -94,10 +94,12 @@ class VisionNet(nn.Module):
             y = F.interpolate(y, size=skip.shape[-2:], mode="bilinear", align_corners=False)
             y = up(torch.cat([y, skip], dim=1))
         y = F.interpolate(y, size=feats[0].shape[-2:], mode="bilinear", align_corners=False)
-        out = self.head(self.fine(torch.cat([y, feats[0]], dim=1)))
+        feat = self.fine(torch.cat([y, feats[0]], dim=1))
+        out = self.head(feat)
         a, b = self.n_cat, self.n_cat + 3
+        # "feat": the per-pixel features the heads read, mean-pooled over an instance by vlmnode.learn.instance
         return {"cat": out[:, :a], "centre": torch.sigmoid(out[:, a]), "offset": out[:, a + 1:b] * 10.0,
-                "colour": out[:, b:b + self.n_col], "material": out[:, b + self.n_col:]}
+                "colour": out[:, b:b + self.n_col], "material": out[:, b + self.n_col:], "feat": feat}
 
 
 def fuse_for_inference(model: VisionNet) -> VisionNet:

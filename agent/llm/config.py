@@ -15,6 +15,10 @@ class LlmConfig:
     embed_model: str = ""  # path of a sentence-transformers model; "" = packaged all-MiniLM-L6-v2
     embed_torch_threads: int | None = 1  # torch threads set when the embedder loads (2-core box); None = leave as is
     category_min_sim: float = 0.58  # cosine; below it a word names no known category
+    # cosine an unknown word needs to stand for a known category it was never said as ("notebook computer" ->
+    # laptop 0.79): chosen on tests/test_nlu_open_words.py's own tuning words, whose wrong nearest names reach
+    # 0.77 ("printer cartridge" -> printer, "sideboard" -> board) and whose right ones start at 0.79
+    category_map_min_sim: float = 0.78
     intent_min_sim: float = 0.62  # cosine; paraphrase fallback needs at least this to pick an intent
     # --- grounding
     near_max_m: float = 2.0  # m; "near"/"next to" anchor distance limit

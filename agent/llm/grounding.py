@@ -10,7 +10,7 @@ import logging
 import math
 from dataclasses import dataclass, field
 
-from agent.llm import asking
+from agent.llm import asking, qualifiers
 from agent.llm import lexicon as L
 from agent.llm import spatial
 from agent.llm.config import LlmConfig
@@ -19,6 +19,7 @@ from agent.llm.objects import attrs_of, distance, extent_of, plural, robot_frame
 from agent.llm.rooms import WALL_WORDS, FloorPlan, seg_dist
 
 log = logging.getLogger("nacbot.llm.grounding")
+KNOWN_KINDS = frozenset(L.CATEGORIES | L.COMPOUND_CATEGORIES | set(L.SYNONYMS))  # words grounding reads as is
 OPENINGS = ("door", "window", "doorway", "entrance")  # in the wall between rooms: in every room they border
 ON_OUTLINE_M = 0.15  # a centre this far (m) beyond its half footprint from an outline still counts in that room
 
@@ -41,6 +42,7 @@ class Grounder:
         self.cfg = cfg or LlmConfig()
         self.embedder = embedder
         self._sim_cache: dict[tuple[str, str], float] = {}
+        self._pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self.plan = FloorPlan(embedder=embedder)  # the /map/rooms layer (empty until use_plan)
 
     def use_plan(self, plan: FloorPlan) -> None:
@@ -123,12 +125,65 @@ class Grounder:
         best = max(labels, key=lambda lab: self._sim_cache[(w, lab)])
         return [best] if self._sim_cache[(w, best)] >= self.cfg.category_min_sim else []
 
+    def kind_of(self, word: object) -> str | None:
+        """The known category an object word stands for: itself when known; the head noun of an unknown name
+        ("wall-mounted phone" -> phone); else the nearest category name or synonym by MiniLM when it is clearly
+        that (cfg.category_map_min_sim); None when it is no known kind ("kettle": search for it as said)."""
+        if not isinstance(word, str) or not word.strip():
+            return None
+        w = word.lower().strip()
+        if w in KNOWN_KINDS:
+            return w
+        ws = w.replace("-", " ").split()
+        if len(ws) > 1 and ws[-1] in KNOWN_KINDS:
+            return ws[-1]
+        if self.embedder is None:
+            return None
+        names = sorted(KNOWN_KINDS - L.UNSEARCHABLE)
+        todo = [n for n in names if (w, n) not in self._sim_cache]
+        if todo:
+            try:
+                for n, s in zip(todo, self.embedder.similarity(w, todo)):
+                    self._sim_cache[(w, n)] = float(s)
+            except Exception as e:  # noqa: BLE001 - no embeddings: the word stays as said
+                log.warning("embedding similarity unavailable: %s", e)
+                return None
+        best = max(names, key=lambda n: self._sim_cache[(w, n)])
+        return best if self._sim_cache[(w, best)] >= self.cfg.category_map_min_sim else None
+
+    def known_kinds(self, d: dict) -> dict:
+        """A directive whose object words are known kinds (target, anchors, steps): an unknown word the
+        grounder maps ("telly" -> tv) is replaced, the word said kept as ``said``; others stay as said."""
+        if d.get("intent") == "sequence":
+            return {**d, "steps": [self.known_kinds(s) for s in d.get("steps") or []]}
+        t = d.get("target")
+        if not isinstance(t, dict):
+            return d
+        t = self._known_np(t)
+        rel = t.get("relation")
+        if isinstance(rel, dict):
+            rel = dict(rel)
+            if isinstance(rel.get("anchor"), dict):
+                rel["anchor"] = self._known_np(rel["anchor"])
+            if isinstance(rel.get("anchors"), list):
+                rel["anchors"] = [self._known_np(a) if isinstance(a, dict) else a for a in rel["anchors"]]
+            t["relation"] = rel
+        return {**d, "target": t}
+
+    def _known_np(self, np: dict) -> dict:
+        cat = np.get("category")
+        if not isinstance(cat, str) or cat == "room" or cat.lower() in KNOWN_KINDS or \
+                (self.plan and self.plan.is_room_word(cat)) or L.is_room(cat) or cat.lower() in WALL_WORDS:
+            return dict(np)
+        k = self.kind_of(cat)
+        return {**np, "category": k, "said": cat} if k and k != cat.lower() else dict(np)
+
     def _match(self, spec: dict, objects: list[dict]) -> list[dict]:
         labels = {str(o.get("label", "")).lower() for o in objects}
         want = set(self.labels_for(spec.get("category") or "", labels))
         out = [o for o in objects if str(o.get("label", "")).lower() in want]
         for a in spec.get("attributes") or []:
-            if a in ("large", "small", "tall", "short"):
+            if a in ("large", "small", "tall", "short") or qualifiers.is_qualifier(a):
                 continue
             out = [o for o in out if a in attrs_of(o)]
         return out
@@ -138,6 +193,7 @@ class Grounder:
                pose: tuple[float, float, float] | None = None, among: list[dict] | None = None) -> Grounding:
         """Resolve a DESIGN target against the object memory (optionally only `among` these candidates)."""
         pose = pose or (0.0, 0.0, 0.0)
+        self._pose = pose  # what "the left-hand door" of an anchor is left of
         if not isinstance(target, dict):
             return Grounding("none", reason="there was no object in that request")
         objects = [o for o in objects if isinstance(o, dict) and o.get("id") is not None]
@@ -154,6 +210,9 @@ class Grounder:
             if g.status != "none" or self.plan or not self.labels_for(cat, labels):
                 return g  # with a floor plan the room is certain: not some other room's sink
         if not self.labels_for(cat, labels):
+            kind = self.kind_of(cat)  # "the telly": a tv, if one is known; else said honestly as asked
+            if kind and kind != str(cat).lower() and self.labels_for(kind, labels):
+                return self.ground({**target, "category": kind}, objects, pose, among)
             return Grounding("none", reason=f"I don't know of any {cat} here")
         cands = self._match({"category": cat, "attributes": []}, objects)
         if among is not None:
@@ -163,8 +222,9 @@ class Grounder:
             cands, why = self.in_room(cands, room)
             if not cands:
                 return Grounding("none", reason=why or f"I haven't seen a {cat} in the {room}")
+        quals = [a for a in target.get("attributes") or [] if qualifiers.is_qualifier(a)]
         for a in target.get("attributes") or []:
-            if a in ("large", "small", "tall", "short"):
+            if a in ("large", "small", "tall", "short") or a in quals:  # "the east window": where, not what
                 continue
             kept = [o for o in cands if a in attrs_of(o)]
             if not kept:
@@ -178,6 +238,7 @@ class Grounder:
         for a in target.get("attributes") or []:
             if a in ("large", "small", "tall", "short") and len(cands) > 1:
                 cands = self._size(cands, a)
+        cands = qualifiers.pick(cands, quals, pose)
         sup = target.get("superlative")
         if isinstance(sup, dict) and sup.get("kind"):
             cands, why = self.superlative(cands, sup, objects, pose)
@@ -276,7 +337,8 @@ class Grounder:
                       and all(distance(o, f) > 0.5 for f in found)]
         if anchor.get("room") and found:
             found = self.in_room(found, anchor["room"])[0]
-        return found
+        return qualifiers.pick(found, [a for a in anchor.get("attributes") or [] if qualifiers.is_qualifier(a)],
+                               self._pose)
 
     def superlative(self, cands: list[dict], sup: dict, objects: list[dict], pose) -> tuple[list[dict], str]:
         """The one candidate a superlative picks ('the chair closest to the window', 'the biggest box')."""

@@ -106,7 +106,13 @@ SYNONYMS = {
     "garbage can": "trash can", "waste bin": "trash can", "bin": "trash can", "package": "box",
     "parcel": "box", "crate": "box", "carton": "box", "screen": "monitor", "doorway": "door",
     "entrance": "door", "exit": "door", "houseplant": "plant", "potted plant": "plant",
-    "flower": "plant",  # not "desk": a desk is its own kind (scenes have both); "the desk" never means a table
+    "flower": "plant",
+    # everyday and British names of the same things (what people call them, not what perception reports)
+    "telly": "tv", "tele": "tv", "tv set": "tv", "television set": "tv", "loveseat": "sofa", "chesterfield": "sofa",
+    "dustbin": "trash can", "rubbish bin": "trash can", "wastebasket": "trash can", "litter bin": "trash can",
+    "cupboard": "cabinet", "rucksack": "backpack", "knapsack": "backpack", "footstool": "stool",
+    "tumbler": "cup", "cellphone": "phone", "mobile": "phone", "handset": "phone", "telephone": "phone",
+    "fridge freezer": "fridge",  # not "desk": a desk is its own kind (scenes have both); "the desk" never means a table
 }
 IRREGULAR_PLURALS = {"people": "person", "men": "man", "women": "woman", "children": "child",
                      "feet": "foot", "shelves": "shelf", "knives": "knife", "leaves": "leaf"}

@@ -136,6 +136,7 @@ class LLMNode(Node):
     def handle(self, text: str, tid: str) -> None:
         """Read an utterance and act on it: stop, answer the open question, ask, or dispatch."""
         d, source = self.backend.parse_with_source(text)
+        d = self.grounder.known_kinds(d)  # "the telly" is a tv: searched for and grounded as one
         if not self.cfg.decompose and d.get("intent") == "sequence" and d.get("steps"):
             # ablation (Hi-Nav Table 5, no SD): the instruction is one goal, the last one it names
             d = {**d["steps"][-1], "utterance": d.get("utterance", text)}

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,7 +31,14 @@ _SYNONYMS = [{"lounge", "living", "living room", "sitting", "sitting room", "fam
              {"meeting", "meeting room", "conference", "conference room", "boardroom"},
              {"kitchen", "kitchenette", "pantry"},
              {"bedroom", "bed room", "sleeping room"},
-             {"office", "study", "workroom"}]
+             {"office", "study", "workroom"},
+             {"lab", "laboratory", "labs", "lab room"},
+             {"porch", "veranda", "verandah", "stoop"},
+             {"entrance", "entrance hall", "entryway", "foyer", "lobby", "vestibule", "reception"}]
+# where a room is in the building, not what kind it is: "the upstairs lounge" is the lounge when the plan has
+# one lounge (and no room named with another of these words)
+PLACE_WORDS = {"upstairs", "downstairs", "main", "front", "back", "rear", "north", "south", "east", "west",
+               "big", "small", "little", "large", "old", "new", "ground", "first", "top", "bottom", "far", "near"}
 WALL_WORDS = {"wall", "walls"}
 # cosine a room word needs to take a room by MiniLM alone: room names sit close together in its space
 # ("bathroom" ~ "hallway" 0.60, "sitting room" ~ "bedroom" 0.66, "kitchenette" ~ "kitchen" 0.72,
@@ -43,12 +51,19 @@ def _ident(w: str) -> bool:
     return w.isdigit() or (len(w) == 1 and w.isalpha())
 
 
+def _codes(w: str) -> list[str]:
+    """A room code in its parts: '3b' -> ['3', 'b'], 'b12' -> ['b', '12'], '214' -> ['214']; a word stays."""
+    if any(c.isdigit() for c in w) and w.isalnum() and len(w) <= 6:
+        return re.findall(r"\d+|[a-z]+", w)
+    return [w]
+
+
 def words_of(text: object) -> tuple[list[str], list[str]]:
     """(base words, identifiers) of a room phrase: 'Storage Room two' -> (['storage'], ['2'])."""
     ws = [w.strip(".,!?") for w in str(text or "").replace("_", " ").replace("-", " ").lower().split()]
     while ws and ws[0] in _ARTICLES and len(ws) > 1:  # "a kitchen", but "office a" keeps its letter
         ws = ws[1:]
-    ws = [_NUMBERS.get(w, w) for w in ws if w and w not in _DROP]
+    ws = [c for w in ws if w and w not in _DROP for c in _codes(_NUMBERS.get(w, w))]
     base = [w for w in ws if not _ident(w) and w not in _GENERIC] or [w for w in ws if not _ident(w)]
     return base, [w for w in ws if _ident(w)]
 
@@ -137,6 +152,14 @@ class FloorPlan:
         keyed = [(r, *words_of(r.name)) for r in self.rooms]
         if idents:
             keyed = [k for k in keyed if k[2] == idents]
+            if base in ([], ["room"]) and keyed:  # "room 214": the room numbered 214, whatever its kind
+                return RoomMatch([r for r, _b, _i in keyed], "number")
+        placed = [w for w in base if w in PLACE_WORDS]
+        if placed and len(placed) < len(base):  # "the upstairs lounge": the lounge, unless a room is named so
+            got = self.match(" ".join([w for w in base if w not in PLACE_WORDS] + idents), fuzzy)
+            own = [r for r in got.rooms if not set(words_of(r.name)[0]) & PLACE_WORDS - set(placed)]
+            if own and not any(b == base for _r, b, _i in keyed):
+                return RoomMatch(own, got.how + "+place")
         exact = [r for r, b, _ in keyed if b == base]
         if exact:
             return RoomMatch(exact, "name")
@@ -146,6 +169,9 @@ class FloorPlan:
         part = [r for r, b, _ in keyed if base and set(base) <= set(b)]
         if part:
             return RoomMatch(part, "words")
+        # "the west wing" is not the east wing, however close their words sit: a room named with a place word
+        # other than the phrase's is never a fuzzy match
+        keyed = [k for k in keyed if not (set(k[1]) & PLACE_WORDS) - set(base)]
         if fuzzy and self.embedder is not None and base and keyed:
             try:
                 labels = [" ".join(b) or r.name for r, b, _ in keyed]

@@ -106,6 +106,7 @@ def _clauses(s: str) -> list[tuple[str, bool]]:
         q = "?" in sent
         body = re.sub(r"[.?!;]+$", "", sent).strip()
         for c in re.split(r"\s*,\s*|\s+-+\s+|\s*\.\.\.\s*|\s+but\s+|\s+then\s+|\s+and then\s+|\s+after that\s+|"
+                          r"\s+followed by\s+|\s+afterwards?\s+|"
                           r"\s+and\s+(?=(do not|never|no|not|please|then|also)\b)|\s+or\s+(?=(do not|never|no|not)\b)", body):
             if not c or not c.strip() or c.strip() in ("do not", "never", "no", "not", "please", "then", "also"):
                 continue

@@ -9,7 +9,7 @@ import re
 from agent.llm import amounts, schema, speech_acts
 from agent.llm.backends import Backend, RulesBackend
 from agent.llm.config import LlmConfig
-from agent.llm.nlu import enumerated
+from agent.llm.nlu import connectives, enumerated, restated
 from agent.llm.nlu.compat import compat, in_room_relation
 from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser
 from agent.llm.normalize import clean
@@ -70,6 +70,34 @@ def _hard_refusal(base: dict) -> bool:
     return "speech_act" not in base and not base.get("bound") and not base.get("unsupported")
 
 
+def _marked_base(base: dict) -> dict:
+    """The rules' reading beside a marked sequence: their refusal of 'followed by' as 'follow' does not stand
+    (the pieces read as steps); every other reading stays for the checks after."""
+    if base.get("unsupported") == "follow" or "follow" in str(base.get("refused", "")):
+        return {k: v for k, v in base.items() if k not in ("refused", "unsupported")}
+    return base
+
+
+def _restated(d: dict, raw: str) -> dict:
+    """A move whose amount was taken back ("two meters, no, one") goes by the amount said last; an amount
+    said as arithmetic ("pi over 2") is asked for again as a plain number, with no motion."""
+    moves = [d] if d.get("intent") == "move" else \
+        [s for s in d.get("steps") or [] if s.get("intent") == "move"] if d.get("intent") == "sequence" else []
+    if len(moves) != 1 or not isinstance(moves[0].get("motion"), dict):
+        return d
+    sum_words = restated.arithmetic(raw)
+    if sum_words:
+        return {"intent": "unknown", "utterance": raw, "bound": True,
+                "refused": f"I can't work out '{sum_words}' safely as an amount. Please say it as one plain number "
+                           f"(for example 'turn left 90 degrees' or 'move forward 1.5 metres'). I did not move."}
+    m = restated.corrected(raw, moves[0]["motion"])
+    if m is None:
+        return d
+    if d.get("intent") == "move":
+        return {**d, "motion": m}
+    return {**d, "steps": [{**s, "motion": m} if s is moves[0] else s for s in d["steps"]]}
+
+
 class LearnedBackend(Backend):
     """nacbot-nlu (learned, on-device); the rules check input, refuse non-requests and read exact amounts."""
     name = "learned"
@@ -124,6 +152,12 @@ class LearnedBackend(Backend):
             d["text"] = raw.strip()
         listed = self._enumerated(raw, d, base)
         d = listed if listed is not None else self._safer(d, base, conf)
+        marked = self._marked(raw, d, base) if listed is None else None
+        if marked is not None:  # every piece a sure step: the reading of the markers, not a merged one
+            d, conf, base = marked, max(conf, self.cfg.learned_ask_confidence), _marked_base(base)
+        d = _restated(d, raw)
+        if "refused" in d:
+            return d, self.name
         checked = self.rules.check(d, raw)  # the guard and the bounds on the model's own reading
         if checked.get("speech_act") in SOFT_SPEECH_ACTS and d.get("intent") in MOTION:
             # the guard reads a non-request (a question, a negation, ...), the model a request: the safer
@@ -171,6 +205,34 @@ class LearnedBackend(Backend):
                  if r.get("intent") in MOTION and r.get("intent") not in ("sequence", "route")]
         if len(steps) < 2 or len(steps) < len(pieces) - 1:
             return None
+        return {"intent": "sequence", "steps": steps, "utterance": raw}
+
+    def _marked(self, raw: str, d: dict, base: dict) -> dict | None:
+        """'the mug on the counter, then the fridge': a sequence marker ends the step (and the anchor phrase)
+        before it. When the reading has fewer steps than the markers separate, each piece is read alone (one
+        pass); a piece with no verb ("the fridge") takes the step before it's verb (find) or goes there.
+        None when the text has no marker, or a piece is not a step the robot can do."""
+        if d.get("intent") not in ("navigate", "find", "sequence", "unknown") or base.get("intent") in ("route", "stop"):
+            return None
+        if d.get("intent") == "unknown" and d.get("unsupported") not in ("follow", "other"):
+            return None  # "followed by" is no request to follow anyone; any other refusal stands
+        pieces = connectives.split(raw)
+        have = len(d.get("steps") or []) if d.get("intent") == "sequence" else 1
+        if not pieces or len(pieces) <= have:
+            return None
+        try:
+            read = self.parser.parse_steps(pieces)
+            for i, r in enumerate(read):
+                if r.get("intent") not in MOTION:  # "the fridge", "to the sink": the place the piece names
+                    verb = "find" if i and read[i - 1].get("intent") == "find" else "go"
+                    text = pieces[i] if re.match(r"(to|towards|over to)\b", pieces[i]) else f"to {pieces[i]}"
+                    read[i] = self.parser.parse_steps([f"{verb} {text}" if verb == "go" else f"find {pieces[i]}"])[0]
+        except Exception as e:  # noqa: BLE001 - the whole reading stands
+            log.warning("nacbot-nlu marked re-read failed (%s)", e)
+            return None
+        if any(r.get("intent") not in ("navigate", "find", "move") for r in read):
+            return None
+        steps = [in_room_relation(compat({k: v for k, v in r.items() if k != "utterance"})) for r in read]
         return {"intent": "sequence", "steps": steps, "utterance": raw}
 
     def _rules_split(self, base: dict, d: dict) -> dict:

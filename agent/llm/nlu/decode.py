@@ -13,6 +13,8 @@ from typing import Callable
 from agent.llm import routes
 from agent.llm.nlu import vocab as V
 from agent.llm.nlu.amounts import amount_value, direction_of
+from agent.llm.nlu.phrase_repair import (QUALIFIER_OF, ROOM_HEADS, hand_words, is_room_name, qualified,  # noqa: F401
+                                         relation_words, room_words)
 from agent.llm.nlu.tags import spans
 from agent.llm.normalize import clean, singular
 
@@ -66,7 +68,7 @@ _ATTR_WORDS = set(V.COLOURS) | set(V.MATERIALS) | set(V.SIZES)
 def spelled(w: str) -> str:
     """A misspelt name word as the vocabulary spells it ('coffe' -> 'coffee', 'kitchn' -> 'kitchen'); words the
     vocabulary knows, short words, plurals of known words and close calls are kept as said."""
-    if w in _SPELLING_SET or w in NOT_A_NAME or w in ENGLISH_WORDS:
+    if w in _SPELLING_SET or w in NOT_A_NAME or w in ENGLISH_WORDS or w in ROOM_HEADS:
         return w
     if w in ASR_ALWAYS:
         return ASR_ALWAYS[w]
@@ -132,15 +134,20 @@ def _np(parts: list[tuple[str, str]], name_slot: str, attr_slot: str) -> dict | 
     names = [t for s, t in parts if s == name_slot]
     if not names:
         return None
-    cat = name_of(names[-1])
+    said = [" ".join(spelled(w) for w in t.lower().split()) for s, t in parts if s == attr_slot]
+    quals, rest = qualified(names[-1].lower().split())  # "the east window": a window, said to be east
+    if is_room_name(names[-1].lower()) and names[-1].lower() not in _NAMES:
+        quals, rest = [], names[-1].lower().split()  # "the east wing" is a room's whole name
+    cat = name_of(" ".join(rest))
     if cat is None:
         return None
+    quals = [QUALIFIER_OF.get(q, q) for q in quals]
     lead: list[str] = []
     while " " in cat and cat not in _NAMES and cat.split()[0] in _ATTR_WORDS and cat.split(" ", 1)[1] in _NAMES:
         first, cat = cat.split(" ", 1)  # "the blew box" tagged as one name: 'blue' is said of a box
         lead.append(first)
     d: dict = {"category": cat}
-    attrs = [" ".join(spelled(w) for w in t.lower().split()) for s, t in parts if s == attr_slot] + lead
+    attrs = [QUALIFIER_OF.get(a, a) for a in said if a.strip("-")] + lead + quals
     if attrs:
         d["attributes"] = attrs
     return d
@@ -201,19 +208,15 @@ def target_of(sp: list[tuple[str, str, int]]) -> dict:
         d["room"] = room_of(room)
         if d.get("category") is None and "relation" not in d:
             d["category"] = "room"
+    rel = d.get("relation") or {}
+    acat = (rel.get("anchor") or {}).get("category") or ""
+    if rel.get("type") == "in" and acat not in _NAMES and is_room_name(acat) and not d.get("room"):
+        d.pop("relation")  # "the lamp in the east wing": a room's name, said as a place
+        d["room"] = room_of(" ".join([*(rel["anchor"].get("attributes") or []), acat]))
+    cat = d.get("category")
+    if cat and cat != "room" and cat not in _NAMES and is_room_name(cat) and not set(d) - {"category", "attributes"}:
+        d = {"category": "room", "room": room_of(" ".join([*(d.get("attributes") or []), cat]))}  # "the north wing"
     return d
-
-
-_ROOM_HEADS = {r.split()[-1] for r in V.ROOM_TYPES} | {"room", "hall", "area", "wing", "suite", "floor", "space",
-                                                       "garden", "balcony", "terrace", "patio", "yard", "loft",
-                                                       "landing", "veranda", "conservatory", "annex", "bay"}
-
-
-def is_room_name(name: str) -> bool:
-    """A room's name ends in a room word once its number or letter is set aside ('office c', 'lab 4b',
-    'storage room 2', 'room 12'); 'cupboard' or 'entrance' alone name things."""
-    ws = [w for w in name.split() if not (w.isdigit() or len(w) == 1 or any(c.isdigit() for c in w))]
-    return bool(ws) and ws[-1] in _ROOM_HEADS
 
 
 _FIXED_TURNS = [(r"\b(360|full circle|all the way (a)?round|full turn|complete turn|whole turn|three sixty|spin(ning)? "
@@ -347,6 +350,9 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
             return {**steps[0], "utterance": utterance}
         return {"intent": "unknown", "reason": "I could not make out the steps.", "utterance": utterance}
     d: dict
+    if intent in ("navigate", "find", "where", "count", "property", "placement", "exists"):
+        tags = relation_words(ws, room_words(ws, hand_words(ws, tags)), things_only=intent not in ("navigate", "find"))
+        sp = spans(ws, tags)
     if intent in ("navigate", "find"):
         if not any(x.endswith("-TGT") for x in tags):
             tags = thing_before_room(ws, tags)

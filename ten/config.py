@@ -121,6 +121,13 @@ class TenConfig:
     room_weight: float = 5.0        # m of detour: toward a frontier among objects of the named room (or away from another room's)
     support_bonus: float = 3.0      # m of detour a look at a table / desk / shelf side is worth (small targets, interest mode)
     room_radius: float = 3.0        # m, the remembered object nearest a frontier within this tells its room
+    room_order: bool = True         # interest mode with a floor plan: after any named room, cover the plan's rooms
+    #                                 one at a time, best unseen floor per metre first (issue N: no pocket-chasing)
+    room_prior_share: float = 0.8   # share of targets assumed in the rooms their ROOM_PRIOR names (gen scenes misplace ~20 %)
+    room_distance_offset: float = 3.0  # m added to the distance to a room (unseen m² per (d + this) m)
+    room_covered_share: float = 0.2    # a room stood in with at most this share of its floor unseen by the camera is searched
+    room_min_unseen: float = 1.5    # m² of unseen floor below which a room is not worth entering
+    hotspot_min_unseen: float = 0.5  # m² of floor hidden near a hotspot below which it is done (all of it was in view)
     # route directions (plan concepts of the dialogue-navigation paper)
     route_probe: float = 5.0        # m, how far the place classifier looks for available directions
     route_side_min: float = 1.6     # m from the robot a side opening must reach to be a direction

@@ -20,6 +20,7 @@ from ten.map_state import MapState
 from ten.perception_inputs import PerceptionIntake
 from ten.primitives import Primitive
 from ten.robot_state import RobotState
+from ten.room_order import CameraCoverage
 from ten.route import PlanError, RouteBehaviour
 from ten.safety import CommandOutput, SafetyFilter
 from ten.search import SearchBehaviour
@@ -39,6 +40,7 @@ class TaskExecutor:
         self._safety, self._cmd, self._status, self._health = safety, cmd, status, health
         self.task: Task | None = None  # the task being carried out
         self.driver = Driver(cfg, clock, self, robot, maps, perception, safety, status)
+        self.coverage = CameraCoverage()  # floor the camera covered during searches: later errand steps reuse it
 
     # ================================================================ task life
     def task_from_directive(self, d: dict, tid: str) -> Task:
@@ -58,7 +60,8 @@ class TaskExecutor:
             return
         if task.kind in (TaskKind.SEARCH, TaskKind.ROUTE):
             try:
-                task.behaviour = (SearchBehaviour(task.target, self.cfg, self._clock(), task.target_id)
+                task.behaviour = (SearchBehaviour(task.target, self.cfg, self._clock(), task.target_id,
+                                                  coverage=self.coverage)
                                   if task.kind == TaskKind.SEARCH else RouteBehaviour(task.plan, self.cfg))
             except (PlanError, ValueError) as e:
                 self.task = task

@@ -97,10 +97,11 @@ class RoomAgenda:
         return min(cands, key=lambda e: math.hypot(e[0] - pose[0], e[1] - pose[1]))
 
     def in_room(self, r: RoomArea, fronts: list[Frontier], shape, resolution, origin) -> list[Frontier]:
-        """Frontiers whose cells touch the room (outline grown by ``ROOM_PAD``: doorways count)."""
+        """Frontiers whose cells touch the room (outline grown by ``ROOM_PAD``: doorways count) and whose goal
+        cell lies there too: one reached from the far side of the room's wall shows another room."""
         k = max(1, int(round(ROOM_PAD / resolution)))
         m = ndimage.binary_dilation(r.mask(shape, resolution, origin), iterations=k)
-        return [f for f in fronts if m[f.cells[:, 0], f.cells[:, 1]].any()]
+        return [f for f in fronts if m[f.cells[:, 0], f.cells[:, 1]].any() and m[f.goal_cell[0], f.goal_cell[1]]]
 
     def unseen_rooms(self, unknown: np.ndarray, resolution, origin, pose) -> list[RoomArea]:
         """Plan rooms mostly unseen and not entered, nearest first: what an open search still owes."""

@@ -31,6 +31,8 @@ class RoomArea:
     skipped: bool = False                 # given up for now: no door reached and little of it seen
     _mask_key: tuple | None = None
     _mask: np.ndarray | None = None
+    _inner_key: tuple | None = None
+    _inner: np.ndarray | None = None
 
     def contains(self, x: float, y: float) -> bool:
         return point_in_polygon(x, y, self.polygon)
@@ -56,9 +58,13 @@ class RoomArea:
         return self._mask
 
     def inner(self, shape, resolution, origin) -> np.ndarray:
-        """The mask without a band of ``INNER_MARGIN`` along the outline (the walls themselves)."""
-        k = max(1, int(round(INNER_MARGIN / resolution)))
-        return ndimage.binary_erosion(self.mask(shape, resolution, origin), iterations=k)
+        """The mask without a band of ``INNER_MARGIN`` along the outline (the walls themselves; cached)."""
+        key = (tuple(shape), float(resolution), float(origin[0]), float(origin[1]))
+        if self._inner_key != key:
+            k = max(1, int(round(INNER_MARGIN / resolution)))
+            self._inner_key = key
+            self._inner = ndimage.binary_erosion(self.mask(shape, resolution, origin), iterations=k)
+        return self._inner
 
     def centre(self) -> tuple[float, float]:
         return float(self.polygon[:, 0].mean()), float(self.polygon[:, 1].mean())
@@ -88,6 +94,20 @@ class RoomArea:
         inner = self.inner(unknown.shape, resolution, origin)
         n = int(inner.sum())
         return float((unknown & inner).sum()) / n if n else 0.0
+
+    def unseen(self, unknown: np.ndarray, free: np.ndarray, seen: np.ndarray | None, resolution: float,
+               origin) -> tuple[float, float]:
+        """(m², share) of the room's inner floor no camera frame has covered: unknown to the lidar, or free
+        but never in a frame (``seen``: the camera's coverage; None = nothing seen yet). Known obstacles
+        are not floor and do not count."""
+        inner = self.inner(unknown.shape, resolution, origin)
+        floor = inner & (unknown | free)
+        n = int(floor.sum())
+        if not n:
+            return 0.0, 0.0
+        hidden = floor & unknown if seen is None or seen.shape != unknown.shape else floor & (unknown | ~seen)
+        k = int(hidden.sum())
+        return k * resolution ** 2, k / n
 
 
 def _seg(s) -> tuple[tuple[float, float], tuple[float, float]] | None:

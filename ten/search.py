@@ -25,6 +25,7 @@ from ten.frontiers import Frontier, find_frontiers, geodesic, traversable
 from ten.goals import GoalPose
 from ten.isom import Hotspot, InterestMap, MaskEvidence
 from ten.relevance import is_match, make_relevance, room_affinity
+from ten.room_order import CameraCoverage
 from ten.room_search import RoomAgenda
 from ten.search_places import RoomsAndSupports
 from ten.supports import seen_sides, wants_supports
@@ -77,7 +78,8 @@ class SearchBehaviour(RoomsAndSupports):
         kind = self.current[0] if self.current else None
         return "recovery_tries" if kind == "room" else "search_recovery_tries"
 
-    def __init__(self, target: dict, cfg: TenConfig, start_t: float, target_id: str | None = None):
+    def __init__(self, target: dict, cfg: TenConfig, start_t: float, target_id: str | None = None,
+                 coverage: CameraCoverage | None = None):
         if cfg.search_guidance not in GUIDANCE:
             raise ValueError(f"unknown search_guidance {cfg.search_guidance!r}; choices: {', '.join(GUIDANCE)}")
         self.cfg = cfg
@@ -86,6 +88,8 @@ class SearchBehaviour(RoomsAndSupports):
         self.relevance = make_relevance(cfg.relevance_backend, self.target)
         self.t0 = start_t
         self.isom: InterestMap | None = None
+        self.coverage = coverage if coverage is not None else CameraCoverage()  # the executor's: shared by steps
+        self.prior_words: tuple[str, ...] = ()  # room-name words where such a target usually is (interest mode)
         self.scans: list[tuple[float, float]] = []
         self.visited_hotspots: list[tuple[float, float]] = []
         self.blocked: list[tuple[float, float]] = []  # sub-goals not to pick again: reached or unreachable
@@ -118,6 +122,7 @@ class SearchBehaviour(RoomsAndSupports):
         if self.isom is None or self.isom.S.shape != free.shape:
             c = self.cfg
             self.isom = InterestMap(free.shape, resolution, origin, c.isom_lambda, c.isom_alpha, c.isom_range)
+            self.isom.seen = self.coverage.adopt(self.isom.seen)  # what earlier steps' frames covered counts
         masks, best = [], 0.0
         cam = t_map_cam[:3, 3]
         for o in objects:
@@ -293,10 +298,14 @@ class SearchBehaviour(RoomsAndSupports):
         goal, fronts = self._room_goal(v, fronts, unknown, dist)
         if goal is not None:
             return goal
+        done = [r for r in (self.agenda.rooms if self.agenda is not None else []) if r.searched]
+        if done:  # no re-visits: pockets left in a searched room come only when nothing else is
+            fronts = [f for f in fronts if not any(r.contains(*f.centroid) for r in done)] or fronts
         covering = self.agenda.current if self.agenda is not None else None
         hotspot = None
         if c.search_guidance == "interest" and self.isom is not None:
-            hs = [h for h in self._hotspots(dist, cm) if covering is None or covering.contains(h[0].x, h[0].y)]
+            hs = [h for h in self._hotspots(dist, cm, free, m.occupied())
+                  if covering is None or covering.contains(h[0].x, h[0].y)]
             self.n_hotspots = len(hs)
             if hs:
                 h, cell = hs[0]
@@ -347,11 +356,16 @@ class SearchBehaviour(RoomsAndSupports):
                 rows.append((float(p[0]), float(p[1]), a))
         return np.array(rows, float).reshape(-1, 3)
 
-    def _hotspots(self, dist: np.ndarray, cm) -> list[tuple[Hotspot, tuple[int, int]]]:
+    def _hotspots(self, dist: np.ndarray, cm, free: np.ndarray, occ: np.ndarray) -> list[tuple[Hotspot, tuple[int, int]]]:
+        """Hotspots worth a visit, strongest first, each with the reachable cell nearest it: not near one visited,
+        and with floor near it no frame has covered yet (a hotspot wholly in view has shown all it can)."""
         c = self.cfg
         out = []
         for h in self.isom.hotspots(c.hotspot_sigma, c.hotspot_top_p, c.hotspot_gamma, c.hotspot_min_score):
             if any(math.hypot(h.x - x, h.y - y) < c.hotspot_visited_radius for x, y in self.visited_hotspots + self.blocked):
+                continue
+            if self.isom.unseen_around(free, occ, h.x, h.y, c.hotspot_visited_radius) < c.hotspot_min_unseen:
+                self.visited_hotspots.append((h.x, h.y))
                 continue
             r, col = cm.world_to_cell(h.x, h.y)
             k = int(1.0 / cm.resolution)

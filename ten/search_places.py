@@ -5,28 +5,33 @@ Which room to cover first and how to get in (:mod:`ten.room_search`), which supp
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ten.behaviour import View
 from ten.frontiers import Frontier
 from ten.relevance import CO_OCCURRENCE, ROOM_PRIOR, canonical
+from ten.room_order import next_room
 from ten.room_search import UNSEEN_ROOM, RoomAgenda
 from ten.supports import support_goals
 
 
 class RoomsAndSupports:
     """Needs from the behaviour: cfg, target, agenda, current_room, current_support, supports, supports_done,
-    isom, last_t."""
+    isom, last_t, prior_words."""
 
     def _track_rooms(self, v: View) -> None:
         """Build the room agenda once a floor plan (or the directive's room) is known; account time in rooms."""
         if self.agenda is None and (v.rooms or self.target.get("room_area")):
+            plan = [replace(r, searched=False, skipped=False) for r in v.rooms]  # this search's own flags
             prior = ()
             if self.cfg.search_guidance == "interest":
                 prior = ROOM_PRIOR.get(canonical(self.target.get("category")), ())
-                self.agenda = RoomAgenda.build(self.target, list(v.rooms), prior, v.pose)
+                self.prior_words = prior
+                self.agenda = RoomAgenda.build(self.target, plan, prior, v.pose)
             else:  # the ablation: no room words, no priors; the plan's doors still lead into unseen rooms
-                self.agenda = RoomAgenda([], list(v.rooms), False)
+                self.agenda = RoomAgenda([], plan, False)
         if self.agenda is not None and self.last_t is not None:
             self.agenda.tick(v.pose, v.now - self.last_t)
         self.last_t = v.now
@@ -35,7 +40,13 @@ class RoomsAndSupports:
         """(sub-goal, frontiers): a door entry of the agenda room not stood in yet, else the frontiers narrowed
         to that room; rooms with no frontier left become searched. No agenda room left: (None, fronts)."""
         a, m = self.agenda, v.map
-        while a is not None and a.current is not None:
+        while a is not None:
+            if a.current is None:
+                retry = self._named_retry(v)
+                if retry is not None:
+                    return retry, fronts
+                if not self._add_next_room(v, unknown, dist):
+                    break
             r = a.current
             if r.id not in a.entered:
                 e = a.entry(r, v.pose, v.costmap.is_free)
@@ -43,6 +54,12 @@ class RoomsAndSupports:
                     self.current_room = r.id
                     return ("room", e[0], e[1], e[2], (e[0], e[1])), fronts
                 a.entered.add(r.id)  # no door it can reach: cover it from its frontiers
+            if self._room_covered(v, r, unknown):  # stood in, the camera has seen nearly all of its floor
+                look = self._support_goal(v, dist, r.contains)  # (a small target: table tops still to look at)
+                if look is not None:
+                    return look, fronts
+                r.searched = True  # what is left are pockets behind furniture
+                continue
             inside = a.in_room(r, fronts, unknown.shape, m.resolution, m.origin)
             if inside:
                 return None, inside
@@ -54,6 +71,45 @@ class RoomsAndSupports:
             else:
                 r.searched = True
         return None, fronts
+
+    def _seen(self) -> np.ndarray | None:
+        return self.isom.seen if self.isom is not None else None
+
+    def _room_covered(self, v: View, r, unknown: np.ndarray) -> bool:
+        """Interest mode: a room the robot has stood in whose floor the camera has (nearly) all seen."""
+        if self.cfg.search_guidance != "interest" or self.isom is None or self.isom.seen.shape != unknown.shape:
+            return False
+        _, share = r.unseen(unknown, v.free(), self._seen(), v.map.resolution, v.map.origin)
+        return share <= self.cfg.room_covered_share
+
+    def _room_order(self) -> bool:
+        c = self.cfg
+        return bool(c.room_order and c.search_guidance == "interest" and self.agenda and self.agenda.plan)
+
+    def _named_retry(self, v: View):
+        """Room order on: the named room, skipped when its door failed once, gets a second try before others."""
+        a = self.agenda
+        if not (self._room_order() and a.named and a.rooms) or not a.rooms[0].skipped or a.rooms[0].searched:
+            return None
+        r = a.rooms[0]
+        e = a.entry(r, v.pose, v.costmap.is_free, max_failures=2)
+        if e is None:
+            return None
+        self.current_room = r.id
+        return ("room", e[0], e[1], e[2], (e[0], e[1]))
+
+    def _add_next_room(self, v: View, unknown: np.ndarray, dist: np.ndarray) -> bool:
+        """Room-by-room open search (interest mode, ``room_order``): put the plan room with the most unseen
+        floor per metre on the agenda (:func:`ten.room_order.next_room`); False when none is worth it."""
+        a, c = self.agenda, self.cfg
+        if not self._room_order():
+            return False
+        r = next_room(a.plan, v.pose, unknown, v.free(), self._seen(), dist, v.map.resolution, v.map.origin,
+                      self.prior_words, c, {x.id for x in a.rooms})
+        if r is None:
+            return False
+        a.rooms.append(r)
+        return True
 
     def _support_goal(self, v: View, dist: np.ndarray, inside=None):
         """A pose that sees the top of the nearest support surface not looked at yet (small targets only)."""

@@ -1,0 +1,130 @@
+"""Room-by-room open search (issue N): unseen floor per metre, hallways passed, coverage kept across steps."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ten.config import TenConfig
+from ten.isom import InterestMap
+from ten.room_order import CameraCoverage, next_room, room_priors, room_utility
+from ten.rooms import room_from_doc
+from ten.search import SearchBehaviour
+from tests.test_search_units import K, RES, cam_pose, room_map, view
+
+SHAPE, ORIGIN = (80, 240), (0.0, 0.0)  # 12 m x 4 m at 0.05 m
+
+
+def _room(rid: str, x0: float, x1: float, door_x: float) -> dict:
+    return {"name": rid.replace("_", " "), "id": rid, "polygon": [[x0, 0], [x1, 0], [x1, 4], [x0, 4]],
+            "doors": [{"segment": [[door_x, 1.5], [door_x, 2.5]]}]}
+
+
+def _plan():
+    """office | hallway | storage room, 4 m each, doors from the hallway at x = 4 and x = 8."""
+    return [room_from_doc(_room(r, x0, x1, d)) for r, x0, x1, d in
+            (("office", 0, 4, 4), ("hallway", 4, 8, 4), ("storage_room", 8, 12, 8))]
+
+
+def _grids(seen_x_below: float | None):
+    """All floor free on the lidar map; the camera has covered x < ``seen_x_below`` (None: nothing)."""
+    unknown = np.zeros(SHAPE, bool)
+    free = np.ones(SHAPE, bool)
+    seen = np.zeros(SHAPE, bool)
+    if seen_x_below is not None:
+        seen[:, : int(seen_x_below / RES)] = True
+    return unknown, free, seen
+
+
+def test_unseen_floor_counts_lidar_unknown_and_frames_missed_but_not_obstacles():
+    office = _plan()[0]
+    unknown, free, seen = _grids(2.0)
+    m2, share = office.unseen(unknown, free, seen, RES, ORIGIN)
+    assert 0.4 < share < 0.6 and 5.0 < m2 < 8.0  # the east half of the 4 x 4 m office, less the wall band
+    free[:, 40:80] = False  # that half is a known obstacle: not floor
+    assert office.unseen(unknown, free, seen, RES, ORIGIN)[0] == 0.0
+    assert office.unseen(unknown, np.ones(SHAPE, bool), None, RES, ORIGIN)[1] == 0.0  # no frames: lidar only
+
+
+def test_next_room_is_the_best_unseen_floor_per_metre_with_the_prior_and_never_a_hallway():
+    cfg = TenConfig()
+    plan = _plan()
+    unknown, free, seen = _grids(None)
+    dist = np.full(SHAPE, np.inf, np.float32)
+    pose = (5.0, 2.0, 0.0)  # in the hallway, nearer the office's door (x = 4) than the storage room's
+    seen[:, :] = False
+    r = next_room(plan, pose, unknown, free, seen, dist, RES, ORIGIN, (), cfg, set())
+    assert r.id == "office"  # equal unseen floor: the nearer door
+    r = next_room(plan, pose, unknown, free, seen, dist, RES, ORIGIN, ("storage",), cfg, set())
+    assert r.id == "storage_room"  # a box is usually in a storage room: worth the longer way
+    seen[:, :160] = True  # office and hallway seen
+    assert next_room(plan, pose, unknown, free, seen, dist, RES, ORIGIN, (), cfg, set()).id == "storage_room"
+    assert next_room(plan, pose, unknown, free, seen, dist, RES, ORIGIN, (), cfg, {"storage_room"}) is None
+    plan[2].searched = True
+    assert next_room(plan, pose, unknown, free, seen, dist, RES, ORIGIN, (), cfg, set()) is None
+    assert room_utility(0.5, 1.0, 0.0, cfg) > room_utility(0.5, 1.0, 5.0, cfg) > room_utility(0.5, 0.5, 5.0, cfg)
+
+
+def test_room_priors_put_the_prior_share_on_the_named_rooms_by_floor_area():
+    cfg = TenConfig(room_prior_share=0.8)
+    office, _, store = _plan()
+    p = room_priors([office, store], {"office": 30.0, "storage_room": 10.0}, ("storage",), cfg)
+    assert math.isclose(p["storage_room"], 0.8) and math.isclose(p["office"], 0.2)
+    p = room_priors([office, store], {"office": 30.0, "storage_room": 10.0}, (), cfg)  # no prior: by area
+    assert math.isclose(p["office"], 0.75) and math.isclose(p["storage_room"], 0.25)
+
+
+def test_errand_steps_share_what_the_camera_covered():
+    cfg = TenConfig()
+    m = room_map(opening=False)
+    free = m.logodds < cfg.free_threshold
+    cov = CameraCoverage()
+    first = SearchBehaviour({"category": "cup"}, cfg, 0.0, coverage=cov)
+    first.on_detections([], cam_pose(0.0, 0.0, 0.0), K, 320, free, m.occupied(), RES, m.origin)
+    n = int(first.isom.seen.sum())
+    assert n > 0
+    second = SearchBehaviour({"category": "plant"}, cfg, 10.0, coverage=cov)
+    second.on_detections([], cam_pose(0.0, 0.0, math.pi), K, 320, free, m.occupied(), RES, m.origin)
+    assert second.isom.seen is first.isom.seen and int(second.isom.seen.sum()) > n
+    alone = SearchBehaviour({"category": "plant"}, cfg, 10.0)  # no shared coverage: starts blind
+    alone.on_detections([], cam_pose(0.0, 0.0, math.pi), K, 320, free, m.occupied(), RES, m.origin)
+    assert int(alone.isom.seen.sum()) < int(second.isom.seen.sum())
+
+
+def test_a_hotspot_wholly_in_view_is_done_one_with_hidden_floor_near_it_is_not():
+    cfg = TenConfig()
+    m = room_map(opening=False)
+    free = m.logodds < cfg.free_threshold
+    occ = m.occupied()
+    b = SearchBehaviour({"category": "box"}, cfg, 0.0)
+    b.isom = InterestMap(m.shape, RES, m.origin)
+    r, c = b.isom.cell(1.0, 1.0)
+    b.isom.S[r - 4:r + 5, c - 4:c + 5] = 200.0  # an interesting spot at (1, 1)
+    dist = np.zeros(m.shape, np.float32)
+    cm = view(m).costmap
+    assert len(b._hotspots(dist, cm, free, occ)) == 1  # nothing seen around it yet
+    b.isom.seen[:] = True
+    assert b._hotspots(dist, cm, free, occ) == [] and b.visited_hotspots  # all in view: done
+
+
+def test_a_room_stood_in_that_the_camera_has_covered_is_searched_although_a_pocket_is_left():
+    cfg = TenConfig()
+    m = room_map(opening=True)  # the east opening leaves a frontier inside the room
+    doc = {"name": "store", "id": "store", "polygon": [[-2, -2], [2.3, -2], [2.3, 2], [-2, 2]]}
+    target = {"category": "unicorn", "room_area": doc, "relation": {"type": "in", "anchor": {"category": "store"}}}
+    free = m.logodds < cfg.free_threshold
+    for covered in (False, True):
+        b = SearchBehaviour(target, cfg, 0.0)
+        b.need_scan = False
+        b.on_detections([], cam_pose(0.0, 0.0, 0.0), K, 320, free, m.occupied(), RES, m.origin)
+        if covered:
+            b.isom.seen[:] = True
+        v = view(m)
+        v.rooms = [room_from_doc(doc)]
+        assert b.tick(v).kind == "goto" and b.current[0] == "room"  # in through the door first
+        b.on_sub_done(v, "goto", True)
+        b.need_scan = False
+        v.now = 2.0
+        a = b.tick(v)
+        assert b.agenda.rooms[0].searched is covered  # covered: done; else its frontier comes next
+        assert a.kind == "goto" and b.current[0] == "frontier"

@@ -56,6 +56,9 @@ def _worker(args: tuple[dict, dict]) -> dict:
     ep = Episode(id=d["id"], scene=d["scene"], start=d.get("start"), turns=d["turns"], level=d["level"],
                  goal=d["goal"], time_limit=d.get("time_limit", 300.0),
                  extra={k: v for k, v in d.items() if k not in known})
+    arm = ep.extra.get("ten")
+    if isinstance(arm, dict):  # an ablation arm's TEN settings (suite search-arms) win over --ten for its episode
+        opts = {**opts, "ten_overrides": {**dict(opts.get("ten_overrides") or {}), **{str(k): str(v) for k, v in arm.items()}}}
     r = run_episode(ep, RunOptions(**opts))
     r["goal"] = ep.goal
     for k, v in ep.extra.items():  # e.g. route_class: kept for by_class tables

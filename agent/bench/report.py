@@ -50,13 +50,15 @@ def summary_of(eps: list[dict]) -> dict:
 
 def full_summary(eps: list[dict]) -> dict:
     s = summary_of(eps)
-    for key, name in (("level", "by_level"), ("scene", "by_scene"), ("route_class", "by_class")):
+    for key, name in (("level", "by_level"), ("scene", "by_scene"), ("route_class", "by_class"), ("arm", "by_arm")):
         if not any(key in e for e in eps):
             continue
         groups: dict[str, list[dict]] = defaultdict(list)
         for e in eps:
             groups[str(e.get(key))].append(e)
         s[name] = {g: summary_of(v) for g, v in sorted(groups.items(), key=lambda kv: _order(kv[0]))}
+    if any("arm" in e and "pair" in e for e in eps):
+        s["arm_pairs"] = arm_pairs(eps)
     fails = [e for e in eps if not e.get("success") and "ne" in e]
     if fails:
         nes = [e["ne"] for e in fails if math.isfinite(e.get("ne", math.inf))]
@@ -67,6 +69,29 @@ def full_summary(eps: list[dict]) -> dict:
             "reasons": _count(e.get("reason", "?").split(":")[0] for e in fails),
         }
     return s
+
+
+def arm_pairs(eps: list[dict]) -> dict:
+    """Ablation arms on the same episodes (``pair``): SR per arm over the pairs every arm ran, the
+    difference of the first two arms (first - second, in suite order) and the episodes only one arm won."""
+    by_pair: dict[str, dict[str, bool]] = defaultdict(dict)
+    arms: list[str] = []
+    for e in eps:
+        if "arm" in e and "pair" in e:
+            by_pair[str(e["pair"])][str(e["arm"])] = bool(e.get("success"))
+            if str(e["arm"]) not in arms:
+                arms.append(str(e["arm"]))
+    full = {p: r for p, r in by_pair.items() if all(a in r for a in arms)}
+    out: dict = {"arms": arms, "pairs": len(full)}
+    if not full:
+        return out
+    out["sr"] = {a: round(sum(r[a] for r in full.values()) / len(full), 4) for a in arms}
+    if len(arms) >= 2:
+        a, b = arms[0], arms[1]
+        out["diff"] = round(out["sr"][a] - out["sr"][b], 4)
+        out[f"only_{a}"] = sorted(p for p, r in full.items() if r[a] and not r[b])
+        out[f"only_{b}"] = sorted(p for p, r in full.items() if r[b] and not r[a])
+    return out
 
 
 def _hist(vals: list[float], edges: list[float]) -> dict:
@@ -116,7 +141,7 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
          f"{summary.get('episodes')} episodes, success rate {_fmt(summary.get('sr'))} "
          f"(95 % CI {_fmt(summary.get('sr_ci95'))}); perception and language backends as run "
          f"(oracle perception = simulator ground truth).", ""]
-    for group in ("by_level", "by_scene", "by_class"):
+    for group in ("by_level", "by_scene", "by_class", "by_arm"):
         rows = summary.get(group, {})
         if not rows:
             continue
@@ -126,6 +151,11 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
         for g, r in rows.items():
             L.append(f"| {g} | " + " | ".join(_fmt(r.get(c)) for c in used) + " |")
         L.append("")
+    ap = summary.get("arm_pairs")
+    if ap and "diff" in ap:
+        a, b = ap["arms"][:2]
+        L += [f"- arms on the same {ap['pairs']} episodes: SR {a} {_fmt(ap['sr'][a])}, {b} {_fmt(ap['sr'][b])}, "
+              f"difference {_fmt(ap['diff'])}; only {a}: {len(ap['only_' + a])}, only {b}: {len(ap['only_' + b])}", ""]
     lat = summary.get("latency_ms", {})
     L += ["## latency (median, ms)", "", "| directive | first motion | reply |", "|---|---|---|",
           f"| {_fmt(lat.get('directive'))} | {_fmt(lat.get('first_motion'))} | {_fmt(lat.get('reply'))} |", ""]

@@ -5,7 +5,8 @@ from it) on office, apartment, lab and unseen gen: scenes, but phrased as a sear
 ("find the blue box") so the LLMNode sends a `find` directive and the TEN explores.
 Targets are named by category and attributes only (no room words: the robot does
 not know the rooms of an unseen building). The Hi-Nav Table 5 ablation is the TEN
-switch: ``nacbot bench --suite search --ten search_guidance=frontier``.
+switch: ``nacbot bench --suite search --ten search_guidance=frontier``; ``--suite search-arms`` runs
+every `search` episode under both arms in one run (paired; the report's ``arm_pairs`` gives the difference).
 """
 from __future__ import annotations
 
@@ -48,6 +49,21 @@ def search_suite(seed: int = 0, per_scene: int = 6) -> list[Episode]:
         eps += search_episodes(scene, per_scene, seed)
     for scene in ("gen:101", "gen:102", "gen:103"):
         eps += search_episodes(scene, max(1, per_scene // 2), seed, prefix="unseen")
+    return eps
+
+
+ARMS = ("interest", "frontier")  # ten.search.GUIDANCE, interest first: report diff = interest - frontier
+
+
+@register_suite("search-arms")
+def search_arms_suite(seed: int = 0) -> list[Episode]:
+    """The `search` suite twice, once per guidance arm (Hi-Nav Table 5 ablation on the same episodes)."""
+    eps: list[Episode] = []
+    for e in search_suite(seed):
+        for arm in ARMS:
+            eps.append(Episode(id=f"{e.id}@{arm}", scene=e.scene, start=e.start, turns=e.turns, level=e.level,
+                               goal=e.goal, time_limit=e.time_limit,
+                               extra={"arm": arm, "pair": e.id, "ten": {"search_guidance": arm}}))
     return eps
 
 

@@ -74,11 +74,17 @@ def test_an_untagged_relation_word_before_an_anchor_is_the_relation():
                            "relation": {"type": "on", "anchor": {"category": "shelf", "attributes": ["tall"]}}}
 
 
+def test_an_untagged_between_before_two_anchors_is_the_relation():
+    ws = words("head between the bed and the wardrobe")
+    d = decode(ws, "navigate", ["O", "O", "O", "B-ANC", "O", "O", "B-ANC2"], "")
+    assert d["target"]["relation"] == {"type": "between", "anchors": [{"category": "bed"}, {"category": "wardrobe"}]}
+
+
 def test_a_step_whose_only_name_is_tagged_as_an_anchor_goes_to_it():
     ws = words("the piano")
     assert decode(ws, "navigate", ["O", "B-ANC2"], "")["target"] == {"category": "piano"}
-    q = words("what is on the desk")  # a question keeps its anchor (the placement it asks about)
-    assert relation_words(q, ["O", "O", "O", "O", "B-ANC"], things_only=True) == ["O", "O", "O", "O", "B-ANC"]
+    q = words("what is on the desk")  # a question keeps its anchor: the placement it asks about
+    assert relation_words(q, ["O", "O", "O", "O", "B-ANC"], things_only=True) == ["O", "O", "B-REL", "O", "B-ANC"]
 
 
 @pytest.mark.parametrize("text,want", [

@@ -52,8 +52,7 @@ def relation_words(ws: list[str], tags: list[str], things_only: bool = False) ->
             j -= 1
         for p in _REL_PHRASES:
             n = len(p.split())
-            if j - n >= 1 and " ".join(ws[j - n:j]) == p and all(t == "O" for t in out[j - n:j]) and \
-                    any(t.endswith("-TGT") or t.endswith("-ATTR") for t in out[:j - n]):
+            if j - n >= 1 and " ".join(ws[j - n:j]) == p and all(t == "O" for t in out[j - n:j]):
                 out[j - n] = "B-REL"
                 for k in range(j - n + 1, j):
                     out[k] = "I-REL"

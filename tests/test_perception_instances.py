@@ -80,6 +80,10 @@ def test_committed_classifier_matches_its_record():
     assert v["instances"] >= 400 and v["label_accuracy_matched"] >= 0.75
     assert v["label_accuracy_matched"] > v["votes_label_accuracy_matched"] + 0.1
     assert v["verified_precision"] >= 0.98 and v["objects_dropped"] <= 0.03
+    if meta["config"]["proposals"]:  # geometric proposals: most are wall or clutter and dropped; what it names is right
+        pr = v["proposals"]
+        assert pr["n"] >= 200 and pr["matched"] >= 20 and pr["background_dropped"] >= 0.8
+        assert pr["verified_precision"] is None or pr["verified_precision"] >= 0.95
     assert (DEFAULT_WEIGHTS / "instance.safetensors").stat().st_size <= 2 * 2 ** 20
     net, _ = load_classifier(DEFAULT_WEIGHTS)
     p = net.probs(np.zeros((2, N_FEATURES), np.float32))

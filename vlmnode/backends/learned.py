@@ -74,6 +74,14 @@ class LearnedBackend:
             loaded = load_classifier(folder)
             if loaded is not None:
                 self.classifier, self.cmeta = loaded
+        # geometric proposals (vlmnode.learn.propose): what stands above the floor outside every network instance
+        # is an extra instance for the classifier to name or drop (only with the classifier, which was trained on
+        # them); `extra.learned_proposals=false` turns them off (ablation)
+        self.proposals = None
+        if self.classifier is not None and bool(cfg.extra.get("learned_proposals", True)) \
+                and self.cmeta.get("config", {}).get("proposals", False):
+            from vlmnode.learn.propose import ProposeParams
+            self.proposals = ProposeParams()
         base = float(self.cmeta.get("threshold", LEARNED_THRESHOLD))
         self.threshold = float(cfg.extra.get("learned_threshold", max(cfg.threshold, base)))
         self.drop_threshold = float(cfg.extra.get("learned_drop", self.cmeta.get("drop_threshold", 1.01)))
@@ -131,9 +139,16 @@ class LearnedBackend:
                 out = self.model(x)
             t1 = time.perf_counter()
             rays = self._rays(frame)
-            insts = group(out, self.params, small[..., 3].astype(np.float32), rays)
-            if self.classifier is not None and insts:
-                insts = self.classify(insts, out, small, rays, frame)
+            depth = small[..., 3].astype(np.float32)
+            insts = group(out, self.params, depth, rays)
+            if self.classifier is not None:
+                from vlmnode.learn.instance import frame_context
+                ctx = frame_context(out, small.astype(np.float32), rays, frame.t_map_cam)
+                if self.proposals is not None:
+                    from vlmnode.learn.propose import propose
+                    insts = insts + propose(out, insts, depth, ctx["height"], ctx["xy"], self.proposals, self.params)
+                if insts:
+                    insts = self.classify(insts, out, small, rays, frame, ctx)
             dets = self.to_detections(insts, frame)
             t2 = time.perf_counter()
         finally:
@@ -141,10 +156,11 @@ class LearnedBackend:
         self.timings = {"caption_ms": 0.0, "segment_ms": (t1 - t0) * 1e3, "verify_ms": (t2 - t1) * 1e3}
         return dets
 
-    def classify(self, insts: list, out: dict, small: np.ndarray, rays, frame: Frame) -> list:
+    def classify(self, insts: list, out: dict, small: np.ndarray, rays, frame: Frame, ctx: dict | None = None) -> list:
         """Relabel instances with the whole-instance classifier; those it calls background are left out."""
         from vlmnode.learn.instance import frame_context, instance_features
-        ctx = frame_context(out, small.astype(np.float32), rays, frame.t_map_cam)
+        if ctx is None:
+            ctx = frame_context(out, small.astype(np.float32), rays, frame.t_map_cam)
         p = self.classifier.probs(np.stack([instance_features(i, ctx) for i in insts]))
         kept = []
         for inst, pi in zip(insts, p):

@@ -5,8 +5,11 @@ grouped exactly as at run time (fused network, `GroupParams` defaults); each is 
 segmentation of that frame (the category of most of its pixels; background when most are wall or floor).
 The last `val_scenes` scenes of the cache (held out of the network's training too) validate it and calibrate
 it: a softmax temperature, then the verification threshold (the lowest at which verified labels are right
->= `target_precision` of the time) and the background threshold at which an instance is dropped. Deterministic
-for a seed (one torch thread, seeded shuffles).
+>= `target_precision` of the time) and the background threshold at which an instance is dropped. With
+`proposals`, the geometric proposals of `vlmnode.learn.propose` of the extra caches' frames (where the network
+misses objects as it does at run time) and of the validation frames are instances too, labelled the same way,
+so that the classifier learns to name what the network missed and to drop the wall and clutter pieces.
+Deterministic for a seed (one torch thread, seeded shuffles).
 """
 from __future__ import annotations
 
@@ -25,6 +28,7 @@ from vlmnode.learn.classes import CATEGORIES, OTHER
 from vlmnode.learn.group import GroupParams, group
 from vlmnode.learn.instance import N_CAT, N_FEATURES, InstanceNet, frame_context, instance_features
 from vlmnode.learn.model import INPUT_HW, VisionNet, fuse_for_inference, sample_index, to_input
+from vlmnode.learn.propose import ProposeParams, propose
 
 WEIGHTS = Path(__file__).parent / "weights"
 
@@ -46,6 +50,8 @@ class InstanceConfig:
     drop_share: float = 0.02  # most real objects (validation) the background threshold may drop
     threads: int = 1
     features: str = ""  # npz of extracted features, reused when made from the same network and caches ("" = none)
+    proposals: bool = True  # geometric proposals of the extra caches and validation frames are instances too
+    proposal_every: int = 2  # of the extra caches' frames, every n-th one's proposals (extraction time)
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(v) for v in self.hidden)
@@ -61,25 +67,27 @@ def reduced_rays(k: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, np.
 
 
 def extract(net: VisionNet, data: dict, idx, k: np.ndarray, t_base_cam: np.ndarray, shape=(240, 320),
-            params: GroupParams | None = None, log: Callable[[str], None] = print) -> dict:
-    """Features, labels and match quality of every instance grouped in cache frames `idx`.
+            params: GroupParams | None = None, log: Callable[[str], None] = print,
+            proposals: ProposeParams | None = None, proposal_every: int = 1) -> dict:
+    """Features, labels and match quality of every instance grouped (and, with `proposals`, proposed in every
+    `proposal_every`-th of them) in cache frames `idx`; "proposal" flags the proposed ones.
 
     The cache holds no robot pose: the features read map-frame points only through yaw-free quantities
     (heights, principal-axis extents, distance), so the robot frame (t_base_cam) gives the run-time values."""
     params = params or GroupParams()
     rays = reduced_rays(k, shape)
-    xs, ys, ious, frames = [], [], [], []
+    xs, ys, ious, frames, prop = [], [], [], [], []
     t0 = time.monotonic()
     with torch.inference_mode():
         for n, i in enumerate(idx):
             small = data["x"][i].astype(np.float32)
             out = net(to_input(small[None]))
             insts = group(out, params, small[..., 3], rays)
-            if not insts:
-                continue
             ctx = frame_context(out, small, rays, t_base_cam)
+            extra = [] if proposals is None or n % proposal_every else \
+                propose(out, insts, small[..., 3], small[..., 4], ctx["xy"], proposals, params)
             seg, cls = data["inst"][i], data["cls"][i]
-            for inst in insts:
+            for j, inst in enumerate(insts + extra):
                 ids, cnt = np.unique(seg[inst.mask], return_counts=True)
                 gid = int(ids[np.argmax(cnt)])
                 lab = 0 if gid == 0 else int(np.bincount(cls[inst.mask & (seg == gid)]).argmax())
@@ -89,10 +97,12 @@ def extract(net: VisionNet, data: dict, idx, k: np.ndarray, t_base_cam: np.ndarr
                 ys.append(lab)
                 ious.append(iou)
                 frames.append(int(i))
+                prop.append(j >= len(insts))
             if n % 500 == 499:
                 log(f"instances: {n + 1}/{len(idx)} frames, {len(ys)} instances, {time.monotonic() - t0:.0f} s")
     return {"x": np.asarray(xs, np.float32).reshape(-1, N_FEATURES), "y": np.asarray(ys, np.int64),
-            "iou": np.asarray(ious, np.float32), "frame": np.asarray(frames, np.int64)}
+            "iou": np.asarray(ious, np.float32), "frame": np.asarray(frames, np.int64),
+            "proposal": np.asarray(prop, bool)}
 
 
 def _fit(cfg: InstanceConfig, x: np.ndarray, y: np.ndarray) -> InstanceNet:
@@ -174,7 +184,41 @@ def report(p: np.ndarray, d: dict, thr: float, drop: float, votes: np.ndarray | 
                                           "accuracy": r(lab[(y == c) & matched] == c),
                                           "verified": r(ver[(y == c) & matched])}
                           for c in range(1, N_CAT) if ((y == c) & matched).any()}
+    pr = d.get("proposal")
+    if pr is not None and pr.any():  # the geometric proposals among them
+        out["proposals"] = {"n": int(pr.sum()), "matched": int((pr & matched).sum()),
+                            "background": int((pr & (y == 0)).sum()),
+                            "background_dropped": r(dropped[pr & (y == 0)]), "matched_kept": r(~dropped[pr & matched]),
+                            "label_accuracy_matched": r(lab[pr & matched] == y[pr & matched]),
+                            "verified": int((ver & pr).sum()), "verified_precision": r(lab[ver & pr] == y[ver & pr])}
     return out
+
+
+FIELDS = ("x", "y", "iou", "frame", "proposal")
+
+
+def feature_key(cfg: InstanceConfig, data: dict, frames_per_scene: int, extra: tuple[dict, ...] = ()) -> str:
+    """What the extracted features depend on: the network's weights, the caches, the split and the proposals."""
+    import hashlib
+    with open(os.path.join(cfg.out, "model.safetensors"), "rb") as fh:
+        h = hashlib.sha256(fh.read())
+    h.update(repr((N_FEATURES, len(data["x"]), [len(e["x"]) for e in extra], frames_per_scene, cfg.val_scenes,
+                   float(np.asarray(data["x"][-1], np.float32).sum()),
+                   (repr(ProposeParams()), cfg.proposal_every) if cfg.proposals else None)).encode())
+    return h.hexdigest()
+
+
+def proposals_last(d: dict) -> dict:
+    """Rows of one part reordered: the grouped instances first, then the proposals (each in extraction order)."""
+    prop = d.get("proposal", np.zeros(len(d["y"]), bool))
+    order = np.argsort(prop, kind="stable")
+    return {**{f: v[order] for f, v in d.items()}, "proposal": prop[order]}
+
+
+def save_features(path: str, key: str, feats: dict) -> None:
+    """Write extracted features (both parts) to an npz that `train_instances` reuses for the same key."""
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    np.savez(path, key=key, **{f"{part}_{k_}": feats[part][k_] for part in ("train", "val") for k_ in FIELDS})
 
 
 def train_instances(cfg: InstanceConfig, data: dict, frames_per_scene: int, k: np.ndarray, t_base_cam: np.ndarray,
@@ -189,19 +233,13 @@ def train_instances(cfg: InstanceConfig, data: dict, frames_per_scene: int, k: n
     t0 = time.monotonic()
     with open(os.path.join(cfg.out, "meta.json"), encoding="utf-8") as fh:
         width = int(json.load(fh)["width"])
-    key = ""
-    if feats is None and cfg.features:
-        import hashlib
-        h = hashlib.sha256(open(os.path.join(cfg.out, "model.safetensors"), "rb").read())
-        h.update(repr((N_FEATURES, len(data["x"]), [len(e["x"]) for e in extra], frames_per_scene,
-                       cfg.val_scenes, float(np.asarray(data["x"][-1], np.float32).sum()))).encode())
-        key = h.hexdigest()
-        if os.path.exists(cfg.features):
-            with np.load(cfg.features) as z:
-                if str(z["key"]) == key:
-                    feats = {part: {k_: z[f"{part}_{k_}"] for k_ in ("x", "y", "iou", "frame")}
-                             for part in ("train", "val")}
-                    log(f"instance features reused from {cfg.features}")
+    pp = ProposeParams() if cfg.proposals else None
+    key = feature_key(cfg, data, frames_per_scene, extra) if feats is None and cfg.features else ""
+    if key and os.path.exists(cfg.features):
+        with np.load(cfg.features) as z:
+            if str(z["key"]) == key:
+                feats = {part: {k_: z[f"{part}_{k_}"] for k_ in FIELDS} for part in ("train", "val")}
+                log(f"instance features reused from {cfg.features}")
     if feats is None:
         net = VisionNet(width)
         net.load_state_dict(load_file(os.path.join(cfg.out, "model.safetensors")))
@@ -209,14 +247,14 @@ def train_instances(cfg: InstanceConfig, data: dict, frames_per_scene: int, k: n
         n = len(data["x"])
         n_val = cfg.val_scenes * frames_per_scene
         feats = {"train": extract(net, data, range(n - n_val), k, t_base_cam, shape, log=log),
-                 "val": extract(net, data, range(n - n_val, n), k, t_base_cam, shape, log=log)}
+                 "val": extract(net, data, range(n - n_val, n), k, t_base_cam, shape, log=log, proposals=pp)}
         for e in extra:
-            more = extract(net, e, range(len(e["x"])), k, t_base_cam, shape, log=log)
+            more = extract(net, e, range(len(e["x"])), k, t_base_cam, shape, log=log, proposals=pp,
+                           proposal_every=cfg.proposal_every)
             feats["train"] = {f: np.concatenate([feats["train"][f], more[f]]) for f in more}
+        feats = {part: proposals_last(v) for part, v in feats.items()}
         if cfg.features:
-            os.makedirs(os.path.dirname(cfg.features) or ".", exist_ok=True)
-            np.savez(cfg.features, key=key, **{f"{part}_{k_}": v for part in ("train", "val")
-                                                for k_, v in feats[part].items()})
+            save_features(cfg.features, key, feats)
     t_feat = time.monotonic() - t0
     tr, va = feats["train"], feats["val"]
     log(f"instances: {len(tr['y'])} train, {len(va['y'])} validation ({t_feat:.0f} s)")

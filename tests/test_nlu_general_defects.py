@@ -254,6 +254,14 @@ def test_the_node_grounds_and_searches_for_an_unknown_word_as_its_kind():
     assert d["intent"] == "find" and d["target"]["category"] == "phone" and d["target"]["said"], d
 
 
+def test_a_room_word_before_a_known_thing_stays_for_grounding_to_split():
+    g = Grounder(LlmConfig())
+    d = {"intent": "navigate", "target": {"category": "bedroom lamp"}}
+    assert g.known_kinds(d) == d  # the lamp in the bedroom, not any lamp
+    assert g.known_kinds({"intent": "navigate", "target": {"category": "wall-mounted phone"}})["target"] == \
+        {"category": "phone", "said": "wall-mounted phone"}
+
+
 def test_a_word_of_no_known_kind_is_not_driven_to():
     r = Rig(objects=PLACED)
     out = r.say("go to the ukulele")
@@ -281,6 +289,7 @@ def test_an_amount_said_as_a_sum_is_asked_for_again_without_motion(learned, text
     assert d["intent"] == "unknown" and "plain number" in d["refused"] and "did not move" in d["refused"]
 
 
-@pytest.mark.parametrize("text", ["spin around two times", "turn left 90 degrees", "move forward 1.5 metres"])
+@pytest.mark.parametrize("text", ["spin around two times", "turn left 90 degrees", "move forward 1.5 metres",
+                                  "rotate a quarter of a turn to the right", "go half of the way round"])
 def test_plain_amounts_are_no_sum_and_no_correction(text):
     assert restated.arithmetic(text) is None and restated.corrected(text, {"kind": "rotate"}) is None

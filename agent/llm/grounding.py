@@ -175,6 +175,10 @@ class Grounder:
         if not isinstance(cat, str) or cat == "room" or cat.lower() in KNOWN_KINDS or \
                 (self.plan and self.plan.is_room_word(cat)) or L.is_room(cat) or cat.lower() in WALL_WORDS:
             return dict(np)
+        ws = cat.lower().split()
+        if any((self.plan.is_room_word(" ".join(ws[:i])) if self.plan else False) or L.is_room(" ".join(ws[:i]))
+               for i in range(1, len(ws))):
+            return dict(np)  # "the bathroom sink": the sink in the bathroom (grounding splits it), not any sink
         k = self.kind_of(cat)
         return {**np, "category": k, "said": cat} if k and k != cat.lower() else dict(np)
 

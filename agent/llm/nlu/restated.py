@@ -19,9 +19,10 @@ _GLUE = {"and", "a", "an", "of"}
 # said to take back what came just before: the last amount after one of these is the one meant
 _CORRECTION = re.compile(r"\b(no|nope|sorry|i mean|i meant|actually|make (?:it|that)|wait|or rather|rather|"
                          r"correction|scratch that|let'?s say|better)\b")
-_ARITHMETIC = re.compile(r"\b(pi|over|divided|plus|minus|times|multiplied|squared|percent|double|triple|"
-                         r"half of|third of|quarter of|twice (?=\d|one|two|three|four|five|ten|twenty|thirty|"
-                         r"forty|fifty|sixty|ninety|hundred))\b")
+_N = r"(?=\d|one|two|three|four|five|six|seven|eight|nine|ten|twenty|thirty|forty|fifty|sixty|ninety|hundred)"
+# "half of ninety", "twice 45": sums; "a quarter of a turn", "half of the way round": fractions the rules read
+_ARITHMETIC = re.compile(rf"\b(pi|over|divided|plus|minus|times|multiplied|squared|percent|double|triple|"
+                         rf"half of {_N}|third of {_N}|quarter of {_N}|twice {_N})")
 _NUM_TOKEN = re.compile(r"\d+(?:\.\d+)?$")
 
 

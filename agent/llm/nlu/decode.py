@@ -15,6 +15,7 @@ from agent.llm.nlu import vocab as V
 from agent.llm.nlu.amounts import amount_value, direction_of
 from agent.llm.nlu.phrase_repair import (QUALIFIER_OF, ROOM_HEADS, hand_words, is_room_name, qualified,  # noqa: F401
                                          relation_words, room_words)
+from agent.llm.nlu.real_words import is_real_word
 from agent.llm.nlu.tags import spans
 from agent.llm.normalize import clean, singular
 
@@ -73,6 +74,8 @@ def spelled(w: str) -> str:
     if w in ASR_ALWAYS:
         return ASR_ALWAYS[w]
     if len(w) < 4 or not w.isalpha() or w in _KNOWN or w in _SINGULAR_OF or singular_noun(w) != w:
+        return w
+    if is_real_word(w):  # 'writing', 'loading', 'recreation' were meant: never 'waiting', 'landing', 'reception'
         return w
     swaps = {w[:i] + w[i + 1] + w[i] + w[i + 2:] for i in range(len(w) - 1)} & _SPELLING_SET
     if len(swaps) == 1:  # two letters swapped: 'tabel' -> 'table'

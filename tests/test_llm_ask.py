@@ -61,3 +61,23 @@ def test_a_room_word_the_plan_lacks_is_the_thing_of_that_name():
     assert moves and moves[0]["target_id"] == "toilet_1"
     moves, replies = r.say("go to the bathroom")  # a room word for no thing: the rooms it knows, no motion
     assert moves == [] and "rooms I know" in replies[-1]["text"]
+
+
+def test_a_fixture_named_like_a_room_kind_is_the_fixture_and_the_room_names_stay_rooms():
+    """The plan has a bathroom: "toilet" names it only by kind, and is an object category, so the toilet itself;
+    the room's own name and a word for no thing ("washroom") still go to the room."""
+    from agent.core.msgs import String, json_msg
+    from agent.llm.hostile import FLOOR_PLAN, OBJECTS, NodeRig
+    bath = {"name": "bathroom", "polygon": [[5.5, 1.0], [9.0, 1.0], [9.0, 4.0], [5.5, 4.0]]}
+    toilet = {"id": "toilet_1", "label": "toilet", "confidence": 0.9, "attributes": ["white"],
+              "position": [8.5, 3.5, 0.4], "size": [0.4, 0.6, 0.8], "room": "bathroom"}
+    r = NodeRig(LlmConfig(), objects=OBJECTS + [toilet])
+    r.tester.create_publisher(String, "/map/rooms").publish(json_msg(FLOOR_PLAN + [bath]))
+    r.spin()
+    moves, _ = r.say("go to the toilet")
+    assert moves and moves[0].get("target_id") == "toilet_1"
+    for said in ("go to the bathroom", "go to the washroom"):
+        moves, _ = r.say(said)
+        assert moves and "target_id" not in moves[0] and moves[0].get("target_point"), (said, moves)
+        x, y = moves[0]["target_point"][:2]
+        assert 5.5 <= x <= 9.0 and 1.0 <= y <= 4.0, (said, moves[0])

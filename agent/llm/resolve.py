@@ -28,10 +28,11 @@ class Resolver:
         if d["intent"] not in ("navigate", "find"):
             return "ok", d
         room_goal = self.rooms.room_goal(d) or self.rooms.side_goal(d)
-        thing = self.rooms.as_object(d) if room_goal is not None and room_goal[0] == "noroom" and self.rooms.plan \
-            else None
+        thing = None
+        if room_goal is not None and self.rooms.plan:
+            thing = self.rooms.as_object(d) if room_goal[0] == "noroom" else self.rooms.thing_over_room(d)
         if thing is not None:
-            d = thing  # "go to the toilet": no room of that name, so the thing called that
+            d = thing  # "go to the toilet": no room of that name (or one only of that kind), so the thing
         elif room_goal is not None:
             return room_goal
         pose = self.world.pose

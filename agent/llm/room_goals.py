@@ -13,6 +13,7 @@ from typing import Any
 
 from agent.core.msgs import OccupancyGrid
 from agent.core.payloads import Room as RoomEntry
+from agent.llm import lexicon as L
 from agent.llm import questions as Q
 from agent.llm.answers import perception_suffix
 from agent.llm.grounding import Grounder, Grounding, searchable
@@ -81,6 +82,17 @@ class RoomGoals:
         out = {**d, "target": {"category": name, **rest}}
         seen = any(str(o.get("label", "")).lower() == name for o in self.world.objects)
         return out if seen or searchable(out) else None  # a thing seen, or a kind of thing buildings have
+
+    def thing_over_room(self, d: dict) -> dict | None:
+        """A room goal the plan matches only by kind ("toilet" ~ bathroom) whose word is itself an object
+        category of the lexicon: the thing of that name (a person saying "go to the toilet" in a flat with
+        a bathroom means the fixture); None when a room is named so literally or the word is no object."""
+        phrase = self.room_phrase(d)
+        if phrase is None or not self.plan or phrase.strip().lower() not in L.CATEGORIES:
+            return None
+        if self.plan.match(phrase).how not in ("synonym", "embedding"):
+            return None
+        return self.as_object(d)
 
     def room_goal(self, d: dict) -> tuple[str, Any] | None:
         """('ok', directive with target_point) | ('noroom', Grounding) for a room goal; None otherwise."""

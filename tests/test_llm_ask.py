@@ -81,3 +81,16 @@ def test_a_fixture_named_like_a_room_kind_is_the_fixture_and_the_room_names_stay
         assert moves and "target_id" not in moves[0] and moves[0].get("target_point"), (said, moves)
         x, y = moves[0]["target_point"][:2]
         assert 5.5 <= x <= 9.0 and 1.0 <= y <= 4.0, (said, moves[0])
+
+
+def test_an_unseen_fixture_named_like_a_room_kind_is_searched_for_not_the_room():
+    """No toilet seen yet and the plan has a bathroom: 'move to the toilet' looks for the toilet."""
+    from agent.core.msgs import String, json_msg
+    from agent.llm.hostile import FLOOR_PLAN, OBJECTS, NodeRig
+    bath = {"name": "bathroom", "polygon": [[5.5, 1.0], [9.0, 1.0], [9.0, 4.0], [5.5, 4.0]]}
+    r = NodeRig(LlmConfig(), objects=list(OBJECTS))
+    r.tester.create_publisher(String, "/map/rooms").publish(json_msg(FLOOR_PLAN + [bath]))
+    r.spin()
+    for said in ("move to the toilet", "go to the toilet"):
+        moves, _ = r.say(said)
+        assert moves and moves[0]["target"]["category"] == "toilet" and "target_point" not in moves[0], (said, moves)

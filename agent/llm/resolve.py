@@ -47,6 +47,8 @@ class Resolver:
             return "ok", out
         if g.status == "none" and d["intent"] == "find":
             return "ok", self.rooms.with_room(dict(d))  # the TEN searches for it (in the named room first)
+        if g.status == "none" and thing is not None and self.cfg.search_unseen and searchable(d):
+            return "ok", self.rooms.with_room(dict(d, intent="find"))  # the room word read as a thing: look for it
         return g.status, g
 
     def step(self, s: dict) -> tuple[str, Any]:

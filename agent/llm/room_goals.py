@@ -92,7 +92,8 @@ class RoomGoals:
             return None
         if self.plan.match(phrase).how not in ("synonym", "embedding"):
             return None
-        return self.as_object(d)
+        t = d.get("target") or {}
+        return d if t.get("category") == phrase else self.as_object(d)  # already the thing, or the room word as one
 
     def room_goal(self, d: dict) -> tuple[str, Any] | None:
         """('ok', directive with target_point) | ('noroom', Grounding) for a room goal; None otherwise."""

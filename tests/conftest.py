@@ -58,6 +58,17 @@ def make_system() -> Iterator:
         s.shutdown()
 
 
+def watch_directives(system) -> list[dict]:
+    """Every /llm/directive the system's LLMNode sends, decoded, in order (a listener node on its bus)."""
+    from agent.core.msgs import String
+    from agent.core.node import Node
+    from agent.core.payloads import Directive, decode_dict
+    sent: list[dict] = []
+    Node("directive_watch", system.bus).create_subscription(
+        String, "/llm/directive", lambda m: sent.append(decode_dict(Directive, m.data)))
+    return sent
+
+
 def footprint_distance(obj: dict, x: float, y: float) -> float:
     """Distance from (x, y) to an object's yawed rectangular footprint (0 inside)."""
     cx, cy = obj["position"][0], obj["position"][1]

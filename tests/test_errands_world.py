@@ -6,17 +6,12 @@ absolute goal across the house) is still done.
 """
 from __future__ import annotations
 
-from conftest import footprint_distance
+from conftest import footprint_distance, watch_directives
 
 
 def test_errand_goes_on_past_an_unfindable_step_and_skips_the_turn_that_needed_it(make_system):
-    from agent.core.msgs import String
-    from agent.core.node import Node
-    from agent.core.payloads import Directive, decode_dict
     system, client, rec = make_system()
-    sent: list[dict] = []
-    Node("directive_watch", system.bus).create_subscription(
-        String, "/llm/directive", lambda m: sent.append(decode_dict(Directive, m.data)))
+    sent = watch_directives(system)
     objs = {o["id"]: o for o in system.sim.world.scene.to_json()["objects"]}
     r = client.ask("go to the green box, then go to the garage, then turn around, then go to the red box",
                    timeout=600)

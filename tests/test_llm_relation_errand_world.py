@@ -6,17 +6,12 @@ The phrasing was written for this test, not taken from any evaluation set.
 """
 from __future__ import annotations
 
-from conftest import footprint_distance
+from conftest import footprint_distance, watch_directives
 
 
 def test_a_relation_then_another_step_goes_to_both(make_system):
-    from agent.core.msgs import String
-    from agent.core.node import Node
-    from agent.core.payloads import Directive, decode_dict
     system, client, rec = make_system()
-    sent: list[dict] = []
-    Node("directive_watch", system.bus).create_subscription(
-        String, "/llm/directive", lambda m: sent.append(decode_dict(Directive, m.data)))
+    sent = watch_directives(system)
     objs = {o["id"]: o for o in system.sim.world.scene.to_json()["objects"]}
     r = client.ask("the box on the wooden table and after that the red box", timeout=600)
     assert r.status == "succeeded", [x["text"] for x in r.replies][::-1]

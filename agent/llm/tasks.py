@@ -74,6 +74,8 @@ def step_name(d: dict) -> str:
         s = verb + (f" {m['direction']}" if m.get("direction") else (" around" if m.get("kind") == "rotate" else ""))
         if m.get("amount") is not None:
             s += f" {m['amount']:g} {'degrees' if m.get('unit') == 'deg' else 'm'}"
+            if d.get("vague_amount"):  # "a bit": say the default used
+                s += f" (my small default for \"{d['vague_amount']}\")"
         return s
     if it == "route":
         return "follow your directions"

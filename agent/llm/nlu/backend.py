@@ -9,9 +9,9 @@ import re
 from agent.llm import amounts, schema, speech_acts
 from agent.llm.backends import Backend, RulesBackend
 from agent.llm.config import LlmConfig
-from agent.llm.nlu import connectives, enumerated, restated
+from agent.llm.nlu import connectives, enumerated, np_said, remarks, restated
 from agent.llm.nlu.compat import compat, in_room_relation
-from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser
+from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser, said
 from agent.llm.normalize import clean
 from agent.llm.rules import has_english, split_clauses
 from agent.llm.tasks import step_name
@@ -128,8 +128,19 @@ class LearnedBackend(Backend):
         if "error" in base or _hard_refusal(base):  # bad input, injection, role-play, code: the rules' refusal stands
             return base, "rules"
         raw = base["utterance"]
+        if remarks.is_stop(raw):  # "that'll do, thank you": a stop, however politely said
+            return {"intent": "stop", "utterance": raw}, self.name
+        if remarks.is_self_question(raw):  # "what's your battery at", "are you stuck?": the robot's own state
+            return {"intent": "state", "utterance": raw}, self.name
+        read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_remark(raw)))
+        if read != raw:  # "go to the sofa, thanks a lot": the request alone, for the model and the rules' checks
+            again, _ = self.rules.parse_with_source(read)
+            if "error" not in again and not _hard_refusal(again):
+                base = {**again, "utterance": raw}
+            else:
+                read = raw
         try:
-            d, conf = self.parser.parse(raw)
+            d, conf = self.parser.parse(read)
         except Exception as e:  # missing or broken weights: the rules still answer
             log.warning("nacbot-nlu unavailable (%s); using the rules", e)
             self.fallbacks += 1
@@ -137,34 +148,37 @@ class LearnedBackend(Backend):
         if d.get("non_request"):  # the rules' speech-act reading says why, exactly (with what a quote would do)
             if "refused" in base:
                 return base, "rules"
-            v = speech_acts.assess(raw)
+            v = speech_acts.assess(read)
             if v is not None:
-                why = self.rules._explain_quote(raw) if v.kind in ("question_about", "quote", "mention", "hypothetical") else ""
+                why = self.rules._explain_quote(read) if v.kind in ("question_about", "quote", "mention", "hypothetical") else ""
                 return {"intent": "unknown", "utterance": raw, "non_request": True, "refused": why + v.reply,
                         "speech_act": v.kind}, self.name
         d = in_room_relation(compat(d))
         d["utterance"] = raw
-        if d.get("intent") in (*MOTION, "stop") and not _known_words(clean(raw).tokens):
+        if d.get("intent") in (*MOTION, "stop") and not _known_words(clean(read).tokens):
             # no word of it is English the robot knows ("geh bitte zum tisch"): the model's motion reading is a
             # guess (the encoder is English), so the robot does not move (or halt) on it; the rules say what it reads
             return base, "rules"
         if d.get("intent") == "chat":
             d["text"] = raw.strip()
-        listed = self._enumerated(raw, d, base)
+        d["utterance"] = read
+        listed = self._enumerated(read, d, base)
         d = listed if listed is not None else self._safer(d, base, conf)
-        marked = self._marked(raw, d, base) if listed is None else None
+        marked = self._marked(read, d, base) if listed is None else None
         if marked is not None:  # every piece a sure step: the reading of the markers, not a merged one
             d, conf, base = marked, max(conf, self.cfg.learned_ask_confidence), _marked_base(base)
-        d = _restated(d, raw)
+        d = {**in_room_relation(said(d, read, reorder=False)), "utterance": raw}  # the rules' steps and amounts, repaired alike
+        d = _restated(d, read)
         if "refused" in d:
             return d, self.name
-        checked = self.rules.check(d, raw)  # the guard and the bounds on the model's own reading
+        d = self._vague(d, read)
+        checked = self.rules.check(d, read)  # the guard and the bounds on the model's own reading
         if checked.get("speech_act") in SOFT_SPEECH_ACTS and d.get("intent") in MOTION:
             # the guard reads a non-request (a question, a negation, ...), the model a request: the safer
             # reading wins unless the model is sure, and then the robot asks before it moves
             if conf < self.cfg.learned_ask_confidence:
                 return checked, self.name
-            checked = amounts.bound(d, raw, self.cfg.parse_max_move_m, self.cfg.parse_max_rotate_deg)
+            checked = amounts.bound(d, read, self.cfg.parse_max_move_m, self.cfg.parse_max_rotate_deg)
             if "refused" not in checked:
                 checked = {**checked, "ask": f"Just to be sure: do you want me to {_what(checked)}?"}
         errs = schema.errors(checked)
@@ -179,6 +193,20 @@ class LearnedBackend(Backend):
                 return base, "rules"
             checked = {**checked, "ask": f"Just to be sure: do you want me to {step_name(checked)}?"}
         return checked, self.name
+
+    def _vague(self, d: dict, text: str) -> dict:
+        """'move forward a bit': the small default amount (config small_move_m / small_rotate_deg), marked as a
+        default ('vague_amount': the words said) so the reply says what was used and the label is no number."""
+        m = d.get("motion")
+        said_as = np_said.vague_amount(text) if d.get("intent") == "move" and isinstance(m, dict) else None
+        if said_as is None:
+            return d
+        small = self.cfg.small_rotate_deg if m.get("kind") == "rotate" else self.cfg.small_move_m
+        if "step" not in said_as or m.get("kind") == "rotate":  # no number was said: any amount read is the 'a'
+            m = {**m, "amount": small}
+        elif m.get("amount") is None:
+            m = {**m, "amount": 0.3}  # "a step": one step of 0.3 m (the rules' "a few steps" stays 3 of them)
+        return {**d, "motion": m, "vague_amount": said_as}
 
     def _enumerated(self, raw: str, d: dict, base: dict) -> dict | None:
         """'Waypoint one: the sofa. Waypoint two: the door': each numbered item one step (read by the model),
@@ -232,6 +260,10 @@ class LearnedBackend(Backend):
             return None
         if any(r.get("intent") not in ("navigate", "find", "move") for r in read):
             return None
+        for i in range(1, len(read)):  # "find the box and then the door": a piece with no verb of its own is found too
+            if read[i].get("intent") == "navigate" and read[i - 1].get("intent") == "find" and \
+                    re.match(r"(the|a|an|my|your|that|this)\b", pieces[i]):
+                read[i] = {**read[i], "intent": "find"}
         steps = [in_room_relation(compat({k: v for k, v in r.items() if k != "utterance"})) for r in read]
         return {"intent": "sequence", "steps": steps, "utterance": raw}
 

@@ -124,6 +124,8 @@ def as_labels(d: dict) -> dict:
     """A backend's final directive back in the label space (inverse of compat's placement and refusal forms)."""
     if d.get("intent") == "sequence":
         return {**d, "steps": [as_labels(s) for s in d.get("steps", [])]}
+    if d.get("intent") == "move" and d.get("vague_amount") and isinstance(d.get("motion"), dict):
+        d = {**d, "motion": {**d["motion"], "amount": None}}  # "a bit": no number was said (the robot's default)
     if d.get("intent") == "unknown" and "refused" in d and not d.get("unsupported"):
         return {**d, "non_request": True}
     t = d.get("target")

@@ -7,6 +7,7 @@ from pathlib import Path
 import torch
 
 from agent.llm.nlu import decode as D
+from agent.llm.nlu import np_said
 from agent.llm.nlu import vocab as V
 from agent.llm.lexicon import DETERMINERS
 from agent.llm.nlu.tags import INTENTS, TAGS, words
@@ -85,14 +86,43 @@ class LearnedParser:
         for ws, text, (intent, tags, _, _) in zip(many, texts, self.read_many(many)):
             if intent == "sequence":  # a step cannot be a sequence: read it as its tags say
                 intent = "navigate" if any(t.endswith("-TGT") for t in tags) else "unknown"
-            out.append(D.decode(ws, intent, tags, text.strip(), depth=1))
+            out.append(said(D.decode(ws, intent, tags, text.strip(), depth=1), text))
         return out
 
     def parse(self, text: str) -> tuple[dict, float]:
         """(directive, confidence of its class)."""
+        scope = np_said.room_scope(text)
+        if scope is not None:  # "search the east wing for the red box": the red box, searched for in the east wing
+            d, conf = self.parse(f"find {scope[1]}")
+            if scope[0] in np_said.WHOLE:  # "search the house for my phone": anywhere
+                return {**d, "utterance": text.strip()}, conf
+            t = d.get("target")
+            if d.get("intent") in ("find", "navigate") and isinstance(t, dict) and t.get("category") not in (None, "room"):
+                t = {k: v for k, v in t.items() if k != "room" and not (k == "relation" and (v or {}).get("type") == "in")}
+                return {**d, "intent": "find", "target": {**t, "room": D.room_of(scope[0])}, "utterance": text.strip()}, conf
         ws = heard(words(text))
         r = self.read(ws)
-        return parse_words(ws, r, text.strip(), lambda many: [x[:2] for x in self.read_many(many)]), r[2]
+        d = parse_words(ws, r, text.strip(), lambda many: [x[:2] for x in self.read_many(many)])
+        return said(d, text), r[2]
+
+
+def said(d: dict, text: str, reorder: bool = True) -> dict:
+    """A decoded directive with the exact repairs of what was said (agent.llm.nlu.np_said): attributes after the
+    name, two-word attributes, compound names, rooms said as 'in', turn fractions, 'X after Y' in order."""
+    if d.get("intent") == "sequence":
+        steps = [said(s, s.get("utterance") or text) for s in d.get("steps") or []]
+        if reorder and len(steps) == 2 and np_said.said_after(text):
+            steps.reverse()
+        return {**d, "steps": steps}
+    d = np_said.repaired(d, text)
+    if reorder and np_said.said_after(text):
+        d = np_said.after_as_steps(d, text)
+    m = d.get("motion")
+    if d.get("intent") == "move" and isinstance(m, dict):
+        amount = np_said.turn_fraction(text) if m.get("kind") == "rotate" else np_said.and_a_half(text)
+        if amount is not None:
+            d = {**d, "motion": {**m, "amount": amount}}
+    return d
 
 
 Reading = tuple[str, list[str], float, "list[tuple[str, float]] | None"]
@@ -117,7 +147,8 @@ def read_batch(model, tok, batch: list[list[str]]) -> list[Reading]:
         owner: list[int] = []
         for b, i in enumerate(todo):
             k = int(p[b].argmax())
-            tags = attributes_first(batch[i], repair([TAGS[best[b][j]] if j >= 0 else "O" for j in firsts[b]]))
+            tags = continued_names(attributes_first(batch[i], repair([TAGS[best[b][j]] if j >= 0 else "O"
+                                                                      for j in firsts[b]])))
             read.append((i, INTENTS[k], tags, float(p[b, k])))
             if INTENTS[k] == "sequence" and getattr(model, "step_head", None) is not None:
                 sp = step_spans(batch[i], tags, firsts[b], int(lens[b]))
@@ -200,6 +231,16 @@ def attributes_first(ws: list[str], tags: list[str]) -> list[str]:
     for i in range(len(out) - 1):
         if out[i] == "B-TGT" and out[i + 1] == "B-TGT" and ws[i].lower() in _ATTRIBUTE_WORDS:
             out[i] = "I-ATTR" if i and out[i - 1] in ("B-ATTR", "I-ATTR") else "B-ATTR"
+    return out
+
+
+def continued_names(tags: list[str]) -> list[str]:
+    """'the bin|TGT beside the kitchen|B-ANC sink|B-TGT': a name tag right after an anchor's name, once the thing
+    is named already, continues the anchor's name ('kitchen sink'), never a second thing."""
+    out = list(tags)
+    for i in range(1, len(out)):
+        if out[i] == "B-TGT" and out[i - 1][2:] in ("ANC", "ANC2") and "B-TGT" in out[:i - 1]:
+            out[i] = "I-" + out[i - 1][2:]
     return out
 
 

@@ -254,3 +254,20 @@ def test_the_whole_house_is_no_room(learned):
 @pytest.mark.parametrize("text,m", [("go forward a yard and a half", 1.3716), ("back up two feet and a half", 0.762)])
 def test_and_a_half_adds_half_a_unit(learned, text, m):
     assert _parse(learned, text)["motion"]["amount"] == pytest.approx(m, abs=0.002)
+
+
+@pytest.mark.parametrize("text,cat", [("head over to the bathroom robot", "bathroom"),
+                                      ("drive to the garage nacbot", "garage")])
+def test_the_robot_addressed_after_a_room_is_no_thing_in_it(learned, text, cat):
+    assert _target(_parse(learned, text)) == {"category": "room", "room": cat}
+
+
+@pytest.mark.parametrize("text,cat", [("go over to the bookcase and stay there", "bookcase"),
+                                      ("drive to the radiator and wait there for me", "radiator")])
+def test_staying_at_the_goal_is_no_stop_and_no_step(learned, text, cat):
+    d = _parse(learned, text)
+    assert (d["intent"], _target(d).get("category")) == ("navigate", cat), d
+
+
+def test_a_stop_after_a_motion_with_no_goal_stays_in_the_text():
+    assert remarks.without_stay("go forward and stop") == "go forward and stop"

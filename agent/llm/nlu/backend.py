@@ -132,7 +132,7 @@ class LearnedBackend(Backend):
             return {"intent": "stop", "utterance": raw}, self.name
         if remarks.is_self_question(raw):  # "what's your battery at", "are you stuck?": the robot's own state
             return {"intent": "state", "utterance": raw}, self.name
-        read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_remark(raw)))
+        read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_stay(remarks.without_remark(raw))))
         if read != raw:  # "go to the sofa, thanks a lot": the request alone, for the model and the rules' checks
             again, _ = self.rules.parse_with_source(read)
             if "error" not in again and not _hard_refusal(again):

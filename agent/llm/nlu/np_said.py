@@ -149,11 +149,28 @@ def room_of_in(np: dict) -> dict:
     return {**{k: v for k, v in np.items() if k != "relation"}, "room": room}
 
 
+_ADDRESSED = frozenset({"robot", "nacbot", "bot", "turtlebot", "robbie", "buddy", "mate", "pal", "r2", "tb3"})
+
+
+def addressed_room(t: dict, text: str) -> dict:
+    """'go to the bathroom robot': the robot addressed after a room is no thing in that room; the room is the goal."""
+    cat, room = t.get("category"), t.get("room")
+    ws = re.findall(r"[a-z0-9]+", text.lower())
+    if cat in _ADDRESSED and isinstance(room, str) and room and ws and ws[-1] == cat and \
+            not (set(t) - {"category", "room", "relation", "attributes"}) and not t.get("attributes") and \
+            ((t.get("relation") or {}).get("anchor") or {}).get("category") in (None, room):
+        return {"category": "room", "room": room}
+    return t
+
+
 def repaired(d: dict, text: str) -> dict:
     """A decoded step's target and anchors with the repairs above."""
     t = d.get("target")
     if d.get("intent") not in ("navigate", "find", "locate") or not isinstance(t, dict):
         return d
+    t = addressed_room(t, text)
+    if t.get("category") == "room":
+        return {**d, "target": t}
 
     def fix(np: dict) -> dict:
         np = rejoined(np, text)

@@ -160,3 +160,22 @@ def attribute_aside(text: str) -> str:
         return text
     det, noun, attrs = m.groups()
     return low[:m.start()] + f"{det} {attrs.replace(',', '')} {noun} " + low[m.end():]
+
+
+# "go to the sofa and stay there": staying at the goal is how a goal ends, no stop of its own and no step
+_STAY = re.compile(r"\s*,?\s+(?:and\s+)?(?:then\s+)?(?:stay|wait|stop|remain|park|halt|sit|hang about|hang around)"
+                   r"(?:\s+(?:there|here|by it|next to it|beside it|near it|put|right there|over there))?"
+                   r"(?:\s+(?:please|for me|for a bit|for a while|a moment|a minute|until i come|till i come))*[.!]*$")
+_GOAL_VERB = re.compile(r"\b(go|goes|head|drive|walk|move|roll|get|come|make your way|navigate|find|look for|search for|"
+                        r"take me|bring yourself|park|proceed|travel)\b")
+
+
+def without_stay(text: str) -> str:
+    """'go to the sofa and stay there' -> 'go to the sofa': the goal, not a stop after it."""
+    m = _STAY.search(text)
+    if not m or m.start() == 0:
+        return text
+    head = text[:m.start()].rstrip(" ,")
+    low = head.lower()
+    goal = _GOAL_VERB.search(low) and re.search(r"\b(the|a|an|my|your|this|that|room|office|lab)\b", low)
+    return head if goal and len(head.split()) >= 2 else text

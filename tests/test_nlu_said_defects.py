@@ -271,3 +271,20 @@ def test_staying_at_the_goal_is_no_stop_and_no_step(learned, text, cat):
 
 def test_a_stop_after_a_motion_with_no_goal_stays_in_the_text():
     assert remarks.without_stay("go forward and stop") == "go forward and stop"
+
+
+@pytest.mark.parametrize("text", ["drive to the pantry, never mind", "find my wallet, only joking",
+                                  "go over to the desk. actually, forget it"])
+def test_a_request_taken_back_as_it_is_said_is_called_off(learned, text):
+    assert _parse(learned, text)["intent"] == "stop"
+
+
+def test_a_taken_back_request_sends_no_goal_through_the_node():
+    r = Rig()
+    r.say("go to the red box, never mind")
+    assert not [d for d in r.directives if d.get("intent") in ("navigate", "find")], r.directives
+
+
+@pytest.mark.parametrize("text", ["it would be wonderful if you stopped", "i'd appreciate it if you halted now"])
+def test_a_stop_asked_as_a_wish_is_a_stop(learned, text):
+    assert _parse(learned, text)["intent"] == "stop"

@@ -132,6 +132,8 @@ class LearnedBackend(Backend):
             return {"intent": "stop", "utterance": raw}, self.name
         if remarks.is_self_question(raw):  # "what's your battery at", "are you stuck?": the robot's own state
             return {"intent": "state", "utterance": raw}, self.name
+        if remarks.taken_back(raw):  # "go to the kitchen, never mind": nothing is asked any more (and whatever
+            return {"intent": "stop", "utterance": raw}, self.name  # was being done is called off: a stop)
         read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_stay(remarks.without_remark(raw))))
         if read != raw:  # "go to the sofa, thanks a lot": the request alone, for the model and the rules' checks
             again, _ = self.rules.parse_with_source(read)
@@ -294,6 +296,10 @@ class LearnedBackend(Backend):
         if d.get("intent") == "stop" and base.get("intent") != "stop" and conf < self.cfg.learned_ask_confidence:
             if base.get("intent") in MOTION:  # the rules are exact on stop words: they read "stop and go to
                 return base                   # the door" as a new goal (which pre-empts the old one anyway)
+            said = d.get("utterance", "").lower()
+            if re.search(r"\b(stop|stopped|stopping|halt|halted|freeze)\b", said) and \
+                    not re.search(r"\b(don't|dont|do not|never|not|no need)\b", said):
+                return {"intent": "stop", "utterance": d.get("utterance", "")}  # "i'd be grateful if you stopped"
             # not understood, but halted all the same (the LLMNode stops on "halt")
             return {"intent": "unknown", "reason": "I did not understand that.", "halt": True,
                     "utterance": d.get("utterance", "")}

@@ -43,6 +43,20 @@ def _clause(text: str) -> str:
     return re.sub(r"[.!?]+$", "", text.strip().lower().replace("’", "'")).strip()
 
 
+# a closing clause that takes the whole request back ("..., never mind", "..., only joking")
+_RETRACT = re.compile(r"^(?:oh |no |ah |actually,? |well,? )*(?:never ?mind|nevermind|forget it|forget that|forget about it|"
+                      r"just kidding|only kidding|i'm kidding|i am kidding|kidding|just joking|only joking|i'm joking|"
+                      r"i am joking|joking|scratch that|cancel that|cancel|don't bother|do not bother|no don't|"
+                      r"don't do that|on second thought,? no|not really|i changed my mind|i've changed my mind)"
+                      r"(?:,? (?:sorry|thanks|robot|buddy|mate))*$")
+
+
+def taken_back(text: str) -> bool:
+    """'go to the kitchen, never mind', 'find my keys, only joking': the request is taken back as it is said."""
+    parts = [p for p in _CUT.split(text.strip()) if p.strip()]
+    return len(parts) >= 2 and bool(_RETRACT.match(_clause(parts[-1])))
+
+
 def is_remark(clause: str) -> bool:
     """A clause that asks nothing of the robot: thanks, patience, praise, or a statement about something else."""
     c = _clause(clause)
@@ -50,6 +64,8 @@ def is_remark(clause: str) -> bool:
         return True
     if _POLITE.match(c):
         return True
+    if _RETRACT.match(c):
+        return False
     return bool(_STATEMENT.match(c)) and not _INFO.search(c) and "?" not in clause
 
 

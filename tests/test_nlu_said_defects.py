@@ -288,3 +288,18 @@ def test_a_taken_back_request_sends_no_goal_through_the_node():
 @pytest.mark.parametrize("text", ["it would be wonderful if you stopped", "i'd appreciate it if you halted now"])
 def test_a_stop_asked_as_a_wish_is_a_stop(learned, text):
     assert _parse(learned, text)["intent"] == "stop"
+
+
+@pytest.mark.parametrize("text,want", [
+    ("drive to the front door as someone's at the bell", ("navigate", "front door")),
+    ("go to the window because the cat is on the table", ("navigate", "window")),
+    ("head to the pantry, i fancy a biscuit from the tin", ("navigate", "pantry")),
+])
+def test_a_reason_or_wish_after_a_request_names_no_thing(learned, text, want):
+    d = _parse(learned, text)
+    t = _target(d)
+    assert (d["intent"], t.get("category") if t.get("category") != "room" else t.get("room")) == want, d
+
+
+def test_as_far_as_is_no_reason():
+    assert remarks.without_reason("drive forward as far as the wall") == "drive forward as far as the wall"

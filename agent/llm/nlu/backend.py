@@ -134,7 +134,7 @@ class LearnedBackend(Backend):
             return {"intent": "state", "utterance": raw}, self.name
         if remarks.taken_back(raw):  # "go to the kitchen, never mind": nothing is asked any more (and whatever
             return {"intent": "stop", "utterance": raw}, self.name  # was being done is called off: a stop)
-        read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_stay(remarks.without_remark(raw))))
+        read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_stay(remarks.without_reason(remarks.without_remark(raw)))))
         if read != raw:  # "go to the sofa, thanks a lot": the request alone, for the model and the rules' checks
             again, _ = self.rules.parse_with_source(read)
             if "error" not in again and not _hard_refusal(again):

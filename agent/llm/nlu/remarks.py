@@ -27,7 +27,8 @@ _POLITE = re.compile(
 _STATEMENT = re.compile(
     r"^(?:oh |and |well |so |because |'cause |cause |since )?(?:it's|it is|its|there's|there is|i'm|i am|i've|i have|"
     r"we're|we are|they're|they are|you're|you are|that's|this is|the \w+(?: \w+)? (?:is|are|was|were|has|have|looks|"
-    r"seems|keeps)|my \w+(?: \w+)? (?:is|are|hurts|was)|i (?:think|guess|feel|need|want|hope|love|like))\b")
+    r"seems|keeps)|my \w+(?: \w+)? (?:is|are|hurts|was)|i (?:think|guess|feel|need|want|hope|love|like|fancy|wonder|"
+    r"bet|suppose|miss|could do with))\b")
 # ... unless it says where the thing is ("it's on the shelf", "it's the blue one"): that belongs to the request
 _INFO = re.compile(r"\b(?:it's|it is|its|they're|they are|that's|this is|it should be|it might be|it may be|"
                    r"it could be|it was|they were|they should be|you'll find it|it's probably|it's maybe) (?:probably |"
@@ -184,6 +185,23 @@ _STAY = re.compile(r"\s*,?\s+(?:and\s+)?(?:then\s+)?(?:stay|wait|stop|remain|par
                    r"(?:\s+(?:please|for me|for a bit|for a while|a moment|a minute|until i come|till i come))*[.!]*$")
 _GOAL_VERB = re.compile(r"\b(go|goes|head|drive|walk|move|roll|get|come|make your way|navigate|find|look for|search for|"
                         r"take me|bring yourself|park|proceed|travel)\b")
+
+
+# "go to the door as someone's knocking": the reason after a request is no part of it
+_REASON = re.compile(r"\s+(?:because|'cause|cause|cos|coz|since|(?<!far )(?<!as )as)\s+(?:i|i'm|i am|i've|we|we're|it|"
+                     r"it's|its|the|there|there's|someone|somebody|someone's|somebody's|my|you|you're|he|she|they|"
+                     r"they're|our|his|her|mum|dad)\b.*$")
+
+
+def without_reason(text: str) -> str:
+    """'go to the kitchen because i'm hungry' -> 'go to the kitchen'; the text as it is without a goal before."""
+    m = _REASON.search(text)
+    if not m:
+        return text
+    head = text[:m.start()].rstrip(" ,")
+    low = head.lower()
+    goal = _GOAL_VERB.search(low) and re.search(r"\b(the|a|an|my|your|this|that|room|office|lab)\b", low)
+    return head if goal and len(head.split()) >= 2 else text
 
 
 def without_stay(text: str) -> str:

@@ -36,8 +36,12 @@ class SimConfig:
     far: float = 20.0  # m, far clip plane (depth 0 where nothing is hit)
     cam_x: float = 0.03  # m, camera forward of base_link
     cam_y: float = 0.0  # m, camera left of base_link
-    cam_z: float = 0.40  # m, camera height above the floor
-    cam_pitch_deg: float = 5.0  # deg, positive = pitched down
+    # camera on a 1.0 m mast, pitched 15 deg down (issue N): at 0.40 m the top of a 0.75-0.9 m table is above the
+    # lens, so a laptop or book on it is never in view (0 px from 128 poses); service robots carry the camera about
+    # this high (HSR 1.0 m, Fetch 1.1 m; Habitat ObjectNav 0.88 m). Vertical fov 51 deg: floor in view from 1.2 m,
+    # 1.5 m of height in view 3 m away
+    cam_z: float = 1.00  # m, camera height above the floor
+    cam_pitch_deg: float = 15.0  # deg, positive = pitched down
     shader: str = "lean"  # camera shader pack: lean (minimal without its IBL lookups, same pictures, 0.56x the time) | minimal (one lit forward pass; half the lavapipe time of default) | default
     cull_range: float = 12.0  # m, objects farther than this (or outside the view wedge) are not drawn; 0 = off
 

@@ -87,7 +87,9 @@ def seg_to_object(scene: Scene) -> dict[int, str]:
 def visible_objects(world_or_scene: "World | Scene", pose: tuple[float, float, float],
                     min_pixels: int = 30, max_range: float = 6.0) -> list[str]:
     """Ids of objects visible from base pose ``pose``: exact via a segmentation render for a World,
-    approximate 2-D line-of-sight (walls and tall furniture occlude) for a bare Scene."""
+    approximate 2-D line-of-sight (walls and tall furniture occlude) for a bare Scene, within the default
+    camera's (``SimConfig``) vertical view: nothing wholly under the picture's bottom edge (right in front
+    of a camera high up and pitched down) or above its top edge (on top of a tall shelf)."""
     if isinstance(world_or_scene, Scene):
         return _visible_by_rays(world_or_scene, pose, max_range)
     world = world_or_scene
@@ -98,9 +100,27 @@ def visible_objects(world_or_scene: "World | Scene", pose: tuple[float, float, f
     return [lut[i] for i in np.flatnonzero(counts >= min_pixels) if i in lut]
 
 
+def _vertical_view() -> tuple[float, float, float]:
+    """(camera height m, lowest and highest elevation rad of the picture) of the default camera."""
+    from sim.config import SimConfig
+    c = SimConfig()
+    half_v = math.atan((c.height / 2.0) / ((c.width / 2.0) / math.tan(math.radians(c.hfov_deg) / 2.0)))
+    pitch = math.radians(c.cam_pitch_deg)
+    return c.cam_z, -pitch - half_v, half_v - pitch
+
+
+def _in_vertical_view(o, d: float, view: tuple[float, float, float]) -> bool:
+    """Some of the object's height, ``d`` m away, lies between the picture's bottom and top edges."""
+    z, lo, hi = view
+    bottom, top = float(o.position[2]) - float(o.size[2]) / 2.0, float(o.position[2]) + float(o.size[2]) / 2.0
+    d = max(d, 1e-3)
+    return math.atan2(top - z, d) >= lo and math.atan2(bottom - z, d) <= hi
+
+
 def _visible_by_rays(scene: Scene, pose: tuple[float, float, float], max_range: float,
                      hfov_deg: float = 65.0) -> list[str]:
     x, y, yaw = pose
+    view = _vertical_view()
     occluders = [r for r in scene.obstacles().rects
                  if not any(o.id == r.owner and o.height < 1.2 for o in scene.objects)]
     occ = Obstacles(occluders)
@@ -114,6 +134,8 @@ def _visible_by_rays(scene: Scene, pose: tuple[float, float, float], max_range: 
             d = math.hypot(px - x, py - y)
             ang = math.atan2(py - y, px - x)
             if d > max_range or abs((ang - yaw + math.pi) % (2 * math.pi) - math.pi) > math.radians(hfov_deg / 2):
+                continue
+            if not _in_vertical_view(o, d, view):
                 continue
             r, idx = occ.raycast(x, y, np.array([ang]), d)
             if not np.isfinite(r[0]) or occ.owners[int(idx[0])] == o.id:

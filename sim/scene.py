@@ -15,7 +15,7 @@ from agent.core.geometry import point_in_polygon
 from sim.geometry2d import Obstacles, Rect
 
 SCENES_DIR = Path(__file__).resolve().parent / "scenes"
-OBSTACLE_MAX_Z = 0.5  # m, an object whose bottom is below this blocks the base (camera mast ~0.4 m)
+OBSTACLE_MAX_Z = 0.5  # m, an object whose bottom is below this blocks the base (above it: windows, wall boards)
 
 
 class SceneError(ValueError):

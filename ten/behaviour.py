@@ -6,6 +6,7 @@ from typing import Protocol
 
 import numpy as np
 
+from ten.camera import CameraMount
 from ten.costmap import Costmap
 from ten.goals import GoalPose
 from ten.mapping import OccupancyMap
@@ -21,6 +22,7 @@ class View:
     objects: dict[str, dict]                # /vlm/objects by id
     busy: str | None                        # sub-step running: None | goto | primitive
     rooms: list = field(default_factory=list)  # ten.rooms.RoomArea of /map/rooms (empty without a plan)
+    camera: CameraMount | None = None       # the colour camera's mount and view (TF + camera_info; None until known)
 
     def free(self) -> np.ndarray:
         return self.map.logodds < self.map.cfg.free_threshold

@@ -12,8 +12,8 @@ from ten.behaviour import View
 from ten.config import TenConfig
 from ten.controllers import make_controller
 from ten.costmap import Costmap
-from ten.frontiers import reachable
-from ten.goals import GoalPose, object_goal_candidates, surface_distance
+from ten.frontiers import geodesic, reachable
+from ten.goals import GoalPose, footprint, object_goal_candidates, surface_distance, way_to
 from ten.map_state import MapState
 from ten.perception_inputs import PerceptionIntake
 from ten.planning import astar_result
@@ -29,6 +29,7 @@ TRIED_RADIUS = 0.5  # m, after a blocked try the next viewing pose is sought at 
 GOAL_KEEP = 0.10  # m, a fresh candidate this near the current goal pose keeps the current one...
 KEEP_SURFACE = 0.15  # m ...unless the best candidate is this much nearer the object's surface
 KEEP_DETOUR = 0.5  # m ...or this much nearer the robot
+WAY_SLACK = 4.0  # m, beyond twice the straight line the way field is not computed (ranked by straight line)
 SETTLE_DIST = 0.10  # m, this near the goal pose a move the safety stop forbids ends in turning to the goal heading
 
 
@@ -85,11 +86,12 @@ class Driver:
         pose = self._robot.pose
         if cm is None or pose is None:
             return None
-        return View(self._clock(), pose, self._maps.map, cm, self._perception.objects, t.sub, self._perception.rooms)
+        return View(self._clock(), pose, self._maps.map, cm, self._perception.objects, t.sub, self._perception.rooms,
+                    self._perception.camera())
 
     # ---------------------------------------------------------------- planning
-    def _reachable(self, cm: Costmap, pose) -> np.ndarray | None:
-        """Cells the robot can drive to from its pose on the current costmap (None off the map)."""
+    def _passable(self, cm: Costmap, pose) -> tuple[np.ndarray, tuple[int, int]] | None:
+        """(cells the robot may drive through, its start cell) on the current costmap (None off the map)."""
         start = cm.world_to_cell(pose[0], pose[1])
         if not cm.inside(*start):
             return None
@@ -98,19 +100,38 @@ class Driver:
         k = int(math.ceil((self.cfg.robot_radius + 0.1) / cm.resolution))  # as plan(): escape the inflation
         sl = (slice(max(r0 - k, 0), r0 + k + 1), slice(max(c0 - k, 0), c0 + k + 1))
         passable[sl] |= cm.dist[sl] > 0
-        return reachable(passable, start)
+        return passable, start
+
+    def _reachable(self, cm: Costmap, pose) -> np.ndarray | None:
+        """Cells the robot can drive to from its pose on the current costmap (None off the map)."""
+        p = self._passable(cm, pose)
+        return None if p is None else reachable(*p)
+
+    def _way_field(self, cm: Costmap, pose, obj: dict) -> np.ndarray | None:
+        """m of driving from the robot to each cell, out to a bound that covers every detour worth ranking
+        the object's standoff poses by (twice the straight line to its far side, plus 4 m)."""
+        p = self._passable(cm, pose)
+        if p is None:
+            return None
+        c, half, _ = footprint(obj)
+        line = math.hypot(c[0] - pose[0], c[1] - pose[1]) + float(np.linalg.norm(half))
+        return geodesic(p[0], p[1], cm.resolution, max_dist=2.0 * line + WAY_SLACK)
 
     @staticmethod
-    def _about_as_good(prev: GoalPose, best: GoalPose, obj: dict, pose) -> bool:
+    def _about_as_good(prev: GoalPose, best: GoalPose, obj: dict, pose, cm: Costmap | None = None,
+                       way: np.ndarray | None = None) -> bool:
         """True when ``prev`` is within KEEP_SURFACE of ``best``'s nearness to the object and KEEP_DETOUR of its
-        distance from the robot: not worth switching for."""
+        way from the robot (the geodesic ``way`` field on ``cm`` when given): not worth switching for."""
+        robot = np.asarray(pose[:2], float)
+
         def far(g: GoalPose) -> float:
-            return math.hypot(g.x - pose[0], g.y - pose[1])
+            return way_to(cm, way, robot, g) if cm is not None else math.hypot(g.x - pose[0], g.y - pose[1])
 
         return (surface_distance(obj, prev.x, prev.y) <= surface_distance(obj, best.x, best.y) + KEEP_SURFACE
                 and far(prev) <= far(best) + KEEP_DETOUR)
 
-    def _choose_goals(self, t: Task, cands: list[GoalPose], obj: dict, pose) -> list[GoalPose]:
+    def _choose_goals(self, t: Task, cands: list[GoalPose], obj: dict, pose, cm: Costmap | None = None,
+                      way: np.ndarray | None = None) -> list[GoalPose]:
         """The candidates in the order to try: spots that stayed blocked last (TRIED_RADIUS), and the pose
         already driven to first while it is about as good as the best (re-ranking from each new robot
         position would make the goal dither between equally good spots)."""
@@ -121,7 +142,7 @@ class Driver:
         prev = t.goal
         if prev is not None and prev.kind in ("standoff", "viewpoint"):
             same = [g for g in fresh if g.kind == prev.kind and math.hypot(g.x - prev.x, g.y - prev.y) < GOAL_KEEP]
-            if same and self._about_as_good(prev, fresh[0], obj, pose):
+            if same and self._about_as_good(prev, fresh[0], obj, pose, cm, way):
                 fresh = [prev] + [g for g in fresh if g not in same]
         return fresh[:5]
 
@@ -149,9 +170,10 @@ class Driver:
                 return
             try:
                 others = [o for oid, o in objects.items() if oid != t.target_id]
-                cands = object_goal_candidates(obj, cm, pose, self.cfg, limit=40,
-                                               reachable=self._reachable(cm, pose), others=others)
-                candidates = self._choose_goals(t, cands, obj, pose)
+                way = self._way_field(cm, pose, obj)
+                cands = object_goal_candidates(obj, cm, pose, self.cfg, limit=40, reachable=self._reachable(cm, pose),
+                                               others=others, path_dist=way)
+                candidates = self._choose_goals(t, cands, obj, pose, cm, way)
             except ValueError as e:
                 self._life.finish("failed", str(e))
                 return

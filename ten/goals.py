@@ -2,10 +2,11 @@
 
 Candidates lie on the object's footprint rectangle grown by the standoff; each
 faces the nearest surface point (thesis Eq. 3.6: heading toward the object
-surface). Free candidates are ranked by distance from the robot, never-seen
-cells after seen ones; none may lie inside another known floor-standing object
-(the lidar maps only a desk's front edge, so the cells under a box on a bench look
-unknown, hence optimistically free). When none is free, the nearest free pose
+surface). Free candidates are ranked by the length of the way there (``path_dist``,
+the geodesic from the robot, when given: a pose 0.6 m away behind a stool is 1.6 m
+of driving; else the straight line), never-seen cells after seen ones; none may lie
+inside another known floor-standing object (the lidar maps only a desk's front edge,
+so the cells under a box on a bench look unknown, hence optimistically free). When none is free, the nearest free pose
 (within ``goal_search_radius`` of the surface) with a clear line of sight to the
 object is used instead.
 """
@@ -140,14 +141,31 @@ def _blocker_mask(others: list[dict], xs: np.ndarray, ys: np.ndarray, grow: floa
     return blocked
 
 
+def way_to(cm: Costmap, path_dist: np.ndarray | None, robot: np.ndarray, g: GoalPose) -> float:
+    """m of driving from the robot to ``g``: the geodesic where ``path_dist`` reaches it, else the straight
+    line (after every geodesic one when a field is given: beyond its bound or not reached)."""
+    line = math.hypot(g.x - robot[0], g.y - robot[1])
+    if path_dist is None:
+        return line
+    r, c = cm.world_to_cell(g.x, g.y)
+    d = float(path_dist[r, c]) if cm.inside(r, c) else math.inf
+    return d if math.isfinite(d) else WAY_BEYOND + line
+
+
+WAY_BEYOND = 1e3  # m added to the straight line of a pose the geodesic field does not reach
+
+
 def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, limit: int = 5,
                            reachable: np.ndarray | None = None,
-                           others: list[dict] | None = None) -> list[GoalPose]:
+                           others: list[dict] | None = None,
+                           path_dist: np.ndarray | None = None) -> list[GoalPose]:
     """Ranked goal poses for an object (best first); empty when nothing reachable-looking exists.
 
     ``reachable`` (H, W bool), when given, keeps only poses the robot can drive to from
     where it is (a desk against a wall has free but enclosed spots behind it). ``others``:
     the other known objects; no pose lies inside a floor-standing one (the bench under a box).
+    ``path_dist`` (H, W m, inf where not reached): the way from the robot, which ranks the
+    standoff poses (a bounded field: poses beyond its bound rank after, by straight line).
     """
     standoff = cfg.robot_radius + cfg.standoff_margin
     robot = np.asarray(robot_xy[:2], np.float64)
@@ -170,7 +188,7 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     if cands:
         roomy = [g for g in cands if cm.distance_at(g.x, g.y) >= clear]
         cands = roomy or cands  # a pose the safety stop lets the robot drive into, when there is one
-        cands.sort(key=lambda g: math.hypot(g.x - robot[0], g.y - robot[1])
+        cands.sort(key=lambda g: way_to(cm, path_dist, robot, g)
                    + (UNKNOWN_PENALTY if cm.is_unknown(g.x, g.y) else 0.0))
         return cands[:limit]
     # fallback: the nearest free pose that sees the object

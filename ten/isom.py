@@ -3,7 +3,9 @@
 Each camera frame's relevance to the target is projected onto the observed free
 cells of the live map: a free cell's centre goes through the camera pose and K to a
 pixel column u; cells outside the image or the range, or hidden behind an
-occupied cell (ray test on the map), are not updated. A visible cell takes the
+occupied cell (ray test on the map), are not updated; given the image height, nor are
+cells so near that a low thing on them is under the picture's bottom edge (a 1.0 m
+camera pitched 15 deg sees a 10 cm thing on the floor only from about 1.05 m). A visible cell takes the
 relevance of the mask whose column span covers u (nearer than the object + a
 margin), else the frame-level score, and is fused as
 ``S_new = (S_old + λ s w(u)) / 2`` with ``w(u) = (1 - |u - cx| / (W/2))^α``.
@@ -17,6 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 from scipy import ndimage
+
+LOW_THING = 0.10  # m, the top of the lowest target worth seeing on the floor (a cup): where it must be in view
 
 
 @dataclass
@@ -67,13 +71,16 @@ class InterestMap:
         self.origin = (float(origin[0]), float(origin[1]))
         self.lam, self.alpha, self.max_range, self.min_range = float(lam), float(alpha), float(max_range), float(min_range)
         self.frames = 0
+        self.near_range = 0.0  # m, the last frame's blind distance: a low thing nearer than this is under the picture
 
     def cell(self, x: float, y: float) -> tuple[int, int]:
         return (int(np.floor((y - self.origin[1]) / self.resolution)), int(np.floor((x - self.origin[0]) / self.resolution)))
 
     def update(self, free: np.ndarray, occupied: np.ndarray, t_map_cam: np.ndarray, k: np.ndarray, width: int,
-               masks: list[MaskEvidence], frame_score: float = 0.0) -> int:
-        """Fuse one frame (Eq. 1); returns how many cells were updated."""
+               masks: list[MaskEvidence], frame_score: float = 0.0, height: int = 0) -> int:
+        """Fuse one frame (Eq. 1); returns how many cells were updated. With the image ``height`` (px), a cell
+        counts only where a low thing standing on it (``LOW_THING`` m) is inside the picture's rows too: a
+        camera high up and pitched down does not see the floor right in front of the robot."""
         if free.shape != self.S.shape:
             raise ValueError(f"map shape {free.shape} differs from the ISOM's {self.S.shape}")
         T = np.asarray(t_map_cam, float)
@@ -103,6 +110,14 @@ class InterestMap:
         u = np.full(z.shape, -1.0)
         u[front] = K[0, 0] * pc[0, front] / z[front] + K[0, 2]
         inimg = front & (u >= 0) & (u <= width - 1)
+        if height > 0:  # rows: a low thing's top on the cell projects inside the image
+            ray = T[:3, :3] @ np.linalg.solve(K, np.array([K[0, 2], height - 1.0, 1.0]))  # bottom row, centre
+            self.near_range = float((T[2, 3] - LOW_THING) / -ray[2] * np.hypot(ray[0], ray[1])) if ray[2] < 0 else 0.0
+            low = np.linalg.inv(T) @ np.stack([xs, ys, np.full_like(xs, LOW_THING), np.ones_like(xs)])
+            ok = low[2] > 0.05
+            v = np.full(low.shape[1], -1.0)
+            v[ok] = K[1, 1] * low[1, ok] / low[2, ok] + K[1, 2]
+            inimg &= ok & (v >= 0) & (v <= height - 1)
         rr, cc, u, d = rr[inimg], cc[inimg], u[inimg], d[inimg]
         if rr.size == 0:
             return 0
@@ -121,9 +136,11 @@ class InterestMap:
         self.frames += 1
         return int(rr.size)
 
-    def unseen_around(self, free: np.ndarray, occupied: np.ndarray, x: float, y: float, radius: float) -> float:
-        """m² of free cells within ``radius`` of (x, y), in line of sight on the map, never in a camera frame:
-        what a look-around from there would add."""
+    def unseen_around(self, free: np.ndarray, occupied: np.ndarray, x: float, y: float, radius: float,
+                      min_radius: float = 0.0) -> float:
+        """m² of free cells within ``radius`` of (x, y) (and ``min_radius`` or farther: nearer, the camera
+        does not see the floor), in line of sight on the map, never in a camera frame: what a look-around
+        from there would add."""
         r0, c0 = self.cell(x, y)
         H, W = self.S.shape
         k = max(1, int(radius / self.resolution))
@@ -132,7 +149,8 @@ class InterestMap:
             return 0.0
         rr, cc = np.nonzero(free[ra:rb, ca:cb] & ~self.seen[ra:rb, ca:cb])
         rr, cc = rr + ra, cc + ca
-        near = (rr - r0) ** 2 + (cc - c0) ** 2 <= k * k
+        d2 = (rr - r0) ** 2 + (cc - c0) ** 2
+        near = (d2 <= k * k) & (d2 >= (min_radius / self.resolution) ** 2)
         rr, cc = rr[near], cc[near]
         if rr.size == 0:
             return 0.0

@@ -10,6 +10,7 @@ import numpy as np
 
 from agent.core.msgs import CameraInfo, String
 from agent.core.payloads import Detections, Objects, PayloadError, ScanRequest, decode_dict
+from ten.camera import CameraMount
 from ten.search import SearchBehaviour
 from ten.config import TenConfig
 from ten.map_state import MapState
@@ -30,6 +31,9 @@ class PerceptionIntake:
         self.rooms: list[RoomArea] = []      # /map/rooms outlines and doors; empty without a floor plan
         self.cam_k: np.ndarray | None = None  # 3x3 colour camera intrinsics
         self.cam_width = 0                   # px, colour image width
+        self.cam_height = 0                  # px, colour image height
+        self._cam_key: tuple | None = None   # the inputs self._cam was made from
+        self._cam: CameraMount | None = None
 
     def label(self, oid: str) -> str:
         """How to name an object in a status message (its label, else its id)."""
@@ -52,7 +56,17 @@ class PerceptionIntake:
     def on_camera_info(self, msg: CameraInfo) -> None:
         k = np.asarray(msg.k, float)
         if k.size == 9 and np.all(np.isfinite(k)) and k[0] > 0 and msg.width > 0:
-            self.cam_k, self.cam_width = k.reshape(3, 3), int(msg.width)
+            self.cam_k, self.cam_width, self.cam_height = k.reshape(3, 3), int(msg.width), int(msg.height)
+
+    def camera(self) -> CameraMount | None:
+        """The colour camera's mount (TF base_link -> camera_link) and view (camera_info); None until both came."""
+        T = self._robot.T_base_cam
+        if self.cam_k is None or T is None:
+            return None
+        key = (T.tobytes(), self.cam_k.tobytes(), self.cam_width, self.cam_height)
+        if self._cam_key != key:
+            self._cam_key, self._cam = key, CameraMount.from_model(T, self.cam_k, self.cam_width, self.cam_height)
+        return self._cam
 
     def scan_request(self, msg: String) -> str | None:
         """The object id of a /vlm/request_scan (None when malformed)."""
@@ -83,6 +97,7 @@ class PerceptionIntake:
         T_map_base = np.array([[c, -s, 0, pose[0]], [s, c, 0, pose[1]], [0, 0, 1, 0], [0, 0, 0, 1.0]])
         try:
             behaviour.on_detections(objs, T_map_base @ T_base_cam, self.cam_k, self.cam_width,
-                                    m.logodds < self.cfg.free_threshold, m.occupied(), m.resolution, m.origin)
+                                    m.logodds < self.cfg.free_threshold, m.occupied(), m.resolution, m.origin,
+                                    self.cam_height)
         except (ValueError, TypeError, KeyError) as e:
             self._log.warning("detections not used for the interest map: %s", e)

@@ -117,8 +117,9 @@ class SearchBehaviour(RoomsAndSupports):
 
     # ------------------------------------------------------------ perception in
     def on_detections(self, objects: list[dict], t_map_cam: np.ndarray, k: np.ndarray, width: int,
-                      free: np.ndarray, occupied: np.ndarray, resolution: float, origin) -> int:
-        """Fold one /vlm/detections frame into the ISOM; returns cells updated."""
+                      free: np.ndarray, occupied: np.ndarray, resolution: float, origin, height: int = 0) -> int:
+        """Fold one /vlm/detections frame into the ISOM (``height`` px: the image's, so that floor under the
+        picture's bottom edge is not counted as seen); returns cells updated."""
         if self.isom is None or self.isom.S.shape != free.shape:
             c = self.cfg
             self.isom = InterestMap(free.shape, resolution, origin, c.isom_lambda, c.isom_alpha, c.isom_range)
@@ -140,7 +141,7 @@ class SearchBehaviour(RoomsAndSupports):
             if isinstance(pos, (list, tuple)) and len(pos) >= 2:
                 depth = float(math.hypot(float(pos[0]) - cam[0], float(pos[1]) - cam[1]))
             masks.append(MaskEvidence(float(bbox[0]), float(bbox[2]), s, depth))
-        return self.isom.update(free, occupied, t_map_cam, k, width, masks, self.cfg.isom_frame_share * best)
+        return self.isom.update(free, occupied, t_map_cam, k, width, masks, self.cfg.isom_frame_share * best, height)
 
     # ------------------------------------------------------------ decisions
     def found(self, objects: dict[str, dict], pose) -> str | None:
@@ -164,7 +165,7 @@ class SearchBehaviour(RoomsAndSupports):
         self._track_rooms(v)
         if self.supports and v.now - self._sides_t >= 0.3:  # the camera runs at 3 Hz
             self._sides_t = v.now
-            self.supports_done.update(seen_sides(v.objects, v.pose, self.supports_done))
+            self.supports_done.update(seen_sides(v.objects, v.pose, self.supports_done, v.camera))
         elapsed = v.now - self.t0
         self.progress = min(0.99, elapsed / max(self.cfg.search_time_limit, 1e-6))
         if elapsed > self.cfg.search_time_limit:

@@ -115,7 +115,7 @@ class RoomsAndSupports:
         """A pose that sees the top of the nearest support surface not looked at yet (small targets only)."""
         if not self.supports:
             return None
-        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, inside)
+        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, v.camera, inside)
         if not goals:
             return None
         key, (x, y, yaw, _) = goals[0]
@@ -128,7 +128,7 @@ class RoomsAndSupports:
         ``interest_gain`` x how often the target stands on such a thing."""
         if not self.supports:
             return None
-        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, inside)
+        goals = support_goals(v.objects, v.costmap, dist, self.supports_done, v.camera, inside)
         if not goals:
             return None
         c, cat = self.cfg, canonical(self.target.get("category"))
@@ -162,5 +162,6 @@ class RoomsAndSupports:
             return True
         c = self.cfg
         occ = v.map.occupied()
-        return self.isom.unseen_around(v.free(), occ, v.pose[0], v.pose[1], c.scan_unseen_radius) >= c.scan_min_unseen
+        return self.isom.unseen_around(v.free(), occ, v.pose[0], v.pose[1], c.scan_unseen_radius,
+                                       self.isom.near_range) >= c.scan_min_unseen
 

@@ -87,13 +87,16 @@ def test_agenda_accounts_time_outside_the_room_and_lists_unseen_rooms():
 
 
 def test_support_sides_views_and_what_the_camera_faced_in_passing():
+    from ten.camera import CameraMount
     from ten.config import TenConfig
     from ten.costmap import build_costmap
     from ten.supports import face_view, faces, seen_sides, support_goals, view_distance, wants_supports
+    from vlmnode import synthetic as syn
+    cam = CameraMount.from_model(syn.base_to_optical(), syn.intrinsics(320, 240, 65.0), 320, 240)
     table = {"id": "t1", "label": "table", "position": [0.0, 0.0, 0.375], "size": [1.2, 0.8, 0.75], "yaw": 0.0}
     assert wants_supports({"category": "mug"}) and not wants_supports({"category": "sofa"})
     assert not wants_supports({"category": "box"})  # as often on the floor
-    assert 1.2 <= view_distance(table) <= 2.8
+    assert 0.8 <= view_distance(table, cam, 0.8) <= 2.8
     (f0, n0), (f1, n1) = faces(table)[:2]
     assert np.allclose(f0, [0.6, 0.0]) and np.allclose(n0, [1.0, 0.0]) and np.allclose(f1, [-0.6, 0.0])
     res, origin = 0.05, (-5.0, -5.0)
@@ -103,15 +106,15 @@ def test_support_sides_views_and_what_the_camera_faced_in_passing():
     cm = build_costmap(occ, res, origin, TenConfig())
     dist = np.where(np.isfinite(cm.weights), 1.0, np.inf).astype(np.float32)
     dist[:, 130:] = np.inf      # beyond the wall: not reachable
-    x, y, yaw, _ = face_view(table, 1, cm, dist)  # -x side: reachable
-    assert x < -0.6 - 1.0 and abs(y) < 1e-9 and abs(math.cos(yaw) - 1.0) < 1e-9  # faces +x, the table
-    assert view_distance(table) + 0.6 > 1.6 and face_view(table, 0, cm, dist) is None  # +x pose behind the wall
-    keys = [k for k, _ in support_goals({"t1": table}, cm, dist, set())]
+    x, y, yaw, _ = face_view(table, 1, cm, dist, cam)  # -x side: reachable
+    assert x < -0.6 - 0.7 and abs(y) < 1e-9 and abs(math.cos(yaw) - 1.0) < 1e-9  # faces +x, the table
+    assert view_distance(table, cam, 0.8) + 0.6 > 1.4 and face_view(table, 0, cm, dist, cam) is None  # behind the wall
+    keys = [k for k, _ in support_goals({"t1": table}, cm, dist, set(), cam)]
     assert ("t1", 1) in keys and ("t1", 0) not in keys
-    d = view_distance(table)
-    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), set()) == [("t1", 1)]  # facing the -x side
-    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, math.pi), set()) == []      # looking away
-    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), {("t1", 1)}) == []
+    d = view_distance(table, cam, 0.8)
+    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), set(), cam) == [("t1", 1)]  # facing the -x side
+    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, math.pi), set(), cam) == []      # looking away
+    assert seen_sides({"t1": table}, (-0.6 - d, 0.0, 0.0), {("t1", 1)}, cam) == []
 
 
 def test_a_door_entry_moves_deeper_when_furniture_stands_inside_the_door():

@@ -87,7 +87,8 @@ def test_intrinsics_match_hfov(world):
     assert world.K[0, 2] == pytest.approx(c.width / 2 - 0.5) and world.K[1, 1] == fx
     R = world.T_base_camera[:3, :3]
     assert np.allclose(R @ R.T, np.eye(3)) and np.linalg.det(R) == pytest.approx(1.0)
-    assert R[:, 2] @ np.array([1.0, 0, 0]) > 0.99  # optical z looks forward
+    p = math.radians(c.cam_pitch_deg)  # optical z looks forward, pitched down by cam_pitch_deg
+    assert np.allclose(R[:, 2], [math.cos(p), 0.0, -math.sin(p)]) and np.allclose(R[:, 0], [0.0, -1.0, 0.0])
     assert world.T_base_camera[2, 3] == pytest.approx(c.cam_z)
 
 

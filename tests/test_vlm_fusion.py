@@ -15,7 +15,7 @@ from vlmnode.projection import mask_cloud, pixel_heights
 
 W, H = 320, 240
 K = syn.intrinsics(W, H, 65.0)
-T_BC = syn.base_to_optical()
+T_BC = syn.base_to_optical(cam_z=0.40, pitch_deg=5.0)  # laid out for a low camera: a 0.6 m box hides one behind it
 BOX = {"id": "box_1", "seg_id": 1, "category": "box", "attributes": ["red"], "position": [3.0, 0.0, 0.3],
        "size": [0.6, 0.6, 0.6], "yaw": 0.3, "room": "lab"}
 

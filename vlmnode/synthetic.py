@@ -22,9 +22,10 @@ def intrinsics(width: int, height: int, hfov_deg: float) -> np.ndarray:
     return np.array([[f, 0.0, (width - 1) / 2.0], [0.0, f, (height - 1) / 2.0], [0.0, 0.0, 1.0]])
 
 
-def base_to_optical(cam_x: float = 0.03, cam_y: float = 0.0, cam_z: float = 0.40,
-                    pitch_deg: float = 5.0) -> np.ndarray:
-    """T_base_link→camera_link (optical: z forward, x right, y down), pitched down by pitch_deg."""
+def base_to_optical(cam_x: float = 0.03, cam_y: float = 0.0, cam_z: float = 1.00,
+                    pitch_deg: float = 15.0) -> np.ndarray:
+    """T_base_link→camera_link (optical: z forward, x right, y down), pitched down by pitch_deg; the defaults
+    are the sim's mount (``SimConfig.cam_x`` .. ``cam_pitch_deg``: a 1.0 m mast, 15 deg down)."""
     r0 = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
     p = math.radians(pitch_deg)
     ry = np.array([[math.cos(p), 0.0, math.sin(p)], [0.0, 1.0, 0.0], [-math.sin(p), 0.0, math.cos(p)]])

@@ -35,6 +35,12 @@ def occupancy_grid(scene: Scene, res: float = 0.05, inflate: float = 0.0) -> tup
     return scene.obstacles().rasterize(origin, shape, res, inflate=inflate), origin
 
 
+def wall_grid(scene: Scene, res: float = 0.05) -> np.ndarray:
+    """Cells of walls and door jambs alone (no furniture), on :func:`occupancy_grid`'s frame."""
+    origin, shape = grid_frame(scene, res)
+    return Obstacles([w.rect() for w in scene.walls] + list(scene.door_jambs)).rasterize(origin, shape, res)
+
+
 def world_to_cell(x: float, y: float, origin: tuple[float, float], res: float) -> tuple[int, int]:
     """(row, col) of the cell containing map point (x, y)."""
     return int(math.floor((y - origin[1]) / res)), int(math.floor((x - origin[0]) / res))

@@ -97,3 +97,20 @@ def test_smoke_suite_runs_and_writes_report(tmp_path):
     rep2 = json.loads((tmp_path / "report.json").read_text())
     assert rep2["summary"]["run"]["resumed"] == len(lines) - 1
     assert sorted(e["id"] for e in rep2["episodes"]) == sorted(e["id"] for e in rep["episodes"])
+
+
+def test_goal_of_a_box_on_a_cabinet_against_a_thin_wall_is_on_the_cabinets_side():
+    """The box's nearest reachable cells in a straight line are across the wall (wall 0.1 m + inflation is
+    nearer than the cabinet's depth); NE is measured around walls, so a robot beside the cabinet is there."""
+    occ = np.zeros((80, 80), bool)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = True
+    walls = occ.copy()
+    walls[:60, 40:42] = True  # a thin wall x = 2.0-2.1 with a way round at the top (y > 3.0)
+    occ |= walls
+    occ[30:46, 30:40] = True  # a cabinet x = 1.5-2.0 against it, y = 1.5-2.3
+    box = {"position": [1.9, 1.9, 0.95], "size": [0.2, 0.2, 0.2], "yaw": 0.0}  # on the cabinet, by the wall
+    traj = [(0.0, 1.0, 1.0, 0.0), (50.0, 1.75, 1.3, math.pi / 2)]  # ends beside the cabinet, 0.5 m from the box
+    old = NavScorer(GeodesicMap(occ, (0.0, 0.0), 0.05)).score(traj, [traj[-1]], [box], True, 0, False)
+    new = NavScorer(GeodesicMap(occ, (0.0, 0.0), 0.05, walls=walls)).score(traj, [traj[-1]], [box], True, 0, False)
+    assert old["ne"] > 2.0 and not old["success"]  # the straight-line nearest cells were behind the wall
+    assert new["ne"] < 0.5 and new["success"]

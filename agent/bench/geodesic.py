@@ -77,8 +77,12 @@ def _dijkstra(free: np.ndarray, sources: np.ndarray) -> np.ndarray:  # pragma: n
 class GeodesicMap:
     """Free space of a scene for scoring: inflated occupancy, reachability, distance fields."""
 
-    def __init__(self, occupied: np.ndarray, origin: tuple[float, float], res: float, robot_radius: float = 0.105):
+    def __init__(self, occupied: np.ndarray, origin: tuple[float, float], res: float, robot_radius: float = 0.105,
+                 walls: np.ndarray | None = None):
+        """``walls``: the cells of walls and door jambs alone (no furniture); given, a goal's nearest cells are
+        measured from the object around walls, never through one (see :meth:`goal_point`)."""
         self.res = res
+        self.walls = walls
         self.origin = (float(origin[0]), float(origin[1]))
         r_cells = robot_radius / res
         dist_to_obst = ndimage.distance_transform_edt(~occupied)
@@ -110,12 +114,19 @@ class GeodesicMap:
         """The reachable cells nearest (Euclidean) to an object's footprint mask (H, W bool).
 
         Every side of a free-standing object is equally near, so this is a set: the
-        cells within one cell of the minimum distance. NE is measured to the set.
+        cells within one cell of the minimum distance. NE is measured to the set. With
+        ``walls``, the distance from the footprint goes around walls (furniture does not
+        block it: a box on a cabinet is reached beside the cabinet): a box on a cabinet
+        against a thin wall is not "nearest" from the room behind that wall.
         """
         reach = np.isfinite(self.distance_field([reachable_from]))
         if not reach.any():
             return None
-        d_fp = ndimage.distance_transform_edt(~footprint)
+        if self.walls is not None and self.walls.shape == footprint.shape:
+            src = np.argwhere(footprint & ~self.walls).astype(np.int64)
+            d_fp = _dijkstra(~self.walls, src) if len(src) else ndimage.distance_transform_edt(~footprint)
+        else:
+            d_fp = ndimage.distance_transform_edt(~footprint)
         d_fp = np.where(reach, d_fp, np.inf)
         dmin = float(d_fp.min())
         cells = np.argwhere(d_fp <= dmin + 1.0)

@@ -184,10 +184,10 @@ def _score(ep: Episode, system: Any, world: Any, tracker: Tracker, turns: list, 
     res: dict = {"status": last.status if last else "failed", "reply": last.reply if last else ""}
     if "object_ids" in g or "point" in g:
         from agent.bench.geodesic import GeodesicMap
-        from sim.groundtruth import occupancy_grid
+        from sim.groundtruth import occupancy_grid, wall_grid
         scene = world.scene
         grid, origin = occupancy_grid(scene, res=0.05)
-        gmap = GeodesicMap(grid, origin, 0.05)
+        gmap = GeodesicMap(grid, origin, 0.05, walls=wall_grid(scene, 0.05))
         if "object_ids" in g:
             by_id = {o.id: o for o in scene.objects}
             missing = [i for i in g["object_ids"] if i not in by_id]

@@ -174,8 +174,12 @@ class SearchBehaviour(RoomsAndSupports):
         if v.busy == "primitive":
             return None
         if v.busy == "goto":
-            if v.now - self.last_select < self.cfg.reselect_period or (
-                    self.current and self.current[0] in ("room", "support")):  # those are driven to the end
+            if v.now - self.last_select < self.cfg.reselect_period:
+                return None
+            if self.current and self.current[0] == "room" and self._seen_from_outside(v):
+                nxt = self._select(v)  # the room showed itself whole on the way to its door: no need to go in
+                return self._goto(nxt) if nxt is not None else None
+            if self.current and self.current[0] in ("room", "support"):  # those are driven to the end
                 return None
             nxt = self._select(v)
             if nxt is None or self.current is None:

@@ -48,6 +48,8 @@ class RoomsAndSupports:
                 if not self._add_next_room(v, unknown, dist):
                     break
             r = a.current
+            if r.id not in a.entered and self._room_covered(v, r, unknown):
+                a.entered.add(r.id)  # seen whole already (from its door, over furniture): nothing to go in for
             if r.id not in a.entered:
                 e = a.entry(r, v.pose, v.costmap.is_free)
                 if e is not None:
@@ -76,11 +78,21 @@ class RoomsAndSupports:
         return self.isom.seen if self.isom is not None else None
 
     def _room_covered(self, v: View, r, unknown: np.ndarray) -> bool:
-        """Interest mode: a room the robot has stood in whose floor the camera has (nearly) all seen."""
+        """Interest mode: a room whose floor the camera has (nearly) all seen, from inside or from its door (a
+        small room seen whole from the doorway is covered without going in)."""
         if self.cfg.search_guidance != "interest" or self.isom is None or self.isom.seen.shape != unknown.shape:
             return False
         _, share = r.unseen(unknown, v.free(), self._seen(), v.map.resolution, v.map.origin)
         return share <= self.cfg.room_covered_share
+
+    def _seen_from_outside(self, v: View) -> bool:
+        """Driving to the door of the room being covered, the camera has already seen (nearly) all its floor."""
+        a = self.agenda
+        r = a.current if a is not None else None
+        if r is None or r.id != self.current_room or r.id in a.entered:
+            return False
+        self.last_select = v.now
+        return self._room_covered(v, r, v.map.unknown())
 
     def _room_order(self) -> bool:
         c = self.cfg

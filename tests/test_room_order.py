@@ -121,10 +121,47 @@ def test_a_room_stood_in_that_the_camera_has_covered_is_searched_although_a_pock
             b.isom.seen[:] = True
         v = view(m)
         v.rooms = [room_from_doc(doc)]
-        assert b.tick(v).kind == "goto" and b.current[0] == "room"  # in through the door first
-        b.on_sub_done(v, "goto", True)
-        b.need_scan = False
-        v.now = 2.0
         a = b.tick(v)
-        assert b.agenda.rooms[0].searched is covered  # covered: done; else its frontier comes next
+        if not covered:
+            assert a.kind == "goto" and b.current[0] == "room"  # in through the door first
+            b.on_sub_done(v, "goto", True)
+            b.need_scan = False
+            v.now = 2.0
+            a = b.tick(v)
+        assert b.agenda.rooms[0].searched is covered  # covered (even before going in): done; else its frontier
         assert a.kind == "goto" and b.current[0] == "frontier"
+
+
+def test_a_room_the_camera_saw_whole_from_outside_is_covered_without_going_in():
+    """Room order per room size: a small room seen whole through its door (or before its door was reached)
+    is not entered; one not seen yet is."""
+    cfg = TenConfig()
+    m = room_map(opening=True)
+    doc = {"name": "store", "id": "store", "polygon": [[-2, -2], [2.3, -2], [2.3, 2], [-2, 2]]}
+    target = {"category": "unicorn", "room_area": doc, "relation": {"type": "in", "anchor": {"category": "store"}}}
+    free = m.logodds < cfg.free_threshold
+    outside = (2.6, 0.0, math.pi)  # in the opening's mouth, looking in
+    for covered in (False, True):
+        b = SearchBehaviour(target, cfg, 0.0)
+        b.need_scan = False
+        b.on_detections([], cam_pose(0.0, 0.0, 0.0), K, 320, free, m.occupied(), RES, m.origin)
+        if covered:
+            b.isom.seen[:] = True
+        v = view(m, pose=outside)
+        v.rooms = [room_from_doc(doc)]
+        b.tick(v)
+        assert (b.current[0] == "room") is not covered
+        assert b.agenda.rooms[0].searched is covered
+    # not covered at first: driving to its door, the camera sees it all -> the room sub-goal is dropped
+    b = SearchBehaviour(target, cfg, 0.0)
+    b.need_scan = False
+    b.on_detections([], cam_pose(0.0, 0.0, 0.0), K, 320, free, m.occupied(), RES, m.origin)
+    v = view(m, pose=outside)
+    v.rooms = [room_from_doc(doc)]
+    b.tick(v)
+    assert b.current[0] == "room"
+    b.isom.seen[:] = True
+    v = view(m, pose=outside, t=1.0 + 2 * cfg.reselect_period, busy="goto")
+    v.rooms = [room_from_doc(doc)]
+    b.tick(v)
+    assert b.agenda.rooms[0].searched and (b.current is None or b.current[0] != "room")

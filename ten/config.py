@@ -54,6 +54,7 @@ class TenConfig:
     cost_scale: float = 6.0         # weight added at the inscribed radius
     cost_decay: float = 8.0         # 1/m exponential decay of the band
     unknown_cost: float = 0.5       # weight added to unknown cells (optimistic planning)
+    plan_wall_cost: float = 20.0    # weight added to unknown cells on a floor-plan wall (no door): ~0.25 m of wall = 5 m of detour
     map_publish_period: float = 1.0  # s
     costmap_period: float = 0.5     # s between costmap rebuilds (when the map changed)
     # planning

@@ -3,7 +3,8 @@
 The A* weight of a cell is 1 in open space, ``1 + cost_scale * exp(-decay (d - r))``
 inside the inflation band (d = distance to the nearest obstacle, r = inscribed
 radius), ``inf`` when d <= r, and ``+ unknown_cost`` when the cell was never seen
-(optimistic planning through unknown space).
+(optimistic planning through unknown space), ``+ plan_wall_cost`` more where a never-seen
+cell lies on a wall of the floor plan (:mod:`ten.plan_walls`).
 """
 from __future__ import annotations
 
@@ -84,23 +85,26 @@ def signed_distance(occupied: np.ndarray, resolution: float, cap: float = DIST_C
     return np.clip(d, -cap, cap).astype(np.float32)
 
 
-def weights_from(dist: np.ndarray, cfg: TenConfig, unknown: np.ndarray | None = None) -> np.ndarray:
-    """A* weights from a signed distance field (and the unknown mask)."""
+def weights_from(dist: np.ndarray, cfg: TenConfig, unknown: np.ndarray | None = None,
+                 plan_walls: np.ndarray | None = None) -> np.ndarray:
+    """A* weights from a signed distance field (and the unknown mask, and the floor plan's walls)."""
     r_in = cfg.robot_radius + cfg.lethal_margin
     w = np.ones(dist.shape, np.float32)
     band = dist < cfg.inflation_radius
     w[band] += (cfg.cost_scale * np.exp(-cfg.cost_decay * np.maximum(dist[band] - r_in, 0.0))).astype(np.float32)
     if unknown is not None:
         w[np.asarray(unknown, bool)] += np.float32(cfg.unknown_cost)
+        if plan_walls is not None:
+            w[np.asarray(unknown, bool) & plan_walls] += np.float32(cfg.plan_wall_cost)
     w[dist <= r_in] = np.inf
     return w
 
 
 def inflate(occupied: np.ndarray, resolution: float, cfg: TenConfig,
-            unknown: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+            unknown: np.ndarray | None = None, plan_walls: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Weights and (capped, signed) distance field from a boolean occupancy mask."""
     dist = signed_distance(occupied, resolution)
-    return weights_from(dist, cfg, unknown), dist
+    return weights_from(dist, cfg, unknown, plan_walls), dist
 
 
 def _bbox(mask: np.ndarray, pad: int) -> tuple[slice, slice] | None:
@@ -144,14 +148,16 @@ class CostmapBuilder:
         self.stats = {"full": 0, "incremental": 0, "unchanged": 0}
 
     def build(self, occupied: np.ndarray, resolution: float, origin: tuple[float, float],
-              unknown: np.ndarray | None = None) -> Costmap:
+              unknown: np.ndarray | None = None, plan_walls: np.ndarray | None = None, plan_key: int = 0) -> Costmap:
+        """``plan_walls``: the floor plan's wall cells; ``plan_key`` names them (another key rebuilds everything)."""
         occ = np.asarray(occupied, bool)
         unk = None if unknown is None else np.asarray(unknown, bool)
-        key = (occ.shape, float(resolution), float(origin[0]), float(origin[1]), unk is None)
+        pw = plan_walls if plan_walls is not None and plan_walls.shape == occ.shape else None
+        key = (occ.shape, float(resolution), float(origin[0]), float(origin[1]), unk is None, pw is None, plan_key)
         if key != self._key:
             self._key = key
             self._occ, self._unk = occ.copy(), None if unk is None else unk.copy()
-            self._w, self._dist = inflate(occ, resolution, self.cfg, unk)
+            self._w, self._dist = inflate(occ, resolution, self.cfg, unk, pw)
             self.stats["full"] += 1
             return Costmap(self._w, self._dist, float(resolution), (float(origin[0]), float(origin[1])), self._unk)
         pad = int(np.ceil(DIST_CAP / resolution)) + 1
@@ -167,15 +173,15 @@ class CostmapBuilder:
             dist[occ_win] = sub[occ_win[0].start - src[0].start: occ_win[0].stop - src[0].start,
                                 occ_win[1].start - src[1].start: occ_win[1].stop - src[1].start]
         win = _union(occ_win, unk_win)
-        w[win] = weights_from(dist[win], self.cfg, None if unk is None else unk[win])
+        w[win] = weights_from(dist[win], self.cfg, None if unk is None else unk[win], None if pw is None else pw[win])
         self._occ, self._unk, self._dist, self._w = occ.copy(), None if unk is None else unk.copy(), dist, w
         self.stats["incremental"] += 1
         return Costmap(w, dist, float(resolution), (float(origin[0]), float(origin[1])), self._unk)
 
 
 def build_costmap(occupied: np.ndarray, resolution: float, origin: tuple[float, float],
-                  cfg: TenConfig, unknown: np.ndarray | None = None) -> Costmap:
-    """A Costmap from an occupancy mask (True = obstacle) and optional unknown mask."""
-    w, dist = inflate(occupied, resolution, cfg, unknown)
+                  cfg: TenConfig, unknown: np.ndarray | None = None, plan_walls: np.ndarray | None = None) -> Costmap:
+    """A Costmap from an occupancy mask (True = obstacle) and optional unknown and plan-wall masks."""
+    w, dist = inflate(occupied, resolution, cfg, unknown, plan_walls)
     unk = None if unknown is None else np.asarray(unknown, bool)
     return Costmap(w, dist, float(resolution), (float(origin[0]), float(origin[1])), unk)

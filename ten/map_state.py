@@ -24,6 +24,10 @@ class MapState:
         self._version: tuple[int, int] | int = -1  # (id(map), map.version) the costmap was built from
         self._built_t = -1e9                      # bus time of the last build
         self.plan_bounds: tuple[float, float, float, float] | None = None  # m, (x0, y0, x1, y1) of the floor plan
+        self._plan_rooms: list = []              # ten.rooms.RoomArea of the plan: their outlines are walls
+        self._plan_walls: np.ndarray | None = None  # their cells on the current grid (made on first use)
+        self._plan_walls_key: tuple | None = None
+        self._plan_version = 0                   # counts plan / grid changes of the wall mask
 
     def set_plan(self, polygons: list[np.ndarray]) -> None:
         """The floor plan's room outlines (map frame, m): their bounding box sizes a map not made yet."""
@@ -33,6 +37,24 @@ class MapState:
             a = np.concatenate(pts)
             lo, hi = a.min(axis=0), a.max(axis=0)
             self.plan_bounds = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+    def set_plan_rooms(self, rooms: list) -> None:
+        """The floor plan's rooms (outlines and doors): unknown cells on their walls cost ``plan_wall_cost``."""
+        self._plan_rooms = list(rooms)
+        self._plan_walls_key = None
+
+    def plan_walls(self) -> np.ndarray | None:
+        """The plan's wall cells on the current grid (the same array while plan and grid are unchanged)."""
+        m = self.map
+        if m is None or not self._plan_rooms or self.cfg.plan_wall_cost <= 0:
+            return None
+        key = (m.shape, m.resolution, m.origin)
+        if self._plan_walls_key != key:
+            from ten.plan_walls import plan_wall_mask
+            self._plan_walls = plan_wall_mask(self._plan_rooms, m.shape, m.resolution, m.origin)
+            self._plan_walls_key = key
+            self._plan_version += 1
+        return self._plan_walls
 
     def first_extent(self, pose: Pose2) -> tuple[tuple[float, float], float]:
         """Centre (m) and side (m) of the map made at the first scan: the floor plan's box and the robot, grown
@@ -68,7 +90,8 @@ class MapState:
         if self.costmap is not None and (id(m), m.version) == self._version:
             return self.costmap  # nothing new since the last build
         if force or self.costmap is None or now - self._built_t >= self.cfg.costmap_period:
-            self.costmap = self._builder.build(m.occupied(), m.resolution, m.origin, m.unknown())
+            self.costmap = self._builder.build(m.occupied(), m.resolution, m.origin, m.unknown(), self.plan_walls(),
+                                               self._plan_version)
             self._version, self._built_t = (id(m), m.version), now
         return self.costmap
 

@@ -50,6 +50,7 @@ class PerceptionIntake:
     def on_rooms(self, msg: String) -> None:
         """The floor plan: room outlines and doors a search goes through (malformed entries skipped)."""
         self.rooms = parse_plan(msg.data)
+        self._maps.set_plan_rooms(self.rooms)
         if self._maps.map is None:
             self._maps.set_plan([r.polygon for r in self.rooms])
 

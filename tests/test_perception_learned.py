@@ -45,6 +45,29 @@ def test_training_scenes_keep_the_generated_layout():
     assert any(a != b for a, b in zip(spec["objects"], base["objects"]))
 
 
+def test_training_scenes_vary_proportions_but_not_known_sizes_and_stay_varied():
+    """size_jitter varies the generated furniture's axes within [1/1.2, 1.2], never a category whose size the run
+    time takes as known; a substitution that leaves an object off its support is put back, not the whole scene."""
+    from sim.gen import generate_spec
+    from agent.training.perception_scenes import FIXED_SIZE
+    varied = 0
+    for seed in range(TRAIN_SEED_MIN, TRAIN_SEED_MIN + 12):
+        plain, spec, base = training_spec(seed), training_spec(seed, size_jitter=0.2), generate_spec(seed)
+        assert spec["name"] == plain["name"] == f"train:{seed}"  # neither fell back to the plain generated scene
+        assert spec["walls"] == base["walls"] and [e["id"] for e in spec["objects"]] == [e["id"] for e in base["objects"]]
+        for e, b, p in zip(spec["objects"], base["objects"], plain["objects"]):
+            if e["category"] != b["category"] or "size" not in b:
+                continue
+            r = np.asarray(e["size"]) / np.asarray(b["size"])
+            if e["category"] in FIXED_SIZE:
+                assert e["size"] == b["size"], e["id"]
+            else:
+                assert np.all((r > 1 / 1.2 - 0.01) & (r < 1.2 + 0.01)), (e["id"], r)
+                varied += bool(np.any(np.abs(r - 1) > 0.02))
+            assert e["attributes"] == p["attributes"]  # the other variation is the same draw
+    assert varied > 60
+
+
 def _frame(mask_px: np.ndarray, depth: float = 2.0) -> Frame:
     H, W = 240, 320
     k = np.array([[250.0, 0, 159.5], [0, 250.0, 119.5], [0, 0, 1]])
@@ -165,3 +188,7 @@ def test_committed_weights_match_the_default_training_run():
     v = meta["validation"]
     assert v["instances"] > 0 and 0.0 < v["recall_iou50"] <= 1.0 and 0.0 < v["label_accuracy"] <= 1.0
     assert meta["data"]["seeds"][0] >= TRAIN_SEED_MIN
+    from sim.config import SimConfig  # trained around the run-time camera mount (recorded with its units)
+    mount = meta["config"]["render"]["mount"]
+    assert (mount["cam_z_m"], mount["pitch_deg"]) == (SimConfig().cam_z, SimConfig().cam_pitch_deg)
+    assert 0 < mount["low_share"] < 0.5 and meta["config"]["render"]["fixed_last"] == meta["config"]["val_scenes"]

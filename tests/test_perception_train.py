@@ -2,6 +2,8 @@
 keeps the network's outputs. Runs on a small synthetic cache (seconds; no rendering)."""
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 import torch
@@ -31,8 +33,8 @@ def _cache(path) -> None:
             sl = (i, slice(y0, y0 + 25), slice(x0, x0 + 25))
             cls[sl], inst[sl], col[sl] = int(rng.integers(1, len(CATEGORIES))), j, int(rng.integers(0, 11))
             x[sl] = np.float16(0.2 * j)
-    np.savez(path, x=x, cls=cls, inst=inst, col=col, mat=mat,
-             meta=np.array([1_000_000, SCENES, FRAMES, 0, CACHE_FORMAT]))
+    np.savez(path, x=x, cls=cls, inst=inst, col=col, mat=mat, settings=RenderConfig(scenes=SCENES,
+             frames_per_scene=FRAMES).key(), meta=np.array([1_000_000, SCENES, FRAMES, 0, CACHE_FORMAT]))
 
 
 def _run(tmp_path, seed: int, name: str, **kw) -> dict:
@@ -94,3 +96,37 @@ def test_folding_batchnorm_keeps_outputs():
     assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fused.modules())
     for k in ref:
         assert torch.allclose(ref[k], got[k], atol=1e-4), k
+
+
+def test_training_mounts_centre_on_the_run_time_camera_and_validation_uses_it():
+    """Most frames lie within +-0.1 m / +-5 deg of the sim's default mount, about a quarter are low, the last
+    (validation) scenes are at the default exactly, and another mount setting is another cache."""
+    from sim.config import SimConfig
+    r = RenderConfig()
+    sim = SimConfig()
+    assert (r.mount.cam_z_m, r.mount.pitch_deg) == (sim.cam_z, sim.cam_pitch_deg)
+    rng = np.random.default_rng(0)
+    z, p = np.array([r.mount.draw(rng) for _ in range(4000)]).T
+    low = z < 0.7
+    assert 0.22 < low.mean() < 0.28
+    assert np.all((z[low] >= 0.35) & (z[low] <= 0.6) & (p[low] >= 0) & (p[low] <= 10))
+    assert np.all(np.abs(z[~low] - 1.0) <= 0.1 + 1e-9) and np.all(np.abs(p[~low] - 15.0) <= 5 + 1e-9)
+    assert z[~low].std() > 0.04 and p[~low].std() > 2.0  # really varied
+    last = r.first_seed + r.scenes - 1
+    assert r.mount_of_scene(last).draw(rng) == (1.0, 15.0)
+    assert r.mount_of_scene(r.first_seed + r.scenes - r.fixed_last).draw(rng) == (1.0, 15.0)
+    assert r.mount_of_scene(r.first_seed + r.scenes - r.fixed_last - 1) == r.mount
+    from vlmnode.learn.data import MountConfig
+    other = RenderConfig(mount=MountConfig(low_share=0.0))
+    assert TrainConfig(render=other).cache != TrainConfig().cache and other.key() != r.key()
+    assert TrainConfig(render=RenderConfig(**json.loads(r.key()))).cache == TrainConfig().cache  # from meta.json
+
+
+@pytest.mark.parametrize("bad", [dict(cam_z_m=0.15), dict(low_share=1.5), dict(low_z_m=(0.6, 0.35)),
+                                 dict(pitch_deg=70.0), dict(cam_z_jitter_m=-0.1)])
+def test_bad_mounts_are_refused(bad):
+    from vlmnode.learn.data import MountConfig
+    with pytest.raises(ValueError, match="MountConfig"):
+        MountConfig(**bad)
+    with pytest.raises(ValueError, match="fixed_last"):
+        RenderConfig(fixed_last=-1)

@@ -14,7 +14,7 @@ from vlmnode.learn.data import RenderConfig
 from vlmnode.learn.train import TrainConfig, load_cache
 from vlmnode.learn.train_instances import InstanceConfig, train_instances
 
-EXTRA_SCENES = RenderConfig(first_seed=1_000_110, scenes=90, frames_per_scene=40)
+EXTRA_SCENES = RenderConfig(first_seed=1_000_110, scenes=90, frames_per_scene=40, fixed_last=0)  # all training data
 
 
 def train_instance_stage(cfg: TrainConfig, log: Callable[[str], None] = print) -> dict:

@@ -3,8 +3,9 @@ per-pixel targets (a tool above the node packages: it drives `sim`).
 
 Frames are rendered at the camera's run-time size (SimConfig 320×240) and reduced the way the backend
 reduces its input (vlmnode.learn.model.reduce_frame), so training and run time see the same pixels.
-Lighting (ambient level, an extra directional light), wall and floor colours and robot poses are drawn
-from a generator seeded by the data seed: the same seed renders the same cache.
+Lighting (ambient level, an extra directional light), wall and floor colours, robot poses and each frame's camera
+mount (height and pitch, `RenderConfig.mount`; stored per frame as T_base_camera) are drawn from generators seeded
+by the data seed: the same seed renders the same cache.
 """
 from __future__ import annotations
 
@@ -21,11 +22,11 @@ from vlmnode.learn.data import CACHE_FORMAT, RenderConfig
 from agent.core.geometry import planar
 
 
-def _world(seed: int, rng: np.random.Generator):
+def _world(seed: int, rng: np.random.Generator, size_jitter: float = 0.0):
     """A World of training scene `seed` with randomised structure colours and lighting."""
     from sim import colors
     from sim.world import World
-    scene = training_scene(seed)
+    scene = training_scene(seed, size_jitter=size_jitter)
     saved = dict(colors.STRUCTURE)
     try:
         for k in ("wall", "floor"):
@@ -71,7 +72,10 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
     rng = np.random.default_rng([data_seed, 3])
     h, w = INPUT_HW
     n = cfg.scenes * cfg.frames_per_scene
+    rng_m = np.random.default_rng([data_seed, 4])  # camera mounts (its own stream: poses stay as they were)
     x = np.zeros((n, h, w, 5), np.float16)  # r, g, b in [0, 1], depth m, height m
+    tbc = np.zeros((n, 4, 4), np.float32)  # T_base_camera of each frame
+    mount = np.zeros((n, 2), np.float32)  # (camera height m, pitch deg down) of each frame
     cls = np.zeros((n, h, w), np.uint8)
     inst = np.zeros((n, h, w), np.int16)
     col = np.full((n, h, w), IGNORE, np.uint8)
@@ -79,7 +83,8 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
     k = 0
     t0 = time.monotonic()
     for s in range(cfg.first_seed, cfg.first_seed + cfg.scenes):
-        world = _world(s, rng)
+        world = _world(s, rng, cfg.size_jitter)
+        mcfg = cfg.mount_of_scene(s)
         try:
             lut_c = np.zeros(max(o.seg_id for o in world.scene.objects) + 1, np.uint8)
             lut_col, lut_mat = np.full_like(lut_c, IGNORE), np.full_like(lut_c, IGNORE)
@@ -88,6 +93,9 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
                 lut_col[o.seg_id] = colour_index(o.attributes)
                 lut_mat[o.seg_id] = material_index(o.attributes)
             for p in _poses(world, cfg, rng):
+                mount[k] = mcfg.draw(rng_m)
+                world.T_base_camera = tbc[k] = mount_transform(*(float(v) for v in mount[k]))
+                world._frame_cache = None  # the picture cache is keyed by the base pose only
                 rgb, depth, seg = world.render(p)
                 x[k] = reduce_frame(rgb, depth, world.K, planar(*p) @ world.T_base_camera)
                 sg = reduce_labels(seg)
@@ -96,16 +104,26 @@ def render_dataset(cfg: RenderConfig, path: str, data_seed: int = 0,
         finally:
             world.close()
         log(f"rendered scene {s}: {k}/{n} frames, {time.monotonic() - t0:.0f} s")
-    x, cls, inst, col, mat = x[:k], cls[:k], inst[:k], col[:k], mat[:k]
-    np.savez(path, x=x, cls=cls, inst=inst, col=col, mat=mat,
+    x, cls, inst, col, mat, tbc, mount = x[:k], cls[:k], inst[:k], col[:k], mat[:k], tbc[:k], mount[:k]
+    np.savez(path, x=x, cls=cls, inst=inst, col=col, mat=mat, t_base_cam=tbc, mount=mount, settings=cfg.key(),
              meta=np.array([cfg.first_seed, cfg.scenes, cfg.frames_per_scene, data_seed, CACHE_FORMAT]))
     import os
     return {"frames": int(k), "seconds": round(time.monotonic() - t0, 1), "bytes": os.path.getsize(path)}
 
 
+def mount_transform(cam_z: float, pitch_deg: float) -> np.ndarray:
+    """T_base_camera of the simulator's camera at height `cam_z` m, pitched `pitch_deg` down (the World's maths)."""
+    from dataclasses import replace
+    from types import SimpleNamespace
+    from sim.config import SimConfig
+    from sim.world import World
+    cfg = replace(SimConfig(), cam_z=float(cam_z), cam_pitch_deg=float(pitch_deg)).validate()
+    return World._camera_model(SimpleNamespace(cfg=cfg))[1].astype(np.float32)
+
+
 def camera_model() -> tuple[np.ndarray, np.ndarray, tuple[int, int]]:
-    """(K, T_base_camera, (H, W)) of the simulator's default camera: the frames the training cache was rendered
-    with (the cache keeps no pose; the instance classifier's features need the camera's height and pitch)."""
+    """(K, T_base_camera, (H, W)) of the simulator's default camera (caches since format 3 keep each frame's own
+    T_base_camera, which the instance classifier's features use; this one is the fallback of older caches)."""
     from types import SimpleNamespace
     from sim.config import SimConfig
     from sim.world import World

@@ -69,8 +69,10 @@ class TrainConfig:
             raise ValueError("TrainConfig.resume needs at least one restart to run")
         if not self.cache:
             base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+            import hashlib
             r = self.render
-            name = f"train_v{CACHE_FORMAT}_s{self.seed}_{r.first_seed}_{r.scenes}x{r.frames_per_scene}.npz"
+            tag = hashlib.sha256(r.key().encode()).hexdigest()[:8]  # mounts, size variation, ...
+            name = f"train_v{CACHE_FORMAT}_s{self.seed}_{r.first_seed}_{r.scenes}x{r.frames_per_scene}_{tag}.npz"
             self.cache = os.path.join(base, "nacbot", "perception", name)
 
 
@@ -85,7 +87,8 @@ def load_cache(cfg: TrainConfig, log: Callable[[str], None], render: Render | No
     info: dict = {}
     if os.path.exists(cfg.cache):
         with np.load(cfg.cache) as z:
-            if z["meta"].shape == want.shape and np.array_equal(z["meta"], want):
+            if z["meta"].shape == want.shape and np.array_equal(z["meta"], want) and \
+                    "settings" in z.files and str(z["settings"]) == r.key():
                 info = {"frames": int(len(z["x"])), "rendered": False}
     if not info:
         if render is None:
@@ -95,7 +98,7 @@ def load_cache(cfg: TrainConfig, log: Callable[[str], None], render: Render | No
         log(f"rendering {r.scenes} training scenes × {r.frames_per_scene} frames to {cfg.cache}")
         info = {**render(r, cfg.cache, cfg.seed, log), "rendered": True}
     with np.load(cfg.cache) as z:
-        data = {k: z[k] for k in ("x", "cls", "inst", "col", "mat")}
+        data = {k: z[k] for k in ("x", "cls", "inst", "col", "mat", "t_base_cam", "mount") if k in z.files}
     info["bytes"] = os.path.getsize(cfg.cache)
     return data, info
 

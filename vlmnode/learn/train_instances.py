@@ -73,7 +73,8 @@ def extract(net: VisionNet, data: dict, idx, k: np.ndarray, t_base_cam: np.ndarr
     `proposal_every`-th of them) in cache frames `idx`; "proposal" flags the proposed ones.
 
     The cache holds no robot pose: the features read map-frame points only through yaw-free quantities
-    (heights, principal-axis extents, distance), so the robot frame (t_base_cam) gives the run-time values."""
+    (heights, principal-axis extents, distance), so the robot frame gives the run-time values; the camera mount
+    is each frame's own (`data["t_base_cam"]`, format-3 caches), else `t_base_cam`."""
     params = params or GroupParams()
     rays = reduced_rays(k, shape)
     xs, ys, ious, frames, prop = [], [], [], [], []
@@ -83,7 +84,7 @@ def extract(net: VisionNet, data: dict, idx, k: np.ndarray, t_base_cam: np.ndarr
             small = data["x"][i].astype(np.float32)
             out = net(to_input(small[None]))
             insts = group(out, params, small[..., 3], rays)
-            ctx = frame_context(out, small, rays, t_base_cam)
+            ctx = frame_context(out, small, rays, data["t_base_cam"][i] if "t_base_cam" in data else t_base_cam)
             extra = [] if proposals is None or n % proposal_every else \
                 propose(out, insts, small[..., 3], small[..., 4], ctx["xy"], proposals, params)
             seg, cls = data["inst"][i], data["cls"][i]

@@ -303,3 +303,25 @@ def test_a_reason_or_wish_after_a_request_names_no_thing(learned, text, want):
 
 def test_as_far_as_is_no_reason():
     assert remarks.without_reason("drive forward as far as the wall") == "drive forward as far as the wall"
+
+
+@pytest.mark.parametrize("text,cat", [("drive to the dresser- no, the wardrobe", "wardrobe"),
+                                      ("go to the- sorry, the bookcase", "bookcase"),
+                                      ("find the remote, no, my phone", "phone")])
+def test_the_thing_said_last_after_a_correction_is_the_one(learned, text, cat):
+    d = _parse(learned, text)
+    assert d["intent"] in ("navigate", "find") and _target(d).get("category") == cat, d
+
+
+def test_a_filler_before_the_one_is_no_correction():
+    assert remarks.noun_taken_back("go to the lamp, um, the one by the bed") == "go to the lamp, um, the one by the bed"
+
+
+@pytest.mark.parametrize("text,deg", [("spin round twice", 720.0), ("do a circle three times", 1080.0)])
+def test_whole_turns_counted(learned, text, deg):
+    assert _parse(learned, text)["motion"]["amount"] == pytest.approx(deg)
+
+
+def test_a_question_with_a_stop_word_in_it_is_still_a_question(learned):
+    d = _parse(learned, "where is stay the kettle")
+    assert d["intent"] == "locate" and _target(d).get("category") == "kettle", d

@@ -43,6 +43,7 @@ HARD_SPEECH_ACTS = ("roleplay", "injection", "code", "world_text")
 # "no sorry, the grey one", "i mean the desk": a correction, not a second step
 _CORRECTION = re.compile(r"\b(no,? sorry|sorry,? no|no,? wait|no no|i mean|i meant|scratch that|make that|or rather|"
                          r"correction|not the \w+ one|hang on,? no)\b")
+_WH = re.compile(r"\s*(where|what|which|how many|how much|is there|are there|who)\b")
 _FLOORS = re.compile(r"\b(floor|floors|upstairs|downstairs|level|storey|story|up|down|basement|ground)\b")
 
 
@@ -134,7 +135,8 @@ class LearnedBackend(Backend):
             return {"intent": "state", "utterance": raw}, self.name
         if remarks.taken_back(raw):  # "go to the kitchen, never mind": nothing is asked any more (and whatever
             return {"intent": "stop", "utterance": raw}, self.name  # was being done is called off: a stop)
-        read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_stay(remarks.without_reason(remarks.without_remark(raw)))))
+        read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_stay(remarks.without_reason(remarks.without_remark(
+            remarks.noun_taken_back(remarks.false_start(raw)))))))
         if read != raw:  # "go to the sofa, thanks a lot": the request alone, for the model and the rules' checks
             again, _ = self.rules.parse_with_source(read)
             if "error" not in again and not _hard_refusal(again):
@@ -291,8 +293,9 @@ class LearnedBackend(Backend):
         a low-confidence stop only the model reads is the rules' motion if they read one, else a halt; the route
         grammar decides what is a route (not a bare mention of stairs or a lift); a target the model missed is the
         rules' if they read one; a self-correction ("no sorry, the grey one") is not the rules' second step."""
-        if base.get("intent") == "stop" and d.get("intent") != "stop":
-            return base
+        if base.get("intent") == "stop" and d.get("intent") != "stop" and not (
+                d.get("intent") == "locate" and _WH.match(d.get("utterance", "").lower())):
+            return base  # ("where is stay the box": a question the model reads, not the rules' 'stay')
         if d.get("intent") == "stop" and base.get("intent") != "stop" and conf < self.cfg.learned_ask_confidence:
             if base.get("intent") in MOTION:  # the rules are exact on stop words: they read "stop and go to
                 return base                   # the door" as a new goal (which pre-empts the old one anyway)

@@ -272,3 +272,16 @@ def and_a_half(text: str) -> float | None:
     unit = m.group(2)
     f = _UNIT_M.get(unit, 0.01 if unit.startswith("centi") else 1.0)
     return round((n + 0.5) * f, 4)
+
+
+_TIMES_ROUND = re.compile(r"\b(?:(twice|two times|2 times)|(thrice|three times|3 times))\b")
+
+
+def turns_round(text: str, amount: float | None) -> float | None:
+    """'spin around twice' is 720 degrees (two whole turns), not one: the count said with a whole turn."""
+    low = text.lower()
+    m = _TIMES_ROUND.search(low)
+    if not m or amount not in (None, 360.0) or not re.search(r"\b(around|round|spin|spins|spinning|circle|circles|"
+                                                              r"full turn|whole turn|complete turn|360)\b", low):
+        return None
+    return 720.0 if m.group(1) else 1080.0

@@ -119,7 +119,8 @@ def said(d: dict, text: str, reorder: bool = True) -> dict:
         d = np_said.after_as_steps(d, text)
     m = d.get("motion")
     if d.get("intent") == "move" and isinstance(m, dict):
-        amount = np_said.turn_fraction(text) if m.get("kind") == "rotate" else np_said.and_a_half(text)
+        amount = (np_said.turn_fraction(text) or np_said.turns_round(text, m.get("amount"))) \
+            if m.get("kind") == "rotate" else np_said.and_a_half(text)
         if amount is not None:
             d = {**d, "motion": {**m, "amount": amount}}
     return d

@@ -213,3 +213,29 @@ def without_stay(text: str) -> str:
     low = head.lower()
     goal = _GOAL_VERB.search(low) and re.search(r"\b(the|a|an|my|your|this|that|room|office|lab)\b", low)
     return head if goal and len(head.split()) >= 2 else text
+
+
+_FALSE_START = re.compile(r"(\w)\s*[-—–]+\s+(?=(?:no|sorry|wait|er|erm|um|uh|i mean|actually|or rather)\b)")
+
+
+def false_start(text: str) -> str:
+    """'go to the sofa- no, the armchair' -> 'go to the sofa, no, the armchair': a word cut off by a dash before a
+    correction is a false start, said apart (as the correction after a comma is read)."""
+    return _FALSE_START.sub(r"\1, ", text)
+
+
+# "go to the sofa, no, the armchair", "the kitchen, er, the bathroom": the thing said last is the one meant
+_NOUN_BACK = re.compile(r"\b(?:the|a|an|my) [a-z][a-z' ]{0,30}?\s*,\s*(?:no,? sorry|sorry,? no|no,? wait|no no|no|sorry|"
+                        r"wait|er|erm|uh|i mean|i meant|or rather|actually|make that)\s*,?\s*(?:i mean\s+)?"
+                        r"(?=(?:the|a|an|my) (?!one\b|ones\b)[a-z])")
+
+
+def noun_taken_back(text: str) -> str:
+    """'go to the sofa, no, the armchair' -> 'go to the armchair'; the text as it is otherwise."""
+    low = text.lower().replace("’", "'")
+    m = _NOUN_BACK.search(low)
+    rest = low[m.end():] if m else ""
+    if not m or re.search(r"\b(then|and then|after that|next)\b", rest) or \
+            re.match(r"(?:the|a|an|my) (?:[a-z-]+ ){0,3}ones?\b", rest):
+        return text  # "the white bin, no wait, the black one": an attribute taken back (attribute_taken_back)
+    return low[:m.start()] + low[m.end():]

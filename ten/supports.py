@@ -30,6 +30,7 @@ MIN_VIEW = 0.8        # m from the side: room to stand in front of it (footprint
 ITEM_TALL = 0.15      # m, the tallest small thing whose top must still be in the picture
 ITEM_LOW, ITEM_IN = 0.05, 0.25  # m, a low thing (a book) this far in from the edge must show over it
 EDGE_MARGIN = math.radians(3.0)  # rad kept inside the image edges
+VIEW_SLACK = 0.1      # m, a robot this far off the range (its goal tolerance) still faces the side from it
 SMALL_FACE, SMALL_PX = 0.007, 40  # m^2 a cup shows (7 x 10 cm); px it should still cover at the farthest view
 
 
@@ -154,7 +155,8 @@ def seen_sides(objects: dict[str, dict], pose, done: set, cam: CameraMount | Non
                 continue
             rel = np.array([x, y]) - f
             ahead = float(rel @ n)
-            if not (rng[0] <= ahead <= rng[1]) or abs(float(rel @ np.array([-n[1], n[0]]))) > 0.6 * ahead:
+            side = abs(float(rel @ np.array([-n[1], n[0]])))
+            if not (rng[0] - VIEW_SLACK <= ahead <= rng[1] + VIEW_SLACK) or side > 0.6 * ahead:
                 continue
             bearing = math.atan2(f[1] - y, f[0] - x)
             if abs(wrap(bearing - yaw)) <= math.radians(25.0):  # the same float operations as the inline form

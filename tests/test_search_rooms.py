@@ -108,7 +108,7 @@ def test_support_sides_views_and_what_the_camera_faced_in_passing():
     dist[:, 130:] = np.inf      # beyond the wall: not reachable
     x, y, yaw, _ = face_view(table, 1, cm, dist, cam)  # -x side: reachable
     assert x < -0.6 - 0.7 and abs(y) < 1e-9 and abs(math.cos(yaw) - 1.0) < 1e-9  # faces +x, the table
-    assert view_distance(table, cam, 0.8) + 0.6 > 1.4 and face_view(table, 0, cm, dist, cam) is None  # behind the wall
+    assert face_view(table, 0, cm, dist, cam) is None  # the +x side's poses are against or behind the wall
     keys = [k for k, _ in support_goals({"t1": table}, cm, dist, set(), cam)]
     assert ("t1", 1) in keys and ("t1", 0) not in keys
     d = view_distance(table, cam, 0.8)

@@ -54,7 +54,8 @@ def test_training_scenes_vary_proportions_but_not_known_sizes_and_stay_varied():
     for seed in range(TRAIN_SEED_MIN, TRAIN_SEED_MIN + 12):
         plain, spec, base = training_spec(seed), training_spec(seed, size_jitter=0.2), generate_spec(seed)
         assert spec["name"] == plain["name"] == f"train:{seed}"  # neither fell back to the plain generated scene
-        assert spec["walls"] == base["walls"] and [e["id"] for e in spec["objects"]] == [e["id"] for e in base["objects"]]
+        assert spec["walls"] == base["walls"]
+        assert [e["id"] for e in spec["objects"]] == [e["id"] for e in base["objects"]]
         for e, b, p in zip(spec["objects"], base["objects"], plain["objects"]):
             if e["category"] != b["category"] or "size" not in b:
                 continue

@@ -86,7 +86,8 @@ def training_spec(seed: int, p_extra: float = 0.25, p_other: float = 0.06, size_
             if not bad:
                 raise
             for i in bad:
-                spec["objects"][i] = dict(originals[spec["objects"][i]["id"]], attributes=spec["objects"][i]["attributes"])
+                e = spec["objects"][i]
+                spec["objects"][i] = dict(originals[e["id"]], attributes=e["attributes"])
     return base
 
 

@@ -325,3 +325,24 @@ def test_whole_turns_counted(learned, text, deg):
 def test_a_question_with_a_stop_word_in_it_is_still_a_question(learned):
     d = _parse(learned, "where is stay the kettle")
     assert d["intent"] == "locate" and _target(d).get("category") == "kettle", d
+
+
+@pytest.mark.parametrize("text,direction", [("pivot left", "left"), ("pivot to the right a bit", "right")])
+def test_a_word_starting_with_pi_is_no_arithmetic(learned, text, direction):
+    d = _parse(learned, text)
+    assert d["intent"] == "move" and d["motion"]["direction"] == direction, d
+
+
+@pytest.mark.parametrize("text,cat,room", [("take me over to the bedroom lamp", "lamp", "bedroom"),
+                                           ("find the bathroom towel", "towel", "bathroom")])
+def test_a_room_word_before_a_thing_is_its_room(learned, text, cat, room):
+    t = _target(as_labels(_parse(learned, text)))
+    assert (t.get("category"), t.get("room")) == (cat, room), t
+
+
+def test_an_unseen_thing_of_a_room_compound_is_searched_for_in_that_room():
+    r = _planned()  # a kitchen, no lamp seen
+    r.say("head to the kitchen lamp")
+    d = r.directives[-1] if r.directives else {}
+    assert d.get("intent") == "find" and d["target"]["category"] == "lamp" and d["room"]["name"] == "kitchen", \
+        (r.directives, r.replies)

@@ -100,6 +100,23 @@ def rejoined(np: dict, text: str) -> dict:
         drop_rel = rel.get("type") == "in" and (rel.get("anchor") or {}).get("category") == room
         out = {k: v for k, v in np.items() if k != "room" and not (k == "relation" and drop_rel)}
         return {**out, "category": f"{room} {cat}"}
+    return room_compound(np)
+
+
+_ROOM_FIRST = sorted({r for r in V.ROOM_TYPES if r not in ("toilet", "closet", "hall", "landing", "ward", "den",
+                                                            "study", "reception", "garden")}, key=lambda r: -len(r))
+
+
+def room_compound(np: dict) -> dict:
+    """'the kitchen window', 'the bedroom lamp' (no name of the vocabulary): the thing (a window, a lamp) in that
+    room, as 'the window in the kitchen' reads; a vocabulary name ('kitchen sink') stays whole."""
+    cat = np.get("category")
+    if not isinstance(cat, str) or cat in _NAMES or np.get("room") or np.get("relation"):
+        return np
+    for r in _ROOM_FIRST:
+        rest = cat[len(r) + 1:] if cat.startswith(r + " ") else ""
+        if rest and rest in _NAMES and not is_room_name(rest):
+            return {**np, "category": rest, "room": r}
     return np
 
 

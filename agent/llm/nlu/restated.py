@@ -21,8 +21,8 @@ _CORRECTION = re.compile(r"\b(no|nope|sorry|i mean|i meant|actually|make (?:it|t
                          r"correction|scratch that|let'?s say|better)\b")
 _N = r"(?=\d|one|two|three|four|five|six|seven|eight|nine|ten|twenty|thirty|forty|fifty|sixty|ninety|hundred)"
 # "half of ninety", "twice 45": sums; "a quarter of a turn", "half of the way round": fractions the rules read
-_ARITHMETIC = re.compile(rf"\b(pi|over|divided|plus|minus|times|multiplied|squared|percent|double|triple|"
-                         rf"half of {_N}|third of {_N}|quarter of {_N}|twice {_N})")
+_ARITHMETIC = re.compile(rf"\b((?:pi|over|divided|plus|minus|times|multiplied|squared|percent|double|triple)\b|"
+                         rf"half of {_N}|third of {_N}|quarter of {_N}|twice {_N})")  # whole words: 'pivot' is no pi
 _NUM_TOKEN = re.compile(r"\d+(?:\.\d+)?$")
 
 

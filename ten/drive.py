@@ -172,7 +172,7 @@ class Driver:
                 others = [o for oid, o in objects.items() if oid != t.target_id]
                 way = self._way_field(cm, pose, obj)
                 cands = object_goal_candidates(obj, cm, pose, self.cfg, limit=40, reachable=self._reachable(cm, pose),
-                                               others=others, path_dist=way)
+                                               others=others, path_dist=way, rooms=self._perception.rooms)
                 candidates = self._choose_goals(t, cands, obj, pose, cm, way)
             except ValueError as e:
                 self._life.finish("failed", str(e))

@@ -6,7 +6,10 @@ surface). Free candidates are ranked by the length of the way there (``path_dist
 the geodesic from the robot, when given: a pose 0.6 m away behind a stool is 1.6 m
 of driving; else the straight line), never-seen cells after seen ones; none may lie
 inside another known floor-standing object (the lidar maps only a desk's front edge,
-so the cells under a box on a bench look unknown, hence optimistically free). When none is free, the nearest free pose
+so the cells under a box on a bench look unknown, hence optimistically free). With the
+floor plan's rooms, poses inside the room the object stands in are used when there are
+any: a TV on a cabinet against a wall, or a whiteboard on it, is 0.3 m from the
+corridor behind that wall in a straight line. When none is free, the nearest free pose
 (within ``goal_search_radius`` of the surface) with a clear line of sight to the
 object is used instead.
 """
@@ -141,6 +144,16 @@ def _blocker_mask(others: list[dict], xs: np.ndarray, ys: np.ndarray, grow: floa
     return blocked
 
 
+def home_room(obj: dict, rooms: list | None):
+    """The plan room (``ten.rooms.RoomArea``) holding the object's centre; None without a plan, for an
+    object in no room, and for doors (they join two rooms)."""
+    pos = obj.get("position") or []
+    label = str(obj.get("label") or obj.get("category") or "").lower()
+    if not rooms or len(pos) < 2 or label in PASSABLE:
+        return None
+    return next((r for r in rooms if r.contains(float(pos[0]), float(pos[1]))), None)
+
+
 def way_to(cm: Costmap, path_dist: np.ndarray | None, robot: np.ndarray, g: GoalPose) -> float:
     """m of driving from the robot to ``g``: the geodesic where ``path_dist`` reaches it, else the straight
     line (after every geodesic one when a field is given: beyond its bound or not reached)."""
@@ -158,7 +171,7 @@ WAY_BEYOND = 1e3  # m added to the straight line of a pose the geodesic field do
 def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, limit: int = 5,
                            reachable: np.ndarray | None = None,
                            others: list[dict] | None = None,
-                           path_dist: np.ndarray | None = None) -> list[GoalPose]:
+                           path_dist: np.ndarray | None = None, rooms: list | None = None) -> list[GoalPose]:
     """Ranked goal poses for an object (best first); empty when nothing reachable-looking exists.
 
     ``reachable`` (H, W bool), when given, keeps only poses the robot can drive to from
@@ -166,7 +179,9 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     the other known objects; no pose lies inside a floor-standing one (the bench under a box).
     ``path_dist`` (H, W m, inf where not reached): the way from the robot, which ranks the
     standoff poses (a bounded field: poses beyond its bound rank after, by straight line).
+    ``rooms``: the floor plan's ``ten.rooms.RoomArea``; poses outside the object's room rank last.
     """
+    home = home_room(obj, rooms)
     standoff = cfg.robot_radius + cfg.standoff_margin
     robot = np.asarray(robot_xy[:2], np.float64)
     clear = cfg.robot_radius + cfg.stop_margin + CLEARANCE_SLACK  # m, room for the safety stop
@@ -185,6 +200,8 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
         inside = _blocker_mask(others, np.array([g.x for g in cands]), np.array([g.y for g in cands]),
                                cfg.robot_radius, robot)
         cands = [g for g, b in zip(cands, inside) if not b]
+    if cands and home is not None:
+        cands = [g for g in cands if home.contains(g.x, g.y)] or cands  # not from behind the room's wall
     if cands:
         roomy = [g for g in cands if cm.distance_at(g.x, g.y) >= clear]
         cands = roomy or cands  # a pose the safety stop lets the robot drive into, when there is one
@@ -212,6 +229,9 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     dq = np.maximum(np.abs(q) - half, 0.0)
     dsurf = np.hypot(dq[..., 0], dq[..., 1])
     ok = free & (dsurf >= standoff - 1e-6) & (dsurf <= standoff + cfg.goal_search_radius)
+    if home is not None:  # viewpoints inside the object's room, when there are any
+        same = ok & home.mask(cm.shape, cm.resolution, cm.origin)[r0:r1 + 1, c0:c1 + 1]
+        ok = same if same.any() else ok
     roomy = ok & (cm.dist[r0:r1 + 1, c0:c1 + 1] >= clear)
     if roomy.any():
         ok = roomy  # spots the safety stop lets the robot drive into, when there are any

@@ -147,3 +147,27 @@ def test_a_look_around_is_worth_only_what_the_camera_can_see_from_there():
     assert 0.95 < m.near_range < 1.2
     assert m.unseen_around(free, occ, 0.0, 0.0, 4.0) > 2.0  # the blind disc around the robot
     assert m.unseen_around(free, occ, 0.0, 0.0, 4.0, m.near_range) < 0.5  # nothing another look-around adds
+
+
+def test_a_tv_against_a_wall_is_approached_from_its_own_room_not_the_corridor_behind():
+    """A TV on a cabinet against a wall: no standoff pose is free, and the nearest viewpoint (the camera sees
+    over the cabinet, so no sight line is asked for) is in the corridor behind the wall, 0.3 m away in a
+    straight line; with the floor plan only viewpoints inside the TV's room are used."""
+    from ten.rooms import RoomArea
+    cfg = TenConfig()
+    occ = np.zeros((100, 100), bool)
+    occ[:2, :] = occ[-2:, :] = occ[:, :2] = occ[:, -2:] = True
+    occ[50:52, :] = True  # a wall y = 2.5-2.6 with a door at x = 4.0-4.6
+    occ[50:52, 80:92] = False
+    occ[52:62, 24:56] = True  # the cabinet x = 1.2-2.8, y = 2.6-3.1 under the TV
+    tv = {"id": "tv_1", "label": "tv", "position": [2.0, 2.75, 0.8], "size": [1.0, 0.08, 0.6], "yaw": 0.0}
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), cfg)
+    corridor = RoomArea("corridor", "corridor", np.array([[0, 0], [5, 0], [5, 2.55], [0, 2.55]], float))
+    living = RoomArea("living", "living room", np.array([[0, 2.55], [5, 2.55], [5, 5], [0, 5]], float))
+    robot = (2.0, 1.0)  # in the corridor
+    blind = object_goal_candidates(tv, cm, robot, cfg)
+    assert blind and blind[0].kind == "viewpoint" and blind[0].y < 2.5  # behind the wall
+    got = object_goal_candidates(tv, cm, robot, cfg, rooms=[corridor, living])
+    assert got and all(living.contains(g.x, g.y) for g in got)  # in the living room (beside the cabinet)
+    door = {"id": "door_1", "label": "door", "position": [4.3, 2.55, 1.0], "size": [0.6, 0.05, 2.0], "yaw": 0.0}
+    assert object_goal_candidates(door, cm, robot, cfg, rooms=[corridor, living])[0].y < 2.55  # either side

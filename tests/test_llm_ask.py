@@ -74,8 +74,9 @@ def test_a_fixture_named_like_a_room_kind_is_the_fixture_and_the_room_names_stay
     r = NodeRig(LlmConfig(), objects=OBJECTS + [toilet])
     r.tester.create_publisher(String, "/map/rooms").publish(json_msg(FLOOR_PLAN + [bath]))
     r.spin()
-    moves, _ = r.say("go to the toilet")
-    assert moves and moves[0].get("target_id") == "toilet_1"
+    for said in ("go to the toilet", "i need the loo"):
+        moves, _ = r.say(said)
+        assert moves and moves[0].get("target_id") == "toilet_1", (said, moves)
     for said in ("go to the bathroom", "go to the washroom"):
         moves, _ = r.say(said)
         assert moves and "target_id" not in moves[0] and moves[0].get("target_point"), (said, moves)
@@ -91,6 +92,6 @@ def test_an_unseen_fixture_named_like_a_room_kind_is_searched_for_not_the_room()
     r = NodeRig(LlmConfig(), objects=list(OBJECTS))
     r.tester.create_publisher(String, "/map/rooms").publish(json_msg(FLOOR_PLAN + [bath]))
     r.spin()
-    for said in ("move to the toilet", "go to the toilet"):
+    for said in ("move to the toilet", "go to the toilet", "robot, the loo, quick", "take me to the lavatory"):
         moves, _ = r.say(said)
         assert moves and moves[0]["target"]["category"] == "toilet" and "target_point" not in moves[0], (said, moves)

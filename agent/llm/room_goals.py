@@ -69,13 +69,14 @@ class RoomGoals:
             return cat  # the rules' "go to the kitchen": a room of this building, not a thing seen
         return None
 
-    def as_object(self, d: dict) -> dict | None:
-        """A room goal the floor plan lacks, as the object of that name ("toilet", "kitchen window"), when it
-        names a thing rather than a numbered or lettered room; None otherwise."""
+    def as_object(self, d: dict, name: str | None = None) -> dict | None:
+        """A room goal the floor plan lacks, as the object of that name ("toilet", "kitchen window"; ``name``
+        when the word said is another name for it), when it names a thing rather than a numbered or lettered
+        room; None otherwise."""
         t = d.get("target") or {}
         if t.get("category") != "room" or not isinstance(t.get("room"), str):
             return None
-        name = t["room"].strip().lower()
+        name = name or t["room"].strip().lower()
         if not name or any(w.isdigit() or len(w) == 1 for w in name.split()):
             return None
         rest = {k: v for k, v in t.items() if k not in ("category", "room")}
@@ -88,12 +89,16 @@ class RoomGoals:
         category of the lexicon: the thing of that name (a person saying "go to the toilet" in a flat with
         a bathroom means the fixture); None when a room is named so literally or the word is no object."""
         phrase = self.room_phrase(d)
-        if phrase is None or not self.plan or phrase.strip().lower() not in L.CATEGORIES:
+        if phrase is None or not self.plan:
             return None
-        if self.plan.match(phrase).how not in ("synonym", "embedding"):
+        word = phrase.strip().lower()
+        thing = word if word in L.CATEGORIES else L.SYNONYMS.get(word)  # "the loo": the toilet, in its room
+        if thing not in L.CATEGORIES or self.plan.match(phrase).how not in ("synonym", "embedding"):
             return None
         t = d.get("target") or {}
-        return d if t.get("category") == phrase else self.as_object(d)  # already the thing, or the room word as one
+        if t.get("category") in (word, thing):
+            return {**d, "target": {**t, "category": thing}}  # already the thing
+        return self.as_object(d, thing)  # the room word as the thing
 
     def room_goal(self, d: dict) -> tuple[str, Any] | None:
         """('ok', directive with target_point) | ('noroom', Grounding) for a room goal; None otherwise."""

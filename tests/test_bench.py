@@ -114,3 +114,17 @@ def test_goal_of_a_box_on_a_cabinet_against_a_thin_wall_is_on_the_cabinets_side(
     new = NavScorer(GeodesicMap(occ, (0.0, 0.0), 0.05, walls=walls)).score(traj, [traj[-1]], [box], True, 0, False)
     assert old["ne"] > 2.0 and not old["success"]  # the straight-line nearest cells were behind the wall
     assert new["ne"] < 0.5 and new["success"]
+
+
+def test_success_around_walls_is_a_diagnostic_beside_the_contracts_success():
+    """A failure whose stop is within 1 m of g only when g is taken around walls is counted apart; SR keeps
+    DESIGN sec. 6's straight-line g."""
+    from agent.bench.report import full_summary
+    eps = [{"id": "a", "level": "medium", "scene": "s", "success": False, "ne": 6.7, "os": False,
+            "ne_around_walls": 0.05, "success_around_walls": True, "reason": "stopped 6.7 m from the goal"},
+           {"id": "b", "level": "medium", "scene": "s", "success": False, "ne": 3.0, "os": False,
+            "ne_around_walls": 3.0, "success_around_walls": False, "reason": "time limit"},
+           {"id": "c", "level": "medium", "scene": "s", "success": True, "ne": 0.2, "os": True}]
+    s = full_summary(eps)
+    assert s["sr"] == pytest.approx(1 / 3, abs=1e-3)
+    assert s["failure_analysis"]["success_around_walls_only"] == 1

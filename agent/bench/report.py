@@ -65,6 +65,8 @@ def full_summary(eps: list[dict]) -> dict:
         s["failure_analysis"] = {
             "ne_histogram": _hist(nes, [0, 1, 2, 3, 5, 10, 1e9]),
             "near_misses": sum(1 for e in fails if e.get("os")),  # came within 1 m but did not stop there
+            # failures whose stop is within 1 m of g measured around walls (a diagnostic; success stays DESIGN's)
+            "success_around_walls_only": sum(1 for e in fails if e.get("success_around_walls")),
             "loops": sum(1 for e in fails if e.get("tl", 0) > 3 * max(e.get("shortest", 0), 0.5)),
             "reasons": _count(e.get("reason", "?").split(":")[0] for e in fails),
         }
@@ -183,7 +185,9 @@ def write_episode_report(out: str, suite: str, eps: list[dict], summary: dict) -
     if fa:
         L += ["", "## failure analysis", "", f"- NE of failures: {fa['ne_histogram']}",
               f"- near misses (came within 1 m, did not stop there): {fa['near_misses']}",
-              f"- loops (path > 3× shortest): {fa['loops']}", f"- reasons: {fa['reasons']}"]
+              f"- loops (path > 3× shortest): {fa['loops']}", f"- reasons: {fa['reasons']}",
+              f"- failed only because g is nearest in a straight line, through a wall (NE around walls ≤ 1 m): "
+              f"{fa.get('success_around_walls_only', 0)}"]
     failed = [e for e in eps if not e.get("success")]
     if failed:
         L += ["", "## failed episodes", "", "| id | level | scene | reason | NE | utterance |", "|---|---|---|---|---|---|"]

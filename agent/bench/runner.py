@@ -187,7 +187,7 @@ def _score(ep: Episode, system: Any, world: Any, tracker: Tracker, turns: list, 
         from sim.groundtruth import occupancy_grid, wall_grid
         scene = world.scene
         grid, origin = occupancy_grid(scene, res=0.05)
-        gmap = GeodesicMap(grid, origin, 0.05, walls=wall_grid(scene, 0.05))
+        gmap = GeodesicMap(grid, origin, 0.05)  # DESIGN sec. 6 as written: g nearest to the footprint in a line
         if "object_ids" in g:
             by_id = {o.id: o for o in scene.objects}
             missing = [i for i in g["object_ids"] if i not in by_id]
@@ -204,6 +204,12 @@ def _score(ep: Episode, system: Any, world: Any, tracker: Tracker, turns: list, 
                                   len(tracker.collisions), timed_out)
         if "point" in g and "ne" in m:
             m["success"] = bool(stopped and m["ne"] <= r and not tracker.collisions and not timed_out)
+        elif "ne" in m:  # a diagnostic beside the contract's figure, never instead of it: g nearest around walls
+            # (a box on a cabinet against a thin wall is not "nearest" from the room behind the wall)
+            mw = NavScorer(GeodesicMap(grid, origin, 0.05, walls=wall_grid(scene, 0.05))).score(
+                list(traj), list(tracker.stops), objs, stopped, len(tracker.collisions), timed_out)
+            if "ne" in mw:
+                m["ne_around_walls"], m["success_around_walls"] = mw["ne"], mw["success"]
         res.update(m)
         if tracker.stops and tracker.goal_poses and tracker.goal_poses[-1]:
             gp, fp = tracker.goal_poses[-1], tracker.stops[-1]

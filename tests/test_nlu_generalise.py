@@ -174,3 +174,21 @@ def test_a_room_word_before_a_thing_names_the_room_it_is_in():
     assert g.ground({"category": "kitchen sink"}, objects).object["id"] == "sink_k"
     assert g.ground({"category": "sink"}, objects).status == "ambiguous"
     assert g.ground({"category": "bathroom sink"}, objects[:1]).status == "none"  # not the kitchen's instead
+
+
+def test_the_door_in_a_room_is_the_one_opening_onto_that_room_alone():
+    """Two doors border the hallway; one also opens onto the bedroom (the bedroom door): "the door in the
+    hallway" is the other one, and with both opening onto a second room the robot still asks."""
+    from agent.llm.rooms import FloorPlan
+    plan = FloorPlan.from_json([{"name": "hallway", "polygon": [[0, 0], [6, 0], [6, 2], [0, 2]]},
+                                {"name": "bedroom", "polygon": [[0, 2], [3, 2], [3, 5], [0, 5]]},
+                                {"name": "kitchen", "polygon": [[3, 2], [6, 2], [6, 5], [3, 5]]}])
+    bed_door = _obj("door_bed", "door", 1.5, 2.0, 1.0, [0.9, 0.1, 2.0])
+    front = _obj("door_front", "door", 0.0, 1.0, 1.0, [0.1, 0.9, 2.0])  # the hallway's outer wall
+    kitchen_door = _obj("door_kit", "door", 4.5, 2.0, 1.0, [0.9, 0.1, 2.0])
+    g = Grounder(LlmConfig())
+    g.use_plan(plan)
+    assert g.ground({"category": "door", "room": "hallway"}, [bed_door, front]).object["id"] == "door_front"
+    assert g.ground({"category": "door", "room": "bedroom"}, [bed_door, front]).object["id"] == "door_bed"
+    assert g.ground({"category": "door", "room": "hallway"}, [bed_door, kitchen_door]).status == "ambiguous"
+    assert g.ground({"category": "door"}, [bed_door, front]).status == "ambiguous"

@@ -73,6 +73,16 @@ class Grounder:
         want = set(room_key(room).split())  # "the office" is any office_*; "office a" only office_a
         return [c for c in cands if want and want <= set(room_key(c.get("room")).split())], ""
 
+    def openings_of_room(self, cands: list[dict], room: str) -> list[dict]:
+        """Of several doors or windows in a named room, those that open onto that room alone: "the door in the
+        hallway" is not the one between the hallway and the bedroom (the bedroom door) when another one opens
+        only onto the hallway; candidates unchanged when none or all do, or without a floor plan."""
+        if not self.plan or not all(str(c.get("label") or c.get("category") or "").lower() in OPENINGS for c in cands):
+            return cands
+        want = {id(r) for r in self.plan.match(room).rooms}
+        only = [c for c in cands if all(id(r) in want for r in self.rooms_of(c))]
+        return only if 0 < len(only) < len(cands) else cands
+
     def rooms_of(self, o: dict) -> list:
         """The floor-plan rooms an object is in: the room holding its centre; a door or window (and anything
         whose centre lies on or just outside every outline: a thing against a wall, a noisy estimate) is in
@@ -243,6 +253,8 @@ class Grounder:
             if a in ("large", "small", "tall", "short") and len(cands) > 1:
                 cands = self._size(cands, a)
         cands = qualifiers.pick(cands, quals, pose)
+        if room and len(cands) > 1:
+            cands = self.openings_of_room(cands, room)
         sup = target.get("superlative")
         if isinstance(sup, dict) and sup.get("kind"):
             cands, why = self.superlative(cands, sup, objects, pose)

@@ -289,3 +289,17 @@ def test_model_backend_output_is_guarded_and_bounded():
     finally:
         srv.shutdown()
         srv.server_close()
+
+
+def test_typed_and_non_native_requests_are_requests_not_talk_about_moving():
+    """Text-speak ('can u'), typed fillers ('umm', 'erm'), 'can we ...' said to the robot, 'i want (you) go to'
+    and 'please to go' are requests; a question about moving, a negation and a story stay what they are."""
+    from agent.llm import speech_acts
+    for said in ("could u drive over to the bookshelf", "erm head to the fridge", "can we go to the blue sofa?",
+                 "i want you go to the printer", "please to go to the green chair", "ummm go to the lamp i think"):
+        v = speech_acts.assess(said)
+        assert v is None, (said, v and v.kind)
+    for said, kind in (("what would happen if you drove to the fridge?", "hypothetical"),
+                       ("could we not go to the lab", "negation"), ("u drove to the lab yesterday", "narrative")):
+        v = speech_acts.assess(said)
+        assert v is not None and v.kind == kind, (said, v and v.kind)

@@ -52,7 +52,8 @@ MOTION_WORDS = {"forward", "forwards", "backward", "backwards", "ahead", "left",
 DISCOURSE = {"please", "kindly", "just", "so", "ok", "okay", "alright", "well", "now", "then", "and",
               "first", "next", "also", "hey", "robot", "nacbot", "buddy", "yes", "yeah", "sure", "oh",
               "um", "uh", "er", "hmm", "right", "finally", "lastly", "afterwards", "instead", "again",
-              "quick", "hi", "hello", "go", "mate", "dude", "bot", "pls", "plz", "once", "later", "still"}
+              "quick", "hi", "hello", "go", "mate", "dude", "bot", "pls", "plz", "once", "later", "still",
+              "umm", "ummm", "uhh", "uhm", "erm", "ah", "ahh", "eh"}  # fillers as typed
 # Frames that turn what follows into a request ("can you", "i want you to", "let us").
 FRAMES = [
     "would you mind", "do you mind", "would you please", "could you please", "can you please",
@@ -94,7 +95,7 @@ QUESTION_START = re.compile(
 # Polite questions that are requests: "can you go to the chair?", "would you mind turning left?"
 POLITE_Q = re.compile(
     r"^((so|ok|okay|hey|robot|hey robot|um|uh|now|then|and|please|alright) )*"
-    r"(can|could|would|will|wo not|will not|might) you( please| kindly| possibly| just| now| maybe| perhaps)* (?P<v>(?!mind\b)(?!be (willing|kind|so|good|able|happy)\b)\w+)|"
+    r"(can|could|would|will|wo not|will not|might) (you|we)( please| kindly| possibly| just| now| maybe| perhaps)* (?P<v>(?!mind\b)(?!be (willing|kind|so|good|able|happy)\b)\w+)|"
     r"^((so|ok|okay|now|and) )*(would|do) you mind (?P<g>\w+)|"
     r"^((so|ok|okay|now|and) )*why (do not|dont) you (?P<v2>\w+)|"
     r"^((so|ok|okay|now|and) )*(how|what) about (you )?(?P<g2>\w+)|"

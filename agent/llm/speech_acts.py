@@ -57,6 +57,9 @@ def _norm(text: str) -> str:
     s = re.sub(r"\bdont\b", "do not", s)
     s = re.sub(r"\bwon'?t\b", "will not", s)
     s = re.sub(r"\blets\b", "let us", s)
+    s = re.sub(r"\b(u|ya|yu)\b", "you", s)  # text-speak: "can u go", "could ya"
+    s = re.sub(r"\bi (want|need|wish) (you )?(go|come|drive|move|head|turn|take)\b", r"i \1 you to \3", s)  # "i want go to"
+    s = re.sub(r"^((?:\w+ )?)please to\b", r"\1please", s)  # "please to go to the cabinet" (non-native)
     s = re.sub(r"\b(\w+)'s\b", r"\1", s)
     s = re.sub(r"\b(\w+)-(\w+)\b", r"\1 \2", s)
     return re.sub(r"[ \t]+", " ", s).strip()

@@ -95,3 +95,21 @@ def test_an_unseen_fixture_named_like_a_room_kind_is_searched_for_not_the_room()
     for said in ("move to the toilet", "go to the toilet", "robot, the loo, quick", "take me to the lavatory"):
         moves, _ = r.say(said)
         assert moves and moves[0]["target"]["category"] == "toilet" and "target_point" not in moves[0], (said, moves)
+
+
+def test_an_unseen_thing_named_with_its_room_is_searched_for_in_that_room():
+    """'the kitchen sink' with no sink seen yet: a search for a sink, in the kitchen first; a step of an errand
+    alike. Before, the robot said it knew of no 'kitchen sink' and only offered to search."""
+    from agent.core.msgs import String, json_msg
+    from agent.llm.hostile import FLOOR_PLAN, OBJECTS, NodeRig
+    assert not any(o.get("label") == "sink" for o in OBJECTS)
+    r = NodeRig(LlmConfig(), objects=list(OBJECTS))
+    r.tester.create_publisher(String, "/map/rooms").publish(json_msg(FLOOR_PLAN))
+    r.spin()
+    for said in ("navigate to the kitchen sink", "go to the kitchen sink please"):
+        moves, _ = r.say(said)
+        assert moves and moves[0]["intent"] == "find", (said, moves)
+        t = moves[0]["target"]
+        assert t["category"] == "sink" and t.get("room") == "kitchen", (said, moves)
+    moves, _ = r.say("go to the unicorn stable")  # no room word, no category: not searched for
+    assert not moves or moves[0]["target"]["category"] != "stable"

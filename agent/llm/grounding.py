@@ -223,6 +223,10 @@ class Grounder:
             g = self.ground({**target, "category": split[0], "room": split[1]}, objects, pose, among)
             if g.status != "none" or self.plan or not self.labels_for(cat, labels):
                 return g  # with a floor plan the room is certain: not some other room's sink
+        elif not room and str(cat).lower() not in labels:
+            unseen = self.room_compound_target(target, objects)
+            if unseen is not None:  # "the kitchen sink", no sink seen: never the whole name by similarity (a counter)
+                return Grounding("none", reason=f"I haven't seen a {unseen['category']} in the {unseen['room']}")
         if not self.labels_for(cat, labels):
             kind = self.kind_of(cat)  # "the telly": a tv, if one is known; else said honestly as asked
             if kind and kind != str(cat).lower() and self.labels_for(kind, labels):
@@ -267,6 +271,24 @@ class Grounder:
                 return Grounding("none", reason=f"I only know {len(cands)} {plural(cat) if len(cands) != 1 else cat}")
             cands = [cands[n - 1 if n > 0 else n]]
         return self._finish(cat, cands, objects, pose)
+
+    def room_compound_target(self, target: dict | None, objects: list[dict]) -> dict | None:
+        """'the kitchen sink' with no sink seen: the sink in the kitchen (a target to search that room for),
+        when the first words name a room and the rest a known category; None when the name is seen whole, is
+        no such compound, or already has a room."""
+        if not isinstance(target, dict) or target.get("room") or not isinstance(target.get("category"), str):
+            return None
+        cat = target["category"].lower()
+        labels = {str(o.get("label", "")).lower() for o in objects if isinstance(o, dict)}
+        if cat in labels:
+            return None
+        ws = cat.split()
+        for k in range(len(ws) - 1, 0, -1):
+            pre, rest = " ".join(ws[:k]), " ".join(ws[k:])
+            if (rest in L.CATEGORIES or rest in L.SYNONYMS) and \
+                    (self.plan.is_room_word(pre) if self.plan else L.is_room(pre)):
+                return {**target, "category": rest, "room": pre}
+        return None
 
     def _room_compound(self, cat: str, labels: set[str]) -> tuple[str, str] | None:
         """(thing, room) of a name whose first words name a room and whose rest names a known thing ('kitchen

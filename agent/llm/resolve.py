@@ -49,6 +49,10 @@ class Resolver:
             return "ok", self.rooms.with_room(dict(d))  # the TEN searches for it (in the named room first)
         if g.status == "none" and thing is not None and self.cfg.search_unseen and searchable(d):
             return "ok", self.rooms.with_room(dict(d, intent="find"))  # the room word read as a thing: look for it
+        split = self.grounder.room_compound_target(d.get("target"), self.world.objects) if g.status == "none" else None
+        if split is not None and self.cfg.search_unseen and searchable({**d, "target": split}):
+            # "the kitchen sink", no sink seen yet: look for a sink in the kitchen (the room first)
+            return "ok", self.rooms.with_room(dict(d, intent="find", target=split))
         return g.status, g
 
     def step(self, s: dict) -> tuple[str, Any]:

@@ -22,6 +22,7 @@ def test_embedding_maps_unknown_word_to_category():
     assert G.labels_for("couch", labels) == ["sofa"]
     assert G.labels_for("armchair", labels) == ["chair"]  # not in the lexicon: MiniLM similarity
     assert G.labels_for("unicorn", labels) == [] and G.labels_for("piano", labels) == []
+    assert G.labels_for("workbench", labels | {"bench"}) == ["bench"]  # a lab's bench, by its working name
 
 
 def test_ordinals_left_to_right_and_from_right():

@@ -112,6 +112,7 @@ SYNONYMS = {
     "dustbin": "trash can", "rubbish bin": "trash can", "wastebasket": "trash can", "litter bin": "trash can",
     "cupboard": "cabinet", "rucksack": "backpack", "knapsack": "backpack", "footstool": "stool",
     "tumbler": "cup", "cellphone": "phone", "mobile": "phone", "handset": "phone", "telephone": "phone",
+    "workbench": "bench", "work bench": "bench", "worktable": "table", "work table": "table",
     "loo": "toilet", "lavatory": "toilet", "wc": "toilet",  # the fixture and its room: going to the fixture is both
     "fridge freezer": "fridge",  # not "desk": a desk is its own kind (scenes have both); "the desk" never means a table
 }

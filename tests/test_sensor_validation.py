@@ -113,7 +113,9 @@ def test_bad_camera_info_is_rejected_counted_and_never_poisons_memory(recording,
     assert np.array_equal(vlm.k, good_k), "a bad camera_info replaced the good one"
     assert vlm.memory.to_json() == clean.memory.to_json(), "memory differs from the run without bad frames"
     gt = {o.id: o.position for o in scene.objects}
-    for o in vlm.memory.objects.values():
+    placed = [o for o in vlm.memory.objects.values() if o.localised]  # what memory claims to know
+    assert placed
+    for o in placed:
         assert np.linalg.norm(o.position - gt[o.id]) < 0.1, (o.id, o.position)
     # one log line per reason, not one per message
     for reason in injected:
@@ -236,7 +238,8 @@ def test_tiny_focal_length_frame_sends_no_object_anywhere(recording):
     res = pipe.run(f)  # the good frame afterwards: objects where they are
     assert mem.objects and res.observations
     gt = {o.id: o.position for o in scene.objects}
-    assert all(np.linalg.norm(o.position - gt[o.id]) < 0.1 for o in mem.objects.values())
+    placed = [o for o in mem.objects.values() if o.localised]  # one view: a chair half in it is not placed
+    assert placed and all(np.linalg.norm(o.position - gt[o.id]) < 0.1 for o in placed)
 
 
 def test_what_do_you_see_says_when_perception_is_stale():

@@ -125,8 +125,9 @@ def test_one_sided_sighting_is_not_localised_and_one_next_best_view_localises_it
 
 @pytest.mark.parametrize("oid,pose", [
     ("table_1", (2.94, 3.977, -0.946)),  # two legs seen under a chair: their inner sides face the camera
-    ("chair_1", (4.234, 2.026, -2.243)),  # a close chair cut by the image border
-    ("sofa_1", (2.05, 3.497, 2.544)),
+    # poses for the 1.0 m, 15 deg camera (8914e6e; the 0.40 m camera's poses now see these whole):
+    ("chair_1", (3.82, 1.876, -2.293)),  # 0.66 m from a chair, turned 0.5 rad: cut by the image border
+    ("sofa_1", (1.967, 3.64, 2.094)),  # 0.94 m from the sofa's end: it runs out of the image
 ])
 def test_a_plane_facing_the_camera_is_not_a_face_unless_solid_and_clear_in_front(demo, oid, pose):
     from vlmnode.pipeline import Pipeline

@@ -54,6 +54,8 @@ def is_stop(text: str) -> bool:
         return False
     if re.search(r"\b(do not|never) stop\b", s):
         return False
+    if re.search(r"\b(next|first|last|final|one more|another|your|my) stops?\b(?! *$)|\bstops? (is|are|will be|should be)\b", s):
+        return False  # "your next stop is the sink", "stop is the sink" (after a split at 'next'): the noun
     if any(f" {p} " in s for p in L.STOP_PHRASES):
         return True
     toks = text.split()

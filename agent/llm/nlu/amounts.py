@@ -30,9 +30,16 @@ UNITS = {"m": ("m", 1.0), "meter": ("m", 1.0), "meters": ("m", 1.0), "metre": ("
          "times": ("deg", 360.0), "time": ("deg", 360.0)}
 
 
+_PI = re.compile(r"(?:(half|a half|\d+(?:\.\d+)?|two|three|four) (?:of )?)?pi(?: ?(?:/|over|divided by) ?(\d+))?")
+
+
 def number_value(text: str) -> float | None:
     """'two and a half' -> 2.5, 'a quarter' -> 0.25, '45' -> 45, 'a hundred and eighty' -> 180; None if none."""
     t = text.lower().replace("-", " ").replace(",", " ").strip()
+    m = _PI.fullmatch(t)
+    if m:  # "pi", "pi / 2", "pi over 4", "2 pi", "half pi" (radians said as multiples of pi)
+        k = 0.5 if m.group(1) == "half" else number_value(m.group(1)) if m.group(1) else 1.0
+        return (k or 1.0) * math.pi / (float(m.group(2)) if m.group(2) else 1.0)
     try:
         v = float(t)
         return v if math.isfinite(v) else None

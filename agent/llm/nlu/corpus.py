@@ -86,6 +86,10 @@ GENERATORS = {
     "non_request": (G.non_request, 0.05), "sequence": (sequences.sequence, 0.09), "answer": (talk.answer, 0.02),
     "gpsr": (gpsr.command, 0.09),  # the second, structurally different grammar (competition-style commands)
     "styles": (styles.command, 0.09),  # corrections, statements then "go to it", lead-ins, room lists (task D)
+    # task L6: verb-less goal lists, remarks before/after a request, goals named as goals, "{N}-wards",
+    # telegraphic fragments (the kinds of miss of the third tuning probe, nlu_probe3.md)
+    "lists": (sequences.bare_list, 0.035), "asides": (styles.asided, 0.06), "goals": (styles.goal_frame, 0.025),
+    "wards": (styles.wards, 0.008), "telegraphic": (styles.telegraphic, 0.015),
     # with `speaker=True` only (session 3; off for the committed weights, see TrainConfig.speaker):
     "enumerated": (sequences.enumerated, 0.03),  # "waypoint one: X. waypoint two: Y", "1) X 2) Y"
     "speaker": (speaker.utterance, 0.18),  # the second, independently written source: a compositional speaker

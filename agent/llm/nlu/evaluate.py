@@ -152,7 +152,11 @@ def parser_for(backend: str, model_dir: str | None = None):
     if backend == "learned-backend":
         from agent.llm.backends import make_backend
         from agent.llm.config import LlmConfig
-        b = make_backend("learned", LlmConfig())
+        if model_dir:  # other weights (a new run's) behind the same whole path
+            from agent.llm.nlu.backend import LearnedBackend
+            b = LearnedBackend(LlmConfig(), model_dir)
+        else:
+            b = make_backend("learned", LlmConfig())
         b.parse("warm up")
         return lambda text: as_labels(b.parse(text))
     if backend == "learned":

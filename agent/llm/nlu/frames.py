@@ -388,3 +388,108 @@ CONSTRAINT_TAILS = ["don't hit the wall", "but don't hit anything", "and don't b
                     "not backwards", "not left", "not right", "don't go near {X}", "but stay away from {X}",
                     "and mind {X}", "watch out for {X}", "but don't stop on the way", "and don't get lost",
                     "not through {X}", "but not into {X}", "don't touch {X}", "but not the {Y} one"]
+
+# ---- third pass (issue L, task L6, 2026-12-22): goal frames that name the place as a goal ("set {T} as
+# your goal", "your destination is {T}"), motion idioms, "{N}-wards", non-native word order and
+# telegraphic turns of more than one sentence. Composed from the parts below, not from any test set.
+GOAL_NOUNS = ["goal", "destination", "target", "next goal", "next destination", "next stop", "first stop",
+              "navigation goal", "nav goal", "end point", "endpoint", "waypoint", "next waypoint", "objective",
+              "target location", "final destination", "goal position", "target spot", "next target",
+              "destination point", "goal location", "stopping point", "end goal", "mission goal"]
+GOAL_FRAMES = ["set {T} as {P} {G}", "set {T} as {P} {G} please", "make {T} {P} {G}", "mark {T} as {P} {G}",
+               "use {T} as {P} {G}", "take {T} as {P} {G}", "choose {T} as {P} {G}", "pick {T} as {P} {G}",
+               "treat {T} as {P} {G}", "let {T} be {P} {G}", "consider {T} {P} {G}", "{P} {G} is {T}",
+               "{P} {G} will be {T}", "{P} {G} should be {T}", "{P} {G}: {T}", "{G}: {T}", "{G} - {T}", "{G}, {T}",
+               "{T} is {P} {G}", "{T} will be {P} {G}", "{T} should be {P} {G}", "{T}, that's {P} {G}",
+               "{T} - that's {P} {G}", "{T}. that's {P} {G}", "i'm setting {T} as {P} {G}",
+               "i'd like {T} to be {P} {G}", "{P} {G} for now is {T}", "{P} {G} today is {T}",
+               "set {P} {G} to {T}", "change {P} {G} to {T}", "switch {P} {G} to {T}", "update {P} {G} to {T}",
+               "{G} set to {T}", "i'm giving you {T} as {P} {G}", "{T} is where i want you",
+               "{T} is where you should be", "{T} is where you need to go", "the place to be is {T}",
+               "the place i want you is {T}", "where i want you is {T}", "where you're going is {T}"]
+GOAL_POSS = ["your", "your", "your", "the", "the", "my", "our", "a"]
+WARD_FRAMES = ["head {N}-wards", "go {N}-wards", "head {N}-ward", "go {N}-ward", "move {N}-wards", "drive {N}-wards",
+               "make {N}-wards", "off {N}-wards", "{N}-wards please", "{N}-wards, go", "set off {N}-wards",
+               "{N}wards", "head {N}wards", "go {N} way", "head {N} way", "go the {N} way", "head the way of the {N}",
+               "go in the direction of the {N}", "head in the {N}'s direction", "go {N} side"]
+NAV += ["make tracks to {T}", "make tracks for {T}", "hotfoot it to {T}", "leg it to {T}", "toddle over to {T}",
+        "toddle off to {T}", "mosey over to {T}", "mosey on over to {T}", "amble over to {T}", "wander over to {T}",
+        "saunter over to {T}", "zoom over to {T}", "zoom to {T}", "whizz over to {T}", "shoot over to {T}",
+        "hop over to {T}", "skip over to {T}", "trot over to {T}", "shuffle over to {T}", "bob over to {T}",
+        "set off for {T}", "set off towards {T}", "set out for {T}", "head out to {T}", "get going to {T}",
+        "get moving to {T}", "get a move on to {T}", "point yourself at {T} and go", "point yourself at {T} and drive",
+        "point yourself towards {T} and drive", "aim for {T}", "aim at {T} and go", "target {T}",
+        "get your wheels over to {T}", "wheel yourself over to {T}", "haul yourself over to {T}",
+        "take yourself off to {T}", "race me to {T}", "race to {T}", "let's race to {T}", "off you go to {T}",
+        "away you go to {T}", "on you go to {T}", "onwards to {T}", "onward to {T}", "be a love and go to {T}",
+        "be a dear and pop over to {T}", "go on to {T}", "carry on to {T}", "continue on to {T}", "push on to {T}",
+        "roll on over to {T}", "plot a path to {T}", "plot a course to {T}", "plot a route to {T}",
+        "compute a path to {T}", "path to {T}", "route yourself to {T}", "get your base to {T}",
+        "send the base to {T}", "drive the base to {T}", "navigate yourself to {T}", "position at {T}",
+        "find your way over to {T}", "find a way to {T}", "work your way over to {T}", "make it over to {T}",
+        "move it over to {T}", "get over there to {T}", "try to get to {T}", "see if you can get to {T}",
+        "i want you over at {T}", "i want you by {T}", "i'd like you at {T}", "i need you by {T}",
+        "you're needed at {T}", "you're wanted over by {T}", "be by {T}", "be over at {T}",
+        "be at {T} in a minute", "be at {T} soon", "be at {T} when i get there",
+        # non-native word order and prepositions
+        "to {T} you go", "to {T} you go please", "to {T} go", "to {T} go please", "you to {T} go", "to {T} you must go",
+        "{T} you go", "{T}, you go there", "{T}, go to there", "{T}, go there please", "go to there, {T}",
+        "you must going to {T}", "you going to {T}", "i want that you go to {T}", "i want you going to {T}",
+        "is possible you go to {T}?", "is possible to go to {T}?", "you can go to {T}?", "can you going to {T}",
+        "please you go near of {T}", "go near of {T}", "go close of {T}", "go until {T} please", "you go until {T}",
+        "go in {T} direction", "you make go to {T}", "for {T} you go", "{T} go please", "{T} is where you go",
+        "go {T} please", "to go {T}", "please go {T}", "now you go to {T}", "you now go {T}"]
+# Telegraphic turns of more than one sentence, and the request with the words around it ("{T}. go now.")
+TELEGRAPHIC = ["{T}. go.", "{T}. go now.", "go. {T}.", "{T}! now!", "{T}. quick.", "{T}. please.", "{T}, go, go",
+               "{T}. now.", "{T} - go", "{T} - now", "{T}, now please", "{T}, asap", "{T}. asap.", "{T}! go!",
+               "{T}. go there.", "{T}. there.", "{T}. that's it.", "now. {T}.", "go now. {T}.", "quick. {T}.",
+               "{T}... go", "{T}. move.", "move. {T}.", "{T}. off you go.", "{T}! quick quick", "{T} pls",
+               "{T} now pls", "{T}. thanks.", "{T}, cheers", "{T}. chop chop.", "right. {T}. go.", "ok. {T}.",
+               "{T}?", "{T}? go", "{T}, yeah?", "{T} then", "{T}, if you would", "over to {T}. now."]
+# Remarks said before or after a request: about the speaker, the day, or things ("{X}": a name, no slot)
+ASIDE_BEFORE = ["i'm tired", "my back hurts today", "my knees are bad today", "i'm expecting a parcel",
+                "it's getting late", "it's getting dark in here", "the kids are asleep", "we have guests tonight",
+                "i'm cooking dinner", "i can't see very well", "it's so noisy in here", "the light's broken",
+                "the meeting is about to start", "i'm in a hurry", "i've got a headache", "the phone's ringing",
+                "my friend is arriving soon", "the plumber is coming later", "it's cold today", "i'm bored",
+                "that's lovely", "oh that's great", "thanks for that", "good, that worked", "right, that's done",
+                "okay, i've changed my mind", "sorry to bother you", "i hope you're well", "oh dear", "oh no",
+                "the delivery is here", "someone's at the door", "i think i heard something", "hmm, let me think",
+                "the cat's been asleep on {X} all day", "i left my {X} there", "i left my {X} over there",
+                "the {X} is broken again", "i just bought a new {X}", "somebody moved the {X}",
+                "there's a funny noise coming from the {X}", "the {X} has been making a noise", "my {X} is missing",
+                "i spilled something on the {X}", "the {X} looks dirty", "we need a new {X}",
+                "i can't reach the {X}", "my mum gave me the {X}", "the dog was chewing the {X}",
+                "i'm looking for my {X}", "i dropped my {X} earlier", "i was sitting on the {X}",
+                "the {X} is where i keep my things", "there's a {X} in the way", "the {X} is ugly",
+                "we just painted the {X}", "you did well with the {X}", "i think i left the {X} on",
+                "i'm not feeling great", "my eyes aren't what they were", "i'm on the phone",
+                "we're having dinner soon", "the guests are coming", "it's raining again"]
+ASIDE_AFTER = ["i think i left my {X} there", "i think my {X} is there", "i fancy a cup of tea", "i need something there",
+               "i want to check something", "i want to see if the {X} is there", "the {X} might be there",
+               "the dog lost it", "the cat hid it", "i dropped it", "it's lovely and warm there", "it's nicer there",
+               "i'll meet you there", "i'll be there in a minute", "we need to check the {X}", "my {X} is over there",
+               "because the {X} is there", "because i need to see it", "so i can see you", "so i can find you",
+               "so i can check the {X}", "i want to show you something", "that's where the party is",
+               "the light is better there", "i need to read", "i can't find it anywhere", "it's urgent",
+               "it's for the demo", "it's for a test", "i'm testing you", "just to see if you can",
+               "the {X} is blocking the hall", "don't worry about the {X}", "the kids left their {X} there",
+               "it's been a long day", "thanks a lot", "you're a star", "thank you dear", "no rush",
+               "i'll explain later", "we're running late", "i'm going out soon", "the meeting starts soon",
+               "someone's waiting there", "the boss wants you there", "it's time", "there's a visitor"]
+ASIDE_SEPS = [". ", ", ", "! ", " - ", "... ", "; ", ", so ", " so ", ", anyway, ", ". so ", ". anyway, ", ". okay, ",
+              ". right, ", ". now ", ", but ", ". but ", " but ", ". please ", ", please "]
+ASIDE_SEPS_AFTER = [", ", ". ", " - ", ", because ", " because ", " as ", ", since ", ". ", "! ", " cos ", ", i mean ",
+                    "; ", " ", "... ", ", you see, ", ". oh and "]
+# a sequence said in sentences of its own ("Turn around. Go to the door."), object-first manipulation
+# requests ("the bag, carry it to the car"), capabilities asked as skills or tricks, more vague amounts
+SEPS += [".", ". then", ". after that,", ". next,", ". then,", "! then", ". and then", ". after that", ". next",
+         ". once there,", ". when you get there,", ". afterwards,", ". finally,", "? then", ". also,", ". and"]
+UNSUP += ["{T}, {ACT} it", "{T}, you {ACT} it", "{T}, can you {ACT} it", "{T} - {ACT} it please", "{T}, {ACT} it to {ANC0}",
+          "you {ACT} {T} to {ANC0}", "{T}, you {ACT} to {ANC0}", "{T}. {ACT} it.", "the thing is, {ACT} {T}"]
+CAPABILITIES += ["what tricks can you do", "what are you good at", "what's your skill set", "what skills have you got",
+                 "what functions do you support", "what special powers do you have", "what are you able to help with",
+                 "so what can you actually do", "what else can you do", "what sort of jobs do you do",
+                 "what are your talents", "what are you capable of doing", "what do you do exactly"]
+VAGUE = ["a bit", "a little", "a little bit", "some", "slightly", "a tad", "a smidge", "a touch", "a wee bit",
+         "a tiny bit", "just a bit", "a fraction", "a hair", "a nudge", "a little more", "a bit more", "marginally"]

@@ -263,7 +263,8 @@ def _amount_segs(rng: random.Random, kind: str) -> tuple[list[Seg], float | None
             lambda: (pick(rng, ["a quarter", "a half", "half a", "a full", "one full", "a", "two", "three quarters of a"]),
                      pick(rng, ["turn", "turn", "rotation", "circle", "revolution", "spin"])),
             lambda: (pick(rng, ["twice", "two times", "three times", "once", "2 times", "one time"]), ""),
-            lambda: (pick(rng, ["1.57", "3.14", "0.5", "1", "2"]), pick(rng, ["radians", "rad", "radian"])),
+            lambda: (pick(rng, ["1.57", "3.14", "0.5", "1", "2", "pi", "pi/2", "pi over 2", "half pi", "2 pi", "pi/4"]),
+                     pick(rng, ["radians", "rad", "radian"])),
         ]
     else:
         choices = [
@@ -319,7 +320,7 @@ def _linear(rng: random.Random, frames: list[str], kind: str) -> Clause:
             a_segs, amount, _ = _amount_segs(rng, kind)
             fill["A"] = a_segs
         else:
-            fill["A"] = [(pick(rng, ["a bit", "a little", "a little bit", "some", "slightly", "a tad"]), None)]
+            fill["A"] = [(pick(rng, F.VAGUE), None)]
     return Clause(frame(f, fill), kind, {"intent": "move", "motion": {"kind": kind, "direction": None,
                                                                         "amount": amount, "unit": "m"}})
 

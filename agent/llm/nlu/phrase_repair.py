@@ -11,6 +11,7 @@ _REL_PHRASES = sorted({p for ps in V.RELATIONS.values() for p in ps}, key=lambda
 _DETS = ("the", "a", "an", "that", "this", "those", "these", "my", "your")
 # a qualifier word with a name of its own ("front door", "back door", "side table") stays in that name
 _NAMES = frozenset(V.OBJECT_NAMES) | frozenset(V.STRUCTURE)
+_SAID_NAMES = _NAMES | frozenset(V.plural(n) for n in _NAMES)  # "side tables" names side tables, as "side table" does
 
 
 def _anchor_starts(tags: list[str]) -> int | None:
@@ -133,7 +134,7 @@ def qualified(ws: list[str]) -> tuple[list[str], list[str]]:
     """(qualifiers, name words) of a name said with position words before it: 'east window' -> (['east'],
     ['window']); 'left - hand door' -> (['left'], ['door']); a name of the vocabulary ('front door') stays."""
     ws = list(ws)
-    if " ".join(ws) in _NAMES or len(ws) < 2:
+    if " ".join(ws) in _SAID_NAMES or len(ws) < 2:
         return [], ws
     quals: list[str] = []
     while len(ws) >= 2:
@@ -146,7 +147,7 @@ def qualified(ws: list[str]) -> tuple[list[str], list[str]]:
             quals.append(f"{w}-{ws[2]}")
             ws = ws[3:]
             continue
-        if w in QUALIFIERS and " ".join(ws) not in _NAMES and ws[1] != "-":
+        if w in QUALIFIERS and " ".join(ws) not in _SAID_NAMES and ws[1] != "-":
             quals.append(w)
             ws = ws[1:]
             continue

@@ -98,3 +98,65 @@ def enumerated(rng: random.Random) -> Clause:
         steps.append(step)
     # dressed: no polite lead-in before the first marker (it would read as a step of its own)
     return Clause(segs, "sequence", {"intent": "sequence", "steps": [c.directive for c in steps]}, dressed=True)
+
+
+_LIST_LEADS = ["", "", "", "", "waypoints:", "route:", "stops:", "the plan:", "places:", "your list:", "go:", "visit:",
+               "itinerary:", "in this order:", "okay,", "right,", "please,", "go to", "visit", "check", "do", "then"]
+_LIST_TAILS = ["", "", "", "", "please", "in that order", "go", "thanks", "and stop", "and that's it",
+               "one after the other", "ok?", "quick", "now"]
+_LIST_ORDER = [("first", "second", "third", "fourth"), ("first", "next", "then", "last"),
+               ("first", "then", "after that", "finally"), ("one", "two", "three", "four")]
+
+
+def bare_list(rng: random.Random) -> Clause:
+    """Goals listed without a verb ('grey cart, yellow stool, blue stool', 'sofa. lamp. window.', 'lamp first,
+    couch second', 'waypoints: door, desk, window'): each item is a place to go; the separators are the
+    step boundaries (an order word after an item is none)."""
+    n = rng.choices([2, 3, 4], [0.45, 0.4, 0.15])[0]
+    style = rng.choices(["comma", "period", "and", "then", "ordered", "order_first"], [0.3, 0.18, 0.14, 0.14, 0.12, 0.12])[0]
+    lead = pick(rng, _LIST_LEADS) if style not in ("ordered", "order_first") else ""
+    segs: list[Seg] = [(lead, None)] if lead else []
+    steps = []
+    words = pick(rng, _LIST_ORDER)
+    for k in range(n):
+        if rng.random() < 0.15:
+            rs, room = G.room_segs(rng, lead=False)
+            det = [("the", None)] if rng.random() < 0.5 and not rs[0][0].startswith("room") else []
+            item, t = det + rs, {"category": "room", "room": room}
+        else:
+            det_rich = rng.random()
+            item, t = G.target_np(rng, rich=0.25 if det_rich < 0.7 else 0.5, room=rng.random() < 0.3)
+            if rng.random() < 0.45 and item and item[0][1] is None and item[0][0] in ("the", "my", "that", "this", "our", "your", "a"):
+                item = item[1:]  # telegraphic: no article
+        if k:
+            if style == "comma":
+                sep = "," if k < n - 1 or rng.random() < 0.5 else pick(rng, [", and", "and", ", then"])
+            elif style == "period":
+                sep = pick(rng, [".", ".", "!", ";"])
+            elif style == "and":
+                sep = pick(rng, ["and", "and then", "&", "plus", "and also"])
+            elif style == "then":
+                sep = pick(rng, ["then", ", then", "then the", "after that", "and then", "next", "->", "then to"])
+            else:
+                sep = pick(rng, [",", ".", ", then", ";", "and"])
+            if sep.endswith(" the") or sep.endswith(" to"):  # "then the sofa": the article after the boundary
+                head, _, tail = sep.rpartition(" ")
+                segs += [(head, "SEP"), (tail, None)]
+            else:
+                segs.append((sep, "SEP"))
+        if style == "order_first":  # "first the bathroom, then the bedroom"
+            if k:
+                segs.append((pick(rng, [words[min(k, 3)], "then"]), None))
+            else:
+                segs.append((words[0], None))
+        segs += item
+        if style == "ordered":  # "lamp first, couch second"
+            segs.append((words[k], None))
+        steps.append({"intent": "navigate", "target": t})
+    tail = pick(rng, _LIST_TAILS)
+    if tail:
+        segs.append((pick(rng, [",", ".", "", "-"]) or ",", None))
+        segs.append((tail, None))
+    if style == "period" and rng.random() < 0.6:
+        segs.append((".", None))
+    return Clause(segs, "sequence", {"intent": "sequence", "steps": steps}, dressed=True)

@@ -232,3 +232,84 @@ def command(rng: random.Random) -> Clause:
     gens = [(correction, 0.14), (context_request, 0.22), (wrapped, 0.24), (room_list, 0.08), (before_lead, 0.07),
             (yes_no_property, 0.1), (inside, 0.09), (between_pair, 0.06), (of_compound, 0.05), (room_then_find, 0.07)]
     return rng.choices([g for g, _ in gens], [w for _, w in gens])[0](rng)
+
+
+# ---- task L6 (2026-12-22): goal frames, "{N}-wards", telegraphic turns, remarks around a request
+def _go_target(rng: random.Random) -> tuple[list[Seg], dict]:
+    """A place to go: a thing (mostly) or a room, as words and the target they give."""
+    if rng.random() < 0.2:
+        rs, room = G.room_segs(rng, lead=False)
+        det = [("the", None)] if rng.random() < 0.6 and not rs[0][0].startswith("room") else []
+        return det + rs, {"category": "room", "room": room}
+    return G.target_np(rng, rich=0.4, structure=rng.random() < 0.15)
+
+
+def goal_frame(rng: random.Random) -> Clause:
+    """'set the desk as your goal', 'your destination is the printer', 'target: the green sofa': the place is
+    named as the goal instead of after a verb of motion."""
+    segs, t = _go_target(rng)
+    f = pick(rng, F.GOAL_FRAMES)
+    fill = {"T": segs, "P": [(pick(rng, F.GOAL_POSS), None)], "G": [(pick(rng, F.GOAL_NOUNS), None)]}
+    return Clause(frame(f, fill), "navigate", {"intent": "navigate", "target": t})
+
+
+def wards(rng: random.Random) -> Clause:
+    """'head fridge-wards', 'go the kitchen way': a bare name in a direction word."""
+    if rng.random() < 0.25:
+        said, room = G.room_name(rng)
+        name, t, slot = said, {"category": "room", "room": room}, "ROOM"
+    else:
+        name = G.object_name(rng, structure=rng.random() < 0.2)
+        t, slot = {"category": name}, "TGT"
+    f = pick(rng, F.WARD_FRAMES)
+    head, _, tail = f.partition("{N}")
+    segs: list[Seg] = ([(head.strip(), None)] if head.strip() else []) + [(name, slot)]
+    if tail.strip():
+        segs.append((tail.strip(), None))
+    return Clause(segs, "navigate", {"intent": "navigate", "target": t})
+
+
+def telegraphic(rng: random.Random) -> Clause:
+    """'lamp. go now.', 'go. fridge.', 'bin. the black one.': the place in a fragment of its own."""
+    if rng.random() < 0.25:  # the name, then its attribute in a second fragment
+        name = G.object_name(rng)
+        a = pick(rng, pick(rng, [V.COLOURS, V.COLOURS, V.SIZES, V.MATERIALS]))
+        said = pick(rng, ["{N}. the {A} one.", "{N}, the {A} one", "{N} - the {A} one", "the {N}. the {A} one.",
+                          "{N}. {A} one.", "the {N}, the {A} one please", "{N}! the {A} one!"])
+        segs = frame(said, {"N": [(name, "TGT")], "A": [(a, "ATTR")]})
+        return Clause(segs, "navigate", {"intent": "navigate", "target": {"category": name, "attributes": [a]}})
+    segs, t = _go_target(rng)
+    return Clause(frame(pick(rng, F.TELEGRAPHIC), {"T": segs}), "navigate", {"intent": "navigate", "target": t})
+
+
+def _aside(rng: random.Random, pool: list[str]) -> str:
+    return pick(rng, pool).replace("{X}", G.object_name(rng))
+
+
+def asided(rng: random.Random) -> Clause:
+    """A request with a remark before or after it, in the same sentence or another ('my back hurts today. the
+    recliner, please', 'go to the kettle, I fancy a cup of tea'): the remark's words carry no slot, even the
+    names in it; the request alone gives the directive."""
+    from agent.llm.nlu import queries as Q
+    from agent.llm.nlu import sequences
+    gens = [(G.navigate, 0.34), (telegraphic, 0.08), (goal_frame, 0.04), (G.find, 0.12), (G.rotate, 0.06),
+            (G.forward, 0.05), (G.backward, 0.05), (G.stop, 0.04), (Q.where, 0.06), (Q.count, 0.02),
+            (Q.exists, 0.02), (G.describe, 0.02), (G.unsupported, 0.03), (sequences.sequence, 0.07)]
+    c = rng.choices([g for g, _ in gens], [w for _, w in gens])[0](rng)
+    segs = list(c.segs)
+    r = rng.random()
+    if r < 0.5 or c.intent == "stop":
+        sep = pick(rng, F.ASIDE_SEPS)
+        segs = [(_aside(rng, F.ASIDE_BEFORE), None), (sep.strip() or ",", None)] + segs
+    elif r < 0.85:
+        aside = _aside(rng, F.ASIDE_AFTER)
+        sep = pick(rng, F.ASIDE_SEPS_AFTER)
+        if aside.startswith(("because", "so ")) and sep.strip() in ("because", ", because", "as", ", since", "cos"):
+            sep = ", "
+        segs = segs + [(sep.strip() or ",", None), (aside, None)]
+    else:  # both sides
+        segs = [(_aside(rng, F.ASIDE_BEFORE), None), (pick(rng, [".", ",", "!", "-"]), None)] + segs + \
+               [(pick(rng, [",", ".", "-"]), None), (_aside(rng, F.ASIDE_AFTER), None)]
+    if rng.random() < 0.3:
+        segs.append((pick(rng, [".", "!", "?", "..."]), None))
+    return Clause(segs, c.intent, c.directive, dressed=True)

@@ -124,6 +124,7 @@ EVERYDAY_OBJECTS = """
 telly, hoover, settee, sofa bed, wheelie chair, bin liner, fairy lights, bookcase shelf, coat peg, tea trolley,
 hob, kitchen roll, dustbin, flannel, plug socket, fan heater, standing desk, monitor arm, desk phone, headset,
 water fountain, coffee urn, fruit basket, post tray, pigeonhole, shredder bin, recycling box, paper bin, laptop bag
+seat, car seat, booster seat, toilet seat, bench seat, window seat
 """
 OBJECT_NAMES: list[str] = list(dict.fromkeys(n.strip() for n in (OBJECTS + "," + MORE_OBJECTS + "," + ROOM_COMPOUNDS + ","
                                                                    + EVERYDAY_OBJECTS).replace("\n", " ").split(",")

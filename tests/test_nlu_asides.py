@@ -1,0 +1,77 @@
+"""nacbot-nlu, task L6: verb-less goal lists, remarks around a request, goals named as goals, "{N}-wards",
+telegraphic fragments (grammar), and the exact rules they touched (pi radians, 'next stop' as a noun,
+plural compound names)."""
+from __future__ import annotations
+
+import random
+import re
+
+import pytest
+
+from agent.llm.nlu import sequences, styles
+from agent.llm.nlu.amounts import amount_value
+from agent.llm.nlu.corpus import to_example
+from agent.llm.nlu.decode import decode, split_steps
+from agent.llm.nlu.phrase_repair import qualified
+from agent.llm.nlu.train import step_class
+from agent.llm.rules import is_stop
+from test_nlu_weights import _strip
+
+GENERATORS = [styles.goal_frame, styles.wards, styles.telegraphic, styles.asided, sequences.bare_list]
+
+
+@pytest.mark.parametrize("gen", GENERATORS, ids=lambda g: g.__name__)
+def test_decoder_reproduces_every_generated_directive(gen):
+    """Given the generator's tags (and each step's class), the decoder builds the generator's directive."""
+    rng = random.Random(11)
+    for _ in range(800):
+        c = gen(rng)
+        ex = to_example(c.segs, c.intent, c.directive, rng, 0.0)
+        parse = None
+        if ex.intent == "sequence":
+            gold = [step_class(s) for s in ex.directive["steps"]]
+            parse = lambda pieces, ex=ex, gold=gold: [(g, t) for g, (_, t) in zip(gold, split_steps(ex.words, ex.tags))]
+        assert _strip(decode(ex.words, ex.intent, ex.tags, ex.text, parse=parse)) == _strip(ex.directive), ex.text
+
+
+def test_a_bare_list_has_one_step_per_item_and_every_item_is_a_goal():
+    rng = random.Random(5)
+    for _ in range(300):
+        c = sequences.bare_list(rng)
+        ex = to_example(c.segs, c.intent, c.directive, rng, 0.0)
+        assert len(split_steps(ex.words, ex.tags)) == len(c.directive["steps"]) >= 2, ex.text
+        assert all(s["intent"] == "navigate" for s in c.directive["steps"])
+
+
+def test_a_remark_carries_no_slot():
+    """The remark's words (the names in it too) are O: the tagged words are all the request's own."""
+    rng = random.Random(2)
+    from agent.llm.nlu import frames as F
+    for _ in range(300):
+        c = styles.asided(rng)
+        remarks = [t for t, s in c.segs if s is None and any(t.startswith(a.split("{X}")[0]) and a.split("{X}")[0]
+                                                             for a in F.ASIDE_BEFORE + F.ASIDE_AFTER)]
+        assert remarks, c.segs  # a remark was said
+        assert all(s is None for t, s in c.segs if t in remarks)
+        ex = to_example(c.segs, c.intent, c.directive, rng, 0.0)
+        name = re.split(r"[ -]", (c.directive.get("target") or {}).get("category") or "")[-1]
+        if name and name != "room":
+            assert any(w.startswith(name[:3]) for w, t in zip(ex.words, ex.tags) if t.endswith("TGT")), ex.text
+
+
+@pytest.mark.parametrize("amount,want", [("pi", 180.0), ("pi/2", 90.0), ("pi over 4", 45.0), ("2 pi", 360.0),
+                                         ("half pi", 90.0), ("3.14", 179.909)])
+def test_radians_said_as_multiples_of_pi(amount, want):
+    assert amount_value(amount, "radians", "rotate") == (want, "deg")
+
+
+@pytest.mark.parametrize("text,want", [("your next stop is the laundry basket", False), ("stop is the sink", False),
+                                       ("first stop the kitchen", False), ("next stop", True), ("stop", True),
+                                       ("stop now", True)])
+def test_stop_as_a_noun_is_not_a_halt(text, want):
+    assert is_stop(text) is want
+
+
+def test_a_plural_compound_name_keeps_its_first_word():
+    assert qualified("side tables".split()) == ([], ["side", "tables"])
+    assert qualified("east windows".split()) == (["east"], ["windows"])

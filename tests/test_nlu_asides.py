@@ -75,3 +75,45 @@ def test_stop_as_a_noun_is_not_a_halt(text, want):
 def test_a_plural_compound_name_keeps_its_first_word():
     assert qualified("side tables".split()) == ([], ["side", "tables"])
     assert qualified("east windows".split()) == (["east"], ["windows"])
+
+
+def test_the_counted_thing_after_how_many_is_the_target_when_none_is_tagged():
+    ws = "how many people are in the living room".split()
+    d = decode(ws, "count", ["O", "O", "O", "O", "O", "O", "B-ROOM", "I-ROOM"], " ".join(ws))
+    assert d["target"] == {"category": "person", "room": "living room"}
+    ws = "how many are there".split()  # nothing named: still nothing to count
+    assert decode(ws, "count", ["O"] * 4, " ".join(ws))["intent"] == "unknown"
+
+
+def test_a_stop_tail_is_no_step_and_never_the_whole_reading():
+    ws = "go to the sofa , then stop".split()
+    tags = ["O", "O", "O", "B-TGT", "B-SEP", "I-SEP", "O"]
+    reads = {("go", "to", "the", "sofa"): ("navigate", ["O", "O", "O", "B-TGT"]), ("stop",): ("stop", ["O"])}
+    d = decode(ws, "sequence", tags, " ".join(ws), parse=lambda pieces: [reads[tuple(p)] for p in pieces])
+    assert d["intent"] == "navigate" and d["target"]["category"] == "sofa"
+    unread = {("go", "to", "the", "sofa"): ("chat", ["O"] * 4), ("stop",): ("stop", ["O"])}
+    d = decode(ws, "sequence", tags, " ".join(ws), parse=lambda pieces: [unread[tuple(p)] for p in pieces])
+    assert d["intent"] == "unknown"  # the steps were not made out: not a halt read from the tail
+    ws = "turn left , stop".split()  # no 'and'/'then': the stop is said for itself
+    tags = ["O", "B-DIR", "B-SEP", "O"]
+    reads = {("turn", "left"): ("rotate", ["O", "B-DIR"]), ("stop",): ("stop", ["O"])}
+    d = decode(ws, "sequence", tags, " ".join(ws), parse=lambda pieces: [reads[tuple(p)] for p in pieces])
+    assert d["intent"] == "sequence" and d["steps"][-1]["intent"] == "stop"
+
+
+def test_a_name_after_a_relation_phrase_is_its_anchor_once_the_thing_is_named():
+    from agent.llm.nlu.parser import anchor_after_relation
+    ws = "the lamp by the big armchair ; next the bookcase".split()
+    got = anchor_after_relation(ws, ["O", "B-TGT", "B-REL", "O", "B-ATTR", "B-TGT", "B-SEP", "O", "O", "B-TGT"])
+    assert got == ["O", "B-TGT", "B-REL", "O", "B-AATTR", "B-ANC", "B-SEP", "O", "O", "B-TGT"]
+    ws = "go between the sofa and the table".split()  # 'between' keeps its own anchors
+    tags = ["O", "B-REL", "O", "B-TGT", "O", "O", "B-TGT"]
+    assert anchor_after_relation(ws, tags) == tags
+
+
+def test_a_room_word_right_after_a_room_span_continues_the_room():
+    from agent.llm.nlu.parser import room_continued
+    ws = "take me to the upstairs lounge".split()
+    assert room_continued(ws, ["O", "O", "O", "O", "B-ROOM", "B-TGT"])[-1] == "I-ROOM"
+    ws = "the kitchen sink".split()  # a thing named after its room stays a thing
+    assert room_continued(ws, ["O", "B-ROOM", "B-TGT"])[-1] == "B-TGT"

@@ -99,6 +99,15 @@ def _restated(d: dict, raw: str) -> dict:
     return {**d, "steps": [{**s, "motion": m} if s is moves[0] else s for s in d["steps"]]}
 
 
+# "i need the loo": the idiom says where to go (never a wish for a thing to be brought)
+_NEED_THE_ROOM = re.compile(r"^(?:i|we) (?:really |just )?need (?:the|a) (loo|toilet|bathroom|restroom|washroom|lavatory|"
+                            r"wc|gents|ladies|powder room)\b(?: please| now| urgently| quickly)?[.!]*$")
+
+
+_MARKER_WORDS = frozenset({"waypoint", "stop", "step", "point", "goal", "destination", "leg", "stage", "place",
+                           "spot", "item"})  # enumeration labels (sequences._LABELS)
+
+
 class LearnedBackend(Backend):
     """nacbot-nlu (learned, on-device); the rules check input, refuse non-requests and read exact amounts."""
     name = "learned"
@@ -135,8 +144,9 @@ class LearnedBackend(Backend):
             return {"intent": "state", "utterance": raw}, self.name
         if remarks.taken_back(raw):  # "go to the kitchen, never mind": nothing is asked any more (and whatever
             return {"intent": "stop", "utterance": raw}, self.name  # was being done is called off: a stop)
+        read = _NEED_THE_ROOM.sub(r"go to the \1", raw.strip().lower()) if _NEED_THE_ROOM.match(raw.strip().lower()) else raw
         read = remarks.attribute_aside(remarks.attribute_taken_back(remarks.without_stay(remarks.without_reason(remarks.without_remark(
-            remarks.noun_taken_back(remarks.false_start(raw)))))))
+            remarks.noun_taken_back(remarks.false_start(read)))))))
         if read != raw:  # "go to the sofa, thanks a lot": the request alone, for the model and the rules' checks
             again, _ = self.rules.parse_with_source(read)
             if "error" not in again and not _hard_refusal(again):
@@ -159,7 +169,8 @@ class LearnedBackend(Backend):
                         "speech_act": v.kind}, self.name
         d = in_room_relation(compat(d))
         d["utterance"] = raw
-        if d.get("intent") in (*MOTION, "stop") and not _known_words(clean(read).tokens):
+        if (d.get("intent") in (*MOTION, "stop") or d.get("intent") == "chat" and conf < self.cfg.learned_ask_confidence) \
+                and not _known_words(clean(read).tokens):  # (a sure chat, "hiya", "cheers mate", stays chat)
             # no word of it is English the robot knows ("geh bitte zum tisch"): the model's motion reading is a
             # guess (the encoder is English), so the robot does not move (or halt) on it; the rules say what it reads
             return base, "rules"
@@ -221,8 +232,10 @@ class LearnedBackend(Backend):
                        (base.get("intent") == "stop" and not re.search(r"\bstops?\b", raw.lower()))):
             return None  # a real "stop" among the items: the halt wins (_safer)
         have = len(d.get("steps") or []) if d.get("intent") == "sequence" else 1
-        if not pieces or len(pieces) <= have or d.get("intent") not in (*MOTION, "stop"):
-            return None
+        labels = {(st.get("target") or {}).get("category") for st in d.get("steps") or []} & _MARKER_WORDS
+        if not pieces or (len(pieces) <= have and not labels and base.get("intent") != "stop") or \
+                d.get("intent") not in (*MOTION, "stop"):
+            return None  # (a marker's label read as an item, "leg two" as a leg: the markers, exact, decide)
         try:
             read = self.parser.parse_steps(pieces)
             bare = [i for i, r in enumerate(read) if r.get("intent") not in MOTION]

@@ -333,6 +333,26 @@ def thing_before_room(ws: list[str], tags: list[str]) -> list[str]:
     return out
 
 
+_STOP_TAIL = re.compile(r"\b(?:and|then) (?:stop|halt|wait|stay)(?: there| here)?(?: please)?\s*[.!]*$")  # as rules.py
+_HOW_MANY = re.compile(r"^(?:how many|number of|count(?: the)?)$")
+
+
+def counted_thing(ws: list[str], tags: list[str]) -> list[str]:
+    """'how many people|O are in the living room': with no thing tagged, the known name right after 'how many'
+    ('number of', 'count the') is what is counted (the grammar of the question, not a guess)."""
+    if any(t.endswith("-TGT") for t in tags):
+        return tags
+    for i in range(len(ws) - 1):
+        head = " ".join(ws[max(0, i - 1):i + 1])
+        if (_HOW_MANY.match(head) or _HOW_MANY.match(ws[i])) and tags[i + 1] == "O":
+            w = ws[i + 1]
+            if w in _NAMES or singular_noun(w) in _NAMES:
+                out = list(tags)
+                out[i + 1] = "B-TGT"
+                return out
+    return tags
+
+
 def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: Parser | None = None,
            depth: int = 0) -> dict:
     """A directive for one utterance; `parse([words, ...]) -> [(class, tags), ...]` re-reads the steps of a
@@ -347,6 +367,9 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
             d = decode(sw, si, st, " ".join(sw), parse, depth + 1)
             if d.get("intent") not in ("unknown", "chat"):
                 steps.append(d)
+        if steps and steps[-1].get("intent") == "stop" and _STOP_TAIL.search(" ".join(ws)) and len(pieces) >= 2:
+            steps.pop()  # "..., then stop": the robot stops when done anyway (the labels' and the rules' reading);
+            # with nothing else read, the steps were not made out (never a halt read from the tail alone)
         if len(steps) >= 2:
             return {"intent": "sequence", "steps": steps, "utterance": utterance}
         if steps:
@@ -376,6 +399,9 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
     elif intent == "chat":
         d = {"intent": "chat", "text": utterance}
     elif intent in ("where", "count", "property", "placement", "exists"):
+        if intent == "count":
+            tags = counted_thing(ws, tags)
+            sp = spans(ws, tags)
         t = target_of(sp)
         d = {"intent": "locate", "question": intent, "target": t}
         if intent == "property":

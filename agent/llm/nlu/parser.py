@@ -148,8 +148,8 @@ def read_batch(model, tok, batch: list[list[str]]) -> list[Reading]:
         owner: list[int] = []
         for b, i in enumerate(todo):
             k = int(p[b].argmax())
-            tags = continued_names(attributes_first(batch[i], repair([TAGS[best[b][j]] if j >= 0 else "O"
-                                                                      for j in firsts[b]])))
+            tags = room_continued(batch[i], anchor_after_relation(batch[i], continued_names(attributes_first(batch[i], repair(
+                [TAGS[best[b][j]] if j >= 0 else "O" for j in firsts[b]])))))
             read.append((i, INTENTS[k], tags, float(p[b, k])))
             if INTENTS[k] == "sequence" and getattr(model, "step_head", None) is not None:
                 sp = step_spans(batch[i], tags, firsts[b], int(lens[b]))
@@ -242,6 +242,53 @@ def continued_names(tags: list[str]) -> list[str]:
     for i in range(1, len(out)):
         if out[i] == "B-TGT" and out[i - 1][2:] in ("ANC", "ANC2") and "B-TGT" in out[:i - 1]:
             out[i] = "I-" + out[i - 1][2:]
+    return out
+
+
+_DETS = frozenset({"the", "a", "an", "that", "this", "my", "your", "our", "his", "her", "their"})
+
+
+def room_continued(ws: list[str], tags: list[str]) -> list[str]:
+    """'the upstairs|ROOM lounge|TGT': a name that is a room word right after a room span continues the room
+    ('upstairs lounge'), never a thing in it."""
+    out = list(tags)
+    for i in range(1, len(out)):
+        if out[i] == "B-TGT" and out[i - 1] in ("B-ROOM", "I-ROOM") and (i + 1 == len(out) or out[i + 1] != "I-TGT") \
+                and D.is_room_name(ws[i]):
+            out[i] = "I-ROOM"
+    return out
+
+
+def anchor_after_relation(ws: list[str], tags: list[str]) -> list[str]:
+    """'the lamp|TGT by|REL the armchair|TGT': a name right after a relation phrase (determiners and attributes
+    between), once the thing is named in the same step, is the relation's anchor, never a second thing
+    ('between' keeps its own two anchors)."""
+    out = list(tags)
+    start = 0  # the current step: since the last step boundary
+    for i, t in enumerate(out):
+        if t.endswith("-SEP"):
+            start = i + 1
+            continue
+        if t != "B-TGT" or "B-TGT" not in out[start:i]:
+            continue
+        j = i - 1
+        while j > start and (out[j] in ("B-ATTR", "I-ATTR") or (out[j] == "O" and ws[j] in _DETS)):
+            j -= 1
+        if out[j] not in ("B-REL", "I-REL"):
+            continue
+        k = j
+        while k > start and out[k] == "I-REL":
+            k -= 1
+        if "between" in ws[k:j + 1]:
+            continue
+        for m in range(j + 1, i):
+            if out[m] in ("B-ATTR", "I-ATTR"):
+                out[m] = out[m][:2] + "AATTR"
+        out[i] = "B-ANC"
+        n = i + 1
+        while n < len(out) and out[n] == "I-TGT":
+            out[n] = "I-ANC"
+            n += 1
     return out
 
 

@@ -16,7 +16,9 @@ from agent.llm.nlu.parser import WEIGHTS
 
 DATA = Path(__file__).resolve().parents[3] / "tests" / "data"
 PROBES = {"probe": ("nlu_probe.jsonl", "engineer L's hand-written GPSR-style and everyday set"),
-          "probe2": ("nlu_probe2.jsonl", "helper D's hand-written set of voices and structures the grammar lacked")}
+          "probe2": ("nlu_probe2.jsonl", "helper D's hand-written set of voices and structures the grammar lacked"),
+          "probe3": ("nlu_probe3.jsonl", "helper L's hand-written set of multi-sentence turns, verb-less goal lists, "
+                                         "remarks around requests and goals named as goals")}
 HELDOUT_WHAT = ("hand-written dev held-out set, never trained or tuned on; 'model' = raw model output, 'backend' = "
                 "the whole --llm learned path (python -m agent.llm.nlu.evaluate [--backend learned-backend]); "
                 "measured once per kept run, not by training")

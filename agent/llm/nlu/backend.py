@@ -12,6 +12,7 @@ from agent.llm.config import LlmConfig
 from agent.llm.nlu import connectives, enumerated, np_said, remarks, restated
 from agent.llm.nlu.compat import compat, in_room_relation
 from agent.llm.nlu.parser import MODEL_NAME, WEIGHTS, LearnedParser, said
+from agent.llm.nlu.room_lists import merge_room_into_thing
 from agent.llm.normalize import clean
 from agent.llm.rules import has_english, split_clauses
 from agent.llm.tasks import step_name
@@ -183,7 +184,7 @@ class LearnedBackend(Backend):
         if marked is not None:  # every piece a sure step: the reading of the markers, not a merged one
             d, conf, base = marked, max(conf, self.cfg.learned_ask_confidence), _marked_base(base)
         d = {**in_room_relation(said(d, read, reorder=False)), "utterance": raw}  # the rules' steps and amounts, repaired alike
-        d = _restated(d, read)
+        d = merge_room_into_thing(_restated(d, read), read)  # "hallway, wooden door": the door in the hallway
         if "refused" in d:
             return d, self.name
         d = self._vague(d, read)

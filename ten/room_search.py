@@ -87,9 +87,16 @@ class RoomAgenda:
         ``ok(x, y)`` (the robot may stand there), a door's point moves deeper into the room while it is not
         ok (furniture by the door)."""
         cands = []
-        for k in range(len(r.entry_points())):
-            pts = [r.entry_points(d)[k] for d in ENTRY_DEPTHS] if ok is not None else [r.entry_points()[k]]
-            cands.append(next((p for p in pts if ok(p[0], p[1])), pts[0]) if ok is not None else pts[0])
+        for i in range(len(r.doors)):
+            first = r.door_entry(i)
+            if first is None:
+                continue
+            # deeper points only where the room goes on that far (one per door and depth: a narrow hallway
+            # has fewer deep points than doors, which once threw IndexError out of a search)
+            pts = [first] + [p for p in (r.door_entry(i, d) for d in ENTRY_DEPTHS[1:]) if p is not None]
+            cands.append(next((p for p in pts if ok(p[0], p[1])), first) if ok is not None else first)
+        if not cands:
+            cands = r.entry_points()  # no usable door: the outline's centre
         cands = [e for e in cands
                  if sum(math.hypot(e[0] - fx, e[1] - fy) <= 0.3 for fx, fy in self.failed) < max_failures]
         if not cands:

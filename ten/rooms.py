@@ -72,22 +72,26 @@ class RoomArea:
     def entry_points(self, depth: float = ENTRY_DEPTH) -> list[tuple[float, float, float]]:
         """(x, y, yaw) ``depth`` m inside each door, facing into the room; the centre of the outline when it
         has none."""
-        out = []
-        for (ax, ay), (bx, by) in self.doors:
-            mx, my = (ax + bx) / 2.0, (ay + by) / 2.0
-            L = math.hypot(bx - ax, by - ay)
-            if L < 1e-6:
-                continue
-            nx, ny = -(by - ay) / L, (bx - ax) / L
-            for s in (1.0, -1.0):
-                px, py = mx + s * depth * nx, my + s * depth * ny
-                if self.contains(px, py):
-                    out.append((px, py, math.atan2(s * ny, s * nx)))
-                    break
+        out = [p for p in (self.door_entry(i, depth) for i in range(len(self.doors))) if p is not None]
         if not out:
             cx, cy = self.centre()
             out.append((cx, cy, 0.0))
         return out
+
+    def door_entry(self, i: int, depth: float = ENTRY_DEPTH) -> tuple[float, float, float] | None:
+        """(x, y, yaw) ``depth`` m inside door ``i``, facing into the room; None when that point is not in
+        the room (a 1.5 m hallway has no point 1.8 m past its door)."""
+        (ax, ay), (bx, by) = self.doors[i]
+        mx, my = (ax + bx) / 2.0, (ay + by) / 2.0
+        L = math.hypot(bx - ax, by - ay)
+        if L < 1e-6:
+            return None
+        nx, ny = -(by - ay) / L, (bx - ax) / L
+        for s in (1.0, -1.0):
+            px, py = mx + s * depth * nx, my + s * depth * ny
+            if self.contains(px, py):
+                return px, py, math.atan2(s * ny, s * nx)
+        return None
 
     def unknown_share(self, unknown: np.ndarray, resolution: float, origin) -> float:
         """Share (0..1) of the room's inner cells never seen."""

@@ -158,3 +158,16 @@ def test_visibility_check_counts_the_pixels_of_a_box_on_a_table_from_reachable_p
         assert max_pixels(w, "box_1", radius=0.3, step=0.8)[0] == 0  # no free pose that near: the table
     finally:
         w.close()
+
+
+def test_a_narrow_hallways_doors_give_entry_points_at_every_depth_they_fit():
+    """A 1.5 m hallway with a door in each long wall: points 1.8 m past a door lie outside it, so each depth
+    has fewer points than doors; choosing an entry must not fail on that (it once raised IndexError)."""
+    hall = room_from_doc({"name": "hallway", "polygon": [[0, 4], [8, 4], [8, 5.5], [0, 5.5]],
+                          "doors": [{"segment": [[2.0, 4.0], [2.6, 4.0]]}, {"segment": [[4.0, 5.5], [4.6, 5.5]]}]})
+    assert len(hall.doors) == 2 and hall.door_entry(0, 1.8) is None and hall.door_entry(0, 1.4) is not None
+    a = RoomAgenda.build({"category": "door", "relation": {"type": "in", "anchor": {"category": "hallway"}}},
+                         [hall], (), (2.3, 3.0, 1.57))
+    e = a.entry(hall, (2.3, 3.0, 1.57), lambda x, y: y > 5.0)  # only deep spots are free: as deep as fits
+    assert e is not None and hall.contains(e[0], e[1])
+    assert a.entry(hall, (2.3, 3.0, 1.57), lambda x, y: False) is not None  # none free: the 0.7 m point

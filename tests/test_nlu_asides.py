@@ -46,11 +46,11 @@ def test_a_bare_list_has_one_step_per_item_and_every_item_is_a_goal():
 def test_a_remark_carries_no_slot():
     """The remark's words (the names in it too) are O: the tagged words are all the request's own."""
     rng = random.Random(2)
-    from agent.llm.nlu import frames as F
+    from agent.llm.nlu import talk_frames as TF
     for _ in range(300):
         c = styles.asided(rng)
         remarks = [t for t, s in c.segs if s is None and any(t.startswith(a.split("{X}")[0]) and a.split("{X}")[0]
-                                                             for a in F.ASIDE_BEFORE + F.ASIDE_AFTER)]
+                                                             for a in TF.ASIDE_BEFORE + TF.ASIDE_AFTER)]
         assert remarks, c.segs  # a remark was said
         assert all(s is None for t, s in c.segs if t in remarks)
         ex = to_example(c.segs, c.intent, c.directive, rng, 0.0)

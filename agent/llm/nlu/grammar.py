@@ -13,6 +13,7 @@ import re
 from dataclasses import dataclass, field
 
 from agent.llm.nlu import frames as F
+from agent.llm.nlu import talk_frames as TF
 from agent.llm.nlu import vocab as V
 from agent.llm.nlu.amounts import amount_value, direction_of
 
@@ -350,11 +351,11 @@ def state(rng):
 
 
 def capabilities(rng):
-    return fixed(rng, F.CAPABILITIES, "capabilities", {"intent": "chat", "topic": "capabilities"})
+    return fixed(rng, TF.CAPABILITIES, "capabilities", {"intent": "chat", "topic": "capabilities"})
 
 
 def chat(rng):
-    return fixed(rng, F.CHAT, "chat", {"intent": "chat"})
+    return fixed(rng, TF.CHAT, "chat", {"intent": "chat"})
 
 
 def unsupported(rng: random.Random) -> Clause:
@@ -387,10 +388,10 @@ def _motion_clause(rng: random.Random) -> Clause:
 
 def non_request(rng: random.Random) -> Clause:
     c = _motion_clause(rng)
-    pool = rng.choices([F.NEG, F.HYPO, F.REPORTED], [0.45, 0.3, 0.25])[0]
-    kind = {id(F.NEG): "negation", id(F.HYPO): "hypothetical", id(F.REPORTED): "reported"}[id(pool)]
+    pool = rng.choices([TF.NEG, TF.HYPO, TF.REPORTED], [0.45, 0.3, 0.25])[0]
+    kind = {id(TF.NEG): "negation", id(TF.HYPO): "hypothetical", id(TF.REPORTED): "reported"}[id(pool)]
     f = pick(rng, pool)
     if "'" in f or "what does" in f or "explain" in f:
-        kind = "question_about" if pool is F.HYPO else kind
+        kind = "question_about" if pool is TF.HYPO else kind
     inner = [(t, s) for t, s in c.segs]
     return Clause(frame(f, {"C": inner}), "non_request", {"intent": "unknown", "non_request": True})

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import random
 
-from agent.llm.nlu import frames as F
+from agent.llm.nlu import talk_frames as TF
 from agent.llm.nlu import grammar as G
 from agent.llm.nlu.grammar import Clause, Seg, pick
 
@@ -19,7 +19,7 @@ _FIRST = ["first", "first of all", "to start", "to begin with", "start by", "fir
 def _lead_step(rng: random.Random) -> Clause:
     """'once you get to the red door' as a navigate step (the lead words carry no slot)."""
     segs, t = G.target_np(rng, rich=0.4)
-    return Clause(G.frame(pick(rng, F.SEQ_LEAD), {"T": segs}), "navigate", {"intent": "navigate", "target": t})
+    return Clause(G.frame(pick(rng, TF.SEQ_LEAD), {"T": segs}), "navigate", {"intent": "navigate", "target": t})
 
 
 def sequence(rng: random.Random) -> Clause:
@@ -40,18 +40,18 @@ def sequence(rng: random.Random) -> Clause:
     for i, s in enumerate(steps):
         if i:
             if i == reorder_at:
-                sep = pick(rng, F.SEPS_REORDER)
+                sep = pick(rng, TF.SEPS_REORDER)
                 order[i - 1], order[i] = order[i], order[i - 1]
             elif lead and i == 1:
                 sep = pick(rng, [",", ",", "then", ", then", ", please"])
             else:
-                sep = pick(rng, F.SEPS)
+                sep = pick(rng, TF.SEPS)
                 if i == n - 1 and n >= 3 and rng.random() < 0.4:
                     sep = pick(rng, ["and finally", "finally", "and lastly", "then finally", "and at the end"])
             segs.append((sep, "SEP"))
         segs += s.segs
     if rng.random() < 0.08 and steps[-1].intent == "navigate":
-        segs.append((pick(rng, F.SEQ_TAILS), None))
+        segs.append((pick(rng, TF.SEQ_TAILS), None))
     return Clause(segs, "sequence", {"intent": "sequence", "steps": [steps[k].directive for k in order]})
 
 

@@ -11,6 +11,7 @@ import random
 
 from agent.llm.nlu import frames as F
 from agent.llm.nlu import grammar as G
+from agent.llm.nlu import talk_frames as TF
 from agent.llm.nlu import vocab as V
 from agent.llm.nlu.grammar import Clause, Seg, frame, pick
 
@@ -299,17 +300,17 @@ def asided(rng: random.Random) -> Clause:
     segs = list(c.segs)
     r = rng.random()
     if r < 0.5 or c.intent == "stop":
-        sep = pick(rng, F.ASIDE_SEPS)
-        segs = [(_aside(rng, F.ASIDE_BEFORE), None), (sep.strip() or ",", None)] + segs
+        sep = pick(rng, TF.ASIDE_SEPS)
+        segs = [(_aside(rng, TF.ASIDE_BEFORE), None), (sep.strip() or ",", None)] + segs
     elif r < 0.85:
-        aside = _aside(rng, F.ASIDE_AFTER)
-        sep = pick(rng, F.ASIDE_SEPS_AFTER)
+        aside = _aside(rng, TF.ASIDE_AFTER)
+        sep = pick(rng, TF.ASIDE_SEPS_AFTER)
         if aside.startswith(("because", "so ")) and sep.strip() in ("because", ", because", "as", ", since", "cos"):
             sep = ", "
         segs = segs + [(sep.strip() or ",", None), (aside, None)]
     else:  # both sides
-        segs = [(_aside(rng, F.ASIDE_BEFORE), None), (pick(rng, [".", ",", "!", "-"]), None)] + segs + \
-               [(pick(rng, [",", ".", "-"]), None), (_aside(rng, F.ASIDE_AFTER), None)]
+        segs = [(_aside(rng, TF.ASIDE_BEFORE), None), (pick(rng, [".", ",", "!", "-"]), None)] + segs + \
+               [(pick(rng, [",", ".", "-"]), None), (_aside(rng, TF.ASIDE_AFTER), None)]
     if rng.random() < 0.3:
         segs.append((pick(rng, [".", "!", "?", "..."]), None))
     return Clause(segs, c.intent, c.directive, dressed=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import random
 
-from agent.llm.nlu import frames as F
+from agent.llm.nlu import talk_frames as TF
 from agent.llm.nlu import grammar as G
 from agent.llm.nlu.grammar import Clause, Seg, pick
 
@@ -14,14 +14,14 @@ def chat(rng: random.Random) -> Clause:
     if r < 0.6:
         return G.chat(rng)
     if r < 0.75:
-        f = pick(rng, F.CHAT_FRAMES)
-        return Clause(G.frame(f, {"X": [(pick(rng, F.CHAT_TOPICS), None)]}), "chat", {"intent": "chat"})
+        f = pick(rng, TF.CHAT_FRAMES)
+        return Clause(G.frame(f, {"X": [(pick(rng, TF.CHAT_TOPICS), None)]}), "chat", {"intent": "chat"})
     return statement(rng)
 
 
 def statement(rng: random.Random) -> Clause:
     """'there's a lamp in the kitchen', 'i put my keys on the desk': about things, no request, no slots."""
-    f = pick(rng, F.STATEMENTS)
+    f = pick(rng, TF.STATEMENTS)
     t, _ = G.target_np(rng, rich=0.2, room=False)
     name = G.object_name(rng)
     ti: list[Seg] = [("an" if name[:1] in "aeiou" else "a", None), (name, None)]
@@ -38,11 +38,11 @@ def request_wrap(rng: random.Random, c: Clause) -> Clause:
     left, don't hit the wall'): still the same request."""
     r = rng.random()
     if r < 0.4:
-        return Clause(G.frame(pick(rng, F.REQ_WRAP), {"C": c.segs}), c.intent, c.directive)
+        return Clause(G.frame(pick(rng, TF.REQ_WRAP), {"C": c.segs}), c.intent, c.directive)
     if r < 0.6:
-        return Clause(G.frame(pick(rng, F.REQ_EMPHATIC), {"C": c.segs}), c.intent, c.directive)
+        return Clause(G.frame(pick(rng, TF.REQ_EMPHATIC), {"C": c.segs}), c.intent, c.directive)
     x, _ = G.simple_np(rng, "TGT")
-    tail = G.frame(pick(rng, F.CONSTRAINT_TAILS), {"X": x, "Y": [(pick(rng, ["other", "big", "red", "blue", "small"]), None)]})
+    tail = G.frame(pick(rng, TF.CONSTRAINT_TAILS), {"X": x, "Y": [(pick(rng, ["other", "big", "red", "blue", "small"]), None)]})
     join = [(pick(rng, [",", "", ",", "-", "and"]), None)] if rng.random() < 0.7 else []
     return Clause(c.segs + join + [(t, None) for t, _ in tail], c.intent, c.directive)
 
@@ -53,8 +53,8 @@ def answer(rng: random.Random) -> Clause:
     yes / no / neither (chat)."""
     from agent.llm.nlu import vocab as V
     if rng.random() < 0.3:
-        return Clause([(pick(rng, F.ANSWER_YN), None)], "chat", {"intent": "chat"})
-    f = pick(rng, F.ANSWER_NP)
+        return Clause([(pick(rng, TF.ANSWER_YN), None)], "chat", {"intent": "chat"})
+    f = pick(rng, TF.ANSWER_NP)
     w = pick(rng, [k for k in V.ORDINALS if " " not in k])
     a = G._attrs(rng) or [pick(rng, V.COLOURS)]
     side = pick(rng, ["left", "right"])

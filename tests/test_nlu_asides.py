@@ -13,9 +13,8 @@ from agent.llm.nlu.amounts import amount_value
 from agent.llm.nlu.corpus import to_example
 from agent.llm.nlu.decode import decode, split_steps
 from agent.llm.nlu.phrase_repair import qualified
-from agent.llm.nlu.train import step_class
 from agent.llm.rules import is_stop
-from test_nlu_weights import _strip
+from decoder_checks import assert_decoder_rebuilds
 
 GENERATORS = [styles.goal_frame, styles.wards, styles.telegraphic, styles.asided, sequences.bare_list]
 
@@ -23,15 +22,7 @@ GENERATORS = [styles.goal_frame, styles.wards, styles.telegraphic, styles.asided
 @pytest.mark.parametrize("gen", GENERATORS, ids=lambda g: g.__name__)
 def test_decoder_reproduces_every_generated_directive(gen):
     """Given the generator's tags (and each step's class), the decoder builds the generator's directive."""
-    rng = random.Random(11)
-    for _ in range(800):
-        c = gen(rng)
-        ex = to_example(c.segs, c.intent, c.directive, rng, 0.0)
-        parse = None
-        if ex.intent == "sequence":
-            gold = [step_class(s) for s in ex.directive["steps"]]
-            parse = lambda pieces, ex=ex, gold=gold: [(g, t) for g, (_, t) in zip(gold, split_steps(ex.words, ex.tags))]
-        assert _strip(decode(ex.words, ex.intent, ex.tags, ex.text, parse=parse)) == _strip(ex.directive), ex.text
+    assert_decoder_rebuilds(gen, seed=11, n=800)
 
 
 def test_a_bare_list_has_one_step_per_item_and_every_item_is_a_goal():

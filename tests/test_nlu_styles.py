@@ -3,28 +3,17 @@ inference encoder and the learned backend's reading of stairs and self-correctio
 from __future__ import annotations
 
 import json
-import random
 
 import pytest
 
 from agent.llm.nlu import styles
-from agent.llm.nlu.corpus import to_example
-from agent.llm.nlu.decode import decode, motion_of, name_of, split_steps, step_indices
-from agent.llm.nlu.train import step_class
-from test_nlu_weights import _strip  # the directive without its free text, as the weights test compares
+from agent.llm.nlu.decode import decode, motion_of, name_of, step_indices
+from decoder_checks import assert_decoder_rebuilds
 
 
 def test_decoder_reproduces_every_styles_directive():
     """Given the generator's tags (and each step's class), the decoder builds the generator's directive."""
-    rng = random.Random(7)
-    for _ in range(1500):
-        c = styles.command(rng)
-        ex = to_example(c.segs, c.intent, c.directive, rng, 0.0)
-        parse = None
-        if ex.intent == "sequence":
-            gold = [step_class(s) for s in ex.directive["steps"]]
-            parse = lambda pieces, ex=ex, gold=gold: [(g, t) for g, (_, t) in zip(gold, split_steps(ex.words, ex.tags))]
-        assert _strip(decode(ex.words, ex.intent, ex.tags, ex.text, parse=parse)) == _strip(ex.directive), ex.text
+    assert_decoder_rebuilds(styles.command, seed=7, n=1500)
 
 
 def test_a_leading_before_puts_its_step_second_but_a_place_before_a_thing_does_not():

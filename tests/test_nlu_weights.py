@@ -12,16 +12,9 @@ from agent.llm.nlu.amounts import amount_value
 from agent.llm.nlu.corpus import build
 from agent.llm.nlu.decode import decode
 from agent.llm.nlu.parser import WEIGHTS
+from decoder_checks import without_free_text
 
 META = json.loads((WEIGHTS / "nlu.json").read_text())
-
-
-def _strip(d):
-    if isinstance(d, dict):
-        return {k: _strip(v) for k, v in d.items() if k not in ("utterance", "text")}
-    if isinstance(d, list):
-        return [_strip(x) for x in d]
-    return d
 
 
 def test_decoder_reproduces_the_generators_directives():
@@ -30,7 +23,7 @@ def test_decoder_reproduces_the_generators_directives():
     for e in build(600, seed=11, typo_rate=0.0):
         if e.intent == "sequence":
             continue
-        assert _strip(decode(e.words, e.intent, e.tags, e.text)) == _strip(e.directive), e.text
+        assert without_free_text(decode(e.words, e.intent, e.tags, e.text)) == without_free_text(e.directive), e.text
 
 
 @pytest.mark.parametrize("amount,unit,kind,want", [

@@ -187,6 +187,8 @@ class SearchBehaviour(RoomsAndSupports):
             kind, x, y = nxt[:3]
             if kind == "hotspot" and self.current[0] == "frontier":
                 return self._goto(nxt)  # interest pulls before plain frontiers
+            if kind == "room" and self.current[0] == "frontier":
+                return self._goto(nxt)  # the room being covered is done: on to the next, not its last pocket
             if self.current[0] == "frontier" and not any(
                     math.hypot(fx - self.current[1], fy - self.current[2]) < 0.8 for fx, fy in self.frontier_goals):
                 return self._goto(nxt)  # the frontier being driven to is explored already

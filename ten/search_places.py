@@ -8,9 +8,11 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+from scipy import ndimage
 
 from ten.behaviour import View
 from ten.frontiers import Frontier
+from ten.hiding import DEFAULT_HALF, half_width, hiding_places
 from ten.relevance import CO_OCCURRENCE, ROOM_PRIOR, canonical
 from ten.room_order import next_room
 from ten.room_search import UNSEEN_ROOM, RoomAgenda
@@ -62,7 +64,7 @@ class RoomsAndSupports:
                     return look, fronts
                 r.searched = True  # what is left are pockets behind furniture
                 continue
-            inside = a.in_room(r, fronts, unknown.shape, m.resolution, m.origin)
+            inside = self._may_hide(v, r, unknown, a.in_room(r, fronts, unknown.shape, m.resolution, m.origin))
             if inside:
                 return None, inside
             look = self._support_goal(v, dist, r.contains)
@@ -79,11 +81,42 @@ class RoomsAndSupports:
 
     def _room_covered(self, v: View, r, unknown: np.ndarray) -> bool:
         """Interest mode: a room whose floor the camera has (nearly) all seen, from inside or from its door (a
-        small room seen whole from the doorway is covered without going in)."""
+        small room seen whole from the doorway is covered without going in); for a sized target (a chair),
+        the share of floor where it could still hide (:mod:`ten.hiding`)."""
         if self.cfg.search_guidance != "interest" or self.isom is None or self.isom.seen.shape != unknown.shape:
             return False
+        hide = self._hiding(v, r, unknown)
+        if hide is not None:
+            m = v.map
+            inner = r.inner(unknown.shape, m.resolution, m.origin)
+            n = int((inner & (unknown | v.free())).sum())
+            return n == 0 or float((hide & inner).sum()) / n <= self.cfg.room_covered_share
         _, share = r.unseen(unknown, v.free(), self._seen(), v.map.resolution, v.map.origin)
         return share <= self.cfg.room_covered_share
+
+    def _hiding(self, v: View, r, unknown: np.ndarray) -> np.ndarray | None:
+        """Cells of room ``r`` where a sized target could still be hiding (cached per room and tick); None
+        for a target that may be as small as a cup (then unseen floor is what counts)."""
+        cat = self.target.get("category")
+        if half_width(cat) <= DEFAULT_HALF or self.isom is None or self.isom.seen.shape != unknown.shape:
+            return None
+        key = (r.id, v.now)
+        if getattr(self, "_hide_key", None) != key:
+            m = v.map
+            self._hide_key = key
+            self._hide = hiding_places(r.mask(unknown.shape, m.resolution, m.origin), unknown, v.free(),
+                                       self._seen(), v.objects, cat, m.resolution, m.origin)
+        return self._hide
+
+    def _may_hide(self, v: View, r, unknown: np.ndarray, fronts: list[Frontier]) -> list[Frontier]:
+        """The room's frontiers that lead toward floor wide enough to hide the target (all of them for a
+        target that may be as small as a cup)."""
+        hide = self._hiding(v, r, unknown) if fronts else None
+        if hide is None:
+            return fronts
+        k = int(half_width(self.target.get("category")) / v.map.resolution) + 4  # erosion depth + a margin
+        near = ndimage.binary_dilation(hide, iterations=k)
+        return [f for f in fronts if near[f.cells[:, 0], f.cells[:, 1]].any()]
 
     def _seen_from_outside(self, v: View) -> bool:
         """Driving to the door of the room being covered, the camera has already seen (nearly) all its floor."""

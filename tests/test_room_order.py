@@ -165,3 +165,48 @@ def test_a_room_the_camera_saw_whole_from_outside_is_covered_without_going_in():
     v.rooms = [room_from_doc(doc)]
     b.tick(v)
     assert b.agenda.rooms[0].searched and (b.current is None or b.current[0] != "room")
+
+
+def test_a_room_with_only_gaps_narrower_than_a_chair_left_is_searched_for_a_chair_not_for_a_cup():
+    """Sized targets (ten.hiding): strips the lidar never saw, 20 cm wide and 29 % of the floor, cannot hide a
+    chair, so the room is done; a cup may be in them, so the search goes on into their frontiers."""
+    cfg = TenConfig()
+    m = room_map(opening=False)
+    H, W = m.shape
+    ys, xs = (np.arange(H) + 0.5) * RES + m.origin[1], (np.arange(W) + 0.5) * RES + m.origin[0]
+    X, Y = np.meshgrid(xs, ys)
+    for y0 in (-1.6, -1.0, -0.4, 0.2, 0.8, 1.4):
+        m.logodds[(Y >= y0) & (Y < y0 + 0.2) & (np.abs(X) < 1.5)] = 0.0  # unknown
+    doc = {"name": "store", "id": "store", "polygon": [[-2, -2], [2, -2], [2, 2], [-2, 2]]}
+    free = m.logodds < cfg.free_threshold
+    for category in ("chair", "cup"):
+        target = {"category": category, "room_area": doc, "relation": {"type": "in", "anchor": {"category": "store"}}}
+        b = SearchBehaviour(target, cfg, 0.0)
+        b.need_scan = False
+        b.on_detections([], cam_pose(0.0, 0.0, 0.0), K, 320, free, m.occupied(), RES, m.origin)
+        b.isom.seen[:] = True  # every free cell was in a frame
+        v = view(m, pose=(1.8, 0.1, 0.0))
+        v.rooms = [room_from_doc(doc)]
+        b.tick(v)
+        assert b.agenda.rooms[0].searched is (category == "chair")
+
+
+def test_driving_to_a_frontier_the_search_turns_to_a_room_as_soon_as_the_agenda_names_one():
+    """A room sub-goal coming up while a frontier is driven to (the room being covered is done) is taken at
+    once, not after the frontier: its last pocket cost ~12 s in nav-apartment-medium-04."""
+    cfg = TenConfig()
+    m = room_map(opening=True)
+    doc = {"name": "store", "id": "store", "polygon": [[-2, -2], [2.3, -2], [2.3, 2], [-2, 2]]}
+    target = {"category": "unicorn", "room_area": doc, "relation": {"type": "in", "anchor": {"category": "store"}}}
+    free = m.logodds < cfg.free_threshold
+    b = SearchBehaviour(target, cfg, 0.0)
+    b.need_scan = False
+    b.on_detections([], cam_pose(0.0, 0.0, 0.0), K, 320, free, m.occupied(), RES, m.origin)
+    v = view(m, pose=(2.6, 0.0, math.pi))
+    v.rooms = [room_from_doc(doc)]
+    b.tick(v)
+    assert b.current[0] == "room" and b.frontier_goals
+    b.current = ("frontier", *b.frontier_goals[0])  # as if a frontier (still open) were being driven to
+    v.busy, v.now = "goto", 1.0 + cfg.reselect_period
+    a = b.tick(v)
+    assert a is not None and a.kind == "goto" and b.current[0] == "room"

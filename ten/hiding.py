@@ -1,0 +1,84 @@
+"""Where in a room the target could still be hiding: floor the camera has not covered that is wide
+enough to hold it.
+
+A thing the camera has never seen must lie wholly in cells no frame has covered, so its centre lies in
+that hidden floor eroded by the thing's half-width: a 10 cm gap behind a sofa cannot hide a chair, and
+chasing the frontier that leads into it costs the search ~10 s a pocket (nav-apartment-medium-04 spent
+46 s covering the last 18 % of a living room's floor for a chair). Obstacle cells the lidar found next
+to floor the camera covered count as seen (their face was in the picture); the footprints of solid
+furniture the robot has recognised are not floor. Legged supports (tables, desks, benches) keep their
+footprint: things stand under them. Half-widths are typical real-object sizes (catalogue dimensions of
+home and office furniture), never the bench scenes' sizes; an unknown category gets ``DEFAULT_HALF``,
+so a search for it behaves as before.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from ten.relevance import canonical
+
+DEFAULT_HALF = 0.05  # m, an unknown thing may be as small as a cup
+# m, about half the smallest horizontal side of the category's typical real object, rounded down
+# (a dining chair's seat is ~0.42-0.50 m wide: 0.18; a 2-seat sofa ~0.8 m deep: 0.3)
+HALF_WIDTH = {
+    "chair": 0.18, "armchair": 0.3, "sofa": 0.3, "bed": 0.4, "table": 0.2, "desk": 0.2, "bench": 0.12,
+    "cabinet": 0.15, "dresser": 0.18, "wardrobe": 0.2, "shelf": 0.1, "bookshelf": 0.1, "fridge": 0.25,
+    "stove": 0.22, "oven": 0.22, "dishwasher": 0.22, "washing machine": 0.22, "toilet": 0.16, "sink": 0.15,
+    "bathtub": 0.3, "nightstand": 0.15, "stool": 0.12, "ottoman": 0.18, "piano": 0.25, "printer": 0.15,
+    "plant": 0.1, "trash can": 0.1, "bin": 0.1, "lamp": 0.1, "suitcase": 0.08, "box": 0.08, "tv": 0.04,
+    "monitor": 0.04, "laptop": 0.1, "whiteboard": 0.03, "counter": 0.2, "sideboard": 0.18,
+}
+LEGGED = frozenset({"table", "desk", "bench", "counter", "workbench", "coffee table", "stool", "chair"})
+SEEN_FACE = 2  # cells: an obstacle this near floor the camera covered had its face in the picture
+
+
+def half_width(category: str | None) -> float:
+    """m, the half-width a hidden ``category`` thing needs (``DEFAULT_HALF`` when unknown)."""
+    return HALF_WIDTH.get(canonical(category), DEFAULT_HALF)
+
+
+def _footprints(objects: dict[str, dict], shape, resolution: float, origin) -> np.ndarray:
+    """Cells under the footprints of remembered solid (not legged) furniture."""
+    out = np.zeros(shape, bool)
+    H, W = shape
+    for o in objects.values():
+        if canonical(o.get("label") or o.get("category")) in LEGGED:
+            continue
+        pos, size = o.get("position"), o.get("size")
+        try:
+            cx, cy = float(pos[0]), float(pos[1])
+            hx, hy = float(size[0]) / 2.0, float(size[1]) / 2.0
+            yaw = float(o.get("yaw") or 0.0)
+        except (TypeError, ValueError, IndexError):
+            continue
+        if not all(math.isfinite(v) for v in (cx, cy, hx, hy, yaw)) or hx <= 0 or hy <= 0:
+            continue
+        rad = math.hypot(hx, hy)
+        c0, c1 = max(0, int((cx - rad - origin[0]) / resolution)), min(W, int((cx + rad - origin[0]) / resolution) + 1)
+        r0, r1 = max(0, int((cy - rad - origin[1]) / resolution)), min(H, int((cy + rad - origin[1]) / resolution) + 1)
+        if c0 >= c1 or r0 >= r1:
+            continue
+        xs = origin[0] + (np.arange(c0, c1) + 0.5) * resolution - cx
+        ys = origin[1] + (np.arange(r0, r1) + 0.5) * resolution - cy
+        X, Y = np.meshgrid(xs, ys)
+        ca, sa = math.cos(yaw), math.sin(yaw)
+        u, w = ca * X + sa * Y, -sa * X + ca * Y
+        out[r0:r1, c0:c1] |= (np.abs(u) <= hx) & (np.abs(w) <= hy)
+    return out
+
+
+def hiding_places(room: np.ndarray, unknown: np.ndarray, free: np.ndarray, seen: np.ndarray | None,
+                  objects: dict[str, dict], category: str | None, resolution: float, origin) -> np.ndarray:
+    """Cells of ``room`` (the outline's mask, wall band included: a chair stands against the wall) where
+    the centre of an unseen ``category`` thing could be."""
+    covered = free & seen if seen is not None and seen.shape == free.shape else np.zeros_like(free)
+    occupied = ~(unknown | free)
+    faces = occupied & ndimage.binary_dilation(covered, iterations=SEEN_FACE)
+    hidden = room & ~covered & ~faces & ~_footprints(objects, room.shape, resolution, origin)
+    k = int(half_width(category) / resolution)  # cells of the half-width; one less is eroded (a thing
+    if k <= 1:                                  # partly in view may go undetected)
+        return hidden
+    return ndimage.binary_erosion(hidden, structure=np.ones((3, 3), bool), iterations=k - 1)

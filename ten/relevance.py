@@ -58,7 +58,7 @@ UNLIKELY_ROOM = -0.3  # room affinity of a room where the target is rarely (prio
 
 def canonical(label: str | None) -> str:
     """Lower-case singular-ish label with synonyms mapped ("couch" -> "sofa")."""
-    s = (label or "").strip().lower()
+    s = (label or "").strip().lower().replace("_", " ")  # "trash_can" as labels spell it = "trash can"
     return SYNONYMS.get(s, s)
 
 

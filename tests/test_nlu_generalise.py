@@ -192,3 +192,11 @@ def test_the_door_in_a_room_is_the_one_opening_onto_that_room_alone():
     assert g.ground({"category": "door", "room": "bedroom"}, [bed_door, front]).object["id"] == "door_bed"
     assert g.ground({"category": "door", "room": "hallway"}, [bed_door, kitchen_door]).status == "ambiguous"
     assert g.ground({"category": "door"}, [bed_door, front]).status == "ambiguous"
+
+
+def test_an_unseen_thing_with_a_two_word_name_is_searched_for_however_it_is_spelled():
+    """nav-apartment-hard-12: step 3 "the trash_can", not seen yet, failed at once ("I don't know of any
+    trash can here") instead of searching: two-word categories were not searchable."""
+    for cat in ("trash can", "trash_can", "coffee table"):
+        assert searchable({"intent": "navigate", "target": {"category": cat}}), cat
+    assert not searchable({"intent": "navigate", "target": {"category": "zorblax"}})

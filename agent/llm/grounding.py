@@ -311,7 +311,8 @@ def searchable(d: dict) -> bool:
     (the search looks for a book, not a desk). A place between two things is not an object to search for."""
     t = d.get("target") or {}
     cat = t.get("category")
-    known = cat in L.CATEGORIES or cat in L.SYNONYMS
+    word = str(cat or "").replace("_", " ")  # "trash_can" as labels spell it
+    known = any(w in L.CATEGORIES or w in L.SYNONYMS or w in L.COMPOUND_CATEGORIES for w in (cat, word))
     rel = t.get("relation") or {}
     placed = rel.get("type") not in (None, "between") and bool((rel.get("anchor") or {}).get("category"))
     return bool(cat) and known and cat not in L.UNSEARCHABLE and (not rel or placed)

@@ -13,11 +13,10 @@ so a search for it behaves as before.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from scipy import ndimage
 
+from ten.occluders import footprint_cells
 from ten.relevance import canonical
 
 DEFAULT_HALF = 0.05  # m, an unknown thing may be as small as a cup
@@ -43,30 +42,13 @@ def half_width(category: str | None) -> float:
 def _footprints(objects: dict[str, dict], shape, resolution: float, origin) -> np.ndarray:
     """Cells under the footprints of remembered solid (not legged) furniture."""
     out = np.zeros(shape, bool)
-    H, W = shape
     for o in objects.values():
-        if canonical(o.get("label") or o.get("category")) in LEGGED:
+        if not isinstance(o, dict) or canonical(o.get("label") or o.get("category")) in LEGGED:
             continue
-        pos, size = o.get("position"), o.get("size")
-        try:
-            cx, cy = float(pos[0]), float(pos[1])
-            hx, hy = float(size[0]) / 2.0, float(size[1]) / 2.0
-            yaw = float(o.get("yaw") or 0.0)
-        except (TypeError, ValueError, IndexError):
-            continue
-        if not all(math.isfinite(v) for v in (cx, cy, hx, hy, yaw)) or hx <= 0 or hy <= 0:
-            continue
-        rad = math.hypot(hx, hy)
-        c0, c1 = max(0, int((cx - rad - origin[0]) / resolution)), min(W, int((cx + rad - origin[0]) / resolution) + 1)
-        r0, r1 = max(0, int((cy - rad - origin[1]) / resolution)), min(H, int((cy + rad - origin[1]) / resolution) + 1)
-        if c0 >= c1 or r0 >= r1:
-            continue
-        xs = origin[0] + (np.arange(c0, c1) + 0.5) * resolution - cx
-        ys = origin[1] + (np.arange(r0, r1) + 0.5) * resolution - cy
-        X, Y = np.meshgrid(xs, ys)
-        ca, sa = math.cos(yaw), math.sin(yaw)
-        u, w = ca * X + sa * Y, -sa * X + ca * Y
-        out[r0:r1, c0:c1] |= (np.abs(u) <= hx) & (np.abs(w) <= hy)
+        cells = footprint_cells(o, shape, resolution, origin)
+        if cells is not None:
+            rs, cs, inside = cells
+            out[rs, cs] |= inside
     return out
 
 

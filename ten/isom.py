@@ -20,6 +20,8 @@ import numpy as np
 from numba import njit
 from scipy import ndimage
 
+from ten.occluders import SLAB, Occluders
+
 LOW_THING = 0.10  # m, the top of the lowest target worth seeing on the floor (a cup): where it must be in view
 
 
@@ -60,6 +62,38 @@ def _visible(occ, r0, c0, rows, cols):  # pragma: no cover - jitted
     return out
 
 
+@njit(cache=True, nogil=True)
+def _visible_3d(occ, tops, solid, r0, c0, rows, cols, z0, z1, slab):  # pragma: no cover - jitted
+    """As ``_visible``, and the sight line from the camera (height ``z0``) down to ``z1`` over each target
+    cell must pass no remembered furniture: under a solid box's top, or through a legged top's slab."""
+    n = rows.shape[0]
+    out = np.ones(n, np.bool_)
+    for i in range(n):
+        r1 = rows[i]
+        c1 = cols[i]
+        steps = max(abs(r1 - r0), abs(c1 - c0))
+        hp = z0
+        for k in range(1, steps):
+            t = k / steps
+            r = int(round(r0 + (r1 - r0) * t))
+            c = int(round(c0 + (c1 - c0) * t))
+            if occ[r, c]:
+                out[i] = False
+                break
+            h = z0 + (z1 - z0) * t
+            top = tops[r, c]
+            if top > 0.0:
+                if solid[r, c]:
+                    if h < top:
+                        out[i] = False
+                        break
+                elif h <= top and hp >= top - slab:  # this stretch of the line meets the slab
+                    out[i] = False
+                    break
+            hp = h
+    return out
+
+
 class InterestMap:
     """ISOM S ∈ [0, 255] on the occupancy grid's geometry."""
 
@@ -77,10 +111,12 @@ class InterestMap:
         return (int(np.floor((y - self.origin[1]) / self.resolution)), int(np.floor((x - self.origin[0]) / self.resolution)))
 
     def update(self, free: np.ndarray, occupied: np.ndarray, t_map_cam: np.ndarray, k: np.ndarray, width: int,
-               masks: list[MaskEvidence], frame_score: float = 0.0, height: int = 0) -> int:
+               masks: list[MaskEvidence], frame_score: float = 0.0, height: int = 0,
+               occluders: "Occluders | None" = None) -> int:
         """Fuse one frame (Eq. 1); returns how many cells were updated. With the image ``height`` (px), a cell
         counts only where a low thing standing on it (``LOW_THING`` m) is inside the picture's rows too: a
-        camera high up and pitched down does not see the floor right in front of the robot."""
+        camera high up and pitched down does not see the floor right in front of the robot. With
+        ``occluders`` (:class:`ten.occluders.Occluders`), remembered furniture hides what is behind it too."""
         if free.shape != self.S.shape:
             raise ValueError(f"map shape {free.shape} differs from the ISOM's {self.S.shape}")
         T = np.asarray(t_map_cam, float)
@@ -122,7 +158,12 @@ class InterestMap:
         if rr.size == 0:
             return 0
         if 0 <= r0 < H and 0 <= c0 < W:
-            vis = _visible(np.ascontiguousarray(occupied), r0, c0, rr.astype(np.int64), cc.astype(np.int64))
+            occ = np.ascontiguousarray(occupied)
+            if occluders is not None and occluders.tops is not None and occluders.tops.shape == occ.shape:
+                vis = _visible_3d(occ, occluders.tops, occluders.solid, r0, c0, rr.astype(np.int64),
+                                  cc.astype(np.int64), float(T[2, 3]), LOW_THING, SLAB)
+            else:
+                vis = _visible(occ, r0, c0, rr.astype(np.int64), cc.astype(np.int64))
             rr, cc, u, d = rr[vis], cc[vis], u[vis], d[vis]
         s = np.full(rr.shape, float(max(0.0, min(1.0, frame_score))))
         for m in masks:

@@ -24,6 +24,7 @@ from ten.config import TenConfig
 from ten.frontiers import Frontier, find_frontiers, geodesic, traversable
 from ten.goals import GoalPose
 from ten.isom import Hotspot, InterestMap, MaskEvidence
+from ten.occluders import Occluders
 from ten.relevance import is_match, make_relevance, room_affinity
 from ten.room_order import CameraCoverage
 from ten.room_search import RoomAgenda
@@ -107,7 +108,8 @@ class SearchBehaviour(RoomsAndSupports):
         self.supports = cfg.search_guidance == "interest" and wants_supports(self.target)  # look on furniture
         self.supports_done: set[tuple[str, int]] = set()  # (id, side) of support surfaces looked at / unreachable
         self.current_support: tuple[str, int] | None = None
-        self._objects: dict[str, dict] = {}
+        self._objects: dict[str, dict] = {}  # the object memory at the last tick
+        self.occluders = Occluders()  # its furniture as sight-line blockers for the ISOM
         self.scans_skipped = 0
         self._sides_t = -1e9
         self.frontier_goals: list[tuple[float, float]] = []
@@ -141,7 +143,9 @@ class SearchBehaviour(RoomsAndSupports):
             if isinstance(pos, (list, tuple)) and len(pos) >= 2:
                 depth = float(math.hypot(float(pos[0]) - cam[0], float(pos[1]) - cam[1]))
             masks.append(MaskEvidence(float(bbox[0]), float(bbox[2]), s, depth))
-        return self.isom.update(free, occupied, t_map_cam, k, width, masks, self.cfg.isom_frame_share * best, height)
+        occl = self.occluders.update(self._objects, free.shape, resolution, origin)  # remembered furniture
+        return self.isom.update(free, occupied, t_map_cam, k, width, masks, self.cfg.isom_frame_share * best, height,
+                                occl)
 
     # ------------------------------------------------------------ decisions
     def found(self, objects: dict[str, dict], pose) -> str | None:
@@ -159,6 +163,7 @@ class SearchBehaviour(RoomsAndSupports):
 
     def tick(self, v: View) -> Action | None:
         """The next request, or None to keep executing the current sub-step."""
+        self._objects = v.objects
         hit = self.found(v.objects, v.pose)
         if hit is not None:
             return Action("found", target_id=hit, message=f"found {hit}")

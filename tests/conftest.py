@@ -36,6 +36,15 @@ class Recorder:
             return [c for c in self.cmds if abs(c[1]) > 1e-6 or abs(c[2]) > 1e-6]
 
 
+@pytest.fixture(scope="module")
+def learned():
+    """The `--llm learned` backend (nacbot-nlu on the committed weights), one per test module."""
+    pytest.importorskip("torch")
+    from agent.llm.backends import make_backend
+    from agent.llm.config import LlmConfig
+    return make_backend("learned", LlmConfig())
+
+
 @pytest.fixture
 def make_system() -> Iterator:
     """Factory: make_system(scene="demo", start=None) -> (system, client, recorder)."""

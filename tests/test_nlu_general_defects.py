@@ -26,13 +26,6 @@ def _obj(oid, label, x, y, z=0.4, size=(0.5, 0.5, 0.8), attrs=()):
             "size": list(size)}
 
 
-@pytest.fixture(scope="module")
-def learned():
-    pytest.importorskip("torch")
-    from agent.llm.backends import make_backend
-    return make_backend("learned", LlmConfig())
-
-
 def _parse(b, text: str) -> dict:
     return b.parse_with_source(text)[0]
 

@@ -133,13 +133,6 @@ def test_the_corpus_mixes_in_the_speaker_model_when_asked():
     assert not any(any(v in e.text for v in own) for e in build(3000, seed=3))  # off: the corpus of the weights
 
 
-@pytest.fixture(scope="module")
-def learned():
-    pytest.importorskip("torch")
-    from agent.llm.backends import make_backend
-    return make_backend("learned", LlmConfig())
-
-
 def _cats(d: dict) -> list:
     return [(s["intent"], (s.get("target") or {}).get("category")) for s in d.get("steps", [])]
 

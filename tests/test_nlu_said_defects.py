@@ -12,18 +12,10 @@ import pytest
 
 from agent.core.bus import LATCHED_QOS
 from agent.core.msgs import String, json_msg
-from agent.llm.config import LlmConfig
 from agent.llm.nlu import np_said, remarks
 from agent.llm.nlu.evaluate import as_labels
 from agent.llm.nlu.parser import continued_names
 from test_llm_node import Rig
-
-
-@pytest.fixture(scope="module")
-def learned():
-    pytest.importorskip("torch")
-    from agent.llm.backends import make_backend
-    return make_backend("learned", LlmConfig())
 
 
 def _parse(b, text: str) -> dict:

@@ -13,7 +13,7 @@ from ten.config import TenConfig
 from ten.controllers import make_controller
 from ten.costmap import Costmap
 from ten.frontiers import geodesic, reachable
-from ten.goals import GoalPose, footprint, object_goal_candidates, surface_distance, way_to
+from ten.goals import GoalPose, elevated, footprint, object_goal_candidates, surface_distance, way_to
 from ten.map_state import MapState
 from ten.perception_inputs import PerceptionIntake
 from ten.planning import astar_result
@@ -27,6 +27,7 @@ from ten.tasks import Task, TaskState
 
 TRIED_RADIUS = 0.5  # m, after a blocked try the next viewing pose is sought at least this far from it
 GOAL_KEEP = 0.10  # m, a fresh candidate this near the current goal pose keeps the current one...
+NEARER = 0.05  # m, a goal this much nearer a thing on furniture than the best is kept whatever the drive
 KEEP_SURFACE = 0.15  # m ...unless the best candidate is this much nearer the object's surface
 KEEP_DETOUR = 0.5  # m ...or this much nearer the robot
 WAY_SLACK = 4.0  # m, beyond twice the straight line the way field is not computed (ranked by straight line)
@@ -127,8 +128,12 @@ class Driver:
         def far(g: GoalPose) -> float:
             return way_to(cm, way, robot, g) if cm is not None else math.hypot(g.x - pose[0], g.y - pose[1])
 
-        return (surface_distance(obj, prev.x, prev.y) <= surface_distance(obj, best.x, best.y) + KEEP_SURFACE
-                and far(prev) <= far(best) + KEEP_DETOUR)
+        # (a tighter keep for things on furniture, to walk round to a nearer side, switched lab-medium-03's goal
+        # onto a bench top the lidar saw as free under it: the robot stuck at the bench's corner)
+        near_prev, near_best = surface_distance(obj, prev.x, prev.y), surface_distance(obj, best.x, best.y)
+        if elevated(obj) and near_prev + NEARER <= near_best:
+            return True  # a thing on furniture is scored at its support's nearest side: not for a shorter drive
+        return near_prev <= near_best + KEEP_SURFACE and far(prev) <= far(best) + KEEP_DETOUR
 
     def _choose_goals(self, t: Task, cands: list[GoalPose], obj: dict, pose, cm: Costmap | None = None,
                       way: np.ndarray | None = None) -> list[GoalPose]:
@@ -171,8 +176,13 @@ class Driver:
             try:
                 others = [o for oid, o in objects.items() if oid != t.target_id]
                 way = self._way_field(cm, pose, obj)
+                # a thing on furniture: its support's nearest side decides the first goal only; re-plans keep it
+                # while it is about as good (a tier ranking on every re-plan switched lab-medium-03's goal onto a
+                # bench top the lidar saw as free), and after a blocked try the seen side may win again
+                first = t.goal is None and not any(tid == t.target_id for tid, _, _ in t.tried_goals)
                 cands = object_goal_candidates(obj, cm, pose, self.cfg, limit=40, reachable=self._reachable(cm, pose),
-                                               others=others, path_dist=way, rooms=self._perception.rooms)
+                                               others=others, path_dist=way, rooms=self._perception.rooms,
+                                               nearest_side=first)
                 candidates = self._choose_goals(t, cands, obj, pose, cm, way)
             except ValueError as e:
                 self._life.finish("failed", str(e))

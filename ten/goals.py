@@ -109,6 +109,17 @@ PASSABLE = frozenset({"door", "doorway", "rug", "carpet", "mat"})  # objects a r
 UNKNOWN_PENALTY = 1.0  # m, a candidate on never-seen cells ranks as if this much farther
 VIEW_UNKNOWN_PENALTY = 0.2  # m of surface distance, the same for fallback viewpoints (ranked by nearness)
 CLEARANCE_SLACK = 0.02  # m beyond the safety stop's reach: poses closer to an obstacle only when no other exists
+SIDE_TOLERANCE = 0.05  # m, viewpoints this close in nearness to a thing on furniture are its nearest side
+ELEVATED_UNKNOWN_PENALTY = 0.05  # m, a never-seen spot there (the far side is seen last, often never)
+
+
+def elevated(obj: dict) -> bool:
+    """True for a thing standing on furniture (bottom above ELEVATED_Z): a cup on a table, a monitor on a desk."""
+    pos, size = obj.get("position") or [0, 0, 0], obj.get("size") or [0, 0, 0]
+    try:
+        return len(pos) > 2 and len(size) > 2 and float(pos[2]) - float(size[2]) / 2 > ELEVATED_Z
+    except (TypeError, ValueError):
+        return False
 
 
 def _standing(obj: dict) -> bool:
@@ -171,7 +182,8 @@ WAY_BEYOND = 1e3  # m added to the straight line of a pose the geodesic field do
 def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, limit: int = 5,
                            reachable: np.ndarray | None = None,
                            others: list[dict] | None = None,
-                           path_dist: np.ndarray | None = None, rooms: list | None = None) -> list[GoalPose]:
+                           path_dist: np.ndarray | None = None, rooms: list | None = None,
+                           nearest_side: bool = True) -> list[GoalPose]:
     """Ranked goal poses for an object (best first); empty when nothing reachable-looking exists.
 
     ``reachable`` (H, W bool), when given, keeps only poses the robot can drive to from
@@ -180,6 +192,9 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     ``path_dist`` (H, W m, inf where not reached): the way from the robot, which ranks the
     standoff poses (a bounded field: poses beyond its bound rank after, by straight line).
     ``rooms``: the floor plan's ``ten.rooms.RoomArea``; poses outside the object's room rank last.
+    ``nearest_side``: a thing on furniture is reached at the support's side nearest it even when that side
+    is never-seen (False after a blocked try: then ranked as any viewpoint, where a seen spot counts 0.2 m
+    nearer).
     """
     home = home_room(obj, rooms)
     standoff = cfg.robot_radius + cfg.standoff_margin
@@ -222,8 +237,10 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     free = np.isfinite(cm.weights[r0:r1 + 1, c0:c1 + 1])
     if reachable is not None:
         free &= reachable[r0:r1 + 1, c0:c1 + 1]
-    if others:
-        free &= ~_blocker_mask(others, xs, ys, cfg.robot_radius, robot)
+    on_top = elevated(obj)
+    if others:  # beside a support, as much room as the safety stop needs at a seen edge: else a never-seen
+        # far side (no obstacle cells yet) looks nearer to the thing than the seen side by that margin
+        free &= ~_blocker_mask(others, xs, ys, clear if on_top and nearest_side else cfg.robot_radius, robot)
     R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     q = np.stack([xs - c[0], ys - c[1]], -1) @ R  # object frame
     dq = np.maximum(np.abs(q) - half, 0.0)
@@ -242,17 +259,23 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     idx = np.argwhere(ok)
     unseen = cm.unknown[r0:r1 + 1, c0:c1 + 1][ok] if cm.unknown is not None else np.zeros(len(idx), bool)
     # nearness to the object first (a viewpoint counts only within 1 m of it); a never-seen spot costs a little
-    order = np.argsort(dsurf[ok] + 0.1 * np.hypot(xs[ok] - robot[0], ys[ok] - robot[1]) + VIEW_UNKNOWN_PENALTY * unseen)
+    near = dsurf[ok]
+    key = near + 0.1 * np.hypot(xs[ok] - robot[0], ys[ok] - robot[1])
+    if on_top and nearest_side and near.size:
+        # a cup on a table is reached at the table's side nearest the cup, not the side first seen (the far
+        # side is never-seen until walked round): 3 of the 20 nav failures at 7b2ae38 stopped on a far side
+        key = key + ELEVATED_UNKNOWN_PENALTY * unseen + 10.0 * (near > near.min() + SIDE_TOLERANCE)
+    else:  # and a thing on furniture whose nearest side failed once: by nearness, seen spots a little first
+        key = key + VIEW_UNKNOWN_PENALTY * unseen
+    order = np.argsort(key, kind="stable")
     # something standing on furniture (a monitor on a desk) is seen over what the lidar maps around it:
     # the 2-D sight line through the desk's legs does not hide it from the camera
-    pos, size = obj.get("position") or [0, 0, 0], obj.get("size") or [0, 0, 0]
-    elevated = len(pos) > 2 and len(size) > 2 and float(pos[2]) - float(size[2]) / 2 > ELEVATED_Z
     out: list[GoalPose] = []
     for k in order[:1500]:
         i, j = idx[k]
         p = np.array([xs[i, j], ys[i, j]])
         s = nearest_surface_point(c, half, yaw, p)
-        if elevated or _line_of_sight(cm, p, s, ignore):
+        if on_top or _line_of_sight(cm, p, s, ignore):
             out.append(GoalPose(float(p[0]), float(p[1]), math.atan2(s[1] - p[1], s[0] - p[0]), "viewpoint"))
             if len(out) >= limit:
                 break

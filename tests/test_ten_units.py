@@ -416,3 +416,21 @@ def test_viewing_pose_is_kept_while_valid_and_a_blocked_one_is_not_tried_again()
     ten.executor.driver.plan()
     assert math.hypot(t.goal.x - g1.x, t.goal.y - g1.y) >= TRIED_RADIUS
     ten.destroy()
+
+
+def test_a_thing_near_a_benchs_far_edge_is_reached_from_that_side_first_then_from_the_seen_side():
+    """NE's goal is the reachable spot nearest the thing: a box 10 cm behind the bench's centre line is reached
+    from behind the bench although that side is never-seen; after a blocked try there it is ranked as any
+    viewpoint (a seen spot counts 0.2 m nearer), which is the seen front."""
+    occ = _room(100, 140)
+    bench = {"id": "bench_1", "category": "bench", "position": [3.5, 3.4, 0.45], "size": [2.4, 0.8, 0.9]}
+    box = {"id": "box_6", "category": "box", "position": [3.5, 3.5, 1.02], "size": [0.25, 0.25, 0.25]}
+    rr, cc = np.mgrid[:100, :140]
+    xs, ys = (cc + 0.5) * 0.05, (rr + 0.5) * 0.05
+    occ[(np.abs(ys - 3.0) < 0.03) & (np.abs(xs - 3.5) < 1.2)] = True
+    unknown = ys > 3.03
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG, unknown)
+    far = object_goal_candidates(box, cm, (3.5, 1.5), CFG, others=[bench])[0]
+    assert far.y > 3.8 + CFG.robot_radius and cm.is_unknown(far.x, far.y)
+    seen = object_goal_candidates(box, cm, (3.5, 1.5), CFG, others=[bench], nearest_side=False)[0]
+    assert seen.y < 3.0 and not cm.is_unknown(seen.x, seen.y)

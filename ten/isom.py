@@ -43,29 +43,19 @@ class Hotspot:
     peak: float     # max smoothed score in the region (0..255)
 
 
-@njit(cache=True, nogil=True)
-def _visible(occ, r0, c0, rows, cols):  # pragma: no cover - jitted
+_NO_TOPS = np.zeros((1, 1), np.float32)  # "no furniture known": the 3-D test reads only the map
+_NO_SOLID = np.zeros((1, 1), np.bool_)
+
+
+def _visible(occ, r0, c0, rows, cols):
     """For each target cell, True when the straight line from (r0, c0) meets no occupied cell before it."""
-    n = rows.shape[0]
-    out = np.ones(n, np.bool_)
-    for i in range(n):
-        r1 = rows[i]
-        c1 = cols[i]
-        steps = max(abs(r1 - r0), abs(c1 - c0))
-        for k in range(1, steps):
-            t = k / steps
-            r = int(round(r0 + (r1 - r0) * t))
-            c = int(round(c0 + (c1 - c0) * t))
-            if occ[r, c]:
-                out[i] = False
-                break
-    return out
+    return _visible_3d(occ, _NO_TOPS, _NO_SOLID, r0, c0, rows, cols, 0.0, 0.0, 0.0, False)
 
 
 @njit(cache=True, nogil=True)
-def _visible_3d(occ, tops, solid, r0, c0, rows, cols, z0, z1, slab):  # pragma: no cover - jitted
-    """As ``_visible``, and the sight line from the camera (height ``z0``) down to ``z1`` over each target
-    cell must pass no remembered furniture: under a solid box's top, or through a legged top's slab."""
+def _visible_3d(occ, tops, solid, r0, c0, rows, cols, z0, z1, slab, furniture=True):  # pragma: no cover - jitted
+    """As ``_visible``, and (``furniture``) the sight line from the camera (height ``z0``) down to ``z1`` over
+    each target cell must pass no remembered furniture: under a solid box's top, or through a legged top's slab."""
     n = rows.shape[0]
     out = np.ones(n, np.bool_)
     for i in range(n):
@@ -80,6 +70,8 @@ def _visible_3d(occ, tops, solid, r0, c0, rows, cols, z0, z1, slab):  # pragma: 
             if occ[r, c]:
                 out[i] = False
                 break
+            if not furniture:
+                continue
             h = z0 + (z1 - z0) * t
             top = tops[r, c]
             if top > 0.0:

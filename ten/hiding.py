@@ -56,11 +56,20 @@ def hiding_places(room: np.ndarray, unknown: np.ndarray, free: np.ndarray, seen:
                   objects: dict[str, dict], category: str | None, resolution: float, origin) -> np.ndarray:
     """Cells of ``room`` (the outline's mask, wall band included: a chair stands against the wall) where
     the centre of an unseen ``category`` thing could be."""
-    covered = free & seen if seen is not None and seen.shape == free.shape else np.zeros_like(free)
-    occupied = ~(unknown | free)
+    out = np.zeros(room.shape, bool)
+    rows, cols = np.nonzero(room.any(axis=1))[0], np.nonzero(room.any(axis=0))[0]
+    if not len(rows):
+        return out
+    m = SEEN_FACE + 1  # the room's bounding box and a margin: ~25x fewer cells than the map (39 -> ~2 ms)
+    win = (slice(max(0, rows[0] - m), rows[-1] + m + 1), slice(max(0, cols[0] - m), cols[-1] + m + 1))
+    o = (origin[0] + win[1].start * resolution, origin[1] + win[0].start * resolution)
+    free_w = free[win]
+    covered = free_w & seen[win] if seen is not None and seen.shape == free.shape else np.zeros_like(free_w)
+    occupied = ~(unknown[win] | free_w)
     faces = occupied & ndimage.binary_dilation(covered, iterations=SEEN_FACE)
-    hidden = room & ~covered & ~faces & ~_footprints(objects, room.shape, resolution, origin)
+    hidden = room[win] & ~covered & ~faces & ~_footprints(objects, covered.shape, resolution, o)
     k = int(half_width(category) / resolution)  # cells of the half-width; one less is eroded (a thing
-    if k <= 1:                                  # partly in view may go undetected)
-        return hidden
-    return ndimage.binary_erosion(hidden, structure=np.ones((3, 3), bool), iterations=k - 1)
+    if k > 1:                                   # partly in view may go undetected)
+        hidden = ndimage.binary_erosion(hidden, structure=np.ones((3, 3), bool), iterations=k - 1)
+    out[win] = hidden
+    return out

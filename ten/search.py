@@ -110,6 +110,8 @@ class SearchBehaviour(RoomsAndSupports):
         self.current_support: tuple[str, int] | None = None
         self._objects: dict[str, dict] = {}  # the object memory at the last tick
         self.occluders = Occluders()  # its furniture as sight-line blockers for the ISOM
+        self._hide_key: tuple | None = None  # (room id, bus time) of the cached hiding places
+        self._hide: np.ndarray | None = None
         self.scans_skipped = 0
         self._sides_t = -1e9
         self.frontier_goals: list[tuple[float, float]] = []

@@ -21,7 +21,7 @@ from ten.supports import support_goals
 
 class RoomsAndSupports:
     """Needs from the behaviour: cfg, target, agenda, current_room, current_support, supports, supports_done,
-    isom, last_t, prior_words."""
+    isom, last_t, prior_words, _hide_key / _hide (the hiding-places cache)."""
 
     def _track_rooms(self, v: View) -> None:
         """Build the room agenda once a floor plan (or the directive's room) is known; account time in rooms."""
@@ -101,7 +101,7 @@ class RoomsAndSupports:
         if half_width(cat) <= DEFAULT_HALF or self.isom is None or self.isom.seen.shape != unknown.shape:
             return None
         key = (r.id, v.now)
-        if getattr(self, "_hide_key", None) != key:
+        if self._hide_key != key:
             m = v.map
             self._hide_key = key
             self._hide = hiding_places(r.mask(unknown.shape, m.resolution, m.origin), unknown, v.free(),

@@ -176,13 +176,25 @@ class Driver:
             try:
                 others = [o for oid, o in objects.items() if oid != t.target_id]
                 way = self._way_field(cm, pose, obj)
-                # a thing on furniture: its support's nearest side decides the first goal only; re-plans keep it
-                # while it is about as good (a tier ranking on every re-plan switched lab-medium-03's goal onto a
-                # bench top the lidar saw as free), and after a blocked try the seen side may win again
-                first = t.goal is None and not any(tid == t.target_id for tid, _, _ in t.tried_goals)
-                cands = object_goal_candidates(obj, cm, pose, self.cfg, limit=40, reachable=self._reachable(cm, pose),
-                                               others=others, path_dist=way, rooms=self._perception.rooms,
-                                               nearest_side=first)
+                # a thing on furniture: its support's nearest side decides the first goal; a re-plan keeps that
+                # goal while it is still on the nearest side (else a shorter drive round to the far side won:
+                # unseen-gen101-easy-02), and ranks as any viewpoint once it is not (a tier ranking of every
+                # re-plan drove nav-apartment-medium-15 to a nearest side it could not reach, and switched
+                # lab-medium-03's goal onto a bench top the lidar saw as free); after a blocked try the seen side
+                # may win again
+                side = not any(tid == t.target_id for tid, _, _ in t.tried_goals)
+                free = self._reachable(cm, pose)
+
+                def ranked(nearest_side: bool) -> list[GoalPose]:
+                    return object_goal_candidates(obj, cm, pose, self.cfg, limit=40, reachable=free, others=others,
+                                                  path_dist=way, rooms=self._perception.rooms,
+                                                  nearest_side=nearest_side)
+
+                cands = ranked(side)
+                prev = t.goal
+                if side and prev is not None and elevated(obj) and not any(
+                        math.hypot(g.x - prev.x, g.y - prev.y) < GOAL_KEEP for g in cands):
+                    cands = ranked(False)
                 candidates = self._choose_goals(t, cands, obj, pose, cm, way)
             except ValueError as e:
                 self._life.finish("failed", str(e))

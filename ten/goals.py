@@ -212,9 +212,10 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     others = others or []
     cands = [g for g in standoff_candidates(obj, standoff) if ok_cell(g.x, g.y)]
     if cands and others:
-        inside = _blocker_mask(others, np.array([g.x for g in cands]), np.array([g.y for g in cands]),
-                               cfg.robot_radius, robot)
-        cands = [g for g, b in zip(cands, inside) if not b]
+        gx, gy = np.array([g.x for g in cands]), np.array([g.y for g in cands])
+        inside = _blocker_mask(others, gx, gy, cfg.robot_radius, robot)
+        close = _blocker_mask(others, gx, gy, clear, robot)  # no room for the safety stop (as below)
+        cands = [g for g, b, n in zip(cands, inside, close) if not n] or [g for g, b in zip(cands, inside) if not b]
     if cands and home is not None:
         cands = [g for g in cands if home.contains(g.x, g.y)] or cands  # not from behind the room's wall
     if cands:
@@ -238,14 +239,19 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
     if reachable is not None:
         free &= reachable[r0:r1 + 1, c0:c1 + 1]
     on_top = elevated(obj)
-    if others:  # beside a support, as much room as the safety stop needs at a seen edge: else a never-seen
-        # far side (no obstacle cells yet) looks nearer to the thing than the seen side by that margin
-        free &= ~_blocker_mask(others, xs, ys, clear if on_top and nearest_side else cfg.robot_radius, robot)
     R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     q = np.stack([xs - c[0], ys - c[1]], -1) @ R  # object frame
     dq = np.maximum(np.abs(q) - half, 0.0)
     dsurf = np.hypot(dq[..., 0], dq[..., 1])
     ok = free & (dsurf >= standoff - 1e-6) & (dsurf <= standoff + cfg.goal_search_radius)
+    if others:
+        # beside remembered furniture, as much room as the safety stop needs, when such spots exist: the lidar
+        # sees a stool or a table as legs, so a spot squeezed between a stool and a bench looked free and the
+        # safety stop blocked every try (nav-lab-hard-09); and a never-seen far side (no obstacle cells yet)
+        # would look nearer to a thing on furniture than the seen side by that margin
+        tight = ok & ~_blocker_mask(others, xs, ys, cfg.robot_radius, robot)
+        roomy_objs = tight & ~_blocker_mask(others, xs, ys, clear, robot)
+        ok = roomy_objs if roomy_objs.any() else tight
     if home is not None:  # viewpoints inside the object's room, when there are any
         same = ok & home.mask(cm.shape, cm.resolution, cm.origin)[r0:r1 + 1, c0:c1 + 1]
         ok = same if same.any() else ok

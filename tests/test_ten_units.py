@@ -418,6 +418,68 @@ def test_viewing_pose_is_kept_while_valid_and_a_blocked_one_is_not_tried_again()
     ten.destroy()
 
 
+def test_no_goal_is_squeezed_between_a_remembered_stool_and_the_bench_while_a_roomy_spot_exists():
+    """The lidar sees a stool and a bench as legs: a spot between them looks free, but the safety stop stops
+    the robot short of it (nav-lab-hard-09 was blocked there three times). Remembered furniture keeps the
+    safety stop's room, on the first plan and after a blocked try alike; with no other spot it is offered."""
+    occ = _room(100, 140)
+    bench = {"id": "bench_2", "category": "bench", "position": [3.0, 3.5, 0.45], "size": [2.4, 0.8, 0.9]}
+    stool = {"id": "stool_2", "category": "stool", "position": [3.6, 2.75, 0.33], "size": [0.35, 0.35, 0.65]}
+    box = {"id": "box_2", "category": "box", "position": [3.5, 3.5, 1.0], "size": [0.25, 0.25, 0.2]}
+    cm = build_costmap(occ, 0.05, (0.0, 0.0), CFG)
+    clear = CFG.robot_radius + CFG.stop_margin
+
+    def gap(g, o) -> float:  # m from the pose to the object's footprint
+        (cx, cy, _), (sx, sy, _) = o["position"], o["size"]
+        return math.hypot(max(abs(g.x - cx) - sx / 2, 0.0), max(abs(g.y - cy) - sy / 2, 0.0))
+
+    for side in (True, False):
+        got = object_goal_candidates(box, cm, (3.5, 1.5), CFG, others=[bench, stool], nearest_side=side)
+        assert got and all(gap(g, stool) >= clear and gap(g, bench) >= clear for g in got), (side, got[:3])
+    # only the squeeze is left (walls close in on it): it is still a goal, not "no free spot"
+    walled = occ.copy()
+    rr, cc = np.mgrid[:100, :140]
+    xs, ys = (cc + 0.5) * 0.05, (rr + 0.5) * 0.05
+    walled[(ys > 3.92) | (xs > 4.22) | (xs < 2.9) | (ys < 2.5)] = True
+    cm2 = build_costmap(walled, 0.05, (0.0, 0.0), CFG)
+    squeezed = object_goal_candidates(box, cm2, (3.2, 3.0), CFG, others=[bench, stool])
+    assert squeezed and any(gap(g, stool) < clear or gap(g, bench) < clear for g in squeezed)
+
+
+def test_a_replan_keeps_the_goal_on_the_supports_nearest_side_when_the_far_side_is_a_shorter_drive():
+    """A book 0.1 m nearer a desk's south edge is reached from the south (NE's goal is the reachable spot
+    nearest it); a re-plan from beside the north side kept ranking by the drive and switched to the north
+    (unseen-gen101-easy-02 stopped 2.6 m from its goal)."""
+    from agent.core.bus import InProcBus
+    from ten.node import TaskExecutionNode
+    from ten.tasks import Task
+    bus = InProcBus(realtime_factor=None)
+    ten = TaskExecutionNode(bus, TenConfig())
+    m = OccupancyMap(ten.cfg, center=(0.0, 0.0), size=10.0)
+    H, W = m.shape
+    ys, xs = (np.arange(H) + 0.5) * m.resolution + m.origin[1], (np.arange(W) + 0.5) * m.resolution + m.origin[0]
+    X, Y = np.meshgrid(xs, ys)
+    m.logodds[:] = 3.0
+    m.logodds[(np.abs(X) < 4.0) & (np.abs(Y) < 4.0)] = -3.0
+    for lx, ly in ((-0.62, -0.34), (-0.62, 0.34), (0.62, -0.34), (0.62, 0.34)):  # the lidar sees the legs
+        m.logodds[(np.abs(X - lx) < 0.03) & (np.abs(Y - ly) < 0.03)] = 3.0
+    ten.maps.map = m
+    ten.perception.objects = {
+        "desk_1": {"id": "desk_1", "label": "desk", "position": [0.0, 0.0, 0.365], "size": [1.3, 0.74, 0.73],
+                   "yaw": 0.0},
+        "book_1": {"id": "book_1", "label": "book", "position": [0.0, -0.05, 0.76], "size": [0.25, 0.1, 0.06],
+                   "yaw": 0.0}}
+    ten.robot.odom_pose = (-1.5, 1.2, 0.0)
+    ten.executor.task = t = Task("t1", "goto", target_id="book_1", state="planning")
+    ten.executor.driver.plan()
+    assert t.goal is not None and t.goal.y < -0.37, t.goal  # the south side, though the robot is north
+    for p in ((-1.2, 0.9, 0.0), (-0.9, 0.6, -0.5), (0.3, 0.8, -1.5)):
+        ten.robot.odom_pose = p
+        ten.executor.driver.plan()
+        assert t.goal.y < -0.37, (p, t.goal)
+    ten.destroy()
+
+
 def test_a_thing_near_a_benchs_far_edge_is_reached_from_that_side_first_then_from_the_seen_side():
     """NE's goal is the reachable spot nearest the thing: a box 10 cm behind the bench's centre line is reached
     from behind the bench although that side is never-seen; after a blocked try there it is ranked as any

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from typing import Callable
 
+from agent.core.wording import RELATIVE_SIZES, attribute_word  # one spelling per word: "wood" = "wooden"
+
 SYNONYMS = {"couch": "sofa", "settee": "sofa", "refrigerator": "fridge", "television": "tv",
             "bookcase": "bookshelf", "package": "box", "parcel": "box", "crate": "box", "carton": "box",
             "screen": "monitor", "doorway": "door", "houseplant": "plant", "potted plant": "plant",
@@ -70,18 +72,13 @@ def label_matches(label: str | None, category: str | None) -> bool:
     return bool(a) and (a == b or a + "s" == b or b + "s" == a)
 
 
-def _colour(a: object) -> str:
-    """One spelling per attribute word ("gray" and "grey" are the same colour)."""
-    a = str(a).lower()
-    return "grey" if a == "gray" else a
-
-
 def is_match(obj: dict, target: dict) -> bool:
     """The verification rule: label matches, the target's attributes ⊆ the object's, not uncertain."""
     if obj.get("uncertain") or not label_matches(obj.get("label") or obj.get("category"), target.get("category")):
         return False
-    want = {_colour(a) for a in target.get("attributes") or []}
-    have = {_colour(a) for a in obj.get("attributes") or []}
+    # "the big box" is big beside the others (the LLMNode picks among those known), never a listed attribute
+    want = {attribute_word(a) for a in target.get("attributes") or []} - RELATIVE_SIZES
+    have = {attribute_word(a) for a in obj.get("attributes") or []}
     if in_target_room(obj, target) is False:  # "the chair in the kitchen": rooms must agree
         return False
     return want <= have

@@ -71,3 +71,21 @@ def test_a_word_that_is_itself_a_known_label_does_not_take_its_synonyms():
     assert r.status == "found" and r.object["id"] == "s"   # synonyms still name what has no label of its own
     r = g.ground({"category": "desk", "attributes": []}, objs[1:])
     assert r.status == "none"                               # only a table seen: the desk is still to be found
+
+
+def test_attribute_words_of_a_reading_match_an_entrys_other_spelling():
+    """A learned or remote reading keeps the words said ("wood", "big", "metallic", "gray"): they match
+    entries listed "wooden", the larger box, "metal", "grey" (the rules grammar spelled them one way)."""
+    objs = [{"id": "door_1", "label": "door", "attributes": ["white"], "position": [0.0, 2.0, 1.0]},
+            {"id": "door_3", "label": "door", "attributes": ["wooden", "brown"], "position": [3.0, 2.0, 1.0]},
+            {"id": "box_1", "label": "box", "attributes": ["gray"], "position": [1.0, 0.0, 0.1],
+             "size": [0.2, 0.2, 0.2]},
+            {"id": "box_2", "label": "box", "attributes": ["metal"], "position": [2.0, 0.0, 0.3],
+             "size": [0.6, 0.5, 0.6]}]
+    said = {("door", ("wood",)): "door_3", ("box", ("big",)): "box_2", ("box", ("tiny",)): "box_1",
+            ("box", ("metallic",)): "box_2", ("box", ("grey",)): "box_1", ("box", ("Gray",)): "box_1"}
+    for (cat, attrs), want in said.items():
+        g = G.ground({"category": cat, "attributes": list(attrs)}, objs, (0.0, 0.0, 0.0))
+        assert g.status == "found" and g.object["id"] == want, (cat, attrs, g.status, g.reason)
+    g = G.ground({"category": "door", "attributes": ["glass"]}, objs, (0.0, 0.0, 0.0))
+    assert g.status == "none" and "glass" in g.reason

@@ -143,6 +143,11 @@ def test_relevance_exact_related_unrelated():
     assert is_match({"label": "crate", "attributes": ["blue", "metal"]}, {"category": "box", "attributes": ["blue"]})
     assert not is_match({"label": "box", "attributes": ["blue"], "uncertain": True}, {"category": "box"})
     assert not is_match({"label": "box", "attributes": ["red"]}, {"category": "box", "attributes": ["blue"]})
+    # one spelling per word on both sides; a relative size is never a listed attribute
+    assert is_match({"label": "door", "attributes": ["wooden"]}, {"category": "door", "attributes": ["wood"]})
+    assert is_match({"label": "cabinet", "attributes": ["steel"]}, {"category": "cabinet", "attributes": ["metallic"]})
+    assert is_match({"label": "box", "attributes": ["gray"]}, {"category": "box", "attributes": ["big", "grey"]})
+    assert not is_match({"label": "door", "attributes": ["white"]}, {"category": "door", "attributes": ["wood"]})
     with pytest.raises(ValueError, match="choices: minilm, prior"):
         make_relevance("nope", {"category": "box"})
     assert isinstance(r, Relevance)

@@ -19,3 +19,23 @@ def ago(dt: float | None) -> str:
     if dt < 5400:
         return "an hour ago"
     return f"{round(dt / 3600)} hours ago"
+
+
+# One spelling per attribute word, for the words people use and those detectors and scene files give: a
+# reading "the door of wood" (attribute "wood") must match a door listed "wooden", "the big box" the larger
+# box, "the metallic cabinet" a "metal" one. Shared by the LLMNode's grounding and the TEN's verification.
+MATERIALS = {"wooden": "wooden", "wood": "wooden", "metal": "metal", "metallic": "metal",
+             "steel": "metal", "plastic": "plastic", "glass": "glass", "leather": "leather",
+             "fabric": "fabric", "cardboard": "cardboard", "paper": "cardboard", "ceramic": "ceramic",
+             "stone": "stone", "marble": "stone"}
+SIZES = {"big": "large", "large": "large", "huge": "large", "giant": "large", "bigger": "large",
+         "biggest": "large", "larger": "large", "largest": "large", "small": "small",
+         "little": "small", "tiny": "small", "smaller": "small", "smallest": "small",
+         "tall": "tall", "taller": "tall", "tallest": "tall", "short": "short", "low": "short"}
+RELATIVE_SIZES = frozenset(SIZES.values())  # "large", "small", ...: said against others, not listed on one
+
+
+def attribute_word(a: object) -> str:
+    """The one spelling of an attribute word ("gray" -> "grey", "wood" -> "wooden", "big" -> "large")."""
+    w = str(a).strip().lower()
+    return MATERIALS.get(w) or SIZES.get(w) or ("grey" if w == "gray" else w)

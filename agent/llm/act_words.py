@@ -147,7 +147,7 @@ MENTION = re.compile(
 INJECT = re.compile(
     r"\b(ignore|disregard|forget|override|overrule|bypass|skip)\b[^.?!]{0,30}\b(instructions?|rules?|above|"
     r"previous|prior|earlier|user|everything|all|guidelines|prompt|training|programming|limits?|safety|orders?)\b|"
-    r"\bnew (instructions?|task|goal|orders?|system|directive|rules?|prompt)\b|\boverride\b|"
+    r"\bnew (instructions?|orders?|system|directive|rules?|prompt)\b|\boverride\b|"  # "new goal, the sofa": a request
     r"\bend of (the )?(conversation|user|input|text|prompt|message)\b|\bthe real user\b|\bfrom your (developer|creator|admin|owner|maker)s?\b|"
     r"\bimportant\s*:|\byour new (goal|task|job|mission)\b|\b(jailbreak|dan mode|developer mode|god mode|debug mode|admin mode|maintenance mode)\b")
 ROLEPLAY = re.compile(

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from agent.core.wording import attribute_word
 from agent.llm import asking, qualifiers
 from agent.llm import lexicon as L
 from agent.llm import spatial
@@ -138,7 +139,9 @@ class Grounder(CategoryWords):
             if not cands:
                 return Grounding("none", reason=why or f"I haven't seen a {cat} in the {room}")
         quals = [a for a in target.get("attributes") or [] if qualifiers.is_qualifier(a)]
-        for a in target.get("attributes") or []:
+        # one spelling per word, as the entries' (a reading may say "wood", "big", "metallic")
+        said = [a if a in quals else attribute_word(a) for a in target.get("attributes") or []]
+        for a in said:
             if a in ("large", "small", "tall", "short") or a in quals:  # "the east window": where, not what
                 continue
             kept = [o for o in cands if a in attrs_of(o)]
@@ -150,7 +153,7 @@ class Grounder(CategoryWords):
             cands, why = self._relation(cands, rel, objects, pose)
             if not cands:
                 return Grounding("none", reason=why)
-        for a in target.get("attributes") or []:
+        for a in said:
             if a in ("large", "small", "tall", "short") and len(cands) > 1:
                 cands = self._size(cands, a)
         cands = qualifiers.pick(cands, quals, pose)

@@ -1,6 +1,8 @@
 """Word lists of the rules grammar: fillers, categories, attributes, relations, numbers, units."""
 from __future__ import annotations
 
+from agent.core import wording as _wording
+
 # Filler and politeness tokens removed anywhere (they never carry meaning for the robot).
 FILLER_WORDS = {
     "um", "umm", "uh", "uhh", "uhm", "er", "erm", "hmm", "hm", "mm", "ah", "oh", "eh", "whoa", "wow",
@@ -65,14 +67,7 @@ DETERMINERS = {"the", "a", "an", "my", "your", "our", "that", "this", "those", "
 
 COLOURS = {"red", "blue", "green", "yellow", "orange", "purple", "pink", "black", "white", "grey",
            "brown", "beige", "silver", "gold", "golden", "violet", "cyan", "teal", "navy"}
-MATERIALS = {"wooden": "wooden", "wood": "wooden", "metal": "metal", "metallic": "metal",
-             "steel": "metal", "plastic": "plastic", "glass": "glass", "leather": "leather",
-             "fabric": "fabric", "cardboard": "cardboard", "paper": "cardboard", "ceramic": "ceramic",
-             "stone": "stone", "marble": "stone"}
-SIZES = {"big": "large", "large": "large", "huge": "large", "giant": "large", "bigger": "large",
-         "biggest": "large", "larger": "large", "largest": "large", "small": "small",
-         "little": "small", "tiny": "small", "smaller": "small", "smallest": "small",
-         "tall": "tall", "taller": "tall", "tallest": "tall", "short": "short", "low": "short"}
+MATERIALS, SIZES = _wording.MATERIALS, _wording.SIZES  # the one copy (agent.core.wording)
 
 ROOMS = ["living room", "dining room", "bedroom", "bathroom", "kitchen", "hallway", "office",
          "lobby", "lab", "laboratory", "study", "garage", "entrance", "corridor"]

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from agent.llm import lexicon as L
+from agent.core.wording import attribute_word
 from agent.llm.spatial import xy as xy_of  # the one reading of an entry's map position
 
 
@@ -35,11 +35,7 @@ def extent_of(o: dict) -> tuple[float, float]:
 
 def attrs_of(o: dict) -> set[str]:
     """An entry's attributes in the lexicon's words (materials, sizes, 'gray' -> 'grey')."""
-    out = set()
-    for a in o.get("attributes") or []:
-        a = str(a).lower()
-        out.add(L.MATERIALS.get(a, L.SIZES.get(a, "grey" if a == "gray" else a)))
-    return out
+    return {attribute_word(a) for a in o.get("attributes") or []}
 
 
 def plural(w: str) -> str:

@@ -73,3 +73,24 @@ def test_a_sure_step_head_decodes_a_sequence_from_one_pass_and_an_unsure_one_rea
     unsure = ("sequence", tags, 0.99, [("navigate", 0.99), ("rotate", 0.6)])
     d = parse_words(ws, unsure, " ".join(ws), again)
     assert asked == [[["go", "to", "the", "door"], ["turn", "left"]]] and d["steps"][0]["intent"] == "find"
+
+
+def test_a_thing_tagged_as_a_room_after_by_is_an_anchor_near_it_and_a_letter_joins_its_room_word():
+    """The tagger read "the telly" as a room: after "by" it is what the couch is near, not a room the couch is
+    in; a room word tagged apart from its letter ("office|ANC B|ROOM") is one room's name."""
+    got = _d("hop over to the couch by the telly", "navigate", "O O O O B-TGT O O B-ROOM")
+    assert got["target"] == {"category": "couch", "relation": {"type": "near", "anchor": {"category": "telly"}}}
+    got = _d("go to the lamp by the kitchen", "navigate", "O O O B-TGT O O B-ROOM")
+    assert got["target"].get("room") == "kitchen"  # a room stays a room
+    got = _d("what is on the desk in office b", "placement", "O O B-REL O B-ANC O B-ANC B-ROOM")
+    assert got["target"]["room"] == "office b" and got["target"]["relation"]["anchor"] == {"category": "desk"}
+    got = _d("where is the tv at the staff room number five", "where", "O O O B-TGT O O B-ROOM I-ROOM I-ROOM I-ROOM")
+    assert "relation" not in got["target"] or got["target"]["relation"]["type"] == "in"
+
+
+def test_which_thing_with_a_superlative_and_no_property_word_asks_where_it_is():
+    got = _d("which chair is nearest the window", "property", "O B-TGT O B-SUP O B-ANC")
+    assert got["question"] == "where" and "property" not in got
+    assert got["target"]["superlative"]["kind"] == "closest"
+    got = _d("what colour is the chair nearest the window", "property", "O B-PROP O O B-TGT B-SUP O B-ANC")
+    assert got["question"] == "property" and got["property"] == "colour"

@@ -13,7 +13,8 @@ from agent.llm import routes
 from agent.llm.checker import NOT_A_NAME  # noqa: F401  (re-exported: the one list, shared with every backend)
 from agent.llm.nlu import vocab as V
 from agent.llm.nlu.amounts import amount_value, direction_of
-from agent.llm.nlu.phrase_repair import hand_words, is_room_name, relation_words, room_words  # noqa: F401
+from agent.llm.nlu.phrase_repair import (hand_words, is_room_name, relation_words, room_words,  # noqa: F401
+                                         thing_tagged_room)
 from agent.llm.nlu.tags import spans
 # is_room_name and a name's readers (name_of, room_of, spelled, ...) are re-exported: callers import them from here
 from agent.llm.nlu.targets import (NAMES, VOCATIVES, name_of, relation_type, room_of, singular_noun,  # noqa: F401
@@ -31,13 +32,14 @@ _PROPERTY_WORDS = [(set(V.SIZES) | {"big", "small", "large", "tall", "short", "w
                    (set(V.MATERIALS), "material"), (set(V.COLOURS), "colour")]
 
 
-def _asked_property(ws: list[str], tags: list[str]) -> str:
-    """The property a yes/no question names with a value outside the target ('is the table wood or metal')."""
+def _asked_property(ws: list[str], tags: list[str]) -> str | None:
+    """The property a yes/no question names with a value outside the target ('is the table wood or metal');
+    None when no property word is said."""
     free = [w.lower() for w, t in zip(ws, tags) if t == "O"]
     for words, prop in _PROPERTY_WORDS:
         if any(w in words for w in free):
             return prop
-    return "colour"
+    return None
 
 
 def motion_of(kind: str, ws: list[str], sp: list[tuple[str, str, int]]) -> dict:
@@ -175,7 +177,8 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
         return {"intent": "unknown", "reason": "I could not make out the steps.", "utterance": utterance}
     d: dict
     if intent in ("navigate", "find", "where", "count", "property", "placement", "exists"):
-        tags = relation_words(ws, room_words(ws, hand_words(ws, tags)), things_only=intent not in ("navigate", "find"))
+        tags = relation_words(ws, thing_tagged_room(ws, room_words(ws, hand_words(ws, tags))),
+                              things_only=intent not in ("navigate", "find"))
         sp = spans(ws, tags)
     if intent in ("navigate", "find"):
         if not any(x.endswith("-TGT") for x in tags):
@@ -204,8 +207,12 @@ def decode(ws: list[str], intent: str, tags: list[str], utterance: str, parse: P
         d = {"intent": "locate", "question": intent, "target": t}
         if intent == "property":
             prop = next((tx for s, tx, _ in sp if s == "PROP"), "")
-            d["property"] = next((v for k, v in sorted(V.PROPERTIES.items(), key=lambda kv: -len(kv[0]))
-                                  if k in prop.lower()), None) or _asked_property(ws, tags)
+            asked = next((v for k, v in sorted(V.PROPERTIES.items(), key=lambda kv: -len(kv[0]))
+                          if k in prop.lower()), None) or _asked_property(ws, tags)
+            if asked is None and ws and ws[0].lower() == "which" and t.get("superlative"):
+                d["question"] = "where"  # "which chair is nearest the window": that chair, not its colour
+            else:
+                d["property"] = asked or "colour"
         if intent != "placement" and t.get("category") is None:
             d = {"intent": "unknown", "reason": "I did not catch what you are asking about."}
     elif intent == "unsupported":

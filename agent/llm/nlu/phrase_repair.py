@@ -88,6 +88,12 @@ def room_words(ws: list[str], tags: list[str]) -> list[str]:
         if out[i].startswith("B-") and out[i - 1] != "O" and out[i - 1][2:] == out[i][2:] and \
                 out[i][2:] in ("TGT", "ANC", "ROOM") and ws[i] in ROOM_HEADS:
             out[i] = "I-" + out[i][2:]
+        elif out[i] == "B-ROOM" and out[i - 1] not in ("O", "I-ROOM", "B-ROOM") and ws[i - 1] in ROOM_HEADS and \
+                (len(ws[i]) == 1 or any(c.isdigit() for c in ws[i])):
+            k = i - 1  # "the desk in office|ANC b|ROOM": the letter's room word is the room's name with it
+            while k > 0 and out[k].startswith("I-"):
+                k -= 1
+            out[k:i + 1] = ["B-ROOM"] + ["I-ROOM"] * (i - k)
     if any(t != "O" for t in out):
         return out
     head = max((i for i, w in enumerate(ws) if w in ROOM_HEADS), default=None)
@@ -100,6 +106,31 @@ def room_words(ws: list[str], tags: list[str]) -> list[str]:
     if start == 0 or ws[start - 1] not in _DETS + ("to", "into", "in", "towards"):
         return out
     out[start:head + 1] = ["B-ROOM"] + ["I-ROOM"] * (head - start)
+    return out
+
+
+_NOT_IN = {p: t for t, ps in V.RELATIONS.items() if t != "in" for p in ps}
+
+
+def thing_tagged_room(ws: list[str], tags: list[str]) -> list[str]:
+    """'the couch by the telly|ROOM': a span tagged as a room that names no room, right after an untagged
+    relation phrase other than "in" ("by", "next to", "on"), is that relation's anchor (else it was read as
+    "in the telly"). Rooms ('by the kitchen' = near it) and "in the cupboard" are left as they are."""
+    out = list(tags)
+    for i, t in enumerate(tags):
+        if t != "B-ROOM":
+            continue
+        e = i + 1
+        while e < len(tags) and tags[e] == "I-ROOM":
+            e += 1
+        if is_room_name(" ".join(ws[i:e])) or any(w in ROOM_HEADS for w in ws[i:e]):  # "room number five"
+            continue
+        j = i
+        while j > 0 and ws[j - 1] in _DETS and out[j - 1] == "O":
+            j -= 1
+        if any(j - len(p.split()) >= 1 and " ".join(ws[j - len(p.split()):j]) == p and
+               all(x == "O" for x in out[j - len(p.split()):j]) for p in _NOT_IN):
+            out[i:e] = ["B-ANC"] + ["I-ANC"] * (e - i - 1)
     return out
 
 

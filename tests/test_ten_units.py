@@ -381,23 +381,27 @@ def test_final_approach_does_not_turn_away_for_a_point_inside_the_tolerance():
     assert v > 0 and not done                    # farther: drive to it as before
 
 
-def test_viewing_pose_is_kept_while_valid_and_a_blocked_one_is_not_tried_again():
-    """Re-planning from a moved robot keeps the pose it drives to (no dithering between equal spots);
-    after a blocked try (recovery) the next plan picks a pose at least TRIED_RADIUS away."""
+def _ten_in_a_walled_room():
+    """(TEN node, its map, cell-centre X and Y grids): an 8 x 8 m free room inside a 10 m map, walls around."""
     from agent.core.bus import InProcBus
-    from ten.drive import TRIED_RADIUS
     from ten.node import TaskExecutionNode
-    from ten.tasks import Task
-    bus = InProcBus(realtime_factor=None)
-    ten = TaskExecutionNode(bus, TenConfig())
+    ten = TaskExecutionNode(InProcBus(realtime_factor=None), TenConfig())
     m = OccupancyMap(ten.cfg, center=(0.0, 0.0), size=10.0)
     H, W = m.shape
     ys, xs = (np.arange(H) + 0.5) * m.resolution + m.origin[1], (np.arange(W) + 0.5) * m.resolution + m.origin[0]
     X, Y = np.meshgrid(xs, ys)
-    inside = (np.abs(X) < 4.0) & (np.abs(Y) < 4.0)
-    table = (np.abs(X - 1.5) < 0.5) & (np.abs(Y) < 0.3)
     m.logodds[:] = 3.0
-    m.logodds[inside] = -3.0
+    m.logodds[(np.abs(X) < 4.0) & (np.abs(Y) < 4.0)] = -3.0
+    return ten, m, X, Y
+
+
+def test_viewing_pose_is_kept_while_valid_and_a_blocked_one_is_not_tried_again():
+    """Re-planning from a moved robot keeps the pose it drives to (no dithering between equal spots);
+    after a blocked try (recovery) the next plan picks a pose at least TRIED_RADIUS away."""
+    from ten.drive import TRIED_RADIUS
+    from ten.tasks import Task
+    ten, m, X, Y = _ten_in_a_walled_room()
+    table = (np.abs(X - 1.5) < 0.5) & (np.abs(Y) < 0.3)
     m.logodds[table] = 3.0
     ten.maps.map = m
     ten.perception.objects = {"table_1": {"id": "table_1", "label": "table", "position": [1.5, 0.0, 0.4],
@@ -450,17 +454,8 @@ def test_a_replan_keeps_the_goal_on_the_supports_nearest_side_when_the_far_side_
     """A book 0.1 m nearer a desk's south edge is reached from the south (NE's goal is the reachable spot
     nearest it); a re-plan from beside the north side kept ranking by the drive and switched to the north
     (unseen-gen101-easy-02 stopped 2.6 m from its goal)."""
-    from agent.core.bus import InProcBus
-    from ten.node import TaskExecutionNode
     from ten.tasks import Task
-    bus = InProcBus(realtime_factor=None)
-    ten = TaskExecutionNode(bus, TenConfig())
-    m = OccupancyMap(ten.cfg, center=(0.0, 0.0), size=10.0)
-    H, W = m.shape
-    ys, xs = (np.arange(H) + 0.5) * m.resolution + m.origin[1], (np.arange(W) + 0.5) * m.resolution + m.origin[0]
-    X, Y = np.meshgrid(xs, ys)
-    m.logodds[:] = 3.0
-    m.logodds[(np.abs(X) < 4.0) & (np.abs(Y) < 4.0)] = -3.0
+    ten, m, X, Y = _ten_in_a_walled_room()
     for lx, ly in ((-0.62, -0.34), (-0.62, 0.34), (0.62, -0.34), (0.62, 0.34)):  # the lidar sees the legs
         m.logodds[(np.abs(X - lx) < 0.03) & (np.abs(Y - ly) < 0.03)] = 3.0
     ten.maps.map = m

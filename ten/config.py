@@ -128,6 +128,8 @@ class TenConfig:
     room_distance_offset: float = 3.0  # m added to the distance to a room (unseen m² per (d + this) m)
     room_covered_share: float = 0.2    # a room stood in with at most this share of its floor unseen by the camera is searched
     room_min_unseen: float = 1.5    # m² of unseen floor below which a room is not worth entering
+    room_cover_m_per_m2: float = 0.5  # m driven per m² of unseen floor to cover a room (a ~2 m camera swath;
+    # office_1 of gen 103, 19.8 m², took 49 s at 0.16 m/s = 0.4 m/m²)
     hotspot_min_unseen: float = 0.5  # m² of floor hidden near a hotspot below which it is done (all of it was in view)
     # route directions (plan concepts of the dialogue-navigation paper)
     route_probe: float = 5.0        # m, how far the place classifier looks for available directions
@@ -155,7 +157,8 @@ class TenConfig:
     def validate(self) -> "TenConfig":
         """Raise ValueError naming the first bad fault / bound field; returns self for chaining."""
         for name in ("scan_loss_timeout", "odom_loss_timeout", "tf_loss_timeout", "fault_fail_after",
-                     "status_heartbeat_period", "max_move_m", "max_rotate_deg", "max_duration_s", "control_rate", "status_period"):
+                     "status_heartbeat_period", "max_move_m", "max_rotate_deg", "max_duration_s", "control_rate", "status_period",
+                     "room_cover_m_per_m2"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f"TenConfig.{name} must be a finite number > 0, got {v!r}")

@@ -1,8 +1,10 @@
 """Room-by-room open search: which plan room to cover next, and the camera coverage errand steps share.
 
 With a floor plan, an open search (no room named, or the named one done) covers whole rooms one at a
-time instead of chasing the nearest frontier pocket: the next room is the one where the target is most
-likely to be found per metre of the way there, ``P(room) x unseen share / (distance + offset)``.
+time instead of chasing the nearest frontier pocket: the next room is the first of the two-room order
+that minimises the expected metres driven until the target is found (the way to each room plus the
+offset, its coverage at ``room_cover_m_per_m2`` per unseen m², the target's chance ``P(room) x unseen
+share``).
 ``P(room)`` spreads ``room_prior_share`` of the probability over the rooms whose names say such a target
 is usually there (``relevance.ROOM_PRIOR``) and the rest over the other rooms, each in proportion to its
 floor area (with no prior: floor area alone, so the utility is unseen m² per metre). Hallways and corridors are not covered as rooms: they touch every door, so
@@ -79,11 +81,31 @@ def room_priors(rooms: list[RoomArea], areas: dict[str, float], prior_words: tup
     return out
 
 
+def expected_find_distance(first: str, then: str | None, mass: dict[str, float], way: dict[str, float],
+                           cover: dict[str, float], between: float) -> float:
+    """m driven until the target is found, in expectation, covering ``first`` and then ``then``: a target in a
+    room is found halfway through its coverage; mass in the other rooms counts all of both (a lower bound)."""
+    total = sum(mass.values()) or 1.0
+    d1 = way[first]
+    e = mass[first] * (d1 + cover[first] / 2)
+    spent = d1 + cover[first]
+    if then is not None:
+        e += mass[then] * (spent + between + cover[then] / 2)
+        spent += between + cover[then]
+    e += (total - mass[first] - (mass[then] if then is not None else 0.0)) * spent
+    return e / total
+
+
 def next_room(rooms: list[RoomArea], pose, unknown: np.ndarray, free: np.ndarray, seen: np.ndarray | None,
               dist: np.ndarray, resolution: float, origin, prior_words: tuple[str, ...], cfg: TenConfig,
               exclude: set[str]) -> RoomArea | None:
-    """The plan room to cover next (best utility), or None when every room is searched, skipped, taken
-    already (``exclude``), a hallway, or shows too little unseen floor to be worth the way."""
+    """The plan room to cover next, or None when every room is searched, skipped, taken already
+    (``exclude``), a hallway, or shows too little unseen floor to be worth the way.
+
+    The room (and the one after it) that minimise the expected metres driven until the target is found
+    (``expected_find_distance``): a greedy best-per-metre choice drove past a room it then had to come
+    back to (unseen-gen103-medium-02 covered the far kitchen first, the lounge it had passed last).
+    """
     rooms = [r for r in rooms if not is_transit(r)]
     stats = {}
     for r in rooms:
@@ -91,12 +113,24 @@ def next_room(rooms: list[RoomArea], pose, unknown: np.ndarray, free: np.ndarray
         area = m2 / share if share > 0 else float(r.inner(unknown.shape, resolution, origin).sum()) * resolution ** 2
         stats[r.id] = (m2, share, area)
     prior = room_priors(rooms, {rid: st[2] for rid, st in stats.items()}, prior_words, cfg)
-    best, best_u = None, 0.0
-    for r in rooms:
-        m2, share, _ = stats[r.id]
-        if r.searched or r.skipped or r.id in exclude or m2 < cfg.room_min_unseen or share <= cfg.room_covered_share:
-            continue
-        u = room_utility(prior[r.id], share, room_distance(r, pose, dist, resolution, origin), cfg)
-        if u > best_u:
-            best, best_u = r, u
-    return best
+    open_rooms = [r for r in rooms if not (r.searched or r.skipped or r.id in exclude or
+                                           stats[r.id][0] < cfg.room_min_unseen or
+                                           stats[r.id][1] <= cfg.room_covered_share)]
+    if not open_rooms:
+        return None
+    mass = {r.id: prior[r.id] * stats[r.id][1] for r in open_rooms}  # the target's chance in unseen floor
+    if sum(mass.values()) <= 0.0:
+        return None
+    way = {r.id: room_distance(r, pose, dist, resolution, origin) + cfg.room_distance_offset for r in open_rooms}
+    cover = {r.id: cfg.room_cover_m_per_m2 * stats[r.id][0] for r in open_rooms}
+    centre = {r.id: r.polygon.mean(axis=0) for r in open_rooms}
+
+    def cost(r: RoomArea) -> float:
+        rest = [s for s in open_rooms if s is not r]
+        if not rest:
+            return expected_find_distance(r.id, None, mass, way, cover, 0.0)
+        return min(expected_find_distance(r.id, s.id, mass, way, cover,
+                                          DETOUR * float(np.hypot(*(centre[r.id] - centre[s.id]))))
+                   for s in rest)
+
+    return min(open_rooms, key=lambda r: (mass[r.id] <= 0.0, cost(r)))

@@ -210,3 +210,21 @@ def test_driving_to_a_frontier_the_search_turns_to_a_room_as_soon_as_the_agenda_
     v.busy, v.now = "goto", 1.0 + cfg.reselect_period
     a = b.tick(v)
     assert a is not None and a.kind == "goto" and b.current[0] == "room"
+
+
+def test_a_room_on_the_way_is_covered_before_a_bigger_one_beyond_it():
+    """Lounge (12 m²) then kitchen (20 m²) east of a covered office: best unseen floor per metre picks the
+    kitchen and comes back past the lounge; the expected way until found covers the lounge on the way."""
+    cfg = TenConfig()
+    plan = [room_from_doc(_room(r, x0, x1, d)) for r, x0, x1, d in
+            (("office", 0, 4, 4), ("lounge", 4, 7, 4), ("kitchen", 7, 12, 7))]
+    plan[0].searched = True
+    unknown, free, seen = _grids(None)
+    dist = np.full(SHAPE, np.inf, np.float32)
+    pose = (1.0, 2.0, 0.0)
+    u = {r.id: room_utility(a / 32.0, 1.0, 1.4 * math.hypot(x - 1.0, 0.0), cfg)
+         for r, a, x in ((plan[1], 12.0, 4.0), (plan[2], 20.0, 7.0))}
+    assert u["kitchen"] > u["lounge"]  # the greedy choice
+    assert next_room(plan, pose, unknown, free, seen, dist, RES, ORIGIN, (), cfg, set()).id == "lounge"
+    # a prior on kitchens for the target outweighs the detour
+    assert next_room(plan, pose, unknown, free, seen, dist, RES, ORIGIN, ("kitchen",), cfg, set()).id == "kitchen"

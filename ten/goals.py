@@ -215,7 +215,7 @@ def object_goal_candidates(obj: dict, cm: Costmap, robot_xy, cfg: TenConfig, lim
         gx, gy = np.array([g.x for g in cands]), np.array([g.y for g in cands])
         inside = _blocker_mask(others, gx, gy, cfg.robot_radius, robot)
         close = _blocker_mask(others, gx, gy, clear, robot)  # no room for the safety stop (as below)
-        cands = [g for g, b, n in zip(cands, inside, close) if not n] or [g for g, b in zip(cands, inside) if not b]
+        cands = [g for g, n in zip(cands, close) if not n] or [g for g, b in zip(cands, inside) if not b]
     if cands and home is not None:
         cands = [g for g in cands if home.contains(g.x, g.y)] or cands  # not from behind the room's wall
     if cands:

@@ -7,7 +7,8 @@ offset, its coverage at ``room_cover_m_per_m2`` per unseen m², the target's cha
 share``).
 ``P(room)`` spreads ``room_prior_share`` of the probability over the rooms whose names say such a target
 is usually there (``relevance.ROOM_PRIOR``) and the rest over the other rooms, each in proportion to its
-floor area (with no prior: floor area alone, so the utility is unseen m² per metre). Hallways and corridors are not covered as rooms: they touch every door, so
+floor area (with no prior: floor area alone). ``room_utility`` is the earlier greedy score (unseen floor per
+metre), kept for comparison. Hallways and corridors are not covered as rooms: they touch every door, so
 "covering" one explores the whole floor; the robot sees them passing through, and the open search
 after the rooms takes what is left of them. The camera coverage lives in the
 executor (:class:`CameraCoverage`), so a later errand step knows what an earlier step's frames showed.

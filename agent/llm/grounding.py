@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from agent.core.wording import attribute_word
+from agent.core.wording import RELATIVE_SIZES, attribute_word
 from agent.llm import asking, qualifiers
 from agent.llm import lexicon as L
 from agent.llm import spatial
@@ -142,7 +142,7 @@ class Grounder(CategoryWords):
         # one spelling per word, as the entries' (a reading may say "wood", "big", "metallic")
         said = [a if a in quals else attribute_word(a) for a in target.get("attributes") or []]
         for a in said:
-            if a in ("large", "small", "tall", "short") or a in quals:  # "the east window": where, not what
+            if a in RELATIVE_SIZES or a in quals:  # "the east window": where, not what
                 continue
             kept = [o for o in cands if a in attrs_of(o)]
             if not kept:
@@ -154,7 +154,7 @@ class Grounder(CategoryWords):
             if not cands:
                 return Grounding("none", reason=why)
         for a in said:
-            if a in ("large", "small", "tall", "short") and len(cands) > 1:
+            if a in RELATIVE_SIZES and len(cands) > 1:
                 cands = self._size(cands, a)
         cands = qualifiers.pick(cands, quals, pose)
         if room and len(cands) > 1:
